@@ -1,0 +1,10 @@
+cmake_minimum_required(VERSION 3.10)
+project(rescue_launch)
+find_package(catkin REQUIRED)
+catkin_package()
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  # Every launch file parses and names only packages and files that exist.
+  roslaunch_add_file_check(pose_tracking.launch)
+endif()
+install(FILES pose_tracking.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,12 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>rescue_launch</name>
+  <version>0.1.0</version>
+  <description>Bringup of the rescue stack: launch files per robot type and for the command post, rviz configs and
+    default parameters.</description>
+  <maintainer email="rescue-stack@example.org">Rescue stack maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>nodelet</exec_depend>
+  <exec_depend>rescue_slam</exec_depend>
+</package>

@@ -1,0 +1,143 @@
+// Thin ROS wrapper of KalmanDeadReckoning: rescue_msgs/Displacement2D in, nav_msgs/Odometry and odom->base_link out.
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <rescue_msgs/Displacement2D.h>
+
+#include "rescue_slam/dead_reckoning.h"
+#include "rescue_slam/ros_frames.h"
+
+namespace rescue_slam {
+
+struct DeadReckoningNodeOptions {
+  MotionNoiseOptions noise;
+  std::string odom_frame = "odom";       // frame of the published pose; prefixed with the agent's tf_prefix
+  std::string base_frame = "base_link";  // frame of the agent body; prefixed with the agent's tf_prefix
+  bool publish_tf = true;                // broadcast odom -> base_link
+};
+
+class DeadReckoningNodelet : public nodelet::Nodelet {
+ public:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    pnh.param("sigma_d", options_.noise.sigma_d, options_.noise.sigma_d);
+    pnh.param("sigma_alpha", options_.noise.sigma_alpha, options_.noise.sigma_alpha);
+    pnh.param("sigma_alpha_floor", options_.noise.sigma_alpha_floor, options_.noise.sigma_alpha_floor);
+    pnh.param("odom_frame", options_.odom_frame, options_.odom_frame);
+    pnh.param("base_frame", options_.base_frame, options_.base_frame);
+    pnh.param("publish_tf", options_.publish_tf, options_.publish_tf);
+    const std::string prefix = tfPrefix(pnh, nh.getNamespace());
+    odom_frame_ = prefixedFrame(prefix, options_.odom_frame);
+    base_frame_ = prefixedFrame(prefix, options_.base_frame);
+
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 50);
+    sub_ = nh.subscribe("displacement", 200, &DeadReckoningNodelet::onDisplacement, this);
+    diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
+    diagnostics_->setHardwareID(prefix.empty() ? "dead_reckoning" : prefix);
+    diagnostics_->add("dead reckoning", this, &DeadReckoningNodelet::diagnose);
+    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    NODELET_INFO("dead_reckoning: integrating %s into %s -> %s", sub_.getTopic().c_str(), odom_frame_.c_str(),
+                 base_frame_.c_str());
+  }
+
+ private:
+  void onDisplacement(const rescue_msgs::Displacement2D::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!std::isfinite(msg->d) || !std::isfinite(msg->alpha)) {
+      ++rejected_non_finite_;
+      NODELET_WARN_THROTTLE(5.0, "dead_reckoning: dropped a displacement with non-finite d or alpha (%lu so far)",
+                            rejected_non_finite_);
+      return;
+    }
+    if (have_stamp_ && msg->header.stamp < last_stamp_) {
+      ++rejected_out_of_order_;
+      NODELET_WARN_THROTTLE(5.0, "dead_reckoning: dropped a displacement older than the last one (%lu so far)",
+                            rejected_out_of_order_);
+      return;
+    }
+    const double alpha = msg->absolute_heading ? heading_.update(msg->alpha) : msg->alpha;
+    Eigen::Matrix2d cov_u = Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(msg->covariance.data());
+    const bool given = cov_u.allFinite() && cov_u.cwiseAbs().sum() > 0.0;
+    if (!given) cov_u = motionCovariance(msg->d, alpha, options_.noise);
+    filter_.predict(msg->d, alpha, cov_u);
+    have_stamp_ = true;
+    last_stamp_ = msg->header.stamp;
+    ++accepted_;
+    publish(msg->header.stamp);
+  }
+
+  void publish(const ros::Time& stamp) {
+    const Pose2D& p = filter_.pose();
+    const Eigen::Matrix3d& c = filter_.covariance();
+    tf2::Quaternion q;
+    q.setRPY(0.0, 0.0, p.theta);
+    nav_msgs::OdometryPtr odom(new nav_msgs::Odometry);
+    odom->header.stamp = stamp;
+    odom->header.frame_id = odom_frame_;
+    odom->child_frame_id = base_frame_;
+    odom->pose.pose.position.x = p.x;
+    odom->pose.pose.position.y = p.y;
+    odom->pose.pose.orientation.x = q.x();
+    odom->pose.pose.orientation.y = q.y();
+    odom->pose.pose.orientation.z = q.z();
+    odom->pose.pose.orientation.w = q.w();
+    // 6x6 (x, y, z, roll, pitch, yaw): planar entries from the filter, the unobserved ones marked large.
+    const int idx[3] = {0, 1, 5};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) odom->pose.covariance[idx[i] * 6 + idx[j]] = c(i, j);
+    for (int k : {2, 3, 4}) odom->pose.covariance[k * 6 + k] = 1e6;
+    odom_pub_.publish(odom);
+    if (options_.publish_tf) {
+      geometry_msgs::TransformStamped t;
+      t.header = odom->header;
+      t.child_frame_id = base_frame_;
+      t.transform.translation.x = p.x;
+      t.transform.translation.y = p.y;
+      t.transform.rotation = odom->pose.pose.orientation;
+      tf_.sendTransform(t);
+    }
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (accepted_ == 0)
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no displacement received yet");
+    else if (rejected_non_finite_ + rejected_out_of_order_ > 0)
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some displacements were dropped");
+    else
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "integrating");
+    stat.add("accepted", accepted_);
+    stat.add("dropped non-finite", rejected_non_finite_);
+    stat.add("dropped out of order", rejected_out_of_order_);
+    stat.add("distance travelled (m)", filter_.distanceTravelled());
+  }
+
+  DeadReckoningNodeOptions options_;
+  std::string odom_frame_, base_frame_;
+  KalmanDeadReckoning filter_;
+  HeadingIncrement heading_;
+  std::mutex mutex_;
+  bool have_stamp_ = false;
+  ros::Time last_stamp_;
+  unsigned long accepted_ = 0, rejected_non_finite_ = 0, rejected_out_of_order_ = 0;
+  ros::Publisher odom_pub_;
+  ros::Subscriber sub_;
+  tf2_ros::TransformBroadcaster tf_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  ros::WallTimer diag_timer_;
+};
+
+}  // namespace rescue_slam
+
+PLUGINLIB_EXPORT_CLASS(rescue_slam::DeadReckoningNodelet, nodelet::Nodelet)
