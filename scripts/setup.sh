@@ -13,7 +13,7 @@ PACKAGES=(
   libcv-bridge-dev python3-cv-bridge libopencv-dev opencv-data
   libimage-transport-dev liblaser-geometry-dev libdiagnostic-updater-dev libcamera-calibration-parsers-dev
   libactionlib-dev python3-actionlib
-  libgeographiclib-dev libtinyxml2-dev libsqlite3-dev
+  libgeographiclib-dev python3-geographiclib libtinyxml2-dev libsqlite3-dev libyaml-cpp-dev
   libgtest-dev python3-rostest python3-rosbag python3-nav-msgs python3-visualization-msgs python3-diagnostic-msgs
   python3-std-srvs python3-nodelet python3-tf2-ros python3-pytest python3-nose
   python3-yaml python3-numpy python3-matplotlib python3-venv
