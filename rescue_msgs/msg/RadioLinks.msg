@@ -1,0 +1,3 @@
+# All radio links of the team at one instant.
+Header header
+RadioLink[] links

@@ -1,0 +1,94 @@
+// ROS side of the simulator: core outputs -> messages on the stack's topic names. Used by the nodelet (publishers)
+// and by record_scenario (bag writer); both get the same topics from BridgeSink.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <rescue_msgs/McuState.h>
+#include <rescue_msgs/RadioLinks.h>
+#include <rescue_msgs/RfidDetection.h>
+#include <rescue_msgs/WheelEncoders.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/LaserScan.h>
+#include <tf2_msgs/TFMessage.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "rescue_sim/simulator.h"
+
+namespace rescue_sim {
+
+ros::Time toRosTime(double stamp);
+sensor_msgs::LaserScan toMsg(const LaserScanOut& o);
+sensor_msgs::Imu toMsg(const ImuOut& o);
+rescue_msgs::WheelEncoders toMsg(const WheelOut& o);
+rescue_msgs::McuState mcuState(const std::string& agent, double stamp, int tags_left, double front_flipper,
+                               double rear_flipper);
+rescue_msgs::RfidDetection toMsg(const RfidOut& o);
+rescue_msgs::RfidDetection toMsg(const TagDropOut& o);
+sensor_msgs::Image toMsg(const ImageOut& o);
+rescue_msgs::RadioLinks toMsg(double stamp, const std::vector<RadioLinkOut>& links);
+nav_msgs::Odometry toMsg(const TruthOut& o);
+geometry_msgs::TransformStamped truthTransform(const TruthOut& o);
+nav_msgs::OccupancyGrid toMsg(const OccupancyMap& map, double stamp);
+// Static mounts of every agent's sensors (base_link -> laser, imu, cameras, antenna).
+std::vector<geometry_msgs::TransformStamped> sensorMounts(const Simulator& sim);
+// Map -> <agent>/odom at each agent's start pose: the known-start assumption until RFID-SLAM corrects it.
+std::vector<geometry_msgs::TransformStamped> startTransforms(const Simulator& sim);
+// Tags, victims, fake evidence, zones and the height field as rviz markers in frame map.
+visualization_msgs::MarkerArray worldMarkers(const Simulator& sim);
+
+// Adapts the core's outputs to a Writer with `template <class M> void write(const std::string& topic, const M&,
+// const ros::Time&)`. Topic names (per agent namespace): scan, scan_tilt, imu/data, wheel_encoders, mcu_state,
+// rfid/detections, camera_color/image_raw, camera_thermal/image_raw; ground truth: /sim/<agent>/ground_truth and tf
+// map -> sim/<agent>; /sim/tag_drops, /sim/radio, /clock.
+template <typename Writer>
+class BridgeSink : public SimSink {
+ public:
+  BridgeSink(Writer& writer, const Simulator& sim, bool images, bool truth_tf)
+      : w_(writer), sim_(sim), images_(images), truth_tf_(truth_tf) {}
+  bool wantsImages() const override { return images_; }
+  void clock(double stamp) override {
+    rosgraph_msgs::Clock c;
+    c.clock = toRosTime(stamp);
+    w_.write("/clock", c, c.clock);
+  }
+  void laser(const LaserScanOut& o) override { w_.write("/" + o.agent + "/" + o.spec->name, toMsg(o), toRosTime(o.stamp)); }
+  void imu(const ImuOut& o) override { w_.write("/" + o.agent + "/imu/data", toMsg(o), toRosTime(o.stamp)); }
+  void wheels(const WheelOut& o) override {
+    w_.write("/" + o.agent + "/wheel_encoders", toMsg(o), toRosTime(o.stamp));
+    mcu(o.agent, o.stamp, 0.0, 0.0);
+  }
+  void lurker(const LurkerStateOut& o) override { mcu(o.agent, o.stamp, o.front_flipper, o.rear_flipper); }
+  void rfid(const RfidOut& o) override { w_.write("/" + o.agent + "/rfid/detections", toMsg(o), toRosTime(o.stamp)); }
+  void tagDropped(const TagDropOut& o) override { w_.write("/sim/tag_drops", toMsg(o), toRosTime(o.stamp)); }
+  void image(const ImageOut& o) override {
+    if (images_) w_.write("/" + o.agent + "/" + o.camera + "/image_raw", toMsg(o), toRosTime(o.stamp));
+  }
+  void radio(double stamp, const std::vector<RadioLinkOut>& l) override { w_.write("/sim/radio", toMsg(stamp, l), toRosTime(stamp)); }
+  void truth(const TruthOut& o) override {
+    w_.write("/sim/" + o.agent + "/ground_truth", toMsg(o), toRosTime(o.stamp));
+    if (truth_tf_) {
+      tf2_msgs::TFMessage tf;
+      tf.transforms.push_back(truthTransform(o));
+      w_.write("/tf", tf, toRosTime(o.stamp));
+    }
+  }
+
+ private:
+  void mcu(const std::string& agent, double stamp, double front, double rear) {
+    const int i = sim_.agentIndex(agent);
+    w_.write("/" + agent + "/mcu_state", mcuState(agent, stamp, i >= 0 ? sim_.tagsRemaining(i) : 0, front, rear),
+             toRosTime(stamp));
+  }
+  Writer& w_;
+  const Simulator& sim_;
+  bool images_, truth_tf_;
+};
+
+}  // namespace rescue_sim

@@ -1,0 +1,158 @@
+// A simulation scenario: map, layers, agents with routes, and the parameters of every sensor and noise model.
+// Loaded from YAML (scenarios/*.yaml; format in doc/scenario_format.md). ROS-free.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rescue_sim/map.h"
+
+namespace rescue_sim {
+
+struct Rect {
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // m, map frame
+  bool contains(double x, double y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+};
+
+struct SlipperyZone {
+  Rect area;
+  double slip_ratio_sigma = 0.25;  // std of the Gauss-Markov wheel slip ratio inside the zone (unitless)
+};
+
+struct MagneticZone {
+  Rect area;
+  double heading_bias = 0.35;  // rad added to the compass/IMU yaw inside the zone
+};
+
+struct RadioOptions {
+  double tx_power_dbm = 20.0;         // dBm
+  double path_loss_at_1m_db = 40.0;   // dB, free-space loss at 1 m (2.4 GHz)
+  double path_loss_exponent = 2.0;    // free space
+  double wall_attenuation_db = 8.0;   // dB per wall crossed
+  double sensitivity_dbm = -85.0;     // dBm, weakest signal that still carries a link
+  double max_range = 60.0;            // m, no link beyond this distance whatever the signal
+};
+
+struct TagSpec {
+  std::string uid;   // upper-case hex
+  double x = 0, y = 0;
+};
+
+struct VictimSpec {
+  uint32_t id = 0;
+  double x = 0, y = 0;
+  double temperature = 36.5;  // deg C of the body surface seen by the thermal camera
+  bool skin = true;           // skin visible to the colour camera
+  bool face = true;           // face visible
+  bool motion = true;         // moves (waving)
+  bool sound = true;          // calls for help
+};
+
+struct FakeSpec {
+  enum Type { HEAT, FACE, MOTION } type = HEAT;
+  double x = 0, y = 0;
+  double temperature = 60.0;  // deg C (HEAT)
+};
+
+struct LaserSpec {
+  std::string name = "scan";          // topic and frame suffix
+  double range_max = 4.0;             // m (Hokuyo URG-04LX)
+  double range_min = 0.02;            // m
+  double fov = 4.18879;               // rad: 240 deg
+  int beams = 683;                    // URG-04LX: 2 pi / 1024 increments over 240 deg
+  double rate = 10.0;                 // Hz
+  double range_sigma = 0.01;          // m, Gaussian range noise
+  double dropout_probability = 0.002; // chance that a beam returns nothing (glass, black surfaces)
+  double x = 0.1, y = 0.0, z = 0.3;   // m, mount in base_link
+  double pitch = 0.0;                 // rad, positive = tilted down (35 deg for the elevation laser)
+};
+
+struct AgentSpec {
+  enum Type { ZERG, LURKER, PEDESTRIAN } type = ZERG;
+  std::string name;
+  double x = 0, y = 0, theta = 0;      // m, rad: start pose in map
+  std::vector<std::pair<double, double>> route;  // waypoints, m
+  bool loop_route = false;             // start over at the first waypoint after the last
+  double speed = 0.3;                  // m/s cruise (pedestrian: step_length x step_frequency)
+  double turn_rate = 0.8;              // rad/s maximal turn rate
+  std::vector<LaserSpec> lasers;
+  // RFID
+  int tags_in_releaser = 0;            // tags the agent can drop
+  double tag_drop_distance = 0.0;      // m between automatic drops along the route; 0 = only on request
+  // Pedestrian gait
+  double step_length = 0.7;            // m
+  double step_frequency = 1.8;         // Hz
+  double step_impact = 4.0;            // m/s^2, peak of the vertical acceleration impulse at heel strike
+};
+
+struct NoiseOptions {
+  double wheel_sigma_d = 0.00816;      // m/sqrt(m): encoder distance noise without slip (thesis 3.3)
+  double slip_correlation_time = 0.5;  // s, of the Gauss-Markov slip ratio
+  double ticks_per_meter = 20000.0;    // encoder resolution
+  double wheel_base = 0.36;            // m, left-right wheel distance of the Zerg
+  double imu_yaw_sigma = 0.0087;       // rad, white noise on the IMU yaw (0.5 deg)
+  double imu_tilt_sigma = 0.0035;      // rad, on roll and pitch
+  double imu_gyro_sigma = 0.005;       // rad/s
+  double imu_accel_sigma = 0.05;       // m/s^2
+  double compass_sigma = 0.035;        // rad, pedestrian compass heading noise (2 deg)
+};
+
+struct RateOptions {
+  double step = 0.01;          // s, physics step
+  double imu = 100.0;          // Hz
+  double encoders = 20.0;      // Hz
+  double rfid = 5.0;           // Hz, inventory rate of the reader
+  double ground_truth = 50.0;  // Hz
+  double camera = 2.0;         // Hz, colour and thermal images
+  double radio = 1.0;          // Hz
+  double clock = 100.0;        // Hz, /clock publication
+};
+
+struct CameraOptions {
+  bool enabled = true;
+  int color_width = 320, color_height = 240;
+  int thermal_width = 160, thermal_height = 120;
+  double fov = 1.047;          // rad, horizontal (60 deg)
+  double height = 0.5;         // m above ground
+  double wall_height = 2.2;    // m
+  double max_range = 8.0;      // m
+};
+
+struct GeoOrigin {
+  double latitude = 47.99;     // deg WGS84 of map (0, 0)
+  double longitude = 7.85;     // deg
+  double altitude = 280.0;     // m
+};
+
+struct Scenario {
+  std::string name;
+  std::string map_yaml;        // absolute path after loading
+  uint64_t seed = 1;
+  double duration = 60.0;      // s of sim time
+  double start_time = 1767225600.0;  // s since the Unix epoch at sim start (2026-01-01T00:00:00Z); ROS time 0 is invalid
+  bool has_station = false;    // radio base station (command post); default: the first agent's start
+  double station_x = 0.0, station_y = 0.0;  // m
+  GeoOrigin geo_origin;
+  std::vector<HeightPrimitive> heights;
+  std::vector<SlipperyZone> slippery;
+  std::vector<MagneticZone> magnetic;
+  RadioOptions radio;
+  std::vector<TagSpec> tags;
+  std::vector<VictimSpec> victims;
+  std::vector<FakeSpec> fakes;
+  std::vector<AgentSpec> agents;
+  NoiseOptions noise;
+  RateOptions rates;
+  CameraOptions camera;
+  int tag_memory_bytes = 256;  // 2048 bit, as on the thesis's tags
+  int tag_block_size = 4;      // bytes per ISO 15693 block
+};
+
+// Throws std::runtime_error naming the file and the offending key on any error.
+Scenario loadScenario(const std::string& yaml_path);
+
+// The default sensors of each agent type (Hokuyo horizontal; the Lurker also the 35-degree elevation laser).
+std::vector<LaserSpec> defaultLasers(AgentSpec::Type type);
+
+}  // namespace rescue_sim

@@ -1,0 +1,146 @@
+// Column-based rendering of the colour and thermal cameras: walls from 2D ray casting, victims and fake evidence as
+// upright elliptical sprites. Simple, but it has what the detectors look for: skin colour, face features, heat,
+// motion between frames, and textured walls that give features to track.
+#include <algorithm>
+#include <cmath>
+
+#include "rescue_sim/simulator.h"
+
+namespace rescue_sim {
+namespace {
+
+struct Sprite {
+  double x, y;            // m, map
+  double z_center, w, h;  // m: centre height above ground, width, height
+  uint8_t bgr[3];
+  bool face;
+  double temperature;     // deg C
+  double dist = 0.0;
+};
+
+uint8_t thermalValue(double celsius) {  // 10..50 deg C -> 0..255
+  return static_cast<uint8_t>(std::max(0.0, std::min(255.0, (celsius - 10.0) * 255.0 / 40.0)));
+}
+
+}  // namespace
+
+static std::vector<Sprite> sprites(const Scenario& s, double t) {
+  std::vector<Sprite> out;
+  for (const VictimSpec& v : s.victims) {
+    Sprite sp{v.x, v.y, 0.35, 0.45, 0.55, {40, 60, 160}, v.face, v.temperature};
+    if (v.skin) { sp.bgr[0] = 120; sp.bgr[1] = 165; sp.bgr[2] = 225; }
+    if (v.motion) sp.x += 0.08 * std::sin(2.0 * M_PI * 0.7 * t + v.id);  // waving
+    out.push_back(sp);
+  }
+  for (const FakeSpec& f : s.fakes) {
+    Sprite sp{f.x, f.y, 0.3, 0.4, 0.4, {90, 90, 90}, false, 20.0};
+    if (f.type == FakeSpec::HEAT) { sp.temperature = f.temperature; sp.bgr[0] = 40; sp.bgr[1] = 40; sp.bgr[2] = 40; }
+    if (f.type == FakeSpec::FACE) { sp.face = true; sp.bgr[0] = 120; sp.bgr[1] = 165; sp.bgr[2] = 225; sp.z_center = 1.2; }
+    if (f.type == FakeSpec::MOTION) { sp.x += 0.15 * std::sin(2.0 * M_PI * 0.5 * t); sp.bgr[0] = 30; sp.bgr[1] = 120; sp.bgr[2] = 30; }
+    out.push_back(sp);
+  }
+  return out;
+}
+
+// Shared projection: for each column the wall distance; sprites drawn back to front where nearer than the wall.
+template <typename WallFn, typename SpriteFn>
+static void renderColumns(const Simulator& sim, size_t agent, int width, int height, WallFn wall, SpriteFn sprite) {
+  const CameraOptions& c = sim.scenario().camera;
+  const Pose3D& p = sim.agentTruth(agent).pose;
+  const double cx = 0.5 * width, cy = 0.5 * height, f = cx / std::tan(0.5 * c.fov);
+  const double cam_x = p.x + 0.15 * std::cos(p.yaw), cam_y = p.y + 0.15 * std::sin(p.yaw);
+  std::vector<double> depth(width);
+  for (int u = 0; u < width; ++u) {
+    const double a = std::atan((cx - (u + 0.5)) / f);
+    const double r = sim.map().raycast(cam_x, cam_y, p.yaw + a, c.max_range);
+    const double perp = std::max(0.05, r * std::cos(a));
+    depth[u] = perp;
+    const double hx = cam_x + r * std::cos(p.yaw + a), hy = cam_y + r * std::sin(p.yaw + a);
+    const int top = static_cast<int>(cy - f * (c.wall_height - c.height) / perp);
+    const int bottom = static_cast<int>(cy + f * c.height / perp);
+    for (int v = 0; v < height; ++v) wall(u, v, v >= top && v <= bottom && r < c.max_range, v < top, hx, hy, perp, top, bottom);
+  }
+  std::vector<Sprite> sp = sprites(sim.scenario(), sim.elapsed());
+  for (Sprite& s : sp) s.dist = std::hypot(s.x - cam_x, s.y - cam_y);
+  std::sort(sp.begin(), sp.end(), [](const Sprite& a, const Sprite& b) { return a.dist > b.dist; });
+  for (const Sprite& s : sp) {
+    const double dx = s.x - cam_x, dy = s.y - cam_y;
+    const double fwd = dx * std::cos(p.yaw) + dy * std::sin(p.yaw), left = -dx * std::sin(p.yaw) + dy * std::cos(p.yaw);
+    if (fwd < 0.2 || fwd > c.max_range) continue;
+    const double uc = cx - f * left / fwd, vc = cy - f * (s.z_center - c.height) / fwd;
+    const double ru = 0.5 * f * s.w / fwd, rv = 0.5 * f * s.h / fwd;
+    for (int u = std::max(0, int(uc - ru)); u < std::min(width, int(uc + ru) + 1); ++u) {
+      if (depth[u] < fwd) continue;  // behind a wall
+      for (int v = std::max(0, int(vc - rv)); v < std::min(height, int(vc + rv) + 1); ++v) {
+        const double nu = (u - uc) / ru, nv = (v - vc) / rv;
+        if (nu * nu + nv * nv > 1.0) continue;
+        sprite(u, v, s, nu, nv);
+      }
+    }
+  }
+}
+
+ImageOut Simulator::renderColor(size_t agent) const {
+  ImageOut img;
+  img.agent = agentSpec(agent).name;
+  img.camera = "camera_color";
+  img.stamp = time();
+  img.width = scenario_.camera.color_width;
+  img.height = scenario_.camera.color_height;
+  img.channels = 3;
+  img.data.assign(static_cast<size_t>(img.width) * img.height * 3, 0);
+  auto px = [&](int u, int v) { return &img.data[(static_cast<size_t>(v) * img.width + u) * 3]; };
+  renderColumns(*this, agent, img.width, img.height,
+      [&](int u, int v, bool is_wall, bool above, double hx, double hy, double perp, int top, int bottom) {
+        uint8_t* q = px(u, v);
+        if (is_wall) {
+          // Brick texture: rows of 0.25 m, bricks 0.5 m long, every other row offset; darker with distance.
+          const double zh = bottom > top ? scenario_.camera.wall_height * double(bottom - v) / (bottom - top) : 0.0;
+          const int row = static_cast<int>(zh * 4.0);
+          const double along = std::abs(hx + hy) + (row & 1) * 0.25;
+          const bool mortar = zh - row * 0.25 < 0.03 || along - 0.5 * std::floor(along * 2.0) < 0.03;
+          const double shade = std::max(0.35, 1.0 - perp / 10.0);
+          const uint8_t base[3] = {mortar ? uint8_t(170) : uint8_t(60), mortar ? uint8_t(170) : uint8_t(80), mortar ? uint8_t(170) : uint8_t(150)};
+          for (int k = 0; k < 3; ++k) q[k] = static_cast<uint8_t>(base[k] * shade);
+        } else if (above) {
+          q[0] = q[1] = q[2] = 200;  // ceiling / dust-grey sky
+        } else {
+          const uint8_t g = static_cast<uint8_t>(60 + 40 * (double(v) / img.height));  // floor, darker far away
+          q[0] = g; q[1] = static_cast<uint8_t>(g + 10); q[2] = static_cast<uint8_t>(g + 20);
+        }
+      },
+      [&](int u, int v, const Sprite& s, double nu, double nv) {
+        uint8_t* q = px(u, v);
+        for (int k = 0; k < 3; ++k) q[k] = s.bgr[k];
+        if (s.face) {
+          const bool eye = (std::pow((nu + 0.35) / 0.15, 2) + std::pow((nv + 0.25) / 0.12, 2) < 1.0) ||
+                           (std::pow((nu - 0.35) / 0.15, 2) + std::pow((nv + 0.25) / 0.12, 2) < 1.0);
+          const bool mouth = std::abs(nu) < 0.35 && std::abs(nv - 0.4) < 0.07;
+          if (eye || mouth) { q[0] = 30; q[1] = 30; q[2] = 50; }
+        }
+      });
+  return img;
+}
+
+ImageOut Simulator::renderThermal(size_t agent) const {
+  ImageOut img;
+  img.agent = agentSpec(agent).name;
+  img.camera = "camera_thermal";
+  img.stamp = time();
+  img.width = scenario_.camera.thermal_width;
+  img.height = scenario_.camera.thermal_height;
+  img.channels = 1;
+  img.data.assign(static_cast<size_t>(img.width) * img.height, 0);
+  renderColumns(*this, agent, img.width, img.height,
+      [&](int u, int v, bool is_wall, bool above, double, double, double, int, int) {
+        img.data[static_cast<size_t>(v) * img.width + u] = thermalValue(is_wall ? 20.0 : above ? 19.0 : 18.0);
+      },
+      [&](int u, int v, const Sprite& s, double nu, double nv) {
+        // Warmest at the centre of the body, cooler at the edges (clothing).
+        const double falloff = 1.0 - 0.25 * (nu * nu + nv * nv);
+        img.data[static_cast<size_t>(v) * img.width + u] = thermalValue(20.0 + (s.temperature - 20.0) * falloff);
+      });
+  return img;
+}
+
+}  // namespace rescue_sim

@@ -1,0 +1,554 @@
+#include "rescue_sim/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace rescue_sim {
+namespace {
+
+constexpr double kGravity = 9.80665;
+
+double wrap(double a) {
+  a = std::fmod(a + M_PI, 2.0 * M_PI);
+  if (a <= 0.0) a += 2.0 * M_PI;
+  return a - M_PI;
+}
+
+// Independent, reproducible random streams per agent and purpose.
+std::mt19937_64 stream(uint64_t seed, uint64_t agent, uint64_t purpose) {
+  std::seed_seq seq{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32), static_cast<uint32_t>(agent),
+                    static_cast<uint32_t>(purpose)};
+  return std::mt19937_64(seq);
+}
+
+// Normal deviates by Box-Muller on the raw engine, so that the numbers do not depend on the standard library's
+// distribution implementation.
+double gauss(std::mt19937_64& rng) {
+  const double u1 = (static_cast<double>(rng() >> 11) + 1.0) * (1.0 / 9007199254740993.0);
+  const double u2 = static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); }
+
+// Rotation body -> map for (yaw, pitch, roll) with REP 103 signs, applied to a vector.
+void rotate(const Pose3D& p, const double in[3], double out[3]) {
+  const double cy = std::cos(p.yaw), sy = std::sin(p.yaw), cp = std::cos(p.pitch), sp = std::sin(p.pitch),
+               cr = std::cos(p.roll), sr = std::sin(p.roll);
+  // R = Rz(yaw) * Ry(pitch) * Rx(roll)
+  const double r[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
+                          {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
+                          {-sp, cp * sr, cp * cr}};
+  for (int i = 0; i < 3; ++i) out[i] = r[i][0] * in[0] + r[i][1] * in[1] + r[i][2] * in[2];
+}
+void rotateInverse(const Pose3D& p, const double in[3], double out[3]) {
+  const double cy = std::cos(p.yaw), sy = std::sin(p.yaw), cp = std::cos(p.pitch), sp = std::sin(p.pitch),
+               cr = std::cos(p.roll), sr = std::sin(p.roll);
+  const double r[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
+                          {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
+                          {-sp, cp * sr, cp * cr}};
+  for (int i = 0; i < 3; ++i) out[i] = r[0][i] * in[0] + r[1][i] * in[1] + r[2][i] * in[2];
+}
+
+std::string tagUid(size_t agent, int counter) {
+  // ISO 15693 UIDs start with E0, then the manufacturer code (07 = Texas Instruments, as on the thesis's tags).
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "E007%04X%08X", static_cast<unsigned>(agent + 1) & 0xFFFF,
+                static_cast<unsigned>(counter));
+  return buf;
+}
+
+}  // namespace
+
+struct Simulator::AgentState {
+  AgentSpec spec;
+  size_t index = 0;
+  AgentTruth truth;
+  std::vector<std::pair<double, double>> path;  // planned waypoints still to visit
+  size_t route_next = 0;                        // index in spec.route of the next scenario waypoint
+  std::pair<double, double> segment_goal{0, 0}; // the scenario waypoint (or goal) the current path leads to
+  double blocked_since = -1.0;                  // s of sim time since the agent has been blocked, -1 if moving
+  bool route_done = false;
+  double cmd_v = 0, cmd_omega = 0, cmd_until = -1;  // external velocity command
+  double accel = 0.0;                               // m/s^2 forward, last step
+  // Wheels (Zerg): accumulated measured distance per wheel and the Gauss-Markov slip states.
+  double wheel_distance[4] = {0, 0, 0, 0};
+  double wheel_distance_at_last_output[4] = {0, 0, 0, 0};
+  double slip_state[4] = {0, 0, 0, 0};
+  bool slipping = false;
+  double last_wheel_stamp = 0.0;
+  // Lurker
+  int8_t left_track = 0, right_track = 0;
+  // Pedestrian gait phase in steps (integer part = steps taken).
+  double gait_phase = 0.0;
+  // RFID releaser
+  int tags_left = 0;
+  int tags_dropped = 0;
+  double distance_at_last_drop = 0.0;
+  std::mt19937_64 rng_motion, rng_laser, rng_imu, rng_wheels;
+};
+
+Simulator::Simulator(const Scenario& scenario, const OccupancyMap& map) : scenario_(scenario), map_(map) {
+  for (const HeightPrimitive& p : scenario_.heights) heights_.add(p);
+  // Plan with more clearance than the collision radius (robots 0.2 m, walkers 0.15 m), so that tracking errors do
+  // not scrape the walls.
+  robot_planner_.reset(new PathPlanner(map_, 0.35));
+  walker_planner_.reset(new PathPlanner(map_, 0.3));
+  for (const TagSpec& t : scenario_.tags) {
+    Tag tag;
+    tag.uid = t.uid;
+    tag.x = t.x;
+    tag.y = t.y;
+    tag.memory.assign(scenario_.tag_memory_bytes, 0);
+    tags_.push_back(tag);
+  }
+  for (size_t i = 0; i < scenario_.agents.size(); ++i) {
+    std::unique_ptr<AgentState> a(new AgentState);
+    a->spec = scenario_.agents[i];
+    a->index = i;
+    a->truth.pose.x = a->spec.x;
+    a->truth.pose.y = a->spec.y;
+    a->truth.pose.yaw = wrap(a->spec.theta);
+    a->tags_left = a->spec.tags_in_releaser;
+    a->rng_motion = stream(scenario_.seed, i, 1);
+    a->rng_laser = stream(scenario_.seed, i, 2);
+    a->rng_imu = stream(scenario_.seed, i, 3);
+    a->rng_wheels = stream(scenario_.seed, i, 4);
+    if (map_.solid(a->spec.x, a->spec.y))
+      throw std::runtime_error("scenario: agent " + a->spec.name + " starts inside an obstacle");
+    settleOnTerrain(*a);
+    agents_.push_back(std::move(a));
+  }
+}
+
+Simulator::~Simulator() = default;
+
+double Simulator::elapsed() const { return steps_ * scenario_.rates.step; }
+double Simulator::time() const { return scenario_.start_time + elapsed(); }
+size_t Simulator::agentCount() const { return agents_.size(); }
+const AgentSpec& Simulator::agentSpec(size_t i) const { return agents_.at(i)->spec; }
+const AgentTruth& Simulator::agentTruth(size_t i) const { return agents_.at(i)->truth; }
+int Simulator::tagsRemaining(size_t i) const { return agents_.at(i)->tags_left; }
+int Simulator::agentIndex(const std::string& name) const {
+  for (size_t i = 0; i < agents_.size(); ++i)
+    if (agents_[i]->spec.name == name) return static_cast<int>(i);
+  return -1;
+}
+
+bool Simulator::due(double rate) const {
+  if (!(rate > 0)) return false;
+  const int64_t period = std::max<int64_t>(1, std::llround(1.0 / (rate * scenario_.rates.step)));
+  return steps_ % period == 0;
+}
+
+void Simulator::commandVelocity(size_t i, double v, double omega, double duration) {
+  AgentState& a = *agents_.at(i);
+  a.cmd_v = v;
+  a.cmd_omega = omega;
+  a.cmd_until = elapsed() + duration;
+}
+
+bool Simulator::commandGoal(size_t i, double x, double y) {
+  AgentState& a = *agents_.at(i);
+  const PathPlanner& planner = a.spec.type == AgentSpec::PEDESTRIAN ? *walker_planner_ : *robot_planner_;
+  auto p = planner.plan(a.truth.pose.x, a.truth.pose.y, x, y);
+  if (p.empty()) return false;
+  a.path = p;
+  a.segment_goal = {x, y};
+  a.route_done = true;  // the goal replaces the rest of the scenario route
+  return true;
+}
+
+void Simulator::settleOnTerrain(AgentState& a) const {
+  Pose3D& p = a.truth.pose;
+  p.z = heights_.height(p.x, p.y);
+  double gx, gy;
+  const double probe = a.spec.type == AgentSpec::PEDESTRIAN ? 0.15 : 0.2;
+  heights_.gradient(p.x, p.y, probe, &gx, &gy);
+  if (a.spec.type == AgentSpec::PEDESTRIAN) {
+    p.pitch = p.roll = 0.0;  // a walker keeps the torso upright
+    return;
+  }
+  const double forward = gx * std::cos(p.yaw) + gy * std::sin(p.yaw);
+  const double left = -gx * std::sin(p.yaw) + gy * std::cos(p.yaw);
+  p.pitch = -std::atan(forward);
+  p.roll = std::atan(left);
+}
+
+void Simulator::moveAgent(AgentState& a, double dt) {
+  Pose3D& p = a.truth.pose;
+  double v = 0.0, omega = 0.0, heading_error = 0.0;
+  const bool commanded = a.cmd_until >= elapsed();
+  if (commanded) {
+    v = a.cmd_v;
+    omega = a.cmd_omega;
+  } else {
+    // Next target: planned path first, then the scenario route (planned segment by segment).
+    while (a.path.empty() && !a.route_done) {
+      if (a.route_next >= a.spec.route.size()) {
+        if (a.spec.loop_route && !a.spec.route.empty()) a.route_next = 0;
+        else { a.route_done = true; break; }
+      }
+      const auto& w = a.spec.route[a.route_next++];
+      a.segment_goal = w;
+      a.path = (a.spec.type == AgentSpec::PEDESTRIAN ? walker_planner_ : robot_planner_)->plan(p.x, p.y, w.first, w.second);
+      if (a.path.empty()) std::fprintf(stderr, "rescue_sim: %s cannot reach waypoint (%.2f, %.2f); skipped\n",
+                                       a.spec.name.c_str(), w.first, w.second);
+    }
+    if (!a.path.empty()) {
+      const auto& t = a.path.front();
+      const double dx = t.first - p.x, dy = t.second - p.y, dist = std::hypot(dx, dy);
+      // Corners of a planned path are passed loosely; a scenario waypoint (the last of a segment) is reached within
+      // 4 cm, so that tags placed on waypoints pass under every agent's antenna.
+      if (dist < (a.path.size() > 1 ? 0.25 : 0.04)) {
+        a.path.erase(a.path.begin());
+      } else {
+        const double err = wrap(std::atan2(dy, dx) - p.yaw);
+        heading_error = err;
+        omega = std::max(-a.spec.turn_rate, std::min(a.spec.turn_rate, 2.0 * err));
+        const double c = std::cos(err);
+        v = std::abs(err) < 0.6 ? a.spec.speed * c * c : 0.0;  // turn on the spot when far off the heading
+        v = std::min(v, dist / dt);
+      }
+    }
+  }
+  if (a.spec.type == AgentSpec::LURKER) {
+    // Relay-driven tracks: each side is fully forward, stopped or backward.
+    const double half_base = 0.5 * scenario_.noise.wheel_base;
+    auto quantise = [&](double side_speed) -> int8_t {
+      return side_speed > 0.05 * a.spec.speed ? 1 : side_speed < -0.05 * a.spec.speed ? -1 : 0;
+    };
+    if (commanded) {
+      a.left_track = quantise(v - omega * half_base);
+      a.right_track = quantise(v + omega * half_base);
+    } else if (v == 0.0 && omega == 0.0) {
+      a.left_track = a.right_track = 0;
+    } else if (std::abs(heading_error) > 0.3) {  // relays cannot steer gently: spin on the spot when far off,
+      a.left_track = heading_error > 0 ? -1 : 1;
+      a.right_track = -a.left_track;
+    } else if (std::abs(heading_error) > 0.03) {  // pivot around the stopped inner track when a little off,
+      a.left_track = heading_error > 0 ? 0 : 1;
+      a.right_track = heading_error > 0 ? 1 : 0;
+    } else {                                       // and drive straight when on course
+      a.left_track = a.right_track = v < 0 ? -1 : 1;
+    }
+    if (a.left_track != a.right_track && a.left_track != 0 && a.right_track != 0) {
+      v = 0.0;
+    } else if (a.left_track != a.right_track) {
+      // One side stopped: pivot around it at half speed.
+      v = 0.5 * a.spec.speed * (a.left_track + a.right_track);
+    } else {
+      v = a.spec.speed * a.left_track;
+    }
+    omega = a.spec.speed * (a.right_track - a.left_track) / (2.0 * half_base);
+  }
+  // Move, unless the footprint would enter an obstacle.
+  const double nx = p.x + v * dt * std::cos(p.yaw), ny = p.y + v * dt * std::sin(p.yaw);
+  const double radius = a.spec.type == AgentSpec::PEDESTRIAN ? 0.15 : 0.2;
+  bool blocked = false;
+  for (int k = 0; k < 8 && !blocked; ++k) {
+    const double ang = k * M_PI / 4;
+    blocked = map_.solid(nx + radius * std::cos(ang), ny + radius * std::sin(ang));
+  }
+  if (blocked && v != 0.0) {
+    v = 0.0;
+    // Wedged against clutter: plan again from here to the segment's goal; give the waypoint up after 5 s.
+    if (a.blocked_since < 0) a.blocked_since = elapsed();
+    if (!commanded && !a.path.empty()) {
+      const PathPlanner& planner = a.spec.type == AgentSpec::PEDESTRIAN ? *walker_planner_ : *robot_planner_;
+      if (elapsed() - a.blocked_since > 5.0) {
+        std::fprintf(stderr, "rescue_sim: %s is stuck at (%.2f, %.2f); skipping waypoint (%.2f, %.2f)\n", a.spec.name.c_str(),
+                     p.x, p.y, a.segment_goal.first, a.segment_goal.second);
+        a.path.clear();
+        a.blocked_since = -1.0;
+      } else {
+        auto replanned = planner.plan(p.x, p.y, a.segment_goal.first, a.segment_goal.second);
+        if (!replanned.empty()) a.path = replanned;
+      }
+    }
+  } else {
+    if (v != 0.0) a.blocked_since = -1.0;
+    p.x = nx;
+    p.y = ny;
+  }
+  a.accel = (v - a.truth.v) / dt;
+  p.yaw = wrap(p.yaw + omega * dt);
+  a.truth.v = v;
+  a.truth.omega = omega;
+  a.truth.distance += std::abs(v) * dt;
+  settleOnTerrain(a);
+
+  // Zerg wheels: measured wheel travel = true side travel x (1 + slip) + encoder noise.
+  if (a.spec.type == AgentSpec::ZERG) {
+    const SlipperyZone* zone = nullptr;
+    for (const SlipperyZone& z : scenario_.slippery)
+      if (z.area.contains(p.x, p.y)) zone = &z;
+    const double tau = scenario_.noise.slip_correlation_time;
+    const double phi = std::exp(-dt / tau);
+    a.slipping = zone != nullptr && std::abs(v) + std::abs(omega) > 1e-6;
+    const double half_base = 0.5 * scenario_.noise.wheel_base;
+    const double side[4] = {v - omega * half_base, v + omega * half_base, v - omega * half_base, v + omega * half_base};
+    for (int w = 0; w < 4; ++w) {
+      // First-order Gauss-Markov process with stationary std sigma inside the zone, decaying to 0 outside.
+      const double sigma = zone ? zone->slip_ratio_sigma : 0.0;
+      a.slip_state[w] = phi * a.slip_state[w] + sigma * std::sqrt(1.0 - phi * phi) * gauss(a.rng_wheels);
+      const double slip = a.slipping ? std::abs(a.slip_state[w]) : 0.0;
+      const double travel = side[w] * dt;
+      // Variance sigma_d^2 per metre of travel (thesis 3.3), per wheel.
+      const double noise = scenario_.noise.wheel_sigma_d * std::sqrt(std::abs(travel)) * gauss(a.rng_wheels);
+      a.wheel_distance[w] += travel * (1.0 + slip) + noise;
+    }
+  }
+  if (a.spec.type == AgentSpec::PEDESTRIAN && a.spec.step_length > 0) a.gait_phase += std::abs(v) * dt / a.spec.step_length;
+
+  // Automatic tag drops along the route.
+  if (a.spec.tag_drop_distance > 0 && a.tags_left > 0 &&
+      (a.tags_dropped == 0 || a.truth.distance - a.distance_at_last_drop >= a.spec.tag_drop_distance) &&
+      std::abs(v) > 0.0) {
+    pending_drops_.push_back(a.index);
+  }
+}
+
+Simulator::DeployResult Simulator::deployTag(size_t i, SimSink* sink) {
+  AgentState& a = *agents_.at(i);
+  DeployResult r;
+  if (a.tags_left <= 0) {
+    r.message = "releaser of " + a.spec.name + " is empty";
+    return r;
+  }
+  Tag t;
+  t.uid = tagUid(i, ++a.tags_dropped);
+  t.x = a.truth.pose.x;
+  t.y = a.truth.pose.y;
+  t.dropped_by = a.spec.name;
+  t.memory.assign(scenario_.tag_memory_bytes, 0);
+  tags_.push_back(t);
+  --a.tags_left;
+  a.distance_at_last_drop = a.truth.distance;
+  r.success = true;
+  r.uid = t.uid;
+  r.remaining = a.tags_left;
+  if (sink) sink->tagDropped(TagDropOut{a.spec.name, time(), t.uid, t.x, t.y});
+  return r;
+}
+
+bool Simulator::tagInReach(size_t i, const Tag& tag) const {
+  const AgentState& a = *agents_.at(i);
+  const Pose3D& p = a.truth.pose;
+  const double dx = tag.x - p.x, dy = tag.y - p.y;
+  if (a.spec.type == AgentSpec::PEDESTRIAN) return dx * dx + dy * dy <= 0.30 * 0.30;
+  // Robot antenna: a 20 x 15 cm rectangle under the robot's centre.
+  const double fx = dx * std::cos(p.yaw) + dy * std::sin(p.yaw);
+  const double fy = -dx * std::sin(p.yaw) + dy * std::cos(p.yaw);
+  return std::abs(fx) <= 0.10 && std::abs(fy) <= 0.075;
+}
+
+bool Simulator::readTag(size_t i, const std::string& uid, int offset, int length, std::vector<uint8_t>* out,
+                        std::string* message) const {
+  for (const Tag& t : tags_) {
+    if (t.uid != uid) continue;
+    if (!tagInReach(i, t)) { *message = "tag " + uid + " is out of reader range"; return false; }
+    const int cap = static_cast<int>(t.memory.size());
+    if (length == 0) length = cap - offset;
+    if (offset < 0 || offset % scenario_.tag_block_size || length < 0 || offset + length > cap) {
+      *message = "read outside the tag memory or not block aligned";
+      return false;
+    }
+    out->assign(t.memory.begin() + offset, t.memory.begin() + offset + length);
+    return true;
+  }
+  *message = "no tag " + uid;
+  return false;
+}
+
+bool Simulator::writeTag(size_t i, const std::string& uid, int offset, const std::vector<uint8_t>& data, int* written,
+                         std::string* message) {
+  for (Tag& t : tags_) {
+    if (t.uid != uid) continue;
+    if (!tagInReach(i, t)) { *message = "tag " + uid + " is out of reader range"; return false; }
+    const int bs = scenario_.tag_block_size;
+    const int padded = static_cast<int>((data.size() + bs - 1) / bs * bs);
+    if (offset < 0 || offset % bs || offset + padded > static_cast<int>(t.memory.size())) {
+      *message = "write outside the tag memory or not block aligned";
+      return false;
+    }
+    std::fill(t.memory.begin() + offset, t.memory.begin() + offset + padded, 0);
+    std::copy(data.begin(), data.end(), t.memory.begin() + offset);
+    *written = padded;
+    return true;
+  }
+  *message = "no tag " + uid;
+  return false;
+}
+
+Pose3D Simulator::sensorPose(const AgentState& a, double x, double y, double z) const {
+  const double in[3] = {x, y, z};
+  double out[3];
+  rotate(a.truth.pose, in, out);
+  Pose3D s = a.truth.pose;
+  s.x += out[0];
+  s.y += out[1];
+  s.z += out[2];
+  return s;
+}
+
+double Simulator::castBeam3D(const Pose3D& s, double beam, double pitch_down, double max_range) const {
+  // Beam direction in the sensor frame, pitched down about its y axis, then into the map frame.
+  const double local[3] = {std::cos(beam) * std::cos(pitch_down), std::sin(beam), -std::cos(beam) * std::sin(pitch_down)};
+  double d[3];
+  rotate(s, local, d);
+  const double step = 0.5 * map_.resolution();
+  auto hit = [&](double t) {
+    const double x = s.x + t * d[0], y = s.y + t * d[1], z = s.z + t * d[2];
+    return map_.solid(x, y) || z <= heights_.height(x, y);
+  };
+  if (hit(0.0)) return 0.0;
+  double prev = 0.0;
+  for (double t = step; t <= max_range; t += step) {
+    if (hit(t)) {
+      double lo = prev, hi = t;  // refine the surface crossing
+      for (int k = 0; k < 8; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (hit(mid) ? hi : lo) = mid;
+      }
+      return hi;
+    }
+    prev = t;
+  }
+  return max_range;
+}
+
+void Simulator::emitLaser(AgentState& a, const LaserSpec& spec, SimSink& sink) {
+  LaserScanOut out;
+  out.agent = a.spec.name;
+  out.spec = &spec;
+  out.stamp = time();
+  out.ranges.resize(spec.beams);
+  const Pose3D s = sensorPose(a, spec.x, spec.y, spec.z);
+  const double inc = spec.fov / (spec.beams - 1);
+  const bool planar = spec.pitch == 0.0;
+  for (int k = 0; k < spec.beams; ++k) {
+    const double beam = -0.5 * spec.fov + k * inc;
+    const double r = planar ? map_.raycast(s.x, s.y, s.yaw + beam, spec.range_max)
+                            : castBeam3D(s, beam, spec.pitch, spec.range_max);
+    const double noise = spec.range_sigma * gauss(a.rng_laser);
+    const bool dropout = uniform(a.rng_laser) < spec.dropout_probability;
+    if (dropout || r >= spec.range_max) out.ranges[k] = std::numeric_limits<float>::infinity();
+    else out.ranges[k] = static_cast<float>(std::max(spec.range_min, r + noise));
+  }
+  sink.laser(out);
+}
+
+void Simulator::emitImu(AgentState& a, SimSink& sink) {
+  const NoiseOptions& n = scenario_.noise;
+  ImuOut o;
+  o.agent = a.spec.name;
+  o.stamp = time();
+  const Pose3D& p = a.truth.pose;
+  for (const MagneticZone& z : scenario_.magnetic)
+    if (z.area.contains(p.x, p.y)) o.magnetic_bias += z.heading_bias;
+  const double yaw_sigma = a.spec.type == AgentSpec::PEDESTRIAN ? n.compass_sigma : n.imu_yaw_sigma;
+  o.yaw = wrap(p.yaw + o.magnetic_bias + yaw_sigma * gauss(a.rng_imu));
+  o.pitch = p.pitch + n.imu_tilt_sigma * gauss(a.rng_imu);
+  o.roll = p.roll + n.imu_tilt_sigma * gauss(a.rng_imu);
+  o.gyro[0] = n.imu_gyro_sigma * gauss(a.rng_imu);
+  o.gyro[1] = n.imu_gyro_sigma * gauss(a.rng_imu);
+  o.gyro[2] = a.truth.omega + n.imu_gyro_sigma * gauss(a.rng_imu);
+  // Specific force: body acceleration minus gravity, in the body frame.
+  double acc_body[3] = {a.accel, a.truth.v * a.truth.omega, 0.0};
+  if (a.spec.type == AgentSpec::PEDESTRIAN && a.truth.v > 0.0) {
+    // Gait: a heel-strike impulse at each step (phase crossing an integer), a smaller push-off half a step later,
+    // and a forward surge, so that step detection on the vertical axis sees one clear peak per step.
+    const double frac = a.gait_phase - std::floor(a.gait_phase);
+    const double impact = std::exp(-0.5 * std::pow(frac / 0.06, 2)) + std::exp(-0.5 * std::pow((frac - 1.0) / 0.06, 2));
+    const double push = 0.35 * std::exp(-0.5 * std::pow((frac - 0.5) / 0.1, 2));
+    acc_body[2] += a.spec.step_impact * (impact + push - 0.35 * 0.25);  // about zero mean over a step
+    acc_body[0] += 0.8 * std::sin(2.0 * M_PI * frac);
+  }
+  double gravity_body[3];
+  const double g_world[3] = {0.0, 0.0, kGravity};
+  rotateInverse(p, g_world, gravity_body);
+  for (int k = 0; k < 3; ++k) o.accel[k] = acc_body[k] + gravity_body[k] + n.imu_accel_sigma * gauss(a.rng_imu);
+  sink.imu(o);
+}
+
+void Simulator::emitWheels(AgentState& a, SimSink& sink) {
+  WheelOut o;
+  o.agent = a.spec.name;
+  o.stamp = time();
+  o.ticks_per_meter = scenario_.noise.ticks_per_meter;
+  const double dt = o.stamp - a.last_wheel_stamp;
+  for (int w = 0; w < 4; ++w) {
+    o.ticks[w] = static_cast<int32_t>(std::floor(a.wheel_distance[w] * o.ticks_per_meter));
+    o.velocity[w] = a.last_wheel_stamp > 0 && dt > 0 ? (a.wheel_distance[w] - a.wheel_distance_at_last_output[w]) / dt : 0.0;
+    a.wheel_distance_at_last_output[w] = a.wheel_distance[w];
+  }
+  o.slipping = a.slipping;
+  a.last_wheel_stamp = o.stamp;
+  sink.wheels(o);
+}
+
+void Simulator::emitRfid(AgentState& a, SimSink& sink) {
+  for (const Tag& t : tags_) {
+    if (!tagInReach(a.index, t)) continue;
+    sink.rfid(RfidOut{a.spec.name, time(), t.uid, t.dropped_by == a.spec.name});
+  }
+}
+
+void Simulator::emitRadio(SimSink& sink) {
+  struct Node { std::string name; double x, y; };
+  std::vector<Node> nodes;
+  const double sx = scenario_.has_station ? scenario_.station_x : scenario_.agents.front().x;
+  const double sy = scenario_.has_station ? scenario_.station_y : scenario_.agents.front().y;
+  nodes.push_back({"station", sx, sy});
+  for (const auto& a : agents_) nodes.push_back({a->spec.name, a->truth.pose.x, a->truth.pose.y});
+  std::vector<RadioLinkOut> links;
+  const RadioOptions& r = scenario_.radio;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    for (size_t j = i + 1; j < nodes.size(); ++j) {
+      RadioLinkOut l;
+      l.a = nodes[i].name;
+      l.b = nodes[j].name;
+      l.distance = std::hypot(nodes[i].x - nodes[j].x, nodes[i].y - nodes[j].y);
+      l.walls = map_.wallsBetween(nodes[i].x, nodes[i].y, nodes[j].x, nodes[j].y);
+      l.signal_dbm = r.tx_power_dbm - r.path_loss_at_1m_db - 10.0 * r.path_loss_exponent * std::log10(std::max(1.0, l.distance)) -
+                     l.walls * r.wall_attenuation_db;
+      l.connected = l.distance <= r.max_range && l.signal_dbm >= r.sensitivity_dbm;
+      links.push_back(l);
+    }
+  }
+  sink.radio(time(), links);
+}
+
+void Simulator::step(SimSink& sink) {
+  const double dt = scenario_.rates.step;
+  if (steps_ == 0) {
+    // Initial outputs at t = start.
+    for (auto& a : agents_) sink.truth(TruthOut{a->spec.name, time(), a->truth});
+  }
+  ++steps_;
+  for (auto& a : agents_) moveAgent(*a, dt);
+  for (size_t i : pending_drops_) deployTag(i, &sink);
+  pending_drops_.clear();
+  if (due(scenario_.rates.clock)) sink.clock(time());
+  for (auto& a : agents_) {
+    AgentState& s = *a;
+    if (due(scenario_.rates.ground_truth)) sink.truth(TruthOut{s.spec.name, time(), s.truth});
+    if (due(scenario_.rates.imu)) emitImu(s, sink);
+    if (s.spec.type == AgentSpec::ZERG && due(scenario_.rates.encoders)) emitWheels(s, sink);
+    if (s.spec.type == AgentSpec::LURKER && due(scenario_.rates.encoders))
+      sink.lurker(LurkerStateOut{s.spec.name, time(), s.left_track, s.right_track, 0.0, 0.0});
+    if (due(scenario_.rates.rfid)) emitRfid(s, sink);
+    for (const LaserSpec& l : s.spec.lasers)
+      if (due(l.rate)) emitLaser(s, l, sink);
+    if (scenario_.camera.enabled && sink.wantsImages() && s.spec.type != AgentSpec::PEDESTRIAN && due(scenario_.rates.camera)) {
+      sink.image(renderColor(s.index));
+      sink.image(renderThermal(s.index));
+    }
+  }
+  if (due(scenario_.rates.radio)) emitRadio(sink);
+}
+
+}  // namespace rescue_sim
