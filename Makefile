@@ -1,6 +1,6 @@
 # The rescue stack. A new user needs two targets: `make demo` and `make test`; each does its own setup and build.
 SHELL := /bin/bash
-.PHONY: setup build test demo clean
+.PHONY: setup build test demo demo-rviz clean
 
 setup:
 	@bash scripts/setup.sh
@@ -11,9 +11,13 @@ build: setup
 test: build
 	@bash scripts/test.sh
 
-# The simulated mission with every component (rescue_sim, issue 3) will run here.
+# The simulated mission with every component; writes out/report.md.
 demo: build
-	@echo "make demo: the simulated mission arrives with rescue_sim; nothing to run yet." >&2; exit 2
+	@bash scripts/demo.sh
+
+# The same with rviz (needs a display).
+demo-rviz: build
+	@RVIZ=true bash scripts/demo.sh
 
 clean:
-	rm -rf catkin_ws/build catkin_ws/devel catkin_ws/ros_home
+	rm -rf catkin_ws/build catkin_ws/devel catkin_ws/ros_home out

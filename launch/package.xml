@@ -9,4 +9,8 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>nodelet</exec_depend>
   <exec_depend>rescue_slam</exec_depend>
+  <exec_depend>rescue_sim</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <test_depend>roslaunch</test_depend>
 </package>

@@ -4,7 +4,7 @@ project(rescue_slam)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs nav_msgs geometry_msgs tf2 tf2_ros diagnostic_updater)
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs nav_msgs geometry_msgs sensor_msgs tf2 tf2_ros diagnostic_updater)
 find_package(Eigen3 REQUIRED)
 
 catkin_package(
@@ -15,13 +15,15 @@ catkin_package(
 
 # ROS-free core: Eigen only. Nothing in src/ outside src/nodelets may include a ROS header.
 add_library(rescue_slam_core
-  src/dead_reckoning.cpp)
+  src/dead_reckoning.cpp
+  src/wheel_odometry.cpp)
 target_include_directories(rescue_slam_core PUBLIC include)
 target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen)
 
 # Nodelets: thin glue between messages, parameters and the core.
 add_library(rescue_slam_nodelets
-  src/nodelets/dead_reckoning_nodelet.cpp)
+  src/nodelets/dead_reckoning_nodelet.cpp
+  src/nodelets/wheel_odometry_nodelet.cpp)
 target_include_directories(rescue_slam_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(rescue_slam_nodelets rescue_slam_core ${catkin_LIBRARIES})
 add_dependencies(rescue_slam_nodelets ${catkin_EXPORTED_TARGETS})
@@ -36,4 +38,6 @@ install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_dead_reckoning test/test_dead_reckoning.cpp)
   target_link_libraries(test_dead_reckoning rescue_slam_core)
+  catkin_add_gtest(test_wheel_odometry test/test_wheel_odometry.cpp)
+  target_link_libraries(test_wheel_odometry rescue_slam_core)
 endif()

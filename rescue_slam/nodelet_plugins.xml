@@ -3,4 +3,8 @@
     <description>Kalman dead reckoning (thesis eqs 3.3-3.7): integrates rescue_msgs/Displacement2D on "displacement"
       into nav_msgs/Odometry on "odom" with covariance, and broadcasts odom -> base_link.</description>
   </class>
+  <class name="rescue_slam/WheelOdometry" type="rescue_slam::WheelOdometryNodelet" base_class_type="nodelet::Nodelet">
+    <description>Zerg wheel odometry: mean travel of the four wheels (rescue_msgs/WheelEncoders on "wheel_encoders")
+      and the IMU yaw increment ("imu/data") into rescue_msgs/Displacement2D on "displacement".</description>
+  </class>
 </library>

@@ -206,6 +206,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     const auto wall0 = std::chrono::steady_clock::now();
     const double sim0 = sim_->elapsed();
     double next_markers = 0.0;
+    int reported_tenth = 0;
     while (running_ && ros::ok()) {
       {
         std::lock_guard<std::mutex> l(sim_mutex_);
@@ -219,6 +220,12 @@ class SimulatorNodelet : public nodelet::Nodelet {
           next_markers = sim_->elapsed() + options_.markers_period;
         }
         sim_elapsed_ = sim_->elapsed();
+        const int tenth = static_cast<int>(10.0 * sim_->elapsed() / sim_->scenario().duration);
+        if (tenth > reported_tenth) {
+          reported_tenth = tenth;
+          NODELET_INFO("rescue_sim: %3d %% of the scenario (%.0f of %.0f s sim time, %.1f x real time, %zu tags placed)",
+                       10 * tenth, sim_->elapsed(), sim_->scenario().duration, achieved_factor_.load(), sim_->tags().size());
+        }
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       if (wall > 0) achieved_factor_ = (sim_elapsed_ - sim0) / wall;

@@ -29,6 +29,7 @@ agents:
     start: [0.5, 2.4, 0.0]
     route: [[1.5, 2.5], [1.5, 2.0]]
     speed: 0.2
+    tags: 1                  # dropped only on request (deploy_tag service)
   - name: responder1
     type: pedestrian
     start: [3.4, 2.75, 3.14159]

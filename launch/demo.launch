@@ -1,0 +1,24 @@
+<!-- The demo mission: the simulator with the default scenario and every stack component that exists, recorded.
+     `make demo` runs it headless and writes out/report.md; `make demo-rviz` adds rviz. -->
+<launch>
+  <arg name="scenario" default="$(find rescue_sim)/scenarios/demo.yaml"/>
+  <arg name="realtime_factor" default="8.0"/>
+  <arg name="bag" default="$(env HOME)/rescue_demo.bag"/>
+  <arg name="record" default="true"/>
+  <arg name="rviz" default="false"/>
+  <arg name="publish_images" default="$(arg rviz)"/>
+
+  <include file="$(find rescue_launch)/sim.launch">
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="realtime_factor" value="$(arg realtime_factor)"/>
+    <arg name="publish_images" value="$(arg publish_images)"/>
+    <arg name="shutdown_when_finished" value="true"/>
+  </include>
+
+  <!-- Pose tracking of the wheeled robots. The Lurker's visual odometry and the responders' PDR come with issue 4. -->
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/></include>
+
+  <include if="$(arg record)" file="$(find rescue_launch)/record.launch"><arg name="bag" value="$(arg bag)"/></include>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find rescue_launch)/rviz/demo.rviz"/>
+</launch>

@@ -1,0 +1,9 @@
+<!-- Records a run (simulated or real) as a rosbag for replay tests. Images are left out unless images:=true.
+     roslaunch rescue_launch record.launch bag:=/tmp/run.bag -->
+<launch>
+  <arg name="bag" default="$(env HOME)/rescue_run.bag"/>
+  <arg name="images" default="false"/>
+  <arg name="exclude" value="" if="$(arg images)"/>
+  <arg name="exclude" value="-x '(.*)/image_raw(.*)'" unless="$(arg images)"/>
+  <node pkg="rosbag" type="record" name="recorder" output="screen" args="-a -O $(arg bag) $(arg exclude) --lz4"/>
+</launch>

@@ -1,0 +1,19 @@
+<!-- The simulator: a scenario's agents publish their sensors on the real drivers' topics, ground truth under /sim.
+     roslaunch rescue_launch sim.launch scenario:=$(rospack find rescue_sim)/scenarios/demo.yaml realtime_factor:=1 -->
+<launch>
+  <arg name="scenario" default="$(find rescue_sim)/scenarios/demo.yaml"/>
+  <arg name="realtime_factor" default="1.0"/>
+  <arg name="publish_images" default="true"/>
+  <arg name="shutdown_when_finished" default="false"/>
+  <param name="use_sim_time" value="true"/>
+  <group ns="sim">
+    <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="$(arg shutdown_when_finished)"/>
+    <node pkg="nodelet" type="nodelet" name="simulator" args="load rescue_sim/Simulator manager" output="screen">
+      <rosparam command="load" file="$(find rescue_sim)/config/simulator.yaml"/>
+      <param name="scenario" value="$(arg scenario)"/>
+      <param name="realtime_factor" value="$(arg realtime_factor)"/>
+      <param name="publish_images" value="$(arg publish_images)"/>
+      <param name="shutdown_when_finished" value="$(arg shutdown_when_finished)"/>
+    </node>
+  </group>
+</launch>

@@ -1,0 +1,114 @@
+// Thin ROS wrapper of WheelOdometry: rescue_msgs/WheelEncoders + sensor_msgs/Imu in, rescue_msgs/Displacement2D out.
+#include <memory>
+#include <mutex>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <tf2/utils.h>
+
+#include <rescue_msgs/Displacement2D.h>
+#include <rescue_msgs/WheelEncoders.h>
+
+#include "rescue_slam/ros_frames.h"
+#include "rescue_slam/wheel_odometry.h"
+
+namespace rescue_slam {
+
+class WheelOdometryNodelet : public nodelet::Nodelet {
+ public:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    WheelOdometryOptions o;
+    pnh.param("wheel_base", o.wheel_base, o.wheel_base);
+    pnh.param("imu_timeout", o.imu_timeout, o.imu_timeout);
+    pnh.param("max_wheel_speed", o.max_wheel_speed, o.max_wheel_speed);
+    pnh.param("wheel_rotation_variance_factor", o.wheel_rotation_variance_factor, o.wheel_rotation_variance_factor);
+    pnh.param("sigma_d", o.noise.sigma_d, o.noise.sigma_d);
+    pnh.param("sigma_alpha", o.noise.sigma_alpha, o.noise.sigma_alpha);
+    pnh.param("sigma_alpha_floor", o.noise.sigma_alpha_floor, o.noise.sigma_alpha_floor);
+    odometry_.reset(new WheelOdometry(o));
+    const std::string prefix = tfPrefix(pnh, nh.getNamespace());
+    agent_ = prefix;
+    base_frame_ = prefixedFrame(prefix, "base_link");
+    pub_ = nh.advertise<rescue_msgs::Displacement2D>("displacement", 100);
+    imu_sub_ = nh.subscribe("imu/data", 200, &WheelOdometryNodelet::onImu, this);
+    enc_sub_ = nh.subscribe("wheel_encoders", 100, &WheelOdometryNodelet::onEncoders, this);
+    diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
+    diagnostics_->setHardwareID(prefix.empty() ? "wheel_odometry" : prefix);
+    diagnostics_->add("wheel odometry", this, &WheelOdometryNodelet::diagnose);
+    timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+  }
+
+ private:
+  void onImu(const sensor_msgs::Imu::ConstPtr& m) {
+    const tf2::Quaternion q(m->orientation.x, m->orientation.y, m->orientation.z, m->orientation.w);
+    if (!std::isfinite(q.length2()) || std::abs(q.length2() - 1.0) > 1e-3) {
+      std::lock_guard<std::mutex> l(mutex_);
+      ++bad_imu_;
+      NODELET_WARN_THROTTLE(5.0, "wheel_odometry: dropped an IMU message with an invalid orientation");
+      return;
+    }
+    std::lock_guard<std::mutex> l(mutex_);
+    odometry_->imuYaw(m->header.stamp.toSec(), tf2::getYaw(q));
+  }
+
+  void onEncoders(const rescue_msgs::WheelEncoders::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    std::array<int32_t, 4> ticks{m->ticks[0], m->ticks[1], m->ticks[2], m->ticks[3]};
+    WheelIncrement inc;
+    const WheelOdometry::Result r = odometry_->encoders(m->header.stamp.toSec(), ticks, m->ticks_per_meter, &inc);
+    if (r == WheelOdometry::Result::REJECTED_TIME) {
+      ++rejected_time_;
+      NODELET_WARN_THROTTLE(5.0, "wheel_odometry: dropped an encoder sample with a bad stamp or resolution");
+      return;
+    }
+    if (r == WheelOdometry::Result::REJECTED_JUMP) {
+      ++rejected_jump_;
+      NODELET_WARN_THROTTLE(5.0, "wheel_odometry: dropped an encoder sample whose ticks jumped beyond %.1f m/s",
+                            odometry_->options().max_wheel_speed);
+      return;
+    }
+    if (r != WheelOdometry::Result::OK) return;
+    ++accepted_;
+    if (!inc.rotation_from_imu) ++without_imu_;
+    rescue_msgs::Displacement2DPtr d(new rescue_msgs::Displacement2D);
+    d->header.stamp = m->header.stamp;
+    d->header.frame_id = base_frame_;
+    d->agent = agent_;
+    d->d = inc.d;
+    d->alpha = inc.alpha;
+    d->absolute_heading = false;
+    for (int i = 0; i < 4; ++i) d->covariance[i] = inc.covariance(i / 2, i % 2);
+    pub_.publish(d);
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (accepted_ == 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no encoder data yet");
+    else if (without_imu_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "IMU missing: rotation from wheels");
+    else if (rejected_jump_ + rejected_time_ + bad_imu_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "bad samples dropped");
+    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
+    s.add("increments", accepted_);
+    s.add("increments without IMU", without_imu_);
+    s.add("dropped: bad stamp", rejected_time_);
+    s.add("dropped: tick jump", rejected_jump_);
+    s.add("dropped: bad IMU", bad_imu_);
+  }
+
+  std::unique_ptr<WheelOdometry> odometry_;
+  std::string agent_, base_frame_;
+  std::mutex mutex_;
+  unsigned long accepted_ = 0, without_imu_ = 0, rejected_time_ = 0, rejected_jump_ = 0, bad_imu_ = 0;
+  ros::Publisher pub_;
+  ros::Subscriber imu_sub_, enc_sub_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  ros::WallTimer timer_;
+};
+
+}  // namespace rescue_slam
+
+PLUGINLIB_EXPORT_CLASS(rescue_slam::WheelOdometryNodelet, nodelet::Nodelet)

@@ -1,0 +1,55 @@
+#include "rescue_slam/wheel_odometry.h"
+
+#include <cmath>
+
+namespace rescue_slam {
+
+void WheelOdometry::imuYaw(double stamp, double yaw) {
+  if (!std::isfinite(yaw) || !std::isfinite(stamp)) return;
+  have_yaw_ = true;
+  yaw_ = yaw;
+  yaw_stamp_ = stamp;
+}
+
+WheelOdometry::Result WheelOdometry::encoders(double stamp, const std::array<int32_t, 4>& ticks, double tpm,
+                                              WheelIncrement* out) {
+  if (!std::isfinite(stamp) || !(tpm > 0.0)) return Result::REJECTED_TIME;
+  const bool yaw_fresh = have_yaw_ && std::abs(stamp - yaw_stamp_) <= options_.imu_timeout;
+  if (!have_ticks_) {
+    have_ticks_ = true;
+    last_ticks_ = ticks;
+    last_stamp_ = stamp;
+    have_yaw_at_last_ = yaw_fresh;
+    yaw_at_last_ = yaw_;
+    return Result::FIRST;
+  }
+  const double dt = stamp - last_stamp_;
+  if (!(dt > 0.0)) return Result::REJECTED_TIME;
+  WheelIncrement inc;
+  for (int w = 0; w < 4; ++w) {
+    // Unsigned difference: correct across the int32 wrap of the MCU's counters.
+    const int32_t delta = static_cast<int32_t>(static_cast<uint32_t>(ticks[w]) - static_cast<uint32_t>(last_ticks_[w]));
+    inc.wheel_travel[w] = delta / tpm;
+    if (std::abs(inc.wheel_travel[w]) > options_.max_wheel_speed * dt) return Result::REJECTED_JUMP;
+  }
+  last_ticks_ = ticks;
+  last_stamp_ = stamp;
+  inc.d = 0.25 * (inc.wheel_travel[0] + inc.wheel_travel[1] + inc.wheel_travel[2] + inc.wheel_travel[3]);
+  if (yaw_fresh && have_yaw_at_last_) {
+    inc.alpha = wrapAngle(yaw_ - yaw_at_last_);
+    inc.rotation_from_imu = true;
+  } else {
+    const double left = 0.5 * (inc.wheel_travel[0] + inc.wheel_travel[2]);
+    const double right = 0.5 * (inc.wheel_travel[1] + inc.wheel_travel[3]);
+    inc.alpha = (right - left) / options_.wheel_base;
+  }
+  have_yaw_at_last_ = yaw_fresh;
+  yaw_at_last_ = yaw_;
+  inc.covariance = motionCovariance(inc.d, inc.alpha, options_.noise);
+  // Skid steering turns by sliding its wheels: a rotation from their difference is far worse than the IMU's.
+  if (!inc.rotation_from_imu) inc.covariance(1, 1) *= options_.wheel_rotation_variance_factor;
+  *out = inc;
+  return Result::OK;
+}
+
+}  // namespace rescue_slam

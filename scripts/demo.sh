@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The main job: runs the default scenario headless with every stack component and writes out/report.md.
+#   RVIZ=true scripts/demo.sh   also opens rviz (needs a display)
+set -eo pipefail
+source "$(dirname "$0")/env.sh"
+source_workspace
+OUT="$REPO_ROOT/out"
+SCENARIO=${SCENARIO:-$REPO_ROOT/rescue_sim/scenarios/demo.yaml}
+RVIZ=${RVIZ:-false}
+rm -rf "$OUT"
+mkdir -p "$OUT/logs"
+# A private master on a free port, so that the demo never meets another ROS system on this machine.
+PORT=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI=http://127.0.0.1:$PORT ROS_HOSTNAME=127.0.0.1 ROS_LOG_DIR="$OUT/logs"
+echo "demo: running $(basename "$SCENARIO") (master on port $PORT, logs in out/logs)"
+set +e
+roslaunch -p "$PORT" rescue_launch demo.launch scenario:="$SCENARIO" bag:="$OUT/demo.bag" rviz:="$RVIZ" \
+  > "$OUT/logs/roslaunch.log" 2>&1 &
+LAUNCH=$!
+tail -n +1 -f "$OUT/logs/roslaunch.log" --pid=$LAUNCH 2>/dev/null \
+  | grep --line-buffered -E 'rescue_sim: |ERROR|FATAL' \
+  | sed -u -E 's/\x1b\[[0-9;]*m//g; s/^\[ *([A-Z]+)\] \[[^]]*\]: /\1 /; s/^INFO //'
+wait $LAUNCH
+set -e
+for i in $(seq 50); do [ -f "$OUT/demo.bag" ] && break; sleep 0.2; done   # rosbag renames .active on close
+if [ ! -f "$OUT/demo.bag" ]; then
+  echo "demo: no bag was recorded; see $OUT/logs/roslaunch.log" >&2
+  exit 1
+fi
+/usr/bin/python3 "$REPO_ROOT/scripts/demo_report.py" --bag "$OUT/demo.bag" --scenario "$SCENARIO" --out "$OUT"
+echo "demo: done. Open out/report.md"
