@@ -13,6 +13,7 @@
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
     <arg name="publish_images" value="$(arg publish_images)"/>
     <arg name="shutdown_when_finished" value="true"/>
+    <arg name="truth_odom_agents" value="[lurker1, responder1, responder2]"/>
   </include>
 
   <!-- Pose tracking of the wheeled robots. The Lurker's visual odometry and the responders' PDR come with issue 4. -->

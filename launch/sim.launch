@@ -5,6 +5,8 @@
   <arg name="realtime_factor" default="1.0"/>
   <arg name="publish_images" default="true"/>
   <arg name="shutdown_when_finished" default="false"/>
+  <!-- Agents without a pose tracker yet get odom -> base_link from ground truth, so that rviz can place their sensors. -->
+  <arg name="truth_odom_agents" default="[]"/>
   <param name="use_sim_time" value="true"/>
   <group ns="sim">
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="$(arg shutdown_when_finished)"/>
@@ -14,6 +16,7 @@
       <param name="realtime_factor" value="$(arg realtime_factor)"/>
       <param name="publish_images" value="$(arg publish_images)"/>
       <param name="shutdown_when_finished" value="$(arg shutdown_when_finished)"/>
+      <rosparam param="truth_odom_agents" subst_value="true">$(arg truth_odom_agents)</rosparam>
     </node>
   </group>
 </launch>

@@ -10,3 +10,5 @@ start_delay: 1.0                 # wall s between advertising and the first step
 markers_period: 1.0              # sim s between /sim/markers messages
 seed: -1                         # >= 0 overrides the scenario's seed
 duration: -1.0                   # > 0 overrides the scenario's duration (s)
+truth_odom_agents: []            # agents whose <agent>/odom -> base_link tf comes from ground truth (those without a
+                                 # pose tracker yet), so that their sensors can be placed; estimates never use it

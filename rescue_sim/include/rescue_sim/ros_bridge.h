@@ -2,6 +2,7 @@
 // and by record_scenario (bag writer); both get the same topics from BridgeSink.
 #pragma once
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,8 @@ sensor_msgs::Image toMsg(const ImageOut& o);
 rescue_msgs::RadioLinks toMsg(double stamp, const std::vector<RadioLinkOut>& links);
 nav_msgs::Odometry toMsg(const TruthOut& o);
 geometry_msgs::TransformStamped truthTransform(const TruthOut& o);
+// <agent>/odom -> <agent>/base_link from ground truth (start pose removed), for agents without a pose tracker yet.
+geometry_msgs::TransformStamped truthOdomTransform(const TruthOut& o, const AgentSpec& spec);
 nav_msgs::OccupancyGrid toMsg(const OccupancyMap& map, double stamp);
 // Static mounts of every agent's sensors (base_link -> laser, imu, cameras, antenna).
 std::vector<geometry_msgs::TransformStamped> sensorMounts(const Simulator& sim);
@@ -52,6 +55,8 @@ class BridgeSink : public SimSink {
  public:
   BridgeSink(Writer& writer, const Simulator& sim, bool images, bool truth_tf)
       : w_(writer), sim_(sim), images_(images), truth_tf_(truth_tf) {}
+  // Agents whose odom -> base_link the simulator publishes from ground truth, like a perfect odometry.
+  void setTruthOdometry(const std::set<std::string>& agents) { truth_odom_ = agents; }
   bool wantsImages() const override { return images_; }
   void clock(double stamp) override {
     rosgraph_msgs::Clock c;
@@ -73,11 +78,10 @@ class BridgeSink : public SimSink {
   void radio(double stamp, const std::vector<RadioLinkOut>& l) override { w_.write("/sim/radio", toMsg(stamp, l), toRosTime(stamp)); }
   void truth(const TruthOut& o) override {
     w_.write("/sim/" + o.agent + "/ground_truth", toMsg(o), toRosTime(o.stamp));
-    if (truth_tf_) {
-      tf2_msgs::TFMessage tf;
-      tf.transforms.push_back(truthTransform(o));
-      w_.write("/tf", tf, toRosTime(o.stamp));
-    }
+    tf2_msgs::TFMessage tf;
+    if (truth_tf_) tf.transforms.push_back(truthTransform(o));
+    if (truth_odom_.count(o.agent)) tf.transforms.push_back(truthOdomTransform(o, sim_.agentSpec(sim_.agentIndex(o.agent))));
+    if (!tf.transforms.empty()) w_.write("/tf", tf, toRosTime(o.stamp));
   }
 
  private:
@@ -89,6 +93,7 @@ class BridgeSink : public SimSink {
   Writer& w_;
   const Simulator& sim_;
   bool images_, truth_tf_;
+  std::set<std::string> truth_odom_;
 };
 
 }  // namespace rescue_sim

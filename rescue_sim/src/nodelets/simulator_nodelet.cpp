@@ -36,6 +36,7 @@ struct SimulatorNodeOptions {
   double markers_period = 1.0;          // sim s between /sim/markers messages
   int seed = -1;                        // override the scenario's seed if >= 0
   double duration = -1.0;               // override the scenario's duration (s) if > 0
+  std::vector<std::string> truth_odom_agents;  // agents whose odom -> base_link comes from ground truth (no tracker yet)
 };
 
 class PublisherWriter {
@@ -85,6 +86,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     pnh.param("markers_period", o.markers_period, o.markers_period);
     pnh.param("seed", o.seed, o.seed);
     pnh.param("duration", o.duration, o.duration);
+    pnh.param("truth_odom_agents", o.truth_odom_agents, o.truth_odom_agents);
     if (o.scenario.empty()) {
       NODELET_FATAL("rescue_sim: parameter ~scenario (path of a scenario YAML) is required");
       return;
@@ -101,6 +103,12 @@ class SimulatorNodelet : public nodelet::Nodelet {
     }
     writer_.reset(new PublisherWriter(nh));
     sink_.reset(new BridgeSink<PublisherWriter>(*writer_, *sim_, o.publish_images, o.publish_truth_tf));
+    std::set<std::string> truth_odom;
+    for (const std::string& a : o.truth_odom_agents) {
+      if (sim_->agentIndex(a) < 0) NODELET_WARN("rescue_sim: truth_odom_agents names '%s', which is not in the scenario", a.c_str());
+      else truth_odom.insert(a);
+    }
+    sink_->setTruthOdometry(truth_odom);
     advertiseAll(nh);
 
     std::vector<geometry_msgs::TransformStamped> statics = sensorMounts(*sim_);

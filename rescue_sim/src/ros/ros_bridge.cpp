@@ -198,6 +198,20 @@ geometry_msgs::TransformStamped truthTransform(const TruthOut& o) {
   return t;
 }
 
+geometry_msgs::TransformStamped truthOdomTransform(const TruthOut& o, const AgentSpec& spec) {
+  const Pose3D& p = o.truth.pose;
+  const double dx = p.x - spec.x, dy = p.y - spec.y, c = std::cos(spec.theta), s = std::sin(spec.theta);
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = toRosTime(o.stamp);
+  t.header.frame_id = o.agent + "/odom";
+  t.child_frame_id = o.agent + "/base_link";
+  t.transform.translation.x = c * dx + s * dy;
+  t.transform.translation.y = -s * dx + c * dy;
+  t.transform.translation.z = p.z;
+  t.transform.rotation = quat(p.roll, p.pitch, p.yaw - spec.theta);
+  return t;
+}
+
 nav_msgs::OccupancyGrid toMsg(const OccupancyMap& map, double stamp) {
   nav_msgs::OccupancyGrid g;
   g.header.stamp = toRosTime(stamp);
