@@ -1,5 +1,5 @@
-# North-west part of the Willow Garage map
-# 640 x 600 cells at 0.05 m: 32.0 x 30.0 m, 581 m^2 free. Made by scripts/make_maps.py.
+# Middle part of the Willow Garage map (x 12..52 m, y 9.25..35.25 m)
+# 800 x 520 cells at 0.05 m: 40.0 x 26.0 m, 588 m^2 free. Made by scripts/make_maps.py.
 image: willow_medium.png
 resolution: 0.050
 origin: [0.0, 0.0, 0.0]

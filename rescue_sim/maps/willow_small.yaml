@@ -1,5 +1,5 @@
-# A wing of the Willow Garage map
-# 320 x 480 cells at 0.05 m: 16.0 x 24.0 m, 264 m^2 free. Made by scripts/make_maps.py.
+# The corridor loop of the Willow Garage map (x 16..52 m, y 5.25..19.25 m)
+# 720 x 280 cells at 0.05 m: 36.0 x 14.0 m, 265 m^2 free. Made by scripts/make_maps.py.
 image: willow_small.png
 resolution: 0.050
 origin: [0.0, 0.0, 0.0]

@@ -2,8 +2,8 @@
 """Builds the simulator's maps (committed under maps/) from public data, so that a user's clone needs no download.
 
   willow.png         the Willow Garage office (real laser map, 58 x 47 m; 1222 m^2 free, like the thesis's 1240 m^2 map)
-  willow_medium.png  a 32 x 30 m part of it with 584 m^2 free (the thesis's 589 m^2 map)
-  willow_small.png   a 16 x 24 m part with 265 m^2 free (the thesis's 263 m^2 map)
+  willow_medium.png  a 40 x 26 m part of it with 585 m^2 free (the thesis's 589 m^2 map)
+  willow_small.png   a 36 x 14 m part around the corridor loop with 264 m^2 free (the thesis's 263 m^2 map)
   city_blocks.png    a 300 x 200 m synthetic outdoor area of city blocks and rubble (for long loop-free routes)
 
 Source: ros-planning/navigation_tutorials @115e46ec, navigation_stage/stage_config/maps/willow-full-0.05.pgm (BSD),
@@ -36,10 +36,16 @@ def write(name, img, resolution, note):
     print("%-14s %5d x %-5d %7.0f m^2 free" % (name, img.shape[1], img.shape[0], free))
 
 
-def three_levels(raw):
+def three_levels(raw, speckle=3):
+    """Free / occupied / unknown; occupied specks of fewer than `speckle` pixels inside free space (laser noise in the
+    recorded map, not furniture) become free."""
     out = np.full(raw.shape, UNKNOWN, np.uint8)
     out[raw >= 250] = FREE
     out[raw <= 100] = OCC
+    n, lab, stats, _ = cv2.connectedComponentsWithStats((out == OCC).astype(np.uint8), connectivity=8)
+    small = np.where(stats[:, cv2.CC_STAT_AREA] < speckle)[0]
+    small = small[small > 0]
+    out[np.isin(lab, small)] = FREE
     return out
 
 
@@ -86,8 +92,9 @@ def main():
     os.makedirs(OUT, exist_ok=True)
     willow = three_levels(cv2.imread(src, cv2.IMREAD_GRAYSCALE))
     write("willow", willow, 0.05, "Willow Garage office, real laser map (navigation_tutorials, BSD)")
-    write("willow_medium", crop(willow, 10, 2, 32, 30), 0.05, "North-west part of the Willow Garage map")
-    write("willow_small", crop(willow, 8, 4, 16, 24), 0.05, "A wing of the Willow Garage map")
+    # Crops whose free area matches the thesis's maps and whose corridors stay connected at a robot's clearance.
+    write("willow_medium", crop(willow, 12, 12, 40, 26), 0.05, "Middle part of the Willow Garage map (x 12..52 m, y 9.25..35.25 m)")
+    write("willow_small", crop(willow, 16, 28, 36, 14), 0.05, "The corridor loop of the Willow Garage map (x 16..52 m, y 5.25..19.25 m)")
     write("city_blocks", city_blocks(), 0.1, "Synthetic city blocks with rubble (seed 11)")
     return 0
 

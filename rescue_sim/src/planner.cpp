@@ -10,18 +10,25 @@
 
 namespace rescue_sim {
 
-PathPlanner::PathPlanner(const OccupancyMap& map, double clearance) : map_(map), clearance_(clearance) {
+std::vector<float> clearanceField(const OccupancyMap& map) {
   const int w = map.width(), h = map.height();
-  // Distance of every free cell to the nearest solid one; cells closer than the clearance are blocked.
   cv::Mat free(h, w, CV_8U);
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) free.at<uint8_t>(j, i) = map.solidCell(i, j) ? 0 : 255;
   cv::Mat dist;
   cv::distanceTransform(free, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  blocked_.resize(static_cast<size_t>(w) * h);
-  const float limit = static_cast<float>(clearance / map.resolution());
+  std::vector<float> out(static_cast<size_t>(w) * h);
+  // Distance from a cell centre to the nearest solid cell's edge (half a cell less than centre to centre).
   for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) blocked_[j * w + i] = dist.at<float>(j, i) < limit ? 1 : 0;
+    for (int i = 0; i < w; ++i)
+      out[static_cast<size_t>(j) * w + i] = std::max(0.0f, (dist.at<float>(j, i) - 0.5f) * static_cast<float>(map.resolution()));
+  return out;
+}
+
+PathPlanner::PathPlanner(const OccupancyMap& map, double clearance) : map_(map), clearance_(clearance) {
+  const std::vector<float> field = clearanceField(map);
+  blocked_.resize(field.size());
+  for (size_t k = 0; k < field.size(); ++k) blocked_[k] = field[k] < clearance ? 1 : 0;
 }
 
 std::vector<std::pair<double, double>> PathPlanner::plan(double x0, double y0, double x1, double y1) const {

@@ -95,6 +95,7 @@ Simulator::Simulator(const Scenario& scenario, const OccupancyMap& map) : scenar
   // Plan with more clearance than the collision radius (robots 0.2 m, walkers 0.15 m), so that tracking errors do
   // not scrape the walls.
   robot_planner_.reset(new PathPlanner(map_, 0.35));
+  clearance_ = clearanceField(map_);
   walker_planner_.reset(new PathPlanner(map_, 0.3));
   for (const TagSpec& t : scenario_.tags) {
     Tag tag;
@@ -124,6 +125,11 @@ Simulator::Simulator(const Scenario& scenario, const OccupancyMap& map) : scenar
 }
 
 Simulator::~Simulator() = default;
+
+double Simulator::clearance(double x, double y) const {
+  const int i = map_.cellX(x), j = map_.cellY(y);
+  return map_.inside(i, j) ? clearance_[static_cast<size_t>(j) * map_.width() + i] : 0.0;
+}
 
 double Simulator::elapsed() const { return steps_ * scenario_.rates.step; }
 double Simulator::time() const { return scenario_.start_time + elapsed(); }
@@ -202,14 +208,15 @@ void Simulator::moveAgent(AgentState& a, double dt) {
       const double dx = t.first - p.x, dy = t.second - p.y, dist = std::hypot(dx, dy);
       // Corners of a planned path are passed loosely; a scenario waypoint (the last of a segment) is reached within
       // 4 cm, so that tags placed on waypoints pass under every agent's antenna.
-      if (dist < (a.path.size() > 1 ? 0.25 : 0.04)) {
+      if (dist < (a.path.size() > 1 ? 0.15 : 0.04)) {
         a.path.erase(a.path.begin());
       } else {
         const double err = wrap(std::atan2(dy, dx) - p.yaw);
         heading_error = err;
         omega = std::max(-a.spec.turn_rate, std::min(a.spec.turn_rate, 2.0 * err));
-        const double c = std::cos(err);
-        v = std::abs(err) < 0.6 ? a.spec.speed * c * c : 0.0;  // turn on the spot when far off the heading
+        // Slow down in proportion to the heading error and turn on the spot when far off, so that corners are
+        // taken inside the planner's clearance.
+        v = a.spec.speed * std::max(0.0, 1.0 - std::abs(err) / 0.6);
         v = std::min(v, dist / dt);
       }
     }
@@ -244,28 +251,57 @@ void Simulator::moveAgent(AgentState& a, double dt) {
     }
     omega = a.spec.speed * (a.right_track - a.left_track) / (2.0 * half_base);
   }
-  // Move, unless the footprint would enter an obstacle.
-  const double nx = p.x + v * dt * std::cos(p.yaw), ny = p.y + v * dt * std::sin(p.yaw);
+  // Move, unless the footprint would go deeper into an obstacle: an agent touching a wall may still move away from
+  // it, and one that grazes an obstacle slides past it (up to 60 degrees off its heading), as a real robot would.
   const double radius = a.spec.type == AgentSpec::PEDESTRIAN ? 0.15 : 0.2;
+  double nx = p.x, ny = p.y;
   bool blocked = false;
-  for (int k = 0; k < 8 && !blocked; ++k) {
-    const double ang = k * M_PI / 4;
-    blocked = map_.solid(nx + radius * std::cos(ang), ny + radius * std::sin(ang));
+  if (v != 0.0) {
+    const double here = clearance(p.x, p.y);
+    blocked = true;
+    for (double slide : {0.0, 0.5, -0.5, 1.0, -1.0}) {
+      const double step = v * std::cos(slide) * dt;  // only the forward share of the speed
+      const double qx = p.x + step * std::cos(p.yaw + slide), qy = p.y + step * std::sin(p.yaw + slide);
+      const double there = clearance(qx, qy);
+      if (there >= radius || there >= here) {
+        nx = qx;
+        ny = qy;
+        blocked = false;
+        break;
+      }
+    }
   }
   if (blocked && v != 0.0) {
     v = 0.0;
-    // Wedged against clutter: plan again from here to the segment's goal; give the waypoint up after 5 s.
+    // Wedged against clutter: back out towards the most open direction, then plan again from there to the
+    // segment's goal; give the waypoint up after 10 s.
     if (a.blocked_since < 0) a.blocked_since = elapsed();
     if (!commanded && !a.path.empty()) {
       const PathPlanner& planner = a.spec.type == AgentSpec::PEDESTRIAN ? *walker_planner_ : *robot_planner_;
-      if (elapsed() - a.blocked_since > 5.0) {
+      if (elapsed() - a.blocked_since > 10.0) {
         std::fprintf(stderr, "rescue_sim: %s is stuck at (%.2f, %.2f); skipping waypoint (%.2f, %.2f)\n", a.spec.name.c_str(),
                      p.x, p.y, a.segment_goal.first, a.segment_goal.second);
         a.path.clear();
         a.blocked_since = -1.0;
       } else {
-        auto replanned = planner.plan(p.x, p.y, a.segment_goal.first, a.segment_goal.second);
-        if (!replanned.empty()) a.path = replanned;
+        // Escape point: 0.3 m away in the direction with the most clearance.
+        double best_range = -1.0, ex = p.x, ey = p.y;
+        for (int k = 0; k < 16; ++k) {
+          const double ang = k * M_PI / 8;
+          const double qx = p.x + 0.3 * std::cos(ang), qy = p.y + 0.3 * std::sin(ang);
+          const double c = clearance(qx, qy);
+          if (c > best_range && map_.raycast(p.x, p.y, ang, 0.3) >= 0.3) {
+            best_range = c;
+            ex = qx;
+            ey = qy;
+          }
+        }
+        const bool step = best_range > 0.0;
+        auto replanned = planner.plan(ex, ey, a.segment_goal.first, a.segment_goal.second);
+        if (!replanned.empty()) {
+          a.path = replanned;
+          if (step) a.path.insert(a.path.begin(), {ex, ey});
+        }
       }
     }
   } else {

@@ -118,6 +118,9 @@ struct Tag {
   std::vector<uint8_t> memory; // user memory, zero-initialised
 };
 
+// Distance (m) from each cell of the map to the nearest solid cell (0 inside solid cells), row-major.
+std::vector<float> clearanceField(const OccupancyMap& map);
+
 // 8-connected A* on the map inflated by a clearance (m), between two points; returns waypoints (string-pulled cell
 // centres, then the goal itself). Empty if there is no path. The inflated grid is computed once per planner.
 class PathPlanner {
@@ -189,6 +192,7 @@ class Simulator {
   bool due(double rate) const;
   Pose3D sensorPose(const AgentState& a, double x, double y, double z) const;
   void settleOnTerrain(AgentState& a) const;
+  double clearance(double x, double y) const;  // m to the nearest obstacle
 
   Scenario scenario_;
   OccupancyMap map_;
@@ -196,7 +200,8 @@ class Simulator {
   std::vector<Tag> tags_;
   std::vector<std::unique_ptr<AgentState>> agents_;
   std::vector<size_t> pending_drops_;
-  std::unique_ptr<PathPlanner> robot_planner_, walker_planner_;  // agents whose releaser fires at the end of this step
+  std::unique_ptr<PathPlanner> robot_planner_, walker_planner_;
+  std::vector<float> clearance_;  // agents whose releaser fires at the end of this step
   int64_t steps_ = 0;
 };
 
