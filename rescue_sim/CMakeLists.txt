@@ -45,7 +45,7 @@ install(DIRECTORY config scenarios maps launch rviz DESTINATION ${CATKIN_PACKAGE
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  catkin_add_gtest(test_sim_core test/gtest_main.cpp test/test_map.cpp test/test_simulator.cpp
+  catkin_add_gtest(test_sim_core test/gtest_main.cpp test/test_map.cpp test/test_simulator.cpp test/test_scenarios.cpp
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/test)
   target_link_libraries(test_sim_core rescue_sim_core)
   target_compile_definitions(test_sim_core PRIVATE RESCUE_SIM_DIR="${PROJECT_SOURCE_DIR}")

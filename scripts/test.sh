@@ -11,9 +11,10 @@ rm -rf build/test_results
 set +e
 catkin_make run_tests -j"$JOBS" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" > "$WS/build/run_tests.log" 2>&1 &
 runner=$!
-# Progress: one line per test run as it starts, while the full log goes to build/run_tests.log.
+# Progress: one line per finished test file, while the full log goes to build/run_tests.log.
 tail -n +1 -f "$WS/build/run_tests.log" --pid=$runner 2>/dev/null \
-  | grep -E --line-buffered '^-- run_tests.py: execute|error:|\*\*\* ' | sed -u 's/^-- run_tests.py: execute commands/test: running/'
+  | grep -E --line-buffered '^-- run_tests.py: verify result|error:|\*\*\* ' \
+  | sed -u -E 's|^-- run_tests.py: verify result ".*/test_results/([^"]*)"|test: done \1|'
 wait $runner
 status=$?
 set -e

@@ -7,6 +7,7 @@ catkin_package()
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(rescue_slam REQUIRED)   # the nodelets under test must be built first
+  find_package(rescue_sim REQUIRED)
 
   # 1. Nodelets under a manager, checked on their topics by a Python test node.
   add_rostest(tests/dead_reckoning_nodelet.test DEPENDENCIES rescue_slam_nodelets)
@@ -20,6 +21,15 @@ if(CATKIN_ENABLE_TESTING)
   add_custom_target(rescue_test_dead_reckoning_bag DEPENDS ${DR_BAG})
   add_rostest(tests/dead_reckoning_replay.test ARGS bag:=${DR_BAG}
     DEPENDENCIES rescue_test_dead_reckoning_bag rescue_slam_nodelets)
+
+  # 3. A simulator run recorded at build time (deterministic) replayed into a robot's launch file.
+  set(ZERG_BAG ${PROJECT_BINARY_DIR}/zerg_arena.bag)
+  add_custom_command(OUTPUT ${ZERG_BAG}
+    COMMAND record_scenario --scenario ${rescue_sim_SOURCE_PREFIX}/test/data/arena.yaml --output ${ZERG_BAG} --duration 20 --no-images
+    DEPENDS record_scenario ${rescue_sim_SOURCE_PREFIX}/test/data/arena.yaml
+    COMMENT "Recording the arena scenario for the Zerg replay test")
+  add_custom_target(rescue_test_zerg_bag DEPENDS ${ZERG_BAG})
+  add_rostest(tests/zerg_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
 
   # The bag generator itself: its ground truth must close the circle it claims.
   catkin_run_tests_target("pytest" bag_generator "pytest-bag_generator.xml"

@@ -14,5 +14,7 @@
   <test_depend>tf2_ros</test_depend>
   <test_depend>rescue_msgs</test_depend>
   <test_depend>rescue_slam</test_depend>
+  <test_depend>rescue_sim</test_depend>
+  <test_depend>rescue_launch</test_depend>
   <test_depend>nav_msgs</test_depend>
 </package>

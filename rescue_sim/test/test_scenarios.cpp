@@ -1,0 +1,84 @@
+// Every shipped scenario loads, its agents start in free space, and each route waypoint is reachable from the one
+// before at the planner's clearance (so no agent silently skips part of its route).
+#include <dirent.h>
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rescue_sim/simulator.h"
+
+namespace {
+
+std::vector<std::string> shippedScenarios() {
+  std::vector<std::string> out;
+  const std::string dir = std::string(RESCUE_SIM_DIR) + "/scenarios";
+  if (DIR* d = opendir(dir.c_str())) {
+    while (dirent* e = readdir(d)) {
+      const std::string n = e->d_name;
+      if (n.size() > 5 && n.substr(n.size() - 5) == ".yaml") out.push_back(dir + "/" + n);
+    }
+    closedir(d);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(ShippedScenarios, LoadAndEveryRouteIsPlannable) {
+  const auto files = shippedScenarios();
+  ASSERT_GE(files.size(), 5u);  // demo, three thesis-sized maps, outdoor
+  for (const std::string& f : files) {
+    SCOPED_TRACE(f);
+    const rescue_sim::Scenario sc = rescue_sim::loadScenario(f);
+    const rescue_sim::OccupancyMap map = rescue_sim::OccupancyMap::loadYaml(sc.map_yaml);
+    const rescue_sim::PathPlanner robots(map, 0.35), walkers(map, 0.3);
+    for (const auto& a : sc.agents) {
+      SCOPED_TRACE(a.name);
+      EXPECT_FALSE(map.solid(a.x, a.y));
+      double x = a.x, y = a.y;
+      for (const auto& w : a.route) {
+        const auto& planner = a.type == rescue_sim::AgentSpec::PEDESTRIAN ? walkers : robots;
+        EXPECT_FALSE(planner.plan(x, y, w.first, w.second).empty())
+            << "no path from (" << x << ", " << y << ") to (" << w.first << ", " << w.second << ")";
+        x = w.first;
+        y = w.second;
+      }
+    }
+    for (const auto& t : sc.tags) EXPECT_FALSE(map.solid(t.x, t.y)) << t.uid;
+  }
+}
+
+TEST(ShippedScenarios, ThesisMapsHaveTheThesisSizes) {
+  // Free area within 5 % of the thesis's 263, 589 and 1240 m^2 (SPEC 10.2, Fig. 4.4).
+  const std::pair<const char*, double> sizes[] = {{"thesis_263", 263}, {"thesis_589", 589}, {"thesis_1240", 1240}};
+  for (const auto& s : sizes) {
+    const rescue_sim::Scenario sc = rescue_sim::loadScenario(std::string(RESCUE_SIM_DIR) + "/scenarios/" + s.first + ".yaml");
+    const double area = rescue_sim::OccupancyMap::loadYaml(sc.map_yaml).freeArea();
+    EXPECT_NEAR(area, s.second, 0.05 * s.second) << s.first;
+  }
+}
+
+TEST(ShippedScenarios, MalformedScenariosFailWithAReason) {
+  const std::string dir = ::testing::TempDir();
+  auto expectFailure = [&](const std::string& body, const std::string& fragment) {
+    const std::string path = dir + "bad_scenario.yaml";
+    FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs(body.c_str(), f);
+    std::fclose(f);
+    try {
+      rescue_sim::loadScenario(path);
+      ADD_FAILURE() << "accepted: " << body;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  expectFailure("agents: []\n", "map");
+  expectFailure("map: m.yaml\nagents: []\n", "no agent");
+  expectFailure("map: m.yaml\nagents: [{name: a, type: tank}]\n", "tank");
+  expectFailure("map: m.yaml\nduration: -3\nagents: [{name: a}]\n", "duration");
+  expectFailure("map: m.yaml\nheights: [{type: ramp, x: [2, 1], y: [0, 1]}]\nagents: [{name: a}]\n", "heights[0]");
+  expectFailure("map: m.yaml\nagents: [{name: a, start: [1, 2]}]\n", "start");
+  expectFailure("map: [\n", "scenario");
+}
