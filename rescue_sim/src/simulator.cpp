@@ -81,6 +81,9 @@ struct Simulator::AgentState {
   double last_wheel_stamp = 0.0;
   // Lurker
   int8_t left_track = 0, right_track = 0;
+  int8_t cmd_left = 0, cmd_right = 0, front_flipper_cmd = 0, rear_flipper_cmd = 0;
+  double tracks_until = -1.0;
+  double front_flipper = 0.0, rear_flipper = 0.0;  // rad
   // Pedestrian gait phase in steps (integer part = steps taken).
   double gait_phase = 0.0;
   // RFID releaser
@@ -156,6 +159,16 @@ void Simulator::commandVelocity(size_t i, double v, double omega, double duratio
   a.cmd_until = elapsed() + duration;
 }
 
+void Simulator::commandLurker(size_t i, int left, int right, int front, int rear, double duration) {
+  AgentState& a = *agents_.at(i);
+  auto sign = [](int v) -> int8_t { return v > 0 ? 1 : v < 0 ? -1 : 0; };
+  a.cmd_left = sign(left);
+  a.cmd_right = sign(right);
+  a.front_flipper_cmd = sign(front);
+  a.rear_flipper_cmd = sign(rear);
+  a.tracks_until = elapsed() + duration;
+}
+
 bool Simulator::commandGoal(size_t i, double x, double y) {
   AgentState& a = *agents_.at(i);
   const PathPlanner& planner = a.spec.type == AgentSpec::PEDESTRIAN ? *walker_planner_ : *robot_planner_;
@@ -227,7 +240,10 @@ void Simulator::moveAgent(AgentState& a, double dt) {
     auto quantise = [&](double side_speed) -> int8_t {
       return side_speed > 0.05 * a.spec.speed ? 1 : side_speed < -0.05 * a.spec.speed ? -1 : 0;
     };
-    if (commanded) {
+    if (a.tracks_until >= elapsed()) {
+      a.left_track = a.cmd_left;
+      a.right_track = a.cmd_right;
+    } else if (commanded) {
       a.left_track = quantise(v - omega * half_base);
       a.right_track = quantise(v + omega * half_base);
     } else if (v == 0.0 && omega == 0.0) {
@@ -250,6 +266,12 @@ void Simulator::moveAgent(AgentState& a, double dt) {
       v = a.spec.speed * a.left_track;
     }
     omega = a.spec.speed * (a.right_track - a.left_track) / (2.0 * half_base);
+  }
+  if (a.spec.type == AgentSpec::LURKER) {
+    // Flippers swing at 0.5 rad/s between -90 and +90 degrees.
+    const double rate = 0.5 * dt, lim = 0.5 * M_PI;
+    a.front_flipper = std::max(-lim, std::min(lim, a.front_flipper + rate * a.front_flipper_cmd));
+    a.rear_flipper = std::max(-lim, std::min(lim, a.rear_flipper + rate * a.rear_flipper_cmd));
   }
   // Move, unless the footprint would go deeper into an obstacle: an agent touching a wall may still move away from
   // it, and one that grazes an obstacle slides past it (up to 60 degrees off its heading), as a real robot would.
@@ -575,7 +597,7 @@ void Simulator::step(SimSink& sink) {
     if (due(scenario_.rates.imu)) emitImu(s, sink);
     if (s.spec.type == AgentSpec::ZERG && due(scenario_.rates.encoders)) emitWheels(s, sink);
     if (s.spec.type == AgentSpec::LURKER && due(scenario_.rates.encoders))
-      sink.lurker(LurkerStateOut{s.spec.name, time(), s.left_track, s.right_track, 0.0, 0.0});
+      sink.lurker(LurkerStateOut{s.spec.name, time(), s.left_track, s.right_track, s.front_flipper, s.rear_flipper});
     if (due(scenario_.rates.rfid)) emitRfid(s, sink);
     for (const LaserSpec& l : s.spec.lasers)
       if (due(l.rate)) emitLaser(s, l, sink);

@@ -380,3 +380,28 @@ TEST(Camera, VictimIsHotAndSkinColouredUnlessBehindAWall) {
   const ImageOut th2 = hidden.renderThermal(0);
   EXPECT_EQ(std::count_if(th2.data.begin(), th2.data.end(), [](uint8_t p) { return p > 150; }), 0);
 }
+
+TEST(Lurker, RelayCommandsDriveTracksAndFlippers) {
+  Scenario s = base(3.0);
+  AgentSpec a = agent("lurker1", AgentSpec::LURKER, 2.0, 2.5, 0.0);
+  a.speed = 0.25;
+  s.agents.push_back(a);
+  Simulator sim(s, room(10.0, 5.0));
+  struct Flippers : SimSink {
+    LurkerStateOut last;
+    void lurker(const LurkerStateOut& o) override { last = o; }
+  } r;
+  // Both tracks forward for 1 s, front flipper raising: 0.25 m ahead, flipper at 0.5 rad.
+  sim.commandLurker(0, 1, 1, 1, 0, 1.0);
+  for (int k = 0; k < 100; ++k) sim.step(r);
+  EXPECT_NEAR(sim.agentTruth(0).pose.x, 2.25, 0.01);
+  EXPECT_NEAR(r.last.front_flipper, 0.5, 0.02);
+  EXPECT_EQ(r.last.left_track, 1);
+  // Opposite tracks: turn on the spot at 2 v / B.
+  sim.commandLurker(0, -1, 1, 0, 0, 1.0);
+  const double yaw0 = sim.agentTruth(0).pose.yaw, x0 = sim.agentTruth(0).pose.x;
+  for (int k = 0; k < 50; ++k) sim.step(r);
+  EXPECT_NEAR(sim.agentTruth(0).pose.yaw - yaw0, 0.5 * 2.0 * 0.25 / s.noise.wheel_base, 0.02);
+  EXPECT_NEAR(sim.agentTruth(0).pose.x, x0, 1e-9);
+  EXPECT_NEAR(r.last.front_flipper, 0.5, 0.02);  // held
+}

@@ -162,6 +162,10 @@ class Simulator {
 
   // Commands. A velocity command overrides the route until it expires (s of sim time).
   void commandVelocity(size_t agent, double v, double omega, double duration = 0.5);
+  // Lurker relays: tracks -1/0/1 per side (override the route until `duration` s pass), flippers -1 lower, 0 hold,
+  // 1 raise (they keep moving until commanded 0 or at their limits).
+  void commandLurker(size_t agent, int left_track, int right_track, int front_flipper, int rear_flipper,
+                     double duration = 0.5);
   // Replaces the agent's route by a planned path to (x, y). Returns false if no path exists.
   bool commandGoal(size_t agent, double x, double y);
 

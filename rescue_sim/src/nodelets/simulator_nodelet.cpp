@@ -18,6 +18,7 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 
 #include <rescue_msgs/DeployTag.h>
+#include <rescue_msgs/LurkerCommand.h>
 #include <rescue_msgs/ReadTag.h>
 #include <rescue_msgs/WriteTag.h>
 
@@ -130,6 +131,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
         std::lock_guard<std::mutex> l(sim_mutex_);
         sim_->commandVelocity(i, m->linear.x, m->angular.z);
       }));
+      if (sim_->agentSpec(i).type == AgentSpec::LURKER)
+        subs_.push_back(nh.subscribe<rescue_msgs::LurkerCommand>(a + "/lurker_cmd", 10, [this, i](const rescue_msgs::LurkerCommand::ConstPtr& m) {
+          std::lock_guard<std::mutex> l(sim_mutex_);
+          sim_->commandLurker(i, m->left_track, m->right_track, m->front_flipper, m->rear_flipper);
+        }));
       subs_.push_back(nh.subscribe<geometry_msgs::PoseStamped>(a + "/goal", 10, [this, i](const geometry_msgs::PoseStamped::ConstPtr& m) {
         if (m->header.frame_id != "map" && !m->header.frame_id.empty()) {
           NODELET_WARN("rescue_sim: goals must be in frame map, got '%s'", m->header.frame_id.c_str());
