@@ -6,19 +6,23 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs nav_msgs geometry_msgs sensor_msgs tf2 tf2_ros diagnostic_updater)
 find_package(Eigen3 REQUIRED)
+# SuiteSparse 5.12 ships neither a CMake config nor pkg-config: find CHOLMOD directly.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES rescue_slam_core
   CATKIN_DEPENDS rescue_msgs nav_msgs geometry_msgs
-  DEPENDS EIGEN3)
+  DEPENDS EIGEN3 CHOLMOD)
 
 # ROS-free core: Eigen only. Nothing in src/ outside src/nodelets may include a ROS header.
 add_library(rescue_slam_core
   src/dead_reckoning.cpp
-  src/wheel_odometry.cpp)
-target_include_directories(rescue_slam_core PUBLIC include)
-target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen)
+  src/wheel_odometry.cpp
+  src/pose_graph.cpp)
+target_include_directories(rescue_slam_core PUBLIC include ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY})
 
 # Nodelets: thin glue between messages, parameters and the core.
 add_library(rescue_slam_nodelets
@@ -28,7 +32,11 @@ target_include_directories(rescue_slam_nodelets PRIVATE include ${catkin_INCLUDE
 target_link_libraries(rescue_slam_nodelets rescue_slam_core ${catkin_LIBRARIES})
 add_dependencies(rescue_slam_nodelets ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS rescue_slam_core rescue_slam_nodelets
+# Optimises a g2o file (bench/posegraph_vs_gtsam runs it beside GTSAM).
+add_executable(optimize_g2o src/tools/optimize_g2o.cpp)
+target_link_libraries(optimize_g2o rescue_slam_core)
+
+install(TARGETS rescue_slam_core rescue_slam_nodelets optimize_g2o
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -38,6 +46,8 @@ install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_dead_reckoning test/test_dead_reckoning.cpp)
   target_link_libraries(test_dead_reckoning rescue_slam_core)
+  catkin_add_gtest(test_pose_graph test/test_pose_graph.cpp)
+  target_link_libraries(test_pose_graph rescue_slam_core)
   catkin_add_gtest(test_wheel_odometry test/test_wheel_odometry.cpp)
   target_link_libraries(test_wheel_odometry rescue_slam_core)
 endif()

@@ -1,0 +1,144 @@
+// Pose graph: g2o I/O, the edge error and its Jacobians, and the optimiser on graphs with known answers.
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "rescue_slam/pose_graph.h"
+
+using namespace rescue_slam;
+
+namespace {
+
+Eigen::Vector3d between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const double c = std::cos(a.z()), s = std::sin(a.z());
+  const double dx = b.x() - a.x(), dy = b.y() - a.y();
+  return Eigen::Vector3d(c * dx + s * dy, -s * dx + c * dy, std::atan2(std::sin(b.z() - a.z()), std::cos(b.z() - a.z())));
+}
+
+// A closed square loop of side 2 m with 4 poses per side; measurements exact, plus a loop closure.
+PoseGraph2D square(double perturbation, unsigned seed) {
+  std::vector<Eigen::Vector3d> truth;
+  for (int side = 0; side < 4; ++side)
+    for (int k = 0; k < 4; ++k) {
+      const double t = side * M_PI / 2, d = 0.5 * k;
+      const Eigen::Vector2d corner[4] = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+      truth.emplace_back(corner[side].x() + d * std::cos(t), corner[side].y() + d * std::sin(t), std::atan2(std::sin(t), std::cos(t)));
+    }
+  PoseGraph2D g;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, perturbation);
+  for (size_t i = 0; i < truth.size(); ++i) g.vertices[static_cast<int>(i)] = truth[i] + (i ? Eigen::Vector3d(n(rng), n(rng), n(rng)) : Eigen::Vector3d::Zero());
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const size_t j = (i + 1) % truth.size();  // the last edge closes the loop
+    PoseGraphEdge e;
+    e.from = static_cast<int>(i);
+    e.to = static_cast<int>(j);
+    e.measurement = between(truth[i], truth[j]);
+    e.information = Eigen::Vector3d(100, 100, 400).asDiagonal();
+    g.edges.push_back(e);
+  }
+  return g;
+}
+
+}  // namespace
+
+TEST(EdgeError, ZeroForConsistentPosesAndWrapped) {
+  const Eigen::Vector3d a(1.0, 2.0, 3.0), b(-0.5, 0.7, -2.9);
+  EXPECT_LT(edgeError(a, b, between(a, b)).norm(), 1e-12);
+  const Eigen::Vector3d e = edgeError(a, b, between(a, b) + Eigen::Vector3d(0, 0, 2 * M_PI));
+  EXPECT_NEAR(e.z(), 0.0, 1e-12);
+}
+
+TEST(EdgeError, JacobiansMatchNumericDifferentiation) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Vector3d xi(u(rng), u(rng), u(rng)), xj(u(rng), u(rng), u(rng)), z(u(rng), u(rng), u(rng));
+    Eigen::Matrix3d ji, jj;
+    edgeJacobians(xi, xj, z, &ji, &jj);
+    const double h = 1e-6;
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      d[k] = h;
+      Eigen::Vector3d ni = (edgeError(xi + d, xj, z) - edgeError(xi - d, xj, z)) / (2 * h);
+      Eigen::Vector3d nj = (edgeError(xi, xj + d, z) - edgeError(xi, xj - d, z)) / (2 * h);
+      EXPECT_TRUE(ni.isApprox(ji.col(k), 1e-6) || (ni - ji.col(k)).norm() < 1e-7) << "i col " << k << "\n" << ni << "\n" << ji.col(k);
+      EXPECT_TRUE(nj.isApprox(jj.col(k), 1e-6) || (nj - jj.col(k)).norm() < 1e-7) << "j col " << k;
+    }
+  }
+}
+
+TEST(G2o, RoundTripAndErrors) {
+  PoseGraph2D g = square(0.1, 1);
+  g.edges[3].information(0, 1) = g.edges[3].information(1, 0) = 7.5;
+  std::stringstream s;
+  writeG2o(g, s);
+  const PoseGraph2D back = readG2o(s);
+  ASSERT_EQ(back.vertices.size(), g.vertices.size());
+  ASSERT_EQ(back.edges.size(), g.edges.size());
+  for (const auto& v : g.vertices) EXPECT_EQ(back.vertices.at(v.first), v.second);
+  for (size_t k = 0; k < g.edges.size(); ++k) {
+    EXPECT_EQ(back.edges[k].measurement, g.edges[k].measurement);
+    EXPECT_EQ(back.edges[k].information, g.edges[k].information);
+  }
+  EXPECT_DOUBLE_EQ(chi2(back), chi2(g));
+  std::stringstream bad("VERTEX_SE2 0 0 0 0\n# comment\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n");
+  EXPECT_THROW(readG2o(bad), std::runtime_error);  // vertex 1 unknown
+  std::stringstream bad2("VERTEX_SE2 0 0 zero 0\n");
+  try {
+    readG2o(bad2);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 1"), std::string::npos);
+  }
+}
+
+TEST(Optimizer, RecoversAConsistentSquareLoop) {
+  for (auto method : {PoseGraphOptimizerOptions::GAUSS_NEWTON, PoseGraphOptimizerOptions::LEVENBERG_MARQUARDT}) {
+    PoseGraph2D g = square(0.3, 7);
+    const PoseGraph2D truth = square(0.0, 7);
+    PoseGraphOptimizerOptions o;
+    o.method = method;
+    PoseGraphOptimizer opt(o);
+    const auto r = opt.optimize(&g);
+    EXPECT_GT(r.initial_chi2, 10.0);
+    EXPECT_LT(r.final_chi2, 1e-12) << r.message;
+    for (const auto& v : truth.vertices) EXPECT_LT((g.vertices.at(v.first) - v.second).norm(), 1e-6) << v.first;
+  }
+}
+
+TEST(Optimizer, InconsistentLoopSpreadsTheErrorByInformation) {
+  // Two poses, two parallel edges that disagree: the optimum is the information-weighted mean (linear in x).
+  PoseGraph2D g;
+  g.vertices[0] = Eigen::Vector3d::Zero();
+  g.vertices[1] = Eigen::Vector3d(0.5, 0.0, 0.0);
+  PoseGraphEdge a, b;
+  a.from = b.from = 0;
+  a.to = b.to = 1;
+  a.measurement = Eigen::Vector3d(1.0, 0, 0);
+  b.measurement = Eigen::Vector3d(2.0, 0, 0);
+  a.information = Eigen::Vector3d(3, 3, 3).asDiagonal();
+  b.information = Eigen::Vector3d(1, 1, 1).asDiagonal();
+  g.edges = {a, b};
+  PoseGraphOptimizer opt;
+  const auto r = opt.optimize(&g);
+  EXPECT_NEAR(g.vertices[1].x(), (3 * 1.0 + 1 * 2.0) / 4.0, 1e-9);
+  EXPECT_NEAR(r.final_chi2, 3 * 0.25 * 0.25 + 1 * 0.75 * 0.75, 1e-9);
+}
+
+TEST(Optimizer, CholmodAndEigenAgree) {
+  PoseGraph2D a = square(0.2, 11), b = a;
+  a.edges[5].measurement.x() += 0.2;  // make it inconsistent so the optimum is not trivial
+  b.edges[5].measurement.x() += 0.2;
+  PoseGraphOptimizer(PoseGraphOptimizerOptions(), makeCholmodSolver()).optimize(&a);
+  PoseGraphOptimizer(PoseGraphOptimizerOptions(), makeEigenLdltSolver()).optimize(&b);
+  for (const auto& v : a.vertices) EXPECT_LT((b.vertices.at(v.first) - v.second).norm(), 1e-8);
+  EXPECT_NEAR(chi2(a), chi2(b), 1e-9);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
