@@ -138,6 +138,42 @@ TEST(Optimizer, CholmodAndEigenAgree) {
   EXPECT_NEAR(chi2(a), chi2(b), 1e-9);
 }
 
+TEST(LinearInitialization, ExactForConsistentMeasurementsWithZeroAngles) {
+  // With every orientation zero the problem is linear: the linear solution is the optimum (thesis eq 4.24).
+  PoseGraph2D g;
+  const Eigen::Vector3d truth[4] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  for (int i = 0; i < 4; ++i) g.vertices[i] = Eigen::Vector3d(5.0 * i, -3.0 * i, 0.0);  // a bad guess; 0 is the gauge
+  for (int i = 0; i < 4; ++i) {
+    PoseGraphEdge e;
+    e.from = i;
+    e.to = (i + 1) % 4;
+    e.measurement = truth[e.to] - truth[e.from];
+    g.edges.push_back(e);
+  }
+  ASSERT_TRUE(linearInitialization(&g));
+  for (int i = 0; i < 4; ++i) EXPECT_LT((g.vertices[i] - truth[i]).norm(), 1e-9) << i;
+  EXPECT_LT(chi2(g), 1e-18);
+  PoseGraphOptimizer opt;  // and the non-linear iteration has nothing left to do
+  EXPECT_LT(opt.optimize(&g).final_chi2, 1e-18);
+}
+
+TEST(LinearInitialization, EscapesAGuessWhoseHeadingsWrapTheWrongWay) {
+  // A loop of 8 poses on a circle; the guess has every heading off by up to 170 degrees, so reading the wraps off the
+  // guess would be wrong. The spanning-tree wraps are right and the optimiser reaches chi2 = 0.
+  PoseGraph2D g = square(0.0, 1);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (auto& v : g.vertices)
+    if (v.first != 0) v.second += Eigen::Vector3d(u(rng), u(rng), u(rng));
+  PoseGraph2D plain = g;
+  PoseGraphOptimizerOptions no_init;
+  no_init.linear_initialization = false;
+  const auto r_plain = PoseGraphOptimizer(no_init).optimize(&plain);
+  const auto r = PoseGraphOptimizer().optimize(&g);
+  EXPECT_LT(r.final_chi2, 1e-10);
+  EXPECT_LE(r.final_chi2, r_plain.final_chi2 + 1e-12);
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
