@@ -9,6 +9,9 @@
 
 #include "rescue_sim/map.h"
 #include "rescue_sim/simulator.h"
+#include "test_world.h"
+
+using rescue_sim_test::room;
 
 using rescue_sim::HeightField;
 using rescue_sim::HeightPrimitive;
@@ -16,19 +19,6 @@ using rescue_sim::OccupancyMap;
 
 namespace {
 
-// A closed room of w x h metres at 5 cm with one-cell walls on its border.
-OccupancyMap room(double w, double h) {
-  OccupancyMap m(static_cast<int>(std::lround(w / 0.05)), static_cast<int>(std::lround(h / 0.05)), 0.05, 0.0, 0.0);
-  for (int i = 0; i < m.width(); ++i) {
-    m.setCell(i, 0, OccupancyMap::OCCUPIED);
-    m.setCell(i, m.height() - 1, OccupancyMap::OCCUPIED);
-  }
-  for (int j = 0; j < m.height(); ++j) {
-    m.setCell(0, j, OccupancyMap::OCCUPIED);
-    m.setCell(m.width() - 1, j, OccupancyMap::OCCUPIED);
-  }
-  return m;
-}
 
 std::string tmpFile(const std::string& name, const std::string& content) {
   const std::string path = ::testing::TempDir() + name;

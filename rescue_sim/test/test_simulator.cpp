@@ -8,23 +8,14 @@
 #include <gtest/gtest.h>
 
 #include "rescue_sim/simulator.h"
+#include "test_world.h"
+
+using rescue_sim_test::room;
 
 using namespace rescue_sim;
 
 namespace {
 
-OccupancyMap room(double w, double h) {
-  OccupancyMap m(static_cast<int>(std::lround(w / 0.05)), static_cast<int>(std::lround(h / 0.05)), 0.05, 0.0, 0.0);
-  for (int i = 0; i < m.width(); ++i) {
-    m.setCell(i, 0, OccupancyMap::OCCUPIED);
-    m.setCell(i, m.height() - 1, OccupancyMap::OCCUPIED);
-  }
-  for (int j = 0; j < m.height(); ++j) {
-    m.setCell(0, j, OccupancyMap::OCCUPIED);
-    m.setCell(m.width() - 1, j, OccupancyMap::OCCUPIED);
-  }
-  return m;
-}
 
 AgentSpec agent(const char* name, AgentSpec::Type type, double x, double y, double theta) {
   AgentSpec a;
