@@ -13,12 +13,14 @@
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
     <arg name="publish_images" value="$(arg publish_images)"/>
     <arg name="shutdown_when_finished" value="true"/>
-    <arg name="truth_odom_agents" value="[lurker1, responder1, responder2]"/>
+    <arg name="truth_odom_agents" value="[lurker1]"/>
   </include>
 
-  <!-- Pose tracking of the wheeled robots. The Lurker's visual odometry and the responders' PDR come with issue 4. -->
+  <!-- Pose tracking: wheel odometry on the Zergs, PDR on the responders. The Lurker's visual odometry is to come. -->
   <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/></include>
   <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/></include>
+  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder1"/></include>
+  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder2"/></include>
 
   <include if="$(arg record)" file="$(find rescue_launch)/record.launch"><arg name="bag" value="$(arg bag)"/></include>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find rescue_launch)/rviz/demo.rviz"/>

@@ -20,14 +20,17 @@ catkin_package(
 add_library(rescue_slam_core
   src/dead_reckoning.cpp
   src/wheel_odometry.cpp
-  src/pose_graph.cpp)
+  src/pose_graph.cpp
+  src/step_detector.cpp
+  src/pedestrian_dead_reckoning.cpp)
 target_include_directories(rescue_slam_core PUBLIC include ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY})
 
 # Nodelets: thin glue between messages, parameters and the core.
 add_library(rescue_slam_nodelets
   src/nodelets/dead_reckoning_nodelet.cpp
-  src/nodelets/wheel_odometry_nodelet.cpp)
+  src/nodelets/wheel_odometry_nodelet.cpp
+  src/nodelets/pdr_nodelet.cpp)
 target_include_directories(rescue_slam_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(rescue_slam_nodelets rescue_slam_core ${catkin_LIBRARIES})
 add_dependencies(rescue_slam_nodelets ${catkin_EXPORTED_TARGETS})
@@ -35,8 +38,11 @@ add_dependencies(rescue_slam_nodelets ${catkin_EXPORTED_TARGETS})
 # Optimises a g2o file (bench/posegraph_vs_gtsam runs it beside GTSAM).
 add_executable(optimize_g2o src/tools/optimize_g2o.cpp)
 target_link_libraries(optimize_g2o rescue_slam_core)
+# Counts steps in an accelerometer CSV (bench/pdr_steps runs it on the Oxford step-counter data).
+add_executable(count_steps src/tools/count_steps.cpp)
+target_link_libraries(count_steps rescue_slam_core)
 
-install(TARGETS rescue_slam_core rescue_slam_nodelets optimize_g2o
+install(TARGETS rescue_slam_core rescue_slam_nodelets optimize_g2o count_steps
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -48,6 +54,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_dead_reckoning rescue_slam_core)
   catkin_add_gtest(test_pose_graph test/test_pose_graph.cpp)
   target_link_libraries(test_pose_graph rescue_slam_core)
+  catkin_add_gtest(test_step_detector test/test_step_detector.cpp)
+  target_link_libraries(test_step_detector rescue_slam_core)
   catkin_add_gtest(test_wheel_odometry test/test_wheel_odometry.cpp)
   target_link_libraries(test_wheel_odometry rescue_slam_core)
 endif()

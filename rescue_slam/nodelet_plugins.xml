@@ -7,4 +7,8 @@
     <description>Zerg wheel odometry: mean travel of the four wheels (rescue_msgs/WheelEncoders on "wheel_encoders")
       and the IMU yaw increment ("imu/data") into rescue_msgs/Displacement2D on "displacement".</description>
   </class>
+  <class name="rescue_slam/Pdr" type="rescue_slam::PdrNodelet" base_class_type="nodelet::Nodelet">
+    <description>Pedestrian dead reckoning: steps detected in the body-worn IMU's acceleration ("imu/data") become
+      rescue_msgs/Displacement2D with absolute heading on "displacement".</description>
+  </class>
 </library>

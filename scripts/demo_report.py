@@ -197,7 +197,9 @@ def main():
             pos = np.array([x[1] for x in e])
             ang = np.array([x[2] for x in e])
             inside = np.mean([x[1] <= 2.0 * max(x[3], 1e-9) for x in e])
-            rows.append({"agent": name, "type": agents[name], "estimator": "wheel odometry + IMU yaw (no slip detection)",
+            estimator = {"zerg": "wheel odometry + IMU yaw (no slip detection)",
+                         "pedestrian": "PDR: steps x 0.7 m along the compass heading"}.get(agents[name], "odometry")
+            rows.append({"agent": name, "type": agents[name], "estimator": estimator,
                          "distance_m": dist, "ate_rms_m": float(np.sqrt(np.mean(pos ** 2))), "max_m": float(pos.max()),
                          "final_m": float(pos[-1]), "final_pct_of_distance": float(100.0 * pos[-1] / max(dist, 1e-9)),
                          "yaw_rms_deg": float(np.degrees(np.sqrt(np.mean(ang ** 2)))), "within_2sigma": float(inside)})
@@ -302,7 +304,8 @@ def main():
         else:
             L.append("| %s | %s | - | - | - | - | - | - |" % (r["agent"], r["estimator"]))
     L.append("\nThe wheel odometry has no slip detection yet: in the scenario's slippery zones the wheels over-report the "
-             "distance, which is what the slip-aware odometry (thesis 3.3) will catch.\n")
+             "distance, which is what the slip-aware odometry (thesis 3.3) will catch. PDR uses the default step length "
+             "(no GNSS indoors to calibrate it) and the compass, which the magnetic zones bias.\n")
     L.append("![odometry error](odometry_error.png)\n")
     L.append("## Files\n")
     L.append("- `trajectories/*.csv`: ground truth and estimates per agent (t, x, y, yaw; estimates with variances)")
@@ -311,8 +314,9 @@ def main():
     L.append("- `summary.json`: the figures of this report")
     L.append("- `demo.bag`: the recorded run (all topics but images), replayable with `rosbag play --clock`\n")
     L.append("## Not in this run yet\n")
-    L.append("Components still to come and so absent here: slip detection, scan matching, visual odometry (Lurker) and "
-             "pedestrian dead reckoning (responders), RFID-SLAM correction, mapping, exploration and victim detection.")
+    L.append("Components still to come and so absent here: slip detection, scan matching, visual odometry (Lurker; its "
+             "odom frame follows ground truth in this run so that rviz can place its sensors), RFID-SLAM correction, "
+             "mapping, exploration and victim detection.")
     with open(os.path.join(a.out, "report.md"), "w") as f:
         f.write("\n".join(L) + "\n")
     print("demo_report: wrote %s" % os.path.join(a.out, "report.md"))

@@ -53,6 +53,21 @@ void KalmanDeadReckoning::predict(double d, double alpha, const Eigen::Matrix2d&
   angle_turned_ += std::abs(alpha);
 }
 
+void KalmanDeadReckoning::predictAbsoluteHeading(double d, double heading, const Eigen::Matrix2d& input_covariance) {
+  const double c = std::cos(heading), s = std::sin(heading);
+  Eigen::Matrix3d fl = Eigen::Matrix3d::Identity();
+  fl(2, 2) = 0.0;  // the new heading does not depend on the old one
+  Eigen::Matrix<double, 3, 2> fu;
+  fu << c, -d * s, s, d * c, 0.0, 1.0;
+  covariance_ = fl * covariance_ * fl.transpose() + fu * input_covariance * fu.transpose();
+  covariance_ = 0.5 * (covariance_ + covariance_.transpose());
+  angle_turned_ += std::abs(wrapAngle(heading - pose_.theta));
+  pose_.x += d * c;
+  pose_.y += d * s;
+  pose_.theta = wrapAngle(heading);
+  distance_travelled_ += std::abs(d);
+}
+
 void KalmanDeadReckoning::reset(const Pose2D& pose, const Eigen::Matrix3d& covariance) {
   pose_ = pose;
   covariance_ = covariance;

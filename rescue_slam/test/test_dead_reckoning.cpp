@@ -110,6 +110,20 @@ TEST(Circle, ClosesOnItself) {
   EXPECT_TRUE(f.covariance().isApprox(f.covariance().transpose()));
 }
 
+TEST(AbsoluteHeading, HeadingVarianceDoesNotAccumulate) {
+  KalmanDeadReckoning f;
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  cov(0, 0) = 0.0025 * 0.7;       // (0.05 m)^2 per m of a 0.7 m step
+  cov(1, 1) = std::pow(15.0 * M_PI / 180.0, 2);
+  for (int i = 0; i < 100; ++i) f.predictAbsoluteHeading(0.7, M_PI / 2, cov);
+  EXPECT_NEAR(f.pose().x, 0.0, 1e-9);
+  EXPECT_NEAR(f.pose().y, 70.0, 1e-9);
+  EXPECT_NEAR(f.covariance()(2, 2), cov(1, 1), 1e-15);
+  // Along the walk (y) the distance variance sums; across it (x) each step's heading error moves only that step.
+  EXPECT_NEAR(f.covariance()(1, 1), 100 * cov(0, 0), 1e-12);
+  EXPECT_NEAR(f.covariance()(0, 0), 100 * 0.49 * cov(1, 1), 1e-9);
+}
+
 TEST(HeadingIncrement, FirstSetsReferenceThenWrapsDifferences) {
   rescue_slam::HeadingIncrement h;
   EXPECT_EQ(h.update(3.0), 0.0);

@@ -34,6 +34,11 @@ class KalmanDeadReckoning {
   // input_covariance is the 2x2 covariance of (d, alpha).
   void predict(double d, double alpha, const Eigen::Matrix2d& input_covariance);
 
+  // One step with an absolute heading measurement (compass/IMU, thesis 3.5 [SPEC A9]): move d along the measured
+  // heading, which becomes the new heading. input_covariance is that of (d, heading); the heading's variance does not
+  // accumulate, the position's does.
+  void predictAbsoluteHeading(double d, double heading, const Eigen::Matrix2d& input_covariance);
+
   void reset(const Pose2D& pose, const Eigen::Matrix3d& covariance);
 
   const Pose2D& pose() const { return pose_; }

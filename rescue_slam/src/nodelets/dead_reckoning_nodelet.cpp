@@ -66,11 +66,21 @@ class DeadReckoningNodelet : public nodelet::Nodelet {
                             rejected_out_of_order_);
       return;
     }
-    const double alpha = msg->absolute_heading ? heading_.update(msg->alpha) : msg->alpha;
     Eigen::Matrix2d cov_u = Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(msg->covariance.data());
     const bool given = cov_u.allFinite() && cov_u.cwiseAbs().sum() > 0.0;
-    if (!given) cov_u = motionCovariance(msg->d, alpha, options_.noise);
-    filter_.predict(msg->d, alpha, cov_u);
+    if (msg->absolute_heading) {
+      // Absolute headings (PDR's compass) are measurements, not increments: the heading error does not accumulate.
+      // The odom frame's x axis is the agent's heading at its first message, as for relative trackers.
+      if (!heading_.initialised()) {
+        heading_.update(msg->alpha);
+        heading_offset_ = msg->alpha;
+      }
+      if (!given) cov_u = motionCovariance(msg->d, 0.0, options_.noise);
+      filter_.predictAbsoluteHeading(msg->d, wrapAngle(msg->alpha - heading_offset_), cov_u);
+    } else {
+      if (!given) cov_u = motionCovariance(msg->d, msg->alpha, options_.noise);
+      filter_.predict(msg->d, msg->alpha, cov_u);
+    }
     have_stamp_ = true;
     last_stamp_ = msg->header.stamp;
     ++accepted_;
@@ -127,6 +137,7 @@ class DeadReckoningNodelet : public nodelet::Nodelet {
   std::string odom_frame_, base_frame_;
   KalmanDeadReckoning filter_;
   HeadingIncrement heading_;
+  double heading_offset_ = 0.0;  // absolute heading of the odom frame's x axis
   std::mutex mutex_;
   bool have_stamp_ = false;
   ros::Time last_stamp_;

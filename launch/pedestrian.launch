@@ -1,0 +1,16 @@
+<!-- A human responder with a body-worn IMU in its own namespace: nodelet manager, pedestrian dead reckoning (steps
+     + compass heading -> displacement) and Kalman dead reckoning (-> <agent>/odom -> <agent>/base_link).
+     roslaunch rescue_launch pedestrian.launch agent:=responder1 -->
+<launch>
+  <arg name="agent" default="responder1"/>
+  <arg name="manager" default="manager"/>
+  <group ns="$(arg agent)">
+    <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+    <node pkg="nodelet" type="nodelet" name="pdr" args="load rescue_slam/Pdr $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_slam)/config/pdr.yaml"/>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="dead_reckoning" args="load rescue_slam/DeadReckoning $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_slam)/config/dead_reckoning.yaml"/>
+    </node>
+  </group>
+</launch>

@@ -1,0 +1,114 @@
+// Thin ROS wrapper of PedestrianDeadReckoning: sensor_msgs/Imu (body-worn) in, one rescue_msgs/Displacement2D with
+// absolute heading per detected step out (integrated by the DeadReckoning nodelet).
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <tf2/utils.h>
+
+#include <rescue_msgs/Displacement2D.h>
+
+#include "rescue_slam/pedestrian_dead_reckoning.h"
+#include "rescue_slam/ros_frames.h"
+
+namespace rescue_slam {
+
+class PdrNodelet : public nodelet::Nodelet {
+ public:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    PdrOptions o;
+    double sigma_theta_deg = o.sigma_theta * 180.0 / M_PI;
+    pnh.param("step_length", o.step_length, o.step_length);
+    pnh.param("sigma_d2_per_m", o.sigma_d2_per_m, o.sigma_d2_per_m);
+    pnh.param("sigma_theta_deg", sigma_theta_deg, sigma_theta_deg);
+    o.sigma_theta = sigma_theta_deg * M_PI / 180.0;
+    pnh.param("sample_rate", o.steps.sample_rate, o.steps.sample_rate);
+    pnh.param("cutoff", o.steps.cutoff, o.steps.cutoff);
+    pnh.param("min_step_interval", o.steps.min_step_interval, o.steps.min_step_interval);
+    pnh.param("threshold_factor", o.steps.threshold_factor, o.steps.threshold_factor);
+    pnh.param("min_peak", o.steps.min_peak, o.steps.min_peak);
+    pnh.param("window", o.steps.window, o.steps.window);
+    pnh.param("standing_variance", o.steps.standing_variance, o.steps.standing_variance);
+    pnh.param("imu_timeout", imu_timeout_, imu_timeout_);
+    pdr_.reset(new PedestrianDeadReckoning(o));
+    const std::string prefix = tfPrefix(pnh, nh.getNamespace());
+    agent_ = prefix;
+    base_frame_ = prefixedFrame(prefix, "base_link");
+    pub_ = nh.advertise<rescue_msgs::Displacement2D>("displacement", 50);
+    sub_ = nh.subscribe("imu/data", 500, &PdrNodelet::onImu, this);
+    diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
+    diagnostics_->setHardwareID(prefix.empty() ? "pdr" : prefix);
+    diagnostics_->add("pedestrian dead reckoning", this, &PdrNodelet::diagnose);
+    timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+  }
+
+ private:
+  void onImu(const sensor_msgs::Imu::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    const double t = m->header.stamp.toSec();
+    const auto& a = m->linear_acceleration;
+    const tf2::Quaternion q(m->orientation.x, m->orientation.y, m->orientation.z, m->orientation.w);
+    if (!std::isfinite(a.x + a.y + a.z) || !std::isfinite(q.length2()) || std::abs(q.length2() - 1.0) > 1e-3) {
+      ++bad_;
+      NODELET_WARN_THROTTLE(5.0, "pdr: dropped an IMU message with non-finite acceleration or invalid orientation");
+      return;
+    }
+    if (last_t_ > 0 && t <= last_t_) {
+      ++out_of_order_;
+      NODELET_WARN_THROTTLE(5.0, "pdr: dropped an IMU message that is not newer than the last one");
+      return;
+    }
+    if (last_t_ > 0 && t - last_t_ > imu_timeout_) {
+      ++gaps_;
+      NODELET_WARN_THROTTLE(5.0, "pdr: the IMU was silent for %.2f s; steps in the gap are lost", t - last_t_);
+    }
+    last_t_ = t;
+    PdrStep step;
+    if (!pdr_->add(t, a.x, a.y, a.z, tf2::getYaw(q), &step)) return;
+    ++steps_;
+    rescue_msgs::Displacement2DPtr d(new rescue_msgs::Displacement2D);
+    d->header.stamp = ros::Time(step.stamp);
+    d->header.frame_id = base_frame_;
+    d->agent = agent_;
+    d->d = step.d;
+    d->alpha = step.heading;
+    d->absolute_heading = true;
+    for (int i = 0; i < 4; ++i) d->covariance[i] = step.covariance(i / 2, i % 2);
+    pub_.publish(d);
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (last_t_ <= 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no IMU data yet");
+    else if (bad_ + out_of_order_ + gaps_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "bad or missing IMU data");
+    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, pdr_->detector().standing() ? "standing" : "walking");
+    s.add("steps", steps_);
+    s.add("step length (m)", pdr_->stepLength());
+    s.add("step frequency (Hz)", pdr_->detector().stepFrequency());
+    s.add("dropped: bad", bad_);
+    s.add("dropped: out of order", out_of_order_);
+    s.add("IMU gaps", gaps_);
+  }
+
+  std::unique_ptr<PedestrianDeadReckoning> pdr_;
+  std::string agent_, base_frame_;
+  double imu_timeout_ = 0.5;  // s without IMU data that counts as a gap
+  std::mutex mutex_;
+  double last_t_ = 0.0;
+  unsigned long steps_ = 0, bad_ = 0, out_of_order_ = 0, gaps_ = 0;
+  ros::Publisher pub_;
+  ros::Subscriber sub_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  ros::WallTimer timer_;
+};
+
+}  // namespace rescue_slam
+
+PLUGINLIB_EXPORT_CLASS(rescue_slam::PdrNodelet, nodelet::Nodelet)
