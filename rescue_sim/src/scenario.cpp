@@ -258,6 +258,7 @@ Scenario loadScenario(const std::string& yaml_path) {
     if (as.type == AgentSpec::PEDESTRIAN) {
       as.speed = as.step_length * as.step_frequency;
       as.turn_rate = 2.0;
+      as.max_acceleration = 1.5;
     }
     if (a["start"]) {
       const auto st = a["start"].as<std::vector<double>>();
@@ -272,6 +273,8 @@ Scenario loadScenario(const std::string& yaml_path) {
     get(a, "loop_route", &as.loop_route, c, w);
     get(a, "speed", &as.speed, c, w);
     get(a, "turn_rate", &as.turn_rate, c, w);
+    get(a, "max_acceleration", &as.max_acceleration, c, w);
+    if (!(as.max_acceleration > 0)) c.fail(w + ".max_acceleration", "must be > 0");
     get(a, "tags", &as.tags_in_releaser, c, w);
     get(a, "tag_drop_distance", &as.tag_drop_distance, c, w);
     get(a, "step_length", &as.step_length, c, w);

@@ -269,6 +269,10 @@ void Simulator::moveAgent(AgentState& a, double dt) {
     }
     omega = a.spec.speed * (a.right_track - a.left_track) / (2.0 * half_base);
   }
+  // Bodies have inertia: the forward speed changes by at most max_acceleration per second (no IMU spikes from
+  // instantaneous starts and stops).
+  const double dv = a.spec.max_acceleration * dt;
+  v = std::max(a.truth.v - dv, std::min(a.truth.v + dv, v));
   if (a.spec.type == AgentSpec::LURKER) {
     // Flippers swing at 0.5 rad/s between -90 and +90 degrees.
     const double rate = 0.5 * dt, lim = 0.5 * M_PI;

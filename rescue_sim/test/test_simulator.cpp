@@ -23,7 +23,7 @@ AgentSpec agent(const char* name, AgentSpec::Type type, double x, double y, doub
   a.type = type;
   a.x = x; a.y = y; a.theta = theta;
   a.lasers = defaultLasers(type);
-  if (type == AgentSpec::PEDESTRIAN) { a.speed = a.step_length * a.step_frequency; a.turn_rate = 2.0; }
+  if (type == AgentSpec::PEDESTRIAN) { a.speed = a.step_length * a.step_frequency; a.turn_rate = 2.0; a.max_acceleration = 1.5; }
   return a;
 }
 
@@ -160,8 +160,9 @@ TEST(Slip, WheelSlipStatisticsMatchTheZoneParameter) {
   run(sim, r);
   std::vector<double> ratios;
   for (const WheelOut& w : r.wheels_out) {
-    // Slipping while cruising (the first output has no velocity yet; the last ones are after the stop).
-    if (!w.slipping || *std::min_element(w.velocity, w.velocity + 4) < 0.2) continue;
+    // Slipping while cruising at 0.4 m/s (slip only adds, so cruising wheels never read less; this leaves out the
+    // acceleration at the start and the stop at the end).
+    if (!w.slipping || *std::min_element(w.velocity, w.velocity + 4) < 0.4 - 1e-9) continue;
     for (int k = 0; k < 4; ++k) ratios.push_back(w.velocity[k] / 0.4 - 1.0);
   }
   ASSERT_GT(ratios.size(), 2000u);
@@ -376,6 +377,7 @@ TEST(Lurker, RelayCommandsDriveTracksAndFlippers) {
   Scenario s = base(3.0);
   AgentSpec a = agent("lurker1", AgentSpec::LURKER, 2.0, 2.5, 0.0);
   a.speed = 0.25;
+  a.max_acceleration = 100.0;  // relays switch the full speed on and off (almost) at once
   s.agents.push_back(a);
   Simulator sim(s, room(10.0, 5.0));
   struct Flippers : SimSink {
@@ -393,6 +395,6 @@ TEST(Lurker, RelayCommandsDriveTracksAndFlippers) {
   const double yaw0 = sim.agentTruth(0).pose.yaw, x0 = sim.agentTruth(0).pose.x;
   for (int k = 0; k < 50; ++k) sim.step(r);
   EXPECT_NEAR(sim.agentTruth(0).pose.yaw - yaw0, 0.5 * 2.0 * 0.25 / s.noise.wheel_base, 0.02);
-  EXPECT_NEAR(sim.agentTruth(0).pose.x, x0, 1e-9);
+  EXPECT_NEAR(sim.agentTruth(0).pose.x, x0, 1e-3);
   EXPECT_NEAR(r.last.front_flipper, 0.5, 0.02);  // held
 }

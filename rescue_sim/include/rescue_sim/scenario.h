@@ -76,6 +76,7 @@ struct AgentSpec {
   bool loop_route = false;             // start over at the first waypoint after the last
   double speed = 0.3;                  // m/s cruise (pedestrian: step_length x step_frequency)
   double turn_rate = 0.8;              // rad/s maximal turn rate
+  double max_acceleration = 1.0;       // m/s^2 (robots 1.0, walkers 1.5 unless set)
   std::vector<LaserSpec> lasers;
   // RFID
   int tags_in_releaser = 0;            // tags the agent can drop
