@@ -233,6 +233,8 @@ void Simulator::moveAgent(AgentState& a, double dt) {
         // taken inside the planner's clearance.
         v = a.spec.speed * std::max(0.0, 1.0 - std::abs(err) / 0.6);
         v = std::min(v, dist / dt);
+        // Brake in time for a waypoint that must be reached exactly (the last of a segment).
+        if (a.path.size() == 1) v = std::min(v, std::sqrt(2.0 * a.spec.max_acceleration * dist));
       }
     }
   }
@@ -526,7 +528,9 @@ void Simulator::emitImu(AgentState& a, SimSink& sink) {
     // Gait: a heel-strike impulse at each step (phase crossing an integer), a smaller push-off half a step later,
     // and a forward surge, so that step detection on the vertical axis sees one clear peak per step.
     const double frac = a.gait_phase - std::floor(a.gait_phase);
-    const double impact = std::exp(-0.5 * std::pow(frac / 0.06, 2)) + std::exp(-0.5 * std::pow((frac - 1.0) / 0.06, 2));
+    // Heel strikes at whole phases; none at the very start (phase 0 is standing, not a strike).
+    const double impact = (a.gait_phase >= 0.5 ? std::exp(-0.5 * std::pow(frac / 0.06, 2)) : 0.0) +
+                          std::exp(-0.5 * std::pow((frac - 1.0) / 0.06, 2));
     const double push = 0.35 * std::exp(-0.5 * std::pow((frac - 0.5) / 0.1, 2));
     acc_body[2] += a.spec.step_impact * (impact + push - 0.35 * 0.25);  // about zero mean over a step
     acc_body[0] += 0.8 * std::sin(2.0 * M_PI * frac);

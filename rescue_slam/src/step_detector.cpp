@@ -57,7 +57,19 @@ int StepDetector::add(double t, double ax, double ay, double az) {
   }
   const double n = static_cast<double>(window_.size());
   const double mean = sum_ / n, var = std::max(0.0, sum2_ / n - mean * mean);
-  standing_ = var < o_.standing_variance;
+  // Standing: little variance over the last standing_window seconds (shorter than the threshold's window, so that
+  // the first steps after a stop count).
+  short_.emplace_back(t, f);
+  short_sum_ += f;
+  short_sum2_ += f * f;
+  while (!short_.empty() && short_.front().first < t - o_.standing_window) {
+    short_sum_ -= short_.front().second;
+    short_sum2_ -= short_.front().second * short_.front().second;
+    short_.pop_front();
+  }
+  const double ns = static_cast<double>(short_.size());
+  const double short_mean = short_sum_ / ns;
+  standing_ = std::max(0.0, short_sum2_ / ns - short_mean * short_mean) < o_.standing_variance;
   int confirmed = 0;
   // A candidate is confirmed once min_step_interval has passed without a higher peak.
   if (have_candidate_ && t - cand_t_ >= o_.min_step_interval) {

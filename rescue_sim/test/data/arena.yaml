@@ -32,7 +32,7 @@ agents:
     tags: 1                  # dropped only on request (deploy_tag service)
   - name: responder1
     type: pedestrian
-    start: [3.4, 2.75, 3.14159]
-    route: [[0.6, 2.75], [0.6, 2.2]]
+    start: [3.4, 1.0, 3.14159]
+    route: [[1.0, 1.0], [1.0, 0.45], [3.4, 0.45]]
     tags: 2
     tag_drop_distance: 1.5

@@ -17,7 +17,8 @@ struct StepDetectorOptions {
   double threshold_factor = 0.6;       // a peak must rise this many standard deviations above the window mean
   double min_peak = 0.5;               // m/s^2 above the window mean, whatever the deviation
   double window = 2.0;                 // s, window of the mean and deviation
-  double standing_variance = 0.15;     // (m/s^2)^2: below this variance over the window the person stands still
+  double standing_variance = 0.15;     // (m/s^2)^2: below this variance the person stands still
+  double standing_window = 1.0;        // s, window of that variance (SPEC 3.5: 1 s)
 };
 
 // Butterworth low-pass of order 4 as two cascaded biquads (bilinear transform). Hand-written: no packaged library
@@ -49,6 +50,8 @@ class StepDetector {
   LowPass4 lp_;
   std::deque<std::pair<double, double>> window_;  // (t, filtered)
   double sum_ = 0.0, sum2_ = 0.0;
+  std::deque<std::pair<double, double>> short_;  // (t, filtered) over standing_window
+  double short_sum_ = 0.0, short_sum2_ = 0.0;
   double prev2_ = 0.0, prev1_ = 0.0, t1_ = 0.0;
   int seen_ = 0;
   bool have_candidate_ = false;
