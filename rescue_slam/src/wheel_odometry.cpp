@@ -6,21 +6,47 @@ namespace rescue_slam {
 
 void WheelOdometry::imuYaw(double stamp, double yaw) {
   if (!std::isfinite(yaw) || !std::isfinite(stamp)) return;
-  have_yaw_ = true;
-  yaw_ = yaw;
-  yaw_stamp_ = stamp;
+  if (!yaws_.empty() && stamp <= yaws_.back().first) return;  // out of order
+  // Unwrap so that interpolation between samples across +-pi is right.
+  const double y = yaws_.empty() ? yaw : yaws_.back().second + wrapAngle(yaw - yaws_.back().second);
+  yaws_.emplace_back(stamp, y);
+  while (yaws_.size() > 2 && yaws_.front().first < stamp - 1.0) yaws_.pop_front();
+}
+
+double WheelOdometry::latestImuStamp() const { return yaws_.empty() ? -INFINITY : yaws_.back().first; }
+
+bool WheelOdometry::yawAt(double stamp, double* yaw) const {
+  if (yaws_.empty()) return false;
+  if (stamp <= yaws_.front().first) {
+    *yaw = yaws_.front().second;
+    return yaws_.front().first - stamp <= options_.imu_timeout;
+  }
+  if (stamp >= yaws_.back().first) {
+    *yaw = yaws_.back().second;
+    return stamp - yaws_.back().first <= options_.imu_timeout;
+  }
+  for (size_t k = 1; k < yaws_.size(); ++k) {
+    if (yaws_[k].first < stamp) continue;
+    const auto& a = yaws_[k - 1];
+    const auto& b = yaws_[k];
+    const double f = (stamp - a.first) / (b.first - a.first);
+    *yaw = a.second + f * (b.second - a.second);
+    return b.first - a.first <= 2.0 * options_.imu_timeout;
+  }
+  return false;
 }
 
 WheelOdometry::Result WheelOdometry::encoders(double stamp, const std::array<int32_t, 4>& ticks, double tpm,
                                               WheelIncrement* out) {
   if (!std::isfinite(stamp) || !(tpm > 0.0)) return Result::REJECTED_TIME;
-  const bool yaw_fresh = have_yaw_ && std::abs(stamp - yaw_stamp_) <= options_.imu_timeout;
+  double yaw = 0.0;
+  const bool yaw_fresh = yawAt(stamp, &yaw);
   if (!have_ticks_) {
     have_ticks_ = true;
     last_ticks_ = ticks;
     last_stamp_ = stamp;
     have_yaw_at_last_ = yaw_fresh;
-    yaw_at_last_ = yaw_;
+    yaw_at_last_ = yaw;
     return Result::FIRST;
   }
   const double dt = stamp - last_stamp_;
@@ -36,7 +62,7 @@ WheelOdometry::Result WheelOdometry::encoders(double stamp, const std::array<int
   last_stamp_ = stamp;
   inc.d = 0.25 * (inc.wheel_travel[0] + inc.wheel_travel[1] + inc.wheel_travel[2] + inc.wheel_travel[3]);
   if (yaw_fresh && have_yaw_at_last_) {
-    inc.alpha = wrapAngle(yaw_ - yaw_at_last_);
+    inc.alpha = wrapAngle(yaw - yaw_at_last_);
     inc.rotation_from_imu = true;
   } else {
     const double left = 0.5 * (inc.wheel_travel[0] + inc.wheel_travel[2]);
@@ -44,7 +70,7 @@ WheelOdometry::Result WheelOdometry::encoders(double stamp, const std::array<int
     inc.alpha = (right - left) / options_.wheel_base;
   }
   have_yaw_at_last_ = yaw_fresh;
-  yaw_at_last_ = yaw_;
+  yaw_at_last_ = yaw;
   inc.covariance = motionCovariance(inc.d, inc.alpha, options_.noise);
   // Skid steering turns by sliding its wheels: a rotation from their difference is far worse than the IMU's.
   if (!inc.rotation_from_imu) inc.covariance(1, 1) *= options_.wheel_rotation_variance_factor;

@@ -57,6 +57,24 @@ TEST(WheelOdometry, DropsJumpsAndBadStampsAndKeepsGoing) {
   ASSERT_EQ(o.encoders(0.15, {40, 40, 40, 40}, 1000.0, &inc), WheelOdometry::Result::OK);
 }
 
+TEST(WheelOdometry, PairsEncodersWithTheYawAtTheirOwnStamp) {
+  // The IMU turns at 1 rad/s; its samples arrive before and after the encoder samples, in any order of topics.
+  WheelOdometry o;
+  WheelIncrement inc;
+  for (int k = 0; k <= 20; ++k) o.imuYaw(0.01 * k, 0.01 * k);
+  o.encoders(0.025, {0, 0, 0, 0}, 1000.0, &inc);
+  ASSERT_EQ(o.encoders(0.175, {10, 10, 10, 10}, 1000.0, &inc), WheelOdometry::Result::OK);
+  EXPECT_TRUE(inc.rotation_from_imu);
+  EXPECT_NEAR(inc.alpha, 0.15, 1e-9);  // interpolated at 0.025 and 0.175 s, not the latest sample
+  // Across +-pi the interpolation works on the unwrapped yaw.
+  WheelOdometry w;
+  w.imuYaw(0.0, M_PI - 0.01);
+  w.imuYaw(0.02, -M_PI + 0.01);
+  w.encoders(0.0, {0, 0, 0, 0}, 1000.0, &inc);
+  ASSERT_EQ(w.encoders(0.01, {1, 1, 1, 1}, 1000.0, &inc), WheelOdometry::Result::OK);
+  EXPECT_NEAR(inc.alpha, 0.01, 1e-9);
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 
 #include "rescue_slam/dead_reckoning.h"
 
@@ -32,8 +33,11 @@ class WheelOdometry {
 
   explicit WheelOdometry(const WheelOdometryOptions& options = WheelOdometryOptions()) : options_(options) {}
 
-  // Feed the absolute IMU yaw (rad) with its time stamp (s).
+  // Feed the absolute IMU yaw (rad) with its time stamp (s). The last second is kept, so that an encoder sample is
+  // paired with the yaw at its own stamp even when the two streams arrive out of step.
   void imuYaw(double stamp, double yaw);
+  // Stamp of the newest IMU yaw (s), or -inf.
+  double latestImuStamp() const;
   // Feed one encoder sample; on OK, *out holds the increment since the previous accepted sample.
   Result encoders(double stamp, const std::array<int32_t, 4>& ticks, double ticks_per_meter, WheelIncrement* out);
 
@@ -44,8 +48,8 @@ class WheelOdometry {
   bool have_ticks_ = false;
   std::array<int32_t, 4> last_ticks_{};
   double last_stamp_ = 0.0;
-  bool have_yaw_ = false;
-  double yaw_ = 0.0, yaw_stamp_ = 0.0;
+  bool yawAt(double stamp, double* yaw) const;  // interpolated; false if no IMU sample within imu_timeout
+  std::deque<std::pair<double, double>> yaws_;  // (stamp, unwrapped yaw)
   bool have_yaw_at_last_ = false;
   double yaw_at_last_ = 0.0;
 };

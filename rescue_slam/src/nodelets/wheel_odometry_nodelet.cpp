@@ -1,4 +1,5 @@
 // Thin ROS wrapper of WheelOdometry: rescue_msgs/WheelEncoders + sensor_msgs/Imu in, rescue_msgs/Displacement2D out.
+#include <deque>
 #include <memory>
 #include <mutex>
 
@@ -54,10 +55,26 @@ class WheelOdometryNodelet : public nodelet::Nodelet {
     }
     std::lock_guard<std::mutex> l(mutex_);
     odometry_->imuYaw(m->header.stamp.toSec(), tf2::getYaw(q));
+    drain(false);
   }
 
+  // Encoder samples wait until the IMU has caught up with their stamp (the two topics arrive out of step under load);
+  // after pending_limit samples (IMU gone) they are processed anyway and the rotation falls back to the wheels.
   void onEncoders(const rescue_msgs::WheelEncoders::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mutex_);
+    pending_.push_back(m);
+    drain(pending_.size() > pending_limit_);
+  }
+
+  void drain(bool force) {
+    while (!pending_.empty() && (force || odometry_->latestImuStamp() >= pending_.front()->header.stamp.toSec())) {
+      process(pending_.front());
+      pending_.pop_front();
+      force = force && pending_.size() > pending_limit_;
+    }
+  }
+
+  void process(const rescue_msgs::WheelEncoders::ConstPtr& m) {
     std::array<int32_t, 4> ticks{m->ticks[0], m->ticks[1], m->ticks[2], m->ticks[3]};
     WheelIncrement inc;
     const WheelOdometry::Result r = odometry_->encoders(m->header.stamp.toSec(), ticks, m->ticks_per_meter, &inc);
@@ -100,6 +117,8 @@ class WheelOdometryNodelet : public nodelet::Nodelet {
   }
 
   std::unique_ptr<WheelOdometry> odometry_;
+  std::deque<rescue_msgs::WheelEncoders::ConstPtr> pending_;
+  size_t pending_limit_ = 10;  // encoder samples (0.5 s at 20 Hz) to wait for the IMU
   std::string agent_, base_frame_;
   std::mutex mutex_;
   unsigned long accepted_ = 0, without_imu_ = 0, rejected_time_ = 0, rejected_jump_ = 0, bad_imu_ = 0;
