@@ -114,55 +114,47 @@ double chi2(const PoseGraph2D& g) {
 
 namespace {
 
-class CholmodSolver : public SparseSpdSolver {
+// Both back ends keep their symbolic analysis (ordering, elimination tree, supernodes) while the pattern stays.
+template <typename Factorisation>
+class CachedSolver : public SparseSpdSolver {
  public:
-  std::string name() const override { return "CHOLMOD supernodal LLt"; }
+  explicit CachedSolver(const char* name) : name_(name) {}
+  std::string name() const override { return name_; }
   bool solve(const Eigen::SparseMatrix<double>& h, const Eigen::VectorXd& b, Eigen::VectorXd* x) override {
-    // The symbolic analysis (ordering, supernodes) depends only on the pattern: do it once per pattern.
     if (!analysed_ || h.nonZeros() != nnz_ || h.rows() != rows_) {
-      llt_.analyzePattern(h);
+      f_.analyzePattern(h);
       analysed_ = true;
       nnz_ = h.nonZeros();
       rows_ = h.rows();
     }
-    llt_.factorize(h);
-    if (llt_.info() != Eigen::Success) return false;
-    *x = llt_.solve(b);
-    return llt_.info() == Eigen::Success && x->allFinite();
+    f_.factorize(h);
+    if (f_.info() != Eigen::Success || !positiveDefinite()) return false;
+    *x = f_.solve(b);
+    return f_.info() == Eigen::Success && x->allFinite();
   }
 
  private:
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt_;
+  bool positiveDefinite() const;
+  const char* name_;
+  Factorisation f_;
   bool analysed_ = false;
   Eigen::Index nnz_ = 0, rows_ = 0;
 };
 
-class EigenLdltSolver : public SparseSpdSolver {
- public:
-  std::string name() const override { return "Eigen simplicial LDLt"; }
-  bool solve(const Eigen::SparseMatrix<double>& h, const Eigen::VectorXd& b, Eigen::VectorXd* x) override {
-    if (!analysed_ || h.nonZeros() != nnz_ || h.rows() != rows_) {
-      ldlt_.analyzePattern(h);
-      analysed_ = true;
-      nnz_ = h.nonZeros();
-      rows_ = h.rows();
-    }
-    ldlt_.factorize(h);
-    if (ldlt_.info() != Eigen::Success || (ldlt_.vectorD().array() <= 0.0).any()) return false;
-    *x = ldlt_.solve(b);
-    return x->allFinite();
-  }
-
- private:
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt_;
-  bool analysed_ = false;
-  Eigen::Index nnz_ = 0, rows_ = 0;
-};
+using CholmodLlt = Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
+using EigenLdlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
+// CHOLMOD's LL^T reports a non-positive-definite matrix through info(); an LDL^T needs its D checked.
+template <> bool CachedSolver<CholmodLlt>::positiveDefinite() const { return true; }
+template <> bool CachedSolver<EigenLdlt>::positiveDefinite() const { return (f_.vectorD().array() > 0.0).all(); }
 
 }  // namespace
 
-std::unique_ptr<SparseSpdSolver> makeCholmodSolver() { return std::unique_ptr<SparseSpdSolver>(new CholmodSolver); }
-std::unique_ptr<SparseSpdSolver> makeEigenLdltSolver() { return std::unique_ptr<SparseSpdSolver>(new EigenLdltSolver); }
+std::unique_ptr<SparseSpdSolver> makeCholmodSolver() {
+  return std::unique_ptr<SparseSpdSolver>(new CachedSolver<CholmodLlt>("CHOLMOD supernodal LLt"));
+}
+std::unique_ptr<SparseSpdSolver> makeEigenLdltSolver() {
+  return std::unique_ptr<SparseSpdSolver>(new CachedSolver<EigenLdlt>("Eigen simplicial LDLt"));
+}
 
 bool linearInitialization(PoseGraph2D* graph) {
   PoseGraph2D& g = *graph;

@@ -42,34 +42,35 @@ double LowPass4::filter(double x) {
   return s2_.step(s1_.step(x));
 }
 
-StepDetector::StepDetector(const StepDetectorOptions& o) : o_(o), lp_(o.sample_rate, o.cutoff) {}
+void SlidingStats::add(double t, double v) {
+  q_.emplace_back(t, v);
+  sum_ += v;
+  sum2_ += v * v;
+  while (!q_.empty() && q_.front().first < t - span_) {
+    sum_ -= q_.front().second;
+    sum2_ -= q_.front().second * q_.front().second;
+    q_.pop_front();
+  }
+}
+
+double SlidingStats::variance() const {
+  if (q_.empty()) return 0.0;
+  const double m = mean();
+  return std::max(0.0, sum2_ / q_.size() - m * m);
+}
+
+StepDetector::StepDetector(const StepDetectorOptions& o)
+    : o_(o), lp_(o.sample_rate, o.cutoff), window_(o.window), standing_stats_(o.standing_window) {}
 
 int StepDetector::add(double t, double ax, double ay, double az) {
   if (!std::isfinite(t) || !std::isfinite(ax) || !std::isfinite(ay) || !std::isfinite(az)) return 0;
   const double f = lp_.filter(std::sqrt(ax * ax + ay * ay + az * az));
-  window_.emplace_back(t, f);
-  sum_ += f;
-  sum2_ += f * f;
-  while (!window_.empty() && window_.front().first < t - o_.window) {
-    sum_ -= window_.front().second;
-    sum2_ -= window_.front().second * window_.front().second;
-    window_.pop_front();
-  }
-  const double n = static_cast<double>(window_.size());
-  const double mean = sum_ / n, var = std::max(0.0, sum2_ / n - mean * mean);
+  window_.add(t, f);
+  standing_stats_.add(t, f);
+  const double mean = window_.mean(), var = window_.variance();
   // Standing: little variance over the last standing_window seconds (shorter than the threshold's window, so that
   // the first steps after a stop count).
-  short_.emplace_back(t, f);
-  short_sum_ += f;
-  short_sum2_ += f * f;
-  while (!short_.empty() && short_.front().first < t - o_.standing_window) {
-    short_sum_ -= short_.front().second;
-    short_sum2_ -= short_.front().second * short_.front().second;
-    short_.pop_front();
-  }
-  const double ns = static_cast<double>(short_.size());
-  const double short_mean = short_sum_ / ns;
-  standing_ = std::max(0.0, short_sum2_ / ns - short_mean * short_mean) < o_.standing_variance;
+  standing_ = standing_stats_.variance() < o_.standing_variance;
   int confirmed = 0;
   // A candidate is confirmed once min_step_interval has passed without a higher peak.
   if (have_candidate_ && t - cand_t_ >= o_.min_step_interval) {

@@ -83,10 +83,12 @@ class DeadReckoningNodeletTest(unittest.TestCase):
         t = self.tf_buffer.lookup_transform("zerg1/odom", "zerg1/base_link", rospy.Time(0), rospy.Duration(5.0))
         self.assertAlmostEqual(t.transform.translation.x, 1.0, places=9)
 
-        self.assertTrue(self._wait(lambda: self.diag.get("dropped non-finite") == "1", 5.0), str(self.diag))
+        # Diagnostics are published once a second: wait for a snapshot taken after the last increment (an older one
+        # may still be in the queue), then check what it counted.
+        self.assertTrue(self._wait(lambda: self.diag.get("accepted") == "11", 10.0), str(self.diag))
         with self.lock:
+            self.assertEqual(self.diag.get("dropped non-finite"), "1")
             self.assertEqual(self.diag.get("dropped out of order"), "1")
-            self.assertEqual(self.diag.get("accepted"), "11")
 
 
 if __name__ == "__main__":

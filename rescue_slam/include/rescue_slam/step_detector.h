@@ -35,6 +35,20 @@ class LowPass4 {
   bool primed_ = false;
 };
 
+// Mean and variance of the samples of the last `span` seconds.
+class SlidingStats {
+ public:
+  explicit SlidingStats(double span) : span_(span) {}
+  void add(double t, double v);
+  double mean() const { return q_.empty() ? 0.0 : sum_ / q_.size(); }
+  double variance() const;
+
+ private:
+  double span_;
+  std::deque<std::pair<double, double>> q_;
+  double sum_ = 0.0, sum2_ = 0.0;
+};
+
 class StepDetector {
  public:
   explicit StepDetector(const StepDetectorOptions& options = StepDetectorOptions());
@@ -48,10 +62,8 @@ class StepDetector {
  private:
   StepDetectorOptions o_;
   LowPass4 lp_;
-  std::deque<std::pair<double, double>> window_;  // (t, filtered)
-  double sum_ = 0.0, sum2_ = 0.0;
-  std::deque<std::pair<double, double>> short_;  // (t, filtered) over standing_window
-  double short_sum_ = 0.0, short_sum2_ = 0.0;
+  SlidingStats window_;    // of the filtered magnitude, for the peak threshold
+  SlidingStats standing_stats_;  // over standing_window, for the standing test
   double prev2_ = 0.0, prev1_ = 0.0, t1_ = 0.0;
   int seen_ = 0;
   bool have_candidate_ = false;

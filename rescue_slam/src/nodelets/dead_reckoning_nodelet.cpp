@@ -42,7 +42,7 @@ class DeadReckoningNodelet : public nodelet::Nodelet {
     base_frame_ = prefixedFrame(prefix, options_.base_frame);
 
     odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 50);
-    sub_ = nh.subscribe("displacement", 200, &DeadReckoningNodelet::onDisplacement, this);
+    sub_ = nh.subscribe("displacement", 1000, &DeadReckoningNodelet::onDisplacement, this);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(prefix.empty() ? "dead_reckoning" : prefix);
     diagnostics_->add("dead reckoning", this, &DeadReckoningNodelet::diagnose);
