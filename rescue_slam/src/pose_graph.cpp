@@ -142,15 +142,28 @@ class CachedSolver : public SparseSpdSolver {
 };
 
 using CholmodLlt = Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
+using CholmodSimplicial = Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
+// CHOLMOD's own choice: supernodal where the factor is dense enough to pay (flops / nnz(L) >= 40), else simplicial.
+struct CholmodAuto : Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> {
+  CholmodAuto() { setMode(Eigen::CholmodAuto); }
+};
 using EigenLdlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
 // CHOLMOD's LL^T reports a non-positive-definite matrix through info(); an LDL^T needs its D checked.
 template <> bool CachedSolver<CholmodLlt>::positiveDefinite() const { return true; }
+template <> bool CachedSolver<CholmodSimplicial>::positiveDefinite() const { return true; }
+template <> bool CachedSolver<CholmodAuto>::positiveDefinite() const { return true; }
 template <> bool CachedSolver<EigenLdlt>::positiveDefinite() const { return (f_.vectorD().array() > 0.0).all(); }
 
 }  // namespace
 
 std::unique_ptr<SparseSpdSolver> makeCholmodSolver() {
   return std::unique_ptr<SparseSpdSolver>(new CachedSolver<CholmodLlt>("CHOLMOD supernodal LLt"));
+}
+std::unique_ptr<SparseSpdSolver> makeCholmodAutoSolver() {
+  return std::unique_ptr<SparseSpdSolver>(new CachedSolver<CholmodAuto>("CHOLMOD (auto: simplicial or supernodal)"));
+}
+std::unique_ptr<SparseSpdSolver> makeCholmodSimplicialSolver() {
+  return std::unique_ptr<SparseSpdSolver>(new CachedSolver<CholmodSimplicial>("CHOLMOD simplicial LLt"));
 }
 std::unique_ptr<SparseSpdSolver> makeEigenLdltSolver() {
   return std::unique_ptr<SparseSpdSolver>(new CachedSolver<EigenLdlt>("Eigen simplicial LDLt"));
@@ -200,7 +213,7 @@ bool linearInitialization(PoseGraph2D* graph) {
   Eigen::SparseMatrix<double> h(n, n);
   h.setFromTriplets(t.begin(), t.end());
   Eigen::VectorXd theta;
-  auto solver = makeCholmodSolver();
+  auto solver = makeCholmodAutoSolver();
   if (!solver->solve(h, b, &theta)) return false;
   std::map<int, double> angle;
   for (const auto& v : g.vertices) angle[v.first] = idx(v.first) < 0 ? v.second.z() : theta[idx(v.first)];
@@ -232,7 +245,7 @@ bool linearInitialization(PoseGraph2D* graph) {
   Eigen::SparseMatrix<double> hp(2 * n, 2 * n);
   hp.setFromTriplets(t.begin(), t.end());
   Eigen::VectorXd pos;
-  auto solver2 = makeCholmodSolver();
+  auto solver2 = makeCholmodAutoSolver();
   if (!solver2->solve(hp, bp, &pos)) return false;
   for (auto& v : g.vertices) {
     const int i = idx(v.first);

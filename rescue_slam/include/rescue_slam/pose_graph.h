@@ -51,7 +51,9 @@ class SparseSpdSolver {
   // Returns false if H is not (numerically) positive definite.
   virtual bool solve(const Eigen::SparseMatrix<double>& h, const Eigen::VectorXd& b, Eigen::VectorXd* x) = 0;
 };
+std::unique_ptr<SparseSpdSolver> makeCholmodAutoSolver();   // CHOLMOD picks simplicial or supernodal (the default)
 std::unique_ptr<SparseSpdSolver> makeCholmodSolver();       // supernodal LL^T (SuiteSparse CHOLMOD)
+std::unique_ptr<SparseSpdSolver> makeCholmodSimplicialSolver();  // simplicial LL^T (SuiteSparse CHOLMOD)
 std::unique_ptr<SparseSpdSolver> makeEigenLdltSolver();     // Eigen's simplicial LDL^T, for comparison
 
 struct PoseGraphOptimizerOptions {
@@ -86,7 +88,7 @@ bool linearInitialization(PoseGraph2D* graph);
 class PoseGraphOptimizer {
  public:
   explicit PoseGraphOptimizer(const PoseGraphOptimizerOptions& options = PoseGraphOptimizerOptions(),
-                              std::unique_ptr<SparseSpdSolver> solver = makeCholmodSolver());
+                              std::unique_ptr<SparseSpdSolver> solver = makeCholmodAutoSolver());
   // Optimises the vertices of `graph` in place.
   PoseGraphOptimizerResult optimize(PoseGraph2D* graph);
 

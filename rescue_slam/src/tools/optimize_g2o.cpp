@@ -1,5 +1,5 @@
 // Optimises a 2D g2o pose graph from its own initial guess and prints one JSON line:
-//   optimize_g2o GRAPH.g2o [--method lm|gn] [--solver cholmod|eigen] [--iterations N] [--output OUT.g2o]
+//   optimize_g2o GRAPH.g2o [--method lm|gn] [--solver cholmod-auto|cholmod-supernodal|cholmod-simplicial|eigen] [--iterations N] [--output OUT.g2o]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -11,12 +11,12 @@
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: optimize_g2o GRAPH.g2o [--method lm|gn] [--solver cholmod|eigen] [--iterations N] [--init linear|none]\n"
+    std::cerr << "usage: optimize_g2o GRAPH.g2o [--method lm|gn] [--solver cholmod-auto|cholmod-supernodal|cholmod-simplicial|eigen] [--iterations N] [--init linear|none]\n"
                  "       [--damping marquardt|levenberg] [--lambda L] [--param local|global] [--output OUT.g2o]\n";
     return 2;
   }
   rescue_slam::PoseGraphOptimizerOptions o;
-  std::string solver = "cholmod", output;
+  std::string solver = "cholmod-auto", output;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--method") o.method = v == "gn" ? rescue_slam::PoseGraphOptimizerOptions::GAUSS_NEWTON
@@ -34,7 +34,10 @@ int main(int argc, char** argv) {
   try {
     rescue_slam::PoseGraph2D g = rescue_slam::readG2oFile(argv[1]);
     const auto t0 = std::chrono::steady_clock::now();
-    rescue_slam::PoseGraphOptimizer opt(o, solver == "eigen" ? rescue_slam::makeEigenLdltSolver() : rescue_slam::makeCholmodSolver());
+    rescue_slam::PoseGraphOptimizer opt(o, solver == "eigen" ? rescue_slam::makeEigenLdltSolver()
+                                           : solver == "cholmod-simplicial" ? rescue_slam::makeCholmodSimplicialSolver()
+                                           : solver == "cholmod-supernodal" ? rescue_slam::makeCholmodSolver()
+                                                                            : rescue_slam::makeCholmodAutoSolver());
     const rescue_slam::PoseGraphOptimizerResult r = opt.optimize(&g);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!output.empty()) {
