@@ -22,7 +22,8 @@ add_library(rescue_slam_core
   src/wheel_odometry.cpp
   src/pose_graph.cpp
   src/step_detector.cpp
-  src/pedestrian_dead_reckoning.cpp)
+  src/pedestrian_dead_reckoning.cpp
+  src/rfid_slam.cpp)
 target_include_directories(rescue_slam_core PUBLIC include ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY})
 
@@ -54,6 +55,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_dead_reckoning rescue_slam_core)
   catkin_add_gtest(test_pose_graph test/test_pose_graph.cpp)
   target_link_libraries(test_pose_graph rescue_slam_core)
+  catkin_add_gtest(test_rfid_slam test/test_rfid_slam.cpp test/gtest_main.cpp)
+  target_link_libraries(test_rfid_slam rescue_slam_core)
   catkin_add_gtest(test_step_detector test/test_step_detector.cpp)
   target_link_libraries(test_step_detector rescue_slam_core)
   catkin_add_gtest(test_wheel_odometry test/test_wheel_odometry.cpp)

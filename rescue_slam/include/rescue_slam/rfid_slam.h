@@ -1,0 +1,59 @@
+// RFID-SLAM building blocks (thesis 4.3): the per-agent edge estimator that integrates pose-tracking increments
+// between tag detections (SPEC 3.6), and the interpolation of an agent's trajectory onto its corrected tags
+// (eq 4.45, SPEC 3.11). ROS-free.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rescue_slam/dead_reckoning.h"
+
+namespace rescue_slam {
+
+struct RfidEdgeEstimate {
+  std::string from_uid, to_uid;
+  Eigen::Vector3d displacement = Eigen::Vector3d::Zero();  // pose of to_uid in the frame of from_uid (m, m, rad)
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  double t_from = 0.0, t_to = 0.0;                         // s
+};
+
+struct RfidEdgeEstimatorOptions {
+  double rearm_distance = 0.4;  // m of travel before the tag last closed may close an edge again (2 d_M, robot)
+};
+
+// Integrates (d, alpha) increments from the last tag; a detection of another tag (or of the same one after
+// rearm_distance of travel: a loop back to it) closes the edge and restarts the filter at the new tag.
+class RfidEdgeEstimator {
+ public:
+  explicit RfidEdgeEstimator(const RfidEdgeEstimatorOptions& options = RfidEdgeEstimatorOptions()) : o_(options) {}
+  void increment(double d, double alpha, const Eigen::Matrix2d& covariance);
+  void absoluteHeadingStep(double d, double heading, const Eigen::Matrix2d& covariance);
+  // A tag read at time t. Returns the closed edge, or nothing (first tag, or a re-read of the current one).
+  std::optional<RfidEdgeEstimate> detection(const std::string& uid, double t);
+  const std::string& currentTag() const { return current_; }
+
+ private:
+  RfidEdgeEstimatorOptions o_;
+  KalmanDeadReckoning filter_;
+  std::string current_;
+  double t_current_ = 0.0;
+  bool heading_known_ = false;
+  double heading_at_tag_ = 0.0;  // absolute heading at the current tag, for absolute-heading trackers
+};
+
+// Eq 4.45: the poses of a trajectory between two tag detections are shifted by the weighted offsets (x - r) of the
+// uncorrected (x) and corrected (r) poses at the two detections, the nearer detection weighing more; before the
+// first and after the last detection the single nearest offset applies.
+struct TrajectoryAnchor {
+  size_t index;        // index into the trajectory of the pose at the detection
+  Eigen::Vector3d corrected;  // r: the tag's corrected pose (x, y, theta)
+};
+enum class InterpolationWeight { EUCLIDEAN, ARC_LENGTH };
+std::vector<Eigen::Vector3d> interpolateTrajectory(const std::vector<Eigen::Vector3d>& trajectory,
+                                                   const std::vector<TrajectoryAnchor>& anchors,
+                                                   InterpolationWeight weight = InterpolationWeight::EUCLIDEAN);
+
+}  // namespace rescue_slam
