@@ -80,15 +80,22 @@ static void renderColumns(const Simulator& sim, size_t agent, int width, int hei
   }
 }
 
-ImageOut Simulator::renderColor(size_t agent) const {
+static ImageOut blankImage(const std::string& agent, const char* camera, double stamp, int width, int height,
+                           int channels) {
   ImageOut img;
-  img.agent = agentSpec(agent).name;
-  img.camera = "camera_color";
-  img.stamp = time();
-  img.width = scenario_.camera.color_width;
-  img.height = scenario_.camera.color_height;
-  img.channels = 3;
-  img.data.assign(static_cast<size_t>(img.width) * img.height * 3, 0);
+  img.agent = agent;
+  img.camera = camera;
+  img.stamp = stamp;
+  img.width = width;
+  img.height = height;
+  img.channels = channels;
+  img.data.assign(static_cast<size_t>(width) * height * channels, 0);
+  return img;
+}
+
+ImageOut Simulator::renderColor(size_t agent) const {
+  ImageOut img = blankImage(agentSpec(agent).name, "camera_color", time(), scenario_.camera.color_width,
+                            scenario_.camera.color_height, 3);
   auto px = [&](int u, int v) { return &img.data[(static_cast<size_t>(v) * img.width + u) * 3]; };
   renderColumns(*this, agent, img.width, img.height,
       [&](int u, int v, bool is_wall, bool above, double hx, double hy, double perp, int top, int bottom) {
@@ -123,14 +130,8 @@ ImageOut Simulator::renderColor(size_t agent) const {
 }
 
 ImageOut Simulator::renderThermal(size_t agent) const {
-  ImageOut img;
-  img.agent = agentSpec(agent).name;
-  img.camera = "camera_thermal";
-  img.stamp = time();
-  img.width = scenario_.camera.thermal_width;
-  img.height = scenario_.camera.thermal_height;
-  img.channels = 1;
-  img.data.assign(static_cast<size_t>(img.width) * img.height, 0);
+  ImageOut img = blankImage(agentSpec(agent).name, "camera_thermal", time(), scenario_.camera.thermal_width,
+                            scenario_.camera.thermal_height, 1);
   renderColumns(*this, agent, img.width, img.height,
       [&](int u, int v, bool is_wall, bool above, double, double, double, int, int) {
         img.data[static_cast<size_t>(v) * img.width + u] = thermalValue(is_wall ? 20.0 : above ? 19.0 : 18.0);
