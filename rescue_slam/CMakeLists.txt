@@ -23,7 +23,8 @@ add_library(rescue_slam_core
   src/pose_graph.cpp
   src/step_detector.cpp
   src/pedestrian_dead_reckoning.cpp
-  src/rfid_slam.cpp)
+  src/rfid_slam.cpp
+  src/scan_matcher.cpp)
 target_include_directories(rescue_slam_core PUBLIC include ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY})
 
@@ -43,7 +44,11 @@ target_link_libraries(optimize_g2o rescue_slam_core)
 add_executable(count_steps src/tools/count_steps.cpp)
 target_link_libraries(count_steps rescue_slam_core)
 
-install(TARGETS rescue_slam_core rescue_slam_nodelets optimize_g2o count_steps
+# Runs the scan matcher over a CARMEN laser log (bench/relations, bench/corrected_log, bench/pose_speed).
+add_executable(match_laser_log src/tools/match_laser_log.cpp)
+target_link_libraries(match_laser_log rescue_slam_core)
+
+install(TARGETS rescue_slam_core rescue_slam_nodelets optimize_g2o count_steps match_laser_log
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -57,6 +62,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_pose_graph rescue_slam_core)
   catkin_add_gtest(test_rfid_slam test/test_rfid_slam.cpp test/gtest_main.cpp)
   target_link_libraries(test_rfid_slam rescue_slam_core)
+  catkin_add_gtest(test_scan_matcher test/test_scan_matcher.cpp test/gtest_main.cpp)
+  target_link_libraries(test_scan_matcher rescue_slam_core)
   catkin_add_gtest(test_step_detector test/test_step_detector.cpp)
   target_link_libraries(test_step_detector rescue_slam_core)
   catkin_add_gtest(test_wheel_odometry test/test_wheel_odometry.cpp)
