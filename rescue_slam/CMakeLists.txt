@@ -32,7 +32,8 @@ target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY})
 add_library(rescue_slam_nodelets
   src/nodelets/dead_reckoning_nodelet.cpp
   src/nodelets/wheel_odometry_nodelet.cpp
-  src/nodelets/pdr_nodelet.cpp)
+  src/nodelets/pdr_nodelet.cpp
+  src/nodelets/scan_matcher_nodelet.cpp)
 target_include_directories(rescue_slam_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(rescue_slam_nodelets rescue_slam_core ${catkin_LIBRARIES})
 add_dependencies(rescue_slam_nodelets ${catkin_EXPORTED_TARGETS})

@@ -11,4 +11,9 @@
     <description>Pedestrian dead reckoning: steps detected in the body-worn IMU's acceleration ("imu/data") become
       rescue_msgs/Displacement2D with absolute heading on "displacement".</description>
   </class>
+  <class name="rescue_slam/ScanMatcher" type="rescue_slam::ScanMatcherNodelet" base_class_type="nodelet::Nodelet">
+    <description>Incremental grid scan matcher (thesis 3.2.2): sensor_msgs/LaserScan on "scan" matched against a
+      local map of recent keyframes, fused with the odometry increments on "displacement" (eqs 3.8-3.9); publishes
+      nav_msgs/Odometry on "odom", odom -> base_link, and the fused increments on "scan_matcher/displacement".</description>
+  </class>
 </library>

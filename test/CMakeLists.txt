@@ -30,6 +30,7 @@ if(CATKIN_ENABLE_TESTING)
     COMMENT "Recording the arena scenario for the Zerg replay test")
   add_custom_target(rescue_test_zerg_bag DEPENDS ${ZERG_BAG})
   add_rostest(tests/zerg_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
+  add_rostest(tests/scan_matcher_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
   add_rostest(tests/pedestrian_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
 
   # The bag generator itself: its ground truth must close the circle it claims.

@@ -1,0 +1,249 @@
+// Thin ROS wrapper of ScanMatcher: sensor_msgs/LaserScan on "scan" and the odometry increments
+// (rescue_msgs/Displacement2D on "displacement", e.g. from WheelOdometry) in; nav_msgs/Odometry on "odom",
+// odom -> base_link, and the fused increments on "scan_matcher/displacement" (for the RFID edge estimator) out.
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <tf2/LinearMath/Matrix3x3.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <rescue_msgs/Displacement2D.h>
+
+#include "rescue_slam/dead_reckoning.h"
+#include "rescue_slam/ros_frames.h"
+#include "rescue_slam/scan_matcher.h"
+
+namespace rescue_slam {
+
+class ScanMatcherNodelet : public nodelet::Nodelet {
+ public:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    ScanMatcherOptions& o = options_;
+    pnh.param("local_map_scans", o.local_map_scans, o.local_map_scans);
+    pnh.param("keyframe_distance", o.keyframe_distance, o.keyframe_distance);
+    pnh.param("keyframe_angle", o.keyframe_angle, o.keyframe_angle);
+    pnh.param("revisit_radius", o.revisit_radius, o.revisit_radius);
+    pnh.param("revisit_keyframes", o.revisit_keyframes, o.revisit_keyframes);
+    pnh.param("archive_spacing", o.archive_spacing, o.archive_spacing);
+    pnh.param("cell_size", o.cell_size, o.cell_size);
+    pnh.param("hit_sigma", o.hit_sigma, o.hit_sigma);
+    pnh.param("coarse_cell_size", o.coarse_cell_size, o.coarse_cell_size);
+    pnh.param("coarse_hit_sigma", o.coarse_hit_sigma, o.coarse_hit_sigma);
+    pnh.param("max_usable_range", o.max_usable_range, o.max_usable_range);
+    pnh.param("point_spacing", o.point_spacing, o.point_spacing);
+    pnh.param("join_distance", o.join_distance, o.join_distance);
+    pnh.param("search_xy", o.search_xy, o.search_xy);
+    pnh.param("search_theta", o.search_theta, o.search_theta);
+    pnh.param("search_step_theta", o.search_step_theta, o.search_step_theta);
+    pnh.param("search_theta_per_turn", o.search_theta_per_turn, o.search_theta_per_turn);
+    pnh.param("max_far_fraction", o.max_far_fraction, o.max_far_fraction);
+    pnh.param("min_points", o.min_points, o.min_points);
+    pnh.param("min_score", o.min_score, o.min_score);
+    pnh.param("match_sigma_xy_floor", o.match_sigma_xy_floor, o.match_sigma_xy_floor);
+    pnh.param("match_sigma_theta_floor", o.match_sigma_theta_floor, o.match_sigma_theta_floor);
+    pnh.param("match_covariance_scale", o.match_covariance_scale, o.match_covariance_scale);
+    pnh.param("sigma_d", noise_.sigma_d, noise_.sigma_d);
+    pnh.param("sigma_alpha", noise_.sigma_alpha, noise_.sigma_alpha);
+    pnh.param("sigma_alpha_floor", noise_.sigma_alpha_floor, noise_.sigma_alpha_floor);
+    pnh.param("publish_tf", publish_tf_, publish_tf_);
+    std::string odom_frame = "odom", base_frame = "base_link";
+    pnh.param("odom_frame", odom_frame, odom_frame);
+    pnh.param("base_frame", base_frame, base_frame);
+    pnh.param("laser_tf_timeout", laser_tf_timeout_, laser_tf_timeout_);
+    prefix_ = tfPrefix(pnh, nh.getNamespace());
+    odom_frame_ = prefixedFrame(prefix_, odom_frame);
+    base_frame_ = prefixedFrame(prefix_, base_frame);
+
+    tf_buffer_.reset(new tf2_ros::Buffer);
+    tf_listener_.reset(new tf2_ros::TransformListener(*tf_buffer_));
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 50);
+    inc_pub_ = nh.advertise<rescue_msgs::Displacement2D>("scan_matcher/displacement", 50);
+    disp_sub_ = nh.subscribe("displacement", 1000, &ScanMatcherNodelet::onDisplacement, this);
+    scan_sub_ = nh.subscribe("scan", 20, &ScanMatcherNodelet::onScan, this);
+    diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
+    diagnostics_->setHardwareID(prefix_.empty() ? "scan_matcher" : prefix_);
+    diagnostics_->add("scan matcher", this, &ScanMatcherNodelet::diagnose);
+    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    NODELET_INFO("scan_matcher: %s + %s -> %s -> %s", scan_sub_.getTopic().c_str(), disp_sub_.getTopic().c_str(),
+                 odom_frame_.c_str(), base_frame_.c_str());
+  }
+
+ private:
+  void onDisplacement(const rescue_msgs::Displacement2D::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!std::isfinite(msg->d) || !std::isfinite(msg->alpha) || msg->absolute_heading) {
+      ++dropped_displacements_;
+      NODELET_WARN_THROTTLE(5.0, "scan_matcher: dropped a non-finite or absolute-heading displacement (%lu so far)",
+                            dropped_displacements_);
+      return;
+    }
+    Eigen::Matrix2d cov = Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(msg->covariance.data());
+    if (!cov.allFinite() || cov.cwiseAbs().sum() == 0.0) cov = motionCovariance(msg->d, msg->alpha, noise_);
+    // The increment since the last scan, integrated in the base frame at that scan.
+    since_scan_.predict(msg->d, msg->alpha, cov);
+    ++displacements_;
+  }
+
+  bool laserPose(const sensor_msgs::LaserScan& scan) {
+    if (have_laser_pose_) return true;
+    try {
+      const auto t = tf_buffer_->lookupTransform(base_frame_, scan.header.frame_id, ros::Time(0),
+                                                 ros::Duration(laser_tf_timeout_));
+      tf2::Quaternion q(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w);
+      double roll, pitch, yaw;
+      tf2::Matrix3x3(q).getRPY(roll, pitch, yaw);
+      options_.laser_pose = Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y, yaw);
+      matcher_.reset(new ScanMatcher(options_));
+      have_laser_pose_ = true;
+      NODELET_INFO("scan_matcher: laser %s at (%.3f, %.3f, %.1f deg) in %s", scan.header.frame_id.c_str(),
+                   options_.laser_pose.x(), options_.laser_pose.y(), yaw * 180 / M_PI, base_frame_.c_str());
+    } catch (const tf2::TransformException& e) {
+      ++dropped_no_tf_;
+      NODELET_WARN_THROTTLE(5.0, "scan_matcher: no transform %s -> %s yet (%s); scan skipped", base_frame_.c_str(),
+                            scan.header.frame_id.c_str(), e.what());
+      return false;
+    }
+    return true;
+  }
+
+  void onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (msg->ranges.empty() || !std::isfinite(msg->angle_min) || !std::isfinite(msg->angle_increment) ||
+        msg->angle_increment == 0.0f) {
+      ++dropped_malformed_;
+      NODELET_WARN_THROTTLE(5.0, "scan_matcher: dropped a malformed scan (%lu so far)", dropped_malformed_);
+      return;
+    }
+    if (have_stamp_ && msg->header.stamp <= last_stamp_) {
+      ++dropped_out_of_order_;
+      NODELET_WARN_THROTTLE(5.0, "scan_matcher: dropped a scan not newer than the last (%lu so far)", dropped_out_of_order_);
+      return;
+    }
+    if (!laserPose(*msg)) return;
+    LaserScan2D scan;
+    scan.angle_min = msg->angle_min;
+    scan.angle_increment = msg->angle_increment;
+    scan.range_min = msg->range_min;
+    scan.range_max = msg->range_max;
+    scan.ranges = msg->ranges;
+    size_t nan = 0;
+    for (float r : scan.ranges) nan += std::isnan(r);
+    nan_readings_ += nan;
+
+    const Pose2D& p = since_scan_.pose();
+    const Eigen::Vector3d inc(p.x, p.y, p.theta);
+    const ScanMatchResult r = matcher_->update(scan, inc, since_scan_.covariance());
+    since_scan_.reset(Pose2D(), Eigen::Matrix3d::Zero());
+    have_stamp_ = true;
+    last_stamp_ = msg->header.stamp;
+    ++status_counts_[static_cast<int>(r.status)];
+    last_status_ = r.status;
+    last_score_ = r.score;
+    last_far_ = r.far_fraction;
+    publish(msg->header.stamp, r);
+  }
+
+  void publish(const ros::Time& stamp, const ScanMatchResult& r) {
+    tf2::Quaternion q;
+    q.setRPY(0.0, 0.0, r.pose.theta);
+    nav_msgs::OdometryPtr odom(new nav_msgs::Odometry);
+    odom->header.stamp = stamp;
+    odom->header.frame_id = odom_frame_;
+    odom->child_frame_id = base_frame_;
+    odom->pose.pose.position.x = r.pose.x;
+    odom->pose.pose.position.y = r.pose.y;
+    odom->pose.pose.orientation.x = q.x();
+    odom->pose.pose.orientation.y = q.y();
+    odom->pose.pose.orientation.z = q.z();
+    odom->pose.pose.orientation.w = q.w();
+    const int idx[3] = {0, 1, 5};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) odom->pose.covariance[idx[i] * 6 + idx[j]] = r.covariance(i, j);
+    for (int k : {2, 3, 4}) odom->pose.covariance[k * 6 + k] = 1e6;
+    odom_pub_.publish(odom);
+    if (publish_tf_) {
+      geometry_msgs::TransformStamped t;
+      t.header = odom->header;
+      t.child_frame_id = base_frame_;
+      t.transform.translation.x = r.pose.x;
+      t.transform.translation.y = r.pose.y;
+      t.transform.rotation = odom->pose.pose.orientation;
+      tf_.sendTransform(t);
+    }
+    // The fused increment in the (d, alpha) form of Displacement2D: the chord length with the sign of the forward
+    // component, and the turn. The lateral part of one scan period's correction (millimetres) is folded into d.
+    rescue_msgs::Displacement2DPtr inc(new rescue_msgs::Displacement2D);
+    inc->header.stamp = stamp;
+    inc->header.frame_id = base_frame_;
+    inc->agent = prefix_;
+    const double chord = r.increment.head<2>().norm();
+    inc->d = r.increment.x() < 0.0 ? -chord : chord;
+    inc->alpha = r.increment.z();
+    inc->absolute_heading = false;
+    inc->covariance[0] = r.increment_covariance(0, 0) + r.increment_covariance(1, 1);
+    inc->covariance[1] = inc->covariance[2] = r.increment_covariance(0, 2);
+    inc->covariance[3] = std::max(r.increment_covariance(2, 2), 1e-12);
+    inc_pub_.publish(inc);
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const unsigned long scans = status_counts_[0] + status_counts_[1] + status_counts_[2] + status_counts_[3] + status_counts_[4];
+    if (scans == 0)
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no scan matched yet");
+    else if (last_status_ != ScanMatchStatus::MATCHED && last_status_ != ScanMatchStatus::FIRST_SCAN)
+      stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "odometry only: %s", toString(last_status_));
+    else if (dropped_malformed_ + dropped_out_of_order_ + dropped_displacements_ > 0)
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "matching; some input was dropped");
+    else
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "matching");
+    for (int s = 0; s < 5; ++s) stat.add(std::string("scans: ") + toString(static_cast<ScanMatchStatus>(s)), status_counts_[s]);
+    stat.add("last match score", last_score_);
+    stat.add("last far-reading fraction", last_far_);
+    stat.add("displacements integrated", displacements_);
+    stat.add("dropped malformed scans", dropped_malformed_);
+    stat.add("dropped out-of-order scans", dropped_out_of_order_);
+    stat.add("skipped scans without laser tf", dropped_no_tf_);
+    stat.add("dropped displacements", dropped_displacements_);
+    stat.add("NaN readings skipped", nan_readings_);
+  }
+
+  ScanMatcherOptions options_;
+  MotionNoiseOptions noise_;
+  std::unique_ptr<ScanMatcher> matcher_;
+  KalmanDeadReckoning since_scan_;
+  bool publish_tf_ = true, have_laser_pose_ = false, have_stamp_ = false;
+  double laser_tf_timeout_ = 0.5;  // s to wait for base_link -> laser
+  std::string prefix_, odom_frame_, base_frame_;
+  ros::Time last_stamp_;
+  std::mutex mutex_;
+  unsigned long status_counts_[5] = {0, 0, 0, 0, 0};
+  unsigned long displacements_ = 0, dropped_malformed_ = 0, dropped_out_of_order_ = 0, dropped_displacements_ = 0,
+                dropped_no_tf_ = 0, nan_readings_ = 0;
+  ScanMatchStatus last_status_ = ScanMatchStatus::FIRST_SCAN;
+  double last_score_ = 0.0, last_far_ = 0.0;
+  ros::Publisher odom_pub_, inc_pub_;
+  ros::Subscriber disp_sub_, scan_sub_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  tf2_ros::TransformBroadcaster tf_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  ros::WallTimer diag_timer_;
+};
+
+}  // namespace rescue_slam
+
+PLUGINLIB_EXPORT_CLASS(rescue_slam::ScanMatcherNodelet, nodelet::Nodelet)
