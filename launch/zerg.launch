@@ -1,5 +1,5 @@
-<!-- A Zerg (4WD skid-steer robot) in its own namespace: nodelet manager, wheel odometry (wheel encoders + IMU yaw ->
-     displacement) and either the scan matcher (scan + displacement -> <agent>/odom -> <agent>/base_link, default) or
+<!-- A Zerg (4WD skid-steer robot) in its own namespace: nodelet manager, slip-sensitive wheel odometry (wheel
+     encoders + IMU yaw -> displacement, slip_state; slip_detection:=false for the plain mean of the wheels) and either the scan matcher (scan + displacement -> <agent>/odom -> <agent>/base_link, default) or
      plain Kalman dead reckoning (displacement -> <agent>/odom -> <agent>/base_link, scan_matching:=false).
      Its sensor topics come from the robot's drivers or from rescue_sim.
      roslaunch rescue_launch zerg.launch agent:=zerg1 -->
@@ -7,10 +7,12 @@
   <arg name="agent" default="zerg1"/>
   <arg name="manager" default="manager"/>
   <arg name="scan_matching" default="true"/>
+  <arg name="slip_detection" default="true"/>
   <group ns="$(arg agent)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="wheel_odometry" args="load rescue_slam/WheelOdometry $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/wheel_odometry.yaml"/>
+      <param if="$(arg slip_detection)" name="slip_model" value="$(find rescue_slam)/config/slip_tree.yaml"/>
     </node>
     <node if="$(arg scan_matching)" pkg="nodelet" type="nodelet" name="scan_matcher" args="load rescue_slam/ScanMatcher $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/scan_matcher.yaml"/>

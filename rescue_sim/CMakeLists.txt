@@ -36,7 +36,11 @@ target_link_libraries(record_scenario rescue_sim_ros ${catkin_LIBRARIES})
 add_executable(sim_speed src/ros/sim_speed.cpp)
 target_link_libraries(sim_speed rescue_sim_ros ${catkin_LIBRARIES})
 
-install(TARGETS rescue_sim_core rescue_sim_ros rescue_sim_nodelets record_scenario sim_speed
+# Labelled wheel data of the six slip situations of thesis Table 3.1 (rescue_slam/scripts/train_slip_classifier.py).
+add_executable(slip_dataset src/tools/slip_dataset.cpp)
+target_link_libraries(slip_dataset rescue_sim_core)
+
+install(TARGETS rescue_sim_core rescue_sim_ros rescue_sim_nodelets record_scenario sim_speed slip_dataset
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -24,9 +24,11 @@ add_library(rescue_slam_core
   src/step_detector.cpp
   src/pedestrian_dead_reckoning.cpp
   src/rfid_slam.cpp
-  src/scan_matcher.cpp)
+  src/scan_matcher.cpp
+  src/slip_classifier.cpp)
 target_include_directories(rescue_slam_core PUBLIC include ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY})
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY} yaml-cpp)
 
 # Nodelets: thin glue between messages, parameters and the core.
 add_library(rescue_slam_nodelets
@@ -49,7 +51,11 @@ target_link_libraries(count_steps rescue_slam_core)
 add_executable(match_laser_log src/tools/match_laser_log.cpp)
 target_link_libraries(match_laser_log rescue_slam_core)
 
-install(TARGETS rescue_slam_core rescue_slam_nodelets optimize_g2o count_steps match_laser_log
+# Plain and slip-sensitive wheel odometry over a slip_dataset CSV (bench/slip_detection).
+add_executable(slip_odometry_eval src/tools/slip_odometry_eval.cpp)
+target_link_libraries(slip_odometry_eval rescue_slam_core)
+
+install(TARGETS rescue_slam_core rescue_slam_nodelets optimize_g2o count_steps match_laser_log slip_odometry_eval
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -65,6 +71,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_rfid_slam rescue_slam_core)
   catkin_add_gtest(test_scan_matcher test/test_scan_matcher.cpp test/gtest_main.cpp)
   target_link_libraries(test_scan_matcher rescue_slam_core)
+  catkin_add_gtest(test_slip_classifier test/test_slip_classifier.cpp test/gtest_main.cpp)
+  target_link_libraries(test_slip_classifier rescue_slam_core)
+  target_compile_definitions(test_slip_classifier PRIVATE RESCUE_SLAM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   catkin_add_gtest(test_step_detector test/test_step_detector.cpp)
   target_link_libraries(test_step_detector rescue_slam_core)
   catkin_add_gtest(test_wheel_odometry test/test_wheel_odometry.cpp)

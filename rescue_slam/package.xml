@@ -22,4 +22,5 @@
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>
+  <depend>yaml-cpp</depend>
 </package>

@@ -554,6 +554,7 @@ void Simulator::emitWheels(AgentState& a, SimSink& sink) {
     a.wheel_distance_at_last_output[w] = a.wheel_distance[w];
   }
   o.slipping = a.slipping;
+  for (int w = 0; w < 4; ++w) o.slip_ratio[w] = a.slipping ? std::abs(a.slip_state[w]) : 0.0;
   a.last_wheel_stamp = o.stamp;
   sink.wheels(o);
 }

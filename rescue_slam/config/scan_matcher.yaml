@@ -26,8 +26,9 @@ match_covariance_scale: 1.0    # multiplies the inverse-Hessian covariance of a 
 # Noise of displacements that arrive without a covariance (as in dead_reckoning.yaml).
 sigma_d: 0.00816               # m/sqrt(m)
 sigma_alpha: 0.02              # rad/sqrt(rad)
-sigma_alpha_floor: 0.00349066  # rad per increment
+sigma_alpha_floor: 0.0005      # rad per increment (0.03 deg; at 20 Hz about 1 deg per minute)
 odom_frame: odom               # prefixed with the agent's namespace
 base_frame: base_link          # prefixed with the agent's namespace
 publish_tf: true               # broadcast odom -> base_link
 laser_tf_timeout: 0.5          # s to wait for base_link -> laser before skipping a scan
+max_odometry_wait: 0.5         # s: scans wait this long for odometry up to their stamp (wheel odometry lags the laser)

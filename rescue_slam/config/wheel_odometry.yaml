@@ -5,4 +5,10 @@ max_wheel_speed: 3.0                # m/s, larger tick jumps are corrupt samples
 wheel_rotation_variance_factor: 25.0  # variance of a wheel-derived rotation relative to the IMU's
 sigma_d: 0.00816                    # m/sqrt(m), distance noise without slip (thesis 3.3)
 sigma_alpha: 0.02                   # rad/sqrt(rad), rotation noise per radian turned
-sigma_alpha_floor: 0.00349066       # rad per increment
+sigma_alpha_floor: 0.0005           # rad per increment (0.03 deg; at 20 Hz about 1 deg per minute)
+sigma_d_slip: 0.2472                # m/sqrt(m), distance noise while slipping (thesis 3.3, 24.72 cm/m)
+# slip_model: path of the decision tree (YAML by scripts/train_slip_classifier.py); zerg.launch sets
+# $(find rescue_slam)/config/slip_tree.yaml. Unset: no slip detection (mean wheel travel always).
+slip_speed_window: 5                # encoder samples averaged before the classifier (250 ms at 20 Hz)
+slip_vote_window: 5                 # majority filter: slip when slip_vote_needed of the last slip_vote_window say so
+slip_vote_needed: 3

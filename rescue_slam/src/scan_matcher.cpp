@@ -323,6 +323,20 @@ ScanMatchResult ScanMatcher::update(const LaserScan2D& scan, const Eigen::Vector
     Eigen::Matrix3d h;
     double sigma2 = 1.0;
     res.score = refine(fine_, pts, &k, &h, &sigma2);
+    if (res.score < o_.retry_score && o_.search_theta_wide > window) {
+      Eigen::Vector3d k2 = search(coarse_, pts, predicted, o_.search_theta_wide);
+      refine(coarse_, pts, &k2, nullptr, nullptr);
+      Eigen::Matrix3d h2;
+      double sigma2b = 1.0;
+      const double score2 = refine(fine_, pts, &k2, &h2, &sigma2b);
+      if (score2 > res.score) {
+        k = k2;
+        h = h2;
+        sigma2 = sigma2b;
+        res.score = score2;
+        res.wide_search = true;
+      }
+    }
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(h.topLeftCorner<2, 2>());
     if (res.score < o_.min_score || eig.eigenvalues()(0) < o_.min_hessian_eigenvalue || !k.allFinite()) {
       res.status = ScanMatchStatus::POOR_MATCH;

@@ -61,6 +61,17 @@ WheelOdometry::Result WheelOdometry::encoders(double stamp, const std::array<int
   last_ticks_ = ticks;
   last_stamp_ = stamp;
   inc.d = 0.25 * (inc.wheel_travel[0] + inc.wheel_travel[1] + inc.wheel_travel[2] + inc.wheel_travel[3]);
+  for (int w = 0; w < 4; ++w) inc.wheel_speed[w] = inc.wheel_travel[w] / dt;
+  if (slip_) {
+    inc.slip = slip_->update(inc.wheel_speed);
+    if (inc.slip) {
+      // A slipping wheel over-reports: the slowest one is nearest the truth. Its magnitude with the sign of the
+      // mean, since the minimum of signed travels misbehaves when reversing or turning on the spot [SPEC A7].
+      double slowest = std::abs(inc.wheel_travel[0]);
+      for (int w = 1; w < 4; ++w) slowest = std::min(slowest, std::abs(inc.wheel_travel[w]));
+      inc.d = inc.d < 0.0 ? -slowest : slowest;
+    }
+  }
   if (yaw_fresh && have_yaw_at_last_) {
     inc.alpha = wrapAngle(yaw - yaw_at_last_);
     inc.rotation_from_imu = true;
@@ -71,7 +82,9 @@ WheelOdometry::Result WheelOdometry::encoders(double stamp, const std::array<int
   }
   have_yaw_at_last_ = yaw_fresh;
   yaw_at_last_ = yaw;
-  inc.covariance = motionCovariance(inc.d, inc.alpha, options_.noise);
+  MotionNoiseOptions noise = options_.noise;
+  if (inc.slip) noise.sigma_d = options_.sigma_d_slip;
+  inc.covariance = motionCovariance(inc.d, inc.alpha, noise);
   // Skid steering turns by sliding its wheels: a rotation from their difference is far worse than the IMU's.
   if (!inc.rotation_from_imu) inc.covariance(1, 1) *= options_.wheel_rotation_variance_factor;
   *out = inc;

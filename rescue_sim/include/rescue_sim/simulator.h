@@ -48,6 +48,7 @@ struct WheelOut {
   double velocity[4] = {0, 0, 0, 0};  // m/s measured over the last period
   double ticks_per_meter = 0.0;
   bool slipping = false;             // ground truth: the agent is in a slippery zone and slips
+  double slip_ratio[4] = {0, 0, 0, 0};  // ground truth: wheel over-report now (measured / true travel - 1)
 };
 
 struct LurkerStateOut {

@@ -49,6 +49,10 @@ struct ScanMatcherOptions {
   // The heading window grows with the odometry's turn since the last scan: odometry on a fast-turning skid-steer or
   // differential robot errs by a good fraction of the turn (CSAIL: 46 deg reported for a 22 deg turn).
   double search_theta_per_turn = 0.5;  // rad of window per rad turned
+  // A match that fits worse than retry_score is searched again over +-search_theta_wide: IMU yaw jumps where
+  // magnetic fields disturb the compass (steel, cables) can put the prediction 20 degrees off at once.
+  double retry_score = 0.6;          // mean field value (0..1)
+  double search_theta_wide = 0.6;    // rad (34 deg)
   int gauss_newton_iterations = 10;
   double max_far_fraction = 0.6;     // reject a scan with more far readings than this (SPEC 3.3)
   int min_points = 20;               // reject a scan with fewer usable points
@@ -80,6 +84,7 @@ struct ScanMatchResult {
   double far_fraction = 0.0;                   // share of readings with no return
   int points = 0;                              // scan points used
   bool keyframe = false;                       // the scan joined the local map
+  bool wide_search = false;                    // the match came from the wide heading search
 };
 
 // SE(2) helpers on (x, y, theta) vectors.

@@ -1,5 +1,6 @@
-// Wheel odometry of the 4-wheel skid-steered Zerg (thesis 3.3 without the slip classifier): the distance is the mean
-// of the four wheels' travel, the rotation the IMU yaw increment (wheel slip does not affect it). When the IMU is
+// Slippage-sensitive wheel odometry of the 4-wheel skid-steered Zerg (thesis 3.3): the distance is the mean of the
+// four wheels' travel, or, when the slip classifier says the wheels slip, the travel of the slowest wheel with the
+// larger slip variance; the rotation is the IMU yaw increment (wheel slip does not affect it). When the IMU is
 // missing or stale, the rotation falls back to the wheel difference (d_r - d_l) / B of eq 3.2. ROS-free.
 #pragma once
 
@@ -7,7 +8,10 @@
 #include <cstdint>
 #include <deque>
 
+#include <memory>
+
 #include "rescue_slam/dead_reckoning.h"
+#include "rescue_slam/slip_classifier.h"
 
 namespace rescue_slam {
 
@@ -17,6 +21,7 @@ struct WheelOdometryOptions {
   double max_wheel_speed = 3.0;   // m/s: a larger tick jump between two samples is a corrupt frame and is rejected
   double wheel_rotation_variance_factor = 25.0;  // variance of a wheel-derived rotation relative to eq 3.5's IMU one
   MotionNoiseOptions noise;       // sigma_d 0.816 cm/m on normal ground (thesis 3.3)
+  double sigma_d_slip = 0.2472;   // m/sqrt(m): distance noise while slipping (thesis 3.3, 24.72 cm/m)
 };
 
 struct WheelIncrement {
@@ -25,6 +30,8 @@ struct WheelIncrement {
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
   double wheel_travel[4] = {0, 0, 0, 0};  // m per wheel over the increment (LF, RF, LR, RR)
   bool rotation_from_imu = false;
+  bool slip = false;                      // the classifier's (filtered) decision for this increment
+  std::array<double, 4> wheel_speed{};    // m/s per wheel over the increment
 };
 
 class WheelOdometry {
@@ -42,9 +49,12 @@ class WheelOdometry {
   Result encoders(double stamp, const std::array<int32_t, 4>& ticks, double ticks_per_meter, WheelIncrement* out);
 
   const WheelOdometryOptions& options() const { return options_; }
+  // With a classifier the odometry is slip-sensitive; without (default) it always uses the mean wheel travel.
+  void setSlipClassifier(std::shared_ptr<SlipClassifier> classifier) { slip_ = std::move(classifier); }
 
  private:
   WheelOdometryOptions options_;
+  std::shared_ptr<SlipClassifier> slip_;
   bool have_ticks_ = false;
   std::array<int32_t, 4> last_ticks_{};
   double last_stamp_ = 0.0;

@@ -2,6 +2,7 @@
 // (rescue_msgs/Displacement2D on "displacement", e.g. from WheelOdometry) in; nav_msgs/Odometry on "odom",
 // odom -> base_link, and the fused increments on "scan_matcher/displacement" (for the RFID edge estimator) out.
 #include <cmath>
+#include <deque>
 #include <memory>
 #include <mutex>
 
@@ -63,6 +64,7 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     pnh.param("odom_frame", odom_frame, odom_frame);
     pnh.param("base_frame", base_frame, base_frame);
     pnh.param("laser_tf_timeout", laser_tf_timeout_, laser_tf_timeout_);
+    pnh.param("max_odometry_wait", max_odometry_wait_, max_odometry_wait_);
     prefix_ = tfPrefix(pnh, nh.getNamespace());
     odom_frame_ = prefixedFrame(prefix_, odom_frame);
     base_frame_ = prefixedFrame(prefix_, base_frame);
@@ -90,10 +92,18 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
                             dropped_displacements_);
       return;
     }
+    // Scans up to this stamp have all their odometry now (displacements arrive in stamp order): match them first.
+    // Wheel odometry may lag the laser (it waits for the IMU); matching a scan against a lagging prediction would
+    // put it tens of degrees off in a turn.
+    while (!pending_.empty() && pending_.front()->header.stamp <= msg->header.stamp) {
+      process(*pending_.front());
+      pending_.pop_front();
+    }
     Eigen::Matrix2d cov = Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(msg->covariance.data());
     if (!cov.allFinite() || cov.cwiseAbs().sum() == 0.0) cov = motionCovariance(msg->d, msg->alpha, noise_);
     // The increment since the last scan, integrated in the base frame at that scan.
     since_scan_.predict(msg->d, msg->alpha, cov);
+    last_displacement_stamp_ = msg->header.stamp;
     ++displacements_;
   }
 
@@ -121,6 +131,25 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
 
   void onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (!pending_.empty() && msg->header.stamp <= pending_.back()->header.stamp) {
+      ++dropped_out_of_order_;
+      NODELET_WARN_THROTTLE(5.0, "scan_matcher: dropped a scan not newer than the last (%lu so far)", dropped_out_of_order_);
+      return;
+    }
+    pending_.push_back(msg);
+    // Odometry already past this scan: match now. Odometry silent for max_odometry_wait: match on what there is
+    // (a zero increment if the wheels have stopped reporting), so a dead odometry does not stall the matcher.
+    while (!pending_.empty() &&
+           (pending_.front()->header.stamp <= last_displacement_stamp_ ||
+            (msg->header.stamp - pending_.front()->header.stamp).toSec() > max_odometry_wait_)) {
+      if (pending_.front()->header.stamp > last_displacement_stamp_) ++matched_without_odometry_;
+      process(*pending_.front());
+      pending_.pop_front();
+    }
+  }
+
+  void process(const sensor_msgs::LaserScan& scan_msg) {
+    const sensor_msgs::LaserScan* msg = &scan_msg;
     if (msg->ranges.empty() || !std::isfinite(msg->angle_min) || !std::isfinite(msg->angle_increment) ||
         msg->angle_increment == 0.0f) {
       ++dropped_malformed_;
@@ -132,7 +161,7 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(5.0, "scan_matcher: dropped a scan not newer than the last (%lu so far)", dropped_out_of_order_);
       return;
     }
-    if (!laserPose(*msg)) return;
+    if (!laserPose(scan_msg)) return;
     LaserScan2D scan;
     scan.angle_min = msg->angle_min;
     scan.angle_increment = msg->angle_increment;
@@ -214,6 +243,8 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     stat.add("last match score", last_score_);
     stat.add("last far-reading fraction", last_far_);
     stat.add("displacements integrated", displacements_);
+    stat.add("scans matched without odometry", matched_without_odometry_);
+    stat.add("scans waiting for odometry", pending_.size());
     stat.add("dropped malformed scans", dropped_malformed_);
     stat.add("dropped out-of-order scans", dropped_out_of_order_);
     stat.add("skipped scans without laser tf", dropped_no_tf_);
@@ -225,6 +256,10 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
   MotionNoiseOptions noise_;
   std::unique_ptr<ScanMatcher> matcher_;
   KalmanDeadReckoning since_scan_;
+  std::deque<sensor_msgs::LaserScan::ConstPtr> pending_;  // scans waiting for their odometry
+  ros::Time last_displacement_stamp_;
+  double max_odometry_wait_ = 0.5;  // s of scans to hold back for lagging odometry
+  unsigned long matched_without_odometry_ = 0;
   bool publish_tf_ = true, have_laser_pose_ = false, have_stamp_ = false;
   double laser_tf_timeout_ = 0.5;  // s to wait for base_link -> laser
   std::string prefix_, odom_frame_, base_frame_;

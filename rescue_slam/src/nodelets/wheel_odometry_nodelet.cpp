@@ -11,6 +11,7 @@
 #include <tf2/utils.h>
 
 #include <rescue_msgs/Displacement2D.h>
+#include <rescue_msgs/SlipState.h>
 #include <rescue_msgs/WheelEncoders.h>
 
 #include "rescue_slam/ros_frames.h"
@@ -31,7 +32,27 @@ class WheelOdometryNodelet : public nodelet::Nodelet {
     pnh.param("sigma_d", o.noise.sigma_d, o.noise.sigma_d);
     pnh.param("sigma_alpha", o.noise.sigma_alpha, o.noise.sigma_alpha);
     pnh.param("sigma_alpha_floor", o.noise.sigma_alpha_floor, o.noise.sigma_alpha_floor);
+    pnh.param("sigma_d_slip", o.sigma_d_slip, o.sigma_d_slip);
     odometry_.reset(new WheelOdometry(o));
+    // Slip-sensitive when a model is given (zerg.launch passes config/slip_tree.yaml); a broken model is an error
+    // the user must see, and the odometry then runs without slip detection rather than not at all.
+    std::string model;
+    pnh.param("slip_model", model, model);
+    SlipClassifierOptions so;
+    pnh.param("slip_speed_window", so.speed_window, so.speed_window);
+    pnh.param("slip_vote_window", so.vote_window, so.vote_window);
+    pnh.param("slip_vote_needed", so.vote_needed, so.vote_needed);
+    if (!model.empty()) {
+      try {
+        odometry_->setSlipClassifier(std::make_shared<SlipClassifier>(DecisionTree::loadYaml(model), so));
+        slip_enabled_ = true;
+        NODELET_INFO("wheel_odometry: slip detection with %s", model.c_str());
+      } catch (const std::exception& e) {
+        NODELET_ERROR("wheel_odometry: cannot load the slip model (%s); running without slip detection", e.what());
+        slip_model_error_ = e.what();
+      }
+    }
+    slip_pub_ = nh.advertise<rescue_msgs::SlipState>("slip_state", 50);
     const std::string prefix = tfPrefix(pnh, nh.getNamespace());
     agent_ = prefix;
     base_frame_ = prefixedFrame(prefix, "base_link");
@@ -101,6 +122,15 @@ class WheelOdometryNodelet : public nodelet::Nodelet {
     d->absolute_heading = false;
     for (int i = 0; i < 4; ++i) d->covariance[i] = inc.covariance(i / 2, i % 2);
     pub_.publish(d);
+    if (slip_enabled_) {
+      if (inc.slip) ++slip_increments_;
+      rescue_msgs::SlipStatePtr st(new rescue_msgs::SlipState);
+      st->header = d->header;
+      st->slip = inc.slip;
+      const auto diff = wheelSpeedDifferences(inc.wheel_speed);
+      for (int i = 0; i < 4; ++i) st->wheel_speed_differences[i] = static_cast<float>(diff[i]);
+      slip_pub_.publish(st);
+    }
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
@@ -108,7 +138,10 @@ class WheelOdometryNodelet : public nodelet::Nodelet {
     if (accepted_ == 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no encoder data yet");
     else if (without_imu_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "IMU missing: rotation from wheels");
     else if (rejected_jump_ + rejected_time_ + bad_imu_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "bad samples dropped");
+    else if (!slip_model_error_.empty()) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "slip model not loaded: " + slip_model_error_);
     else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
+    s.add("slip detection", slip_enabled_ ? "on" : "off");
+    s.add("increments classified as slip", slip_increments_);
     s.add("increments", accepted_);
     s.add("increments without IMU", without_imu_);
     s.add("dropped: bad stamp", rejected_time_);
@@ -117,6 +150,10 @@ class WheelOdometryNodelet : public nodelet::Nodelet {
   }
 
   std::unique_ptr<WheelOdometry> odometry_;
+  bool slip_enabled_ = false;
+  std::string slip_model_error_;
+  unsigned long slip_increments_ = 0;
+  ros::Publisher slip_pub_;
   std::deque<rescue_msgs::WheelEncoders::ConstPtr> pending_;
   size_t pending_limit_ = 10;  // encoder samples (0.5 s at 20 Hz) to wait for the IMU
   std::string agent_, base_frame_;

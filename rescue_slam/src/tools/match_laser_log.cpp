@@ -2,7 +2,7 @@
 // one line "t x y theta" (s, m, m, rad) per scan, for bench/relations and bench/corrected_log.
 //   match_laser_log LOG [--out TRAJ.txt] [--fov RAD] [--max-range M] [--sigma-d M_PER_SQRT_M]
 //                   [--sigma-theta RAD_PER_SQRT_RAD] [--sigma-theta-floor RAD] [--scans N] [--cell M]
-//                   [--revisit-radius M] [--odometry-only]
+//                   [--revisit-radius M] [--laser-x M] [--odometry-only]
 // LOG is plain text ("-" reads stdin, so gzipped logs can be piped through zcat). Odometry is the FLASER line's
 // odom_x odom_y odom_theta; its increments between scans get the stated noise model as covariance. Prints a JSON
 // line with scans, seconds of computation, log duration and status counts.
@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
     else if (k == "--keyframe-distance") o.keyframe_distance = next();
     else if (k == "--revisit-radius") o.revisit_radius = next();
     else if (k == "--covariance-scale") o.match_covariance_scale = next();
+    else if (k == "--laser-x") o.laser_pose.x() = next();
     else if (k == "--odometry-only") odometry_only = true;
     else { std::cerr << "unknown option " << k << "\n"; return 2; }
   }
