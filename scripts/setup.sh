@@ -16,7 +16,7 @@ PACKAGES=(
   libgeographiclib-dev python3-geographiclib libtinyxml2-dev libsqlite3-dev libyaml-cpp-dev
   libgtest-dev python3-rostest python3-rosbag python3-nav-msgs python3-visualization-msgs python3-diagnostic-msgs
   python3-std-srvs python3-nodelet python3-tf2-ros python3-pytest python3-nose
-  python3-yaml python3-numpy python3-matplotlib python3-venv
+  python3-yaml python3-numpy python3-matplotlib python3-venv python3-sklearn
   xvfb xauth x11-apps imagemagick
 )
 
