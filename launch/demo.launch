@@ -13,12 +13,14 @@
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
     <arg name="publish_images" value="$(arg publish_images)"/>
     <arg name="shutdown_when_finished" value="true"/>
-    <arg name="truth_odom_agents" value="[lurker1]"/>
+    <arg name="truth_odom_agents" value="[]"/>
   </include>
 
-  <!-- Pose tracking: wheel odometry on the Zergs, PDR on the responders. The Lurker's visual odometry is to come. -->
+  <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
+       PDR on the responders. -->
   <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/></include>
   <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/></include>
+  <include file="$(find rescue_launch)/lurker.launch"><arg name="agent" value="lurker1"/></include>
   <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder1"/></include>
   <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder2"/></include>
 

@@ -40,7 +40,11 @@ target_link_libraries(sim_speed rescue_sim_ros ${catkin_LIBRARIES})
 add_executable(slip_dataset src/tools/slip_dataset.cpp)
 target_link_libraries(slip_dataset rescue_sim_core)
 
-install(TARGETS rescue_sim_core rescue_sim_ros rescue_sim_nodelets record_scenario sim_speed slip_dataset
+# Side-camera sequences of the Lurker with labels (rescue_slam visual odometry training and bench/visual_odometry).
+add_executable(vo_dataset src/tools/vo_dataset.cpp)
+target_link_libraries(vo_dataset rescue_sim_core)
+
+install(TARGETS rescue_sim_core rescue_sim_ros rescue_sim_nodelets record_scenario sim_speed slip_dataset vo_dataset
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

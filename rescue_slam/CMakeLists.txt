@@ -6,13 +6,14 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs nav_msgs geometry_msgs sensor_msgs tf2 tf2_ros diagnostic_updater)
 find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc video imgcodecs)
 # SuiteSparse 5.12 ships neither a CMake config nor pkg-config: find CHOLMOD directly.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES rescue_slam_core
+  LIBRARIES rescue_slam_core rescue_slam_vision
   CATKIN_DEPENDS rescue_msgs nav_msgs geometry_msgs
   DEPENDS EIGEN3 CHOLMOD)
 
@@ -30,14 +31,20 @@ target_include_directories(rescue_slam_core PUBLIC include ${CHOLMOD_INCLUDE_DIR
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY} yaml-cpp)
 
+# Visual odometry (OpenCV KLT) in its own core library, so the rest of the core stays Eigen-only.
+add_library(rescue_slam_vision src/visual_odometry.cpp)
+target_include_directories(rescue_slam_vision PUBLIC include ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(rescue_slam_vision PUBLIC rescue_slam_core ${OpenCV_LIBS})
+
 # Nodelets: thin glue between messages, parameters and the core.
 add_library(rescue_slam_nodelets
   src/nodelets/dead_reckoning_nodelet.cpp
   src/nodelets/wheel_odometry_nodelet.cpp
   src/nodelets/pdr_nodelet.cpp
-  src/nodelets/scan_matcher_nodelet.cpp)
+  src/nodelets/scan_matcher_nodelet.cpp
+  src/nodelets/visual_odometry_nodelet.cpp)
 target_include_directories(rescue_slam_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(rescue_slam_nodelets rescue_slam_core ${catkin_LIBRARIES})
+target_link_libraries(rescue_slam_nodelets rescue_slam_core rescue_slam_vision ${catkin_LIBRARIES})
 add_dependencies(rescue_slam_nodelets ${catkin_EXPORTED_TARGETS})
 
 # Optimises a g2o file (bench/posegraph_vs_gtsam runs it beside GTSAM).
@@ -55,7 +62,11 @@ target_link_libraries(match_laser_log rescue_slam_core)
 add_executable(slip_odometry_eval src/tools/slip_odometry_eval.cpp)
 target_link_libraries(slip_odometry_eval rescue_slam_core)
 
-install(TARGETS rescue_slam_core rescue_slam_nodelets optimize_g2o count_steps match_laser_log slip_odometry_eval
+# Trains and evaluates the visual odometry on vo_dataset sequences (bench/visual_odometry).
+add_executable(visual_odometry_eval src/tools/visual_odometry_eval.cpp)
+target_link_libraries(visual_odometry_eval rescue_slam_vision)
+
+install(TARGETS rescue_slam_core rescue_slam_vision visual_odometry_eval rescue_slam_nodelets optimize_g2o count_steps match_laser_log slip_odometry_eval
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})

@@ -16,4 +16,9 @@
       local map of recent keyframes, fused with the odometry increments on "displacement" (eqs 3.8-3.9); publishes
       nav_msgs/Odometry on "odom", odom -> base_link, and the fused increments on "scan_matcher/displacement".</description>
   </class>
+  <class name="rescue_slam/VisualOdometry" type="rescue_slam::VisualOdometryNodelet" base_class_type="nodelet::Nodelet">
+    <description>Visual odometry of a tracked robot (thesis 3.4): KLT over the side camera ("camera_side/image_raw"),
+      rotation filter, tile-coding motion classifier, IMU yaw ("imu/data"); publishes rescue_msgs/VisualOdometry on
+      "visual_odometry" and rescue_msgs/Displacement2D on "displacement".</description>
+  </class>
 </library>

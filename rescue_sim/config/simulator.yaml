@@ -3,6 +3,7 @@
 scenario: ""                     # path of the scenario YAML (required; the launch files set it)
 realtime_factor: 0.0             # sim s per wall s; 0 = as fast as possible, 1 = real time
 publish_images: true             # colour and thermal camera images
+publish_side_images: true        # the Lurker's side camera (camera_side/image_raw, for visual odometry)
 publish_truth_tf: true           # tf map -> sim/<agent> (ground truth)
 publish_start_transforms: true   # static map -> <agent>/odom at each start pose (known start; RFID-SLAM replaces it)
 shutdown_when_finished: false    # end the process when the scenario's duration is reached

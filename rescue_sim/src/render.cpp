@@ -144,4 +144,79 @@ ImageOut Simulator::renderThermal(size_t agent) const {
   return img;
 }
 
+// Value noise: a hashed lattice, bilinearly interpolated; three octaves give blobs with corners that KLT can track.
+static double lattice(int i, int j) {
+  uint32_t h = static_cast<uint32_t>(i) * 374761393u + static_cast<uint32_t>(j) * 668265263u;
+  h = (h ^ (h >> 13)) * 1274126177u;
+  return ((h ^ (h >> 16)) & 0xffff) / 65535.0;
+}
+static double valueNoise(double x, double y) {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
+  const double u = x - fx, v = y - fy;
+  const double a = lattice(i, j), b = lattice(i + 1, j), c = lattice(i, j + 1), d = lattice(i + 1, j + 1);
+  return (a * (1 - u) + b * u) * (1 - v) + (c * (1 - u) + d * u) * v;
+}
+static uint8_t rubble(double x, double y) {  // texture of floor and walls, 30..230
+  const double n = 0.45 * valueNoise(x / 0.04, y / 0.04) + 0.3 * valueNoise(x / 0.15 + 17.0, y / 0.15 - 5.0) +
+                   0.25 * valueNoise(x / 0.012 - 3.0, y / 0.012 + 11.0);
+  return static_cast<uint8_t>(30.0 + 200.0 * std::min(1.0, std::max(0.0, 1.6 * (n - 0.5) + 0.5)));
+}
+
+ImageOut Simulator::renderSide(size_t agent) const {
+  const CameraOptions& c = scenario_.camera;
+  ImageOut img = blankImage(agentSpec(agent).name, "camera_side", time(), c.side_width, c.side_height, 1);
+  const Pose3D& p = agentTruth(agent).pose;
+  const double pc = c.side_pitch;
+  const double cx = 0.5 * img.width, cy = 0.5 * img.height, f = cx / std::tan(0.5 * c.side_fov);
+  // Body attitude R = Rz(yaw) Ry(pitch) Rx(roll) (pitch > 0 nose down, roll > 0 left side up), so climbing and
+  // flipper motion rotate the image as on the real robot. The floor is the plane through the robot's ground point:
+  // exact on level ground and on a uniform ramp (where only the transitions rotate the view).
+  const double cyw = std::cos(p.yaw), syw = std::sin(p.yaw), cp = std::cos(p.pitch), sp = std::sin(p.pitch),
+               cr = std::cos(p.roll), sr = std::sin(p.roll);
+  const double R[3][3] = {{cyw * cp, cyw * sp * sr - syw * cr, cyw * sp * cr + syw * sr},
+                          {syw * cp, syw * sp * sr + cyw * cr, syw * sp * cr - cyw * sr},
+                          {-sp, cp * sr, cp * cr}};
+  auto toMap = [&](double bx, double by, double bz, double* out) {
+    for (int i = 0; i < 3; ++i) out[i] = R[i][0] * bx + R[i][1] * by + R[i][2] * bz;
+  };
+  // Camera axes in the body frame: optical axis to the left (+y) and down, image right = forward, image down.
+  double fwd[3], right[3], down[3], mount[3];
+  toMap(0.0, std::cos(pc), -std::sin(pc), fwd);
+  toMap(1.0, 0.0, 0.0, right);
+  toMap(0.0, -std::sin(pc), -std::cos(pc), down);
+  toMap(0.0, 0.0, c.side_mount_height, mount);
+  const double h = std::max(0.05, mount[2]);  // camera height above the floor plane
+  const double camx = p.x + mount[0], camy = p.y + mount[1];
+  // Wall distances per azimuth, cached at 0.1 degree: the ray casts dominate otherwise.
+  std::vector<double> wall_cache(3600, -1.0);
+  auto wallRange = [&](double az) {
+    const double a = az - 2.0 * M_PI * std::floor(az / (2.0 * M_PI));
+    const int k = std::min(3599, static_cast<int>(a / (2.0 * M_PI) * 3600.0));
+    if (wall_cache[k] < 0.0) wall_cache[k] = map_.raycast(camx, camy, (k + 0.5) * 2.0 * M_PI / 3600.0, c.max_range);
+    return wall_cache[k];
+  };
+  for (int v = 0; v < img.height; ++v) {
+    const double yc = (v + 0.5 - cy) / f;
+    for (int u = 0; u < img.width; ++u) {
+      const double xc = (u + 0.5 - cx) / f;
+      const double d[3] = {fwd[0] + xc * right[0] + yc * down[0], fwd[1] + xc * right[1] + yc * down[1],
+                           fwd[2] + xc * right[2] + yc * down[2]};
+      const double nh = std::hypot(d[0], d[1]);
+      const double t_floor = d[2] < 0.0 ? h / -d[2] : 1e9;
+      const double t_wall = nh > 1e-9 ? wallRange(std::atan2(d[1], d[0])) / nh : 1e9;
+      uint8_t g = 200;  // ceiling / sky
+      if (t_floor < t_wall) {
+        g = rubble(camx + t_floor * d[0], camy + t_floor * d[1]);
+      } else if (t_wall < 1e8) {
+        const double z = h + t_wall * d[2];
+        const double hx = camx + t_wall * d[0], hy = camy + t_wall * d[1];
+        if (z <= c.wall_height) g = static_cast<uint8_t>(0.8 * rubble(hx + hy + 101.0, z));
+      }
+      img.data[static_cast<size_t>(v) * img.width + u] = g;
+    }
+  }
+  return img;
+}
+
 }  // namespace rescue_sim

@@ -188,6 +188,7 @@ Scenario loadScenario(const std::string& yaml_path) {
     get(r, "rfid", &s.rates.rfid, c, "rates");
     get(r, "ground_truth", &s.rates.ground_truth, c, "rates");
     get(r, "camera", &s.rates.camera, c, "rates");
+    get(r, "side_camera", &s.rates.side_camera, c, "rates");
     get(r, "radio", &s.rates.radio, c, "rates");
     get(r, "clock", &s.rates.clock, c, "rates");
     if (!(s.rates.step > 0)) c.fail("rates.step", "must be > 0");
@@ -201,6 +202,12 @@ Scenario loadScenario(const std::string& yaml_path) {
     get(r, "fov", &s.camera.fov, c, "camera");
     get(r, "height", &s.camera.height, c, "camera");
     get(r, "wall_height", &s.camera.wall_height, c, "camera");
+    get(r, "side_enabled", &s.camera.side_enabled, c, "camera");
+    get(r, "side_width", &s.camera.side_width, c, "camera");
+    get(r, "side_height", &s.camera.side_height, c, "camera");
+    get(r, "side_fov", &s.camera.side_fov, c, "camera");
+    get(r, "side_mount_height", &s.camera.side_mount_height, c, "camera");
+    get(r, "side_pitch", &s.camera.side_pitch, c, "camera");
     get(r, "max_range", &s.camera.max_range, c, "camera");
   }
   k = 0;

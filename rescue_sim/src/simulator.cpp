@@ -616,6 +616,9 @@ void Simulator::step(SimSink& sink) {
       sink.image(renderColor(s.index));
       sink.image(renderThermal(s.index));
     }
+    if (scenario_.camera.side_enabled && sink.wantsSideImages() && s.spec.type == AgentSpec::LURKER &&
+        due(scenario_.rates.side_camera))
+      sink.image(renderSide(s.index));
   }
   if (due(scenario_.rates.radio)) emitRadio(sink);
 }

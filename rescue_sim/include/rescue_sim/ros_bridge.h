@@ -48,16 +48,17 @@ visualization_msgs::MarkerArray worldMarkers(const Simulator& sim);
 
 // Adapts the core's outputs to a Writer with `template <class M> void write(const std::string& topic, const M&,
 // const ros::Time&)`. Topic names (per agent namespace): scan, scan_tilt, imu/data, wheel_encoders, mcu_state,
-// rfid/detections, camera_color/image_raw, camera_thermal/image_raw; ground truth: /sim/<agent>/ground_truth and tf
+// rfid/detections, camera_color/image_raw, camera_thermal/image_raw, camera_side/image_raw (Lurker); ground truth: /sim/<agent>/ground_truth and tf
 // map -> sim/<agent>; /sim/tag_drops, /sim/radio, /clock.
 template <typename Writer>
 class BridgeSink : public SimSink {
  public:
-  BridgeSink(Writer& writer, const Simulator& sim, bool images, bool truth_tf)
-      : w_(writer), sim_(sim), images_(images), truth_tf_(truth_tf) {}
+  BridgeSink(Writer& writer, const Simulator& sim, bool images, bool truth_tf, bool side_images = true)
+      : w_(writer), sim_(sim), images_(images), side_images_(side_images), truth_tf_(truth_tf) {}
   // Agents whose odom -> base_link the simulator publishes from ground truth, like a perfect odometry.
   void setTruthOdometry(const std::set<std::string>& agents) { truth_odom_ = agents; }
   bool wantsImages() const override { return images_; }
+  bool wantsSideImages() const override { return side_images_; }
   void clock(double stamp) override {
     rosgraph_msgs::Clock c;
     c.clock = toRosTime(stamp);
@@ -73,7 +74,8 @@ class BridgeSink : public SimSink {
   void rfid(const RfidOut& o) override { w_.write("/" + o.agent + "/rfid/detections", toMsg(o), toRosTime(o.stamp)); }
   void tagDropped(const TagDropOut& o) override { w_.write("/sim/tag_drops", toMsg(o), toRosTime(o.stamp)); }
   void image(const ImageOut& o) override {
-    if (images_) w_.write("/" + o.agent + "/" + o.camera + "/image_raw", toMsg(o), toRosTime(o.stamp));
+    if (o.camera == "camera_side" ? side_images_ : images_)
+      w_.write("/" + o.agent + "/" + o.camera + "/image_raw", toMsg(o), toRosTime(o.stamp));
   }
   void radio(double stamp, const std::vector<RadioLinkOut>& l) override { w_.write("/sim/radio", toMsg(stamp, l), toRosTime(stamp)); }
   void truth(const TruthOut& o) override {
@@ -92,7 +94,7 @@ class BridgeSink : public SimSink {
   }
   Writer& w_;
   const Simulator& sim_;
-  bool images_, truth_tf_;
+  bool images_, side_images_, truth_tf_;
   std::set<std::string> truth_odom_;
 };
 

@@ -106,6 +106,7 @@ struct RateOptions {
   double rfid = 5.0;           // Hz, inventory rate of the reader
   double ground_truth = 50.0;  // Hz
   double camera = 2.0;         // Hz, colour and thermal images
+  double side_camera = 10.0;   // Hz, the Lurker's side camera (visual odometry)
   double radio = 1.0;          // Hz
   double clock = 100.0;        // Hz, /clock publication
 };
@@ -118,6 +119,13 @@ struct CameraOptions {
   double height = 0.5;         // m above ground
   double wall_height = 2.2;    // m
   double max_range = 8.0;      // m
+  // Side camera of the Lurker for visual odometry (thesis 3.4): looks to the left, pitched down onto the rubble-
+  // textured floor and walls beside the robot, so translation shows up as horizontal flow. Mono8.
+  bool side_enabled = true;
+  int side_width = 320, side_height = 240;
+  double side_fov = 1.047;          // rad, horizontal
+  double side_mount_height = 0.30;  // m above ground
+  double side_pitch = 0.6;          // rad below the horizon
 };
 
 struct GeoOrigin {

@@ -74,7 +74,7 @@ struct TagDropOut {
 
 struct ImageOut {
   std::string agent;
-  std::string camera;  // "camera_color" (bgr8) or "camera_thermal" (mono8, 0..255 = 10..50 deg C)
+  std::string camera;  // "camera_color" (bgr8), "camera_thermal" (mono8, 0..255 = 10..50 deg C), "camera_side" (mono8)
   double stamp = 0.0;
   int width = 0, height = 0, channels = 0;
   std::vector<uint8_t> data;
@@ -99,7 +99,8 @@ class SimSink {
  public:
   virtual ~SimSink() = default;
   // A sink that drops images anyway says so, and the cameras are not rendered.
-  virtual bool wantsImages() const { return true; }
+  virtual bool wantsImages() const { return true; }      // colour and thermal cameras
+  virtual bool wantsSideImages() const { return wantsImages(); }  // the Lurker's side camera (visual odometry)
   virtual void clock(double /*stamp*/) {}
   virtual void laser(const LaserScanOut&) {}
   virtual void imu(const ImuOut&) {}
@@ -183,6 +184,7 @@ class Simulator {
   // Rendering of one agent's colour and thermal camera now (also used by the scheduled output).
   ImageOut renderColor(size_t agent) const;
   ImageOut renderThermal(size_t agent) const;
+  ImageOut renderSide(size_t agent) const;  // "camera_side", mono8 (Lurker visual odometry)
   // One 3D laser beam (for tests and the tilted laser): range from the sensor pose along the beam, max if no hit.
   double castBeam3D(const Pose3D& sensor, double beam_angle, double pitch_down, double max_range) const;
 

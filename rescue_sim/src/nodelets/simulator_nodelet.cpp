@@ -30,6 +30,7 @@ struct SimulatorNodeOptions {
   std::string scenario;                 // path of the scenario YAML (required)
   double realtime_factor = 0.0;         // sim seconds per wall second; 0 = as fast as possible
   bool publish_images = true;           // colour and thermal camera images
+  bool publish_side_images = true;      // the Lurker's side camera (its visual odometry needs it)
   bool publish_truth_tf = true;         // tf map -> sim/<agent> (ground truth)
   bool publish_start_transforms = true; // static map -> <agent>/odom at the start pose (known-start assumption)
   bool shutdown_when_finished = false;  // end the process when the scenario's duration is reached
@@ -80,6 +81,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     pnh.param("scenario", o.scenario, o.scenario);
     pnh.param("realtime_factor", o.realtime_factor, o.realtime_factor);
     pnh.param("publish_images", o.publish_images, o.publish_images);
+    pnh.param("publish_side_images", o.publish_side_images, o.publish_side_images);
     pnh.param("publish_truth_tf", o.publish_truth_tf, o.publish_truth_tf);
     pnh.param("publish_start_transforms", o.publish_start_transforms, o.publish_start_transforms);
     pnh.param("shutdown_when_finished", o.shutdown_when_finished, o.shutdown_when_finished);
@@ -103,7 +105,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
       return;
     }
     writer_.reset(new PublisherWriter(nh));
-    sink_.reset(new BridgeSink<PublisherWriter>(*writer_, *sim_, o.publish_images, o.publish_truth_tf));
+    sink_.reset(new BridgeSink<PublisherWriter>(*writer_, *sim_, o.publish_images, o.publish_truth_tf,
+                                                o.publish_side_images));
     std::set<std::string> truth_odom;
     for (const std::string& a : o.truth_odom_agents) {
       if (sim_->agentIndex(a) < 0) NODELET_WARN("rescue_sim: truth_odom_agents names '%s', which is not in the scenario", a.c_str());
@@ -209,6 +212,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
           w.advertise<sensor_msgs::Image>(p + "camera_color/image_raw");
           w.advertise<sensor_msgs::Image>(p + "camera_thermal/image_raw");
         }
+        if (a.type == AgentSpec::LURKER && options_.publish_side_images && sim_->scenario().camera.side_enabled)
+          w.advertise<sensor_msgs::Image>(p + "camera_side/image_raw");
       }
     }
   }

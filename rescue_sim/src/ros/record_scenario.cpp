@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     for (const auto& t : rescue_sim::startTransforms(sim)) statics.transforms.push_back(t);
     bag.write("/tf_static", t0, statics);
     bag.write("/sim/map", t0, rescue_sim::toMsg(map, sim.time()));
-    rescue_sim::BridgeSink<BagWriter> sink(w, sim, images, truth_tf);
+    rescue_sim::BridgeSink<BagWriter> sink(w, sim, images, truth_tf, images);
     size_t tags_seen = sim.tags().size();
     while (!sim.finished()) {
       sim.step(sink);

@@ -16,14 +16,14 @@ geometry_msgs::Quaternion quat(double roll, double pitch, double yaw) {
 }
 
 geometry_msgs::TransformStamped mount(const std::string& parent, const std::string& child, double x, double y,
-                                      double z, double pitch) {
+                                      double z, double pitch, double yaw = 0.0) {
   geometry_msgs::TransformStamped t;
   t.header.frame_id = parent;
   t.child_frame_id = child;
   t.transform.translation.x = x;
   t.transform.translation.y = y;
   t.transform.translation.z = z;
-  t.transform.rotation = quat(0.0, pitch, 0.0);
+  t.transform.rotation = quat(0.0, pitch, yaw);
   return t;
 }
 
@@ -247,6 +247,9 @@ std::vector<geometry_msgs::TransformStamped> sensorMounts(const Simulator& sim) 
       v.push_back(mount(base, a.name + "/camera_color", 0.15, 0.0, sim.scenario().camera.height, 0.0));
       v.push_back(mount(base, a.name + "/camera_thermal", 0.15, 0.0, sim.scenario().camera.height, 0.0));
     }
+    if (a.type == AgentSpec::LURKER)
+      v.push_back(mount(base, a.name + "/camera_side", 0.0, 0.15, sim.scenario().camera.side_mount_height,
+                        sim.scenario().camera.side_pitch, 0.5 * M_PI));
   }
   for (auto& t : v) t.header.stamp = toRosTime(sim.scenario().start_time);
   return v;

@@ -1,0 +1,19 @@
+<!-- A Lurker (tracked robot with flippers) in its own namespace: nodelet manager, visual odometry (side camera + IMU
+     yaw -> displacement) and Kalman dead reckoning (displacement -> <agent>/odom -> <agent>/base_link).
+     Its sensor topics come from the robot's drivers or from rescue_sim.
+     roslaunch rescue_launch lurker.launch agent:=lurker1 -->
+<launch>
+  <arg name="agent" default="lurker1"/>
+  <arg name="manager" default="manager"/>
+  <group ns="$(arg agent)">
+    <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+    <node pkg="nodelet" type="nodelet" name="visual_odometry" args="load rescue_slam/VisualOdometry $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_slam)/config/visual_odometry.yaml"/>
+      <param name="model" value="$(find rescue_slam)/config/vo_tiles.model"/>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="dead_reckoning" args="load rescue_slam/DeadReckoning $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_slam)/config/dead_reckoning.yaml"/>
+      <param name="sigma_d" value="0.15"/>
+    </node>
+  </group>
+</launch>
