@@ -17,6 +17,13 @@
     <node if="$(arg scan_matching)" pkg="nodelet" type="nodelet" name="scan_matcher" args="load rescue_slam/ScanMatcher $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/scan_matcher.yaml"/>
     </node>
+    <!-- Beside the scan matcher, the wheel odometry alone on wheel_odom (no tf): a baseline for reports and a
+         fallback an operator can switch to. -->
+    <node if="$(arg scan_matching)" pkg="nodelet" type="nodelet" name="wheel_dead_reckoning" args="load rescue_slam/DeadReckoning $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_slam)/config/dead_reckoning.yaml"/>
+      <param name="publish_tf" value="false"/>
+      <remap from="odom" to="wheel_odom"/>
+    </node>
     <node unless="$(arg scan_matching)" pkg="nodelet" type="nodelet" name="dead_reckoning" args="load rescue_slam/DeadReckoning $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/dead_reckoning.yaml"/>
     </node>

@@ -40,14 +40,15 @@ def read_bag(path):
     truth, odom, drops, radio, detections, starts = {}, {}, [], [], {}, {}
     with rosbag.Bag(path) as bag:
         topics = bag.get_type_and_topic_info().topics
-        wanted = [t for t in topics if t.endswith("/ground_truth") or t.endswith("/odom") or t in ("/sim/tag_drops", "/sim/radio", "/tf_static") or t.endswith("/rfid/detections")]
+        wanted = [t for t in topics if t.endswith("/ground_truth") or t.endswith("/odom") or t.endswith("/wheel_odom") or t in ("/sim/tag_drops", "/sim/radio", "/tf_static") or t.endswith("/rfid/detections")]
         for topic, m, _ in bag.read_messages(topics=wanted):
             if topic.endswith("/ground_truth"):
                 a = topic.split("/")[2]
                 p = m.pose.pose.position
                 truth.setdefault(a, []).append((m.header.stamp.to_sec(), p.x, p.y, yaw_of(m.pose.pose.orientation)))
-            elif topic.endswith("/odom"):
-                a = topic.split("/")[1]
+            elif topic.endswith("/odom") or topic.endswith("/wheel_odom"):
+                # <agent>/wheel_odom: the Zerg's wheel odometry alone, integrated beside the scan matcher as a baseline.
+                a = topic.split("/")[1] + (" (wheel odometry alone)" if topic.endswith("/wheel_odom") else "")
                 p = m.pose.pose.position
                 c = m.pose.covariance
                 odom.setdefault(a, []).append((m.header.stamp.to_sec(), p.x, p.y, yaw_of(m.pose.pose.orientation), c[0], c[7], c[35]))
@@ -177,10 +178,12 @@ def main():
             w.writerow(["t_s", "x_m", "y_m", "yaw_rad"])
             w.writerows([(round(t - t0, 3), round(x, 4), round(y, 4), round(th, 5)) for t, x, y, th in tr])
     for name, est in odom.items():
-        if name not in starts:
+        agent = name.split(" ")[0]
+        if agent not in starts:
             continue
-        est_map[name] = to_map(est, starts[name])
-        with open(os.path.join(a.out, "trajectories", name + "_odometry.csv"), "w", newline="") as f:
+        est_map[name] = to_map(est, starts[agent])
+        fname = agent + ("_wheel_odometry.csv" if name != agent else "_odometry.csv")
+        with open(os.path.join(a.out, "trajectories", fname), "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(["t_s", "x_m", "y_m", "yaw_rad", "var_x_m2", "var_y_m2", "var_yaw_rad2"])
             w.writerows([(round(t - t0, 3), round(x, 4), round(y, 4), round(th, 5), "%.3g" % vx, "%.3g" % vy, "%.3g" % vth)
@@ -188,8 +191,17 @@ def main():
 
     # Error table.
     rows, err_series = [], {}
-    for name in agents:
-        tr = truth.get(name, [])
+    estimators = {"zerg": "slip-sensitive wheel odometry + IMU yaw, scan matching (Hokuyo, 4 m)",
+                  "lurker": "visual odometry (side camera, KLT, tile coding) + IMU yaw",
+                  "pedestrian": "PDR: steps x 0.7 m along the compass heading"}
+    names = []
+    for n in agents:
+        names.append(n)
+        if n + " (wheel odometry alone)" in est_map:
+            names.append(n + " (wheel odometry alone)")
+    for name in names:
+        agent = name.split(" ")[0]
+        tr = truth.get(agent, [])
         dist = path_length(tr)
         e = errors(tr, est_map[name]) if name in est_map else []
         err_series[name] = e
@@ -197,14 +209,13 @@ def main():
             pos = np.array([x[1] for x in e])
             ang = np.array([x[2] for x in e])
             inside = np.mean([x[1] <= 2.0 * max(x[3], 1e-9) for x in e])
-            estimator = {"zerg": "wheel odometry + IMU yaw (no slip detection)",
-                         "pedestrian": "PDR: steps x 0.7 m along the compass heading"}.get(agents[name], "odometry")
-            rows.append({"agent": name, "type": agents[name], "estimator": estimator,
+            estimator = estimators.get(agents[agent], "odometry") if name == agent else "baseline: slip-sensitive wheel odometry alone"
+            rows.append({"agent": agent, "type": agents[agent], "estimator": estimator,
                          "distance_m": dist, "ate_rms_m": float(np.sqrt(np.mean(pos ** 2))), "max_m": float(pos.max()),
                          "final_m": float(pos[-1]), "final_pct_of_distance": float(100.0 * pos[-1] / max(dist, 1e-9)),
                          "yaw_rms_deg": float(np.degrees(np.sqrt(np.mean(ang ** 2)))), "within_2sigma": float(inside)})
         else:
-            rows.append({"agent": name, "type": agents[name], "estimator": "none yet", "distance_m": dist})
+            rows.append({"agent": agent, "type": agents[agent], "estimator": "none yet", "distance_m": dist})
 
     # Radio: fraction of the radio samples in which each agent had a link to the station.
     connected = {}
@@ -303,9 +314,13 @@ def main():
                      r["final_m"], r["final_pct_of_distance"], r["yaw_rms_deg"], 100 * r["within_2sigma"]))
         else:
             L.append("| %s | %s | - | - | - | - | - | - |" % (r["agent"], r["estimator"]))
-    L.append("\nThe wheel odometry has no slip detection yet: in the scenario's slippery zones the wheels over-report the "
-             "distance, which is what the slip-aware odometry (thesis 3.3) will catch. PDR uses the default step length "
-             "(no GNSS indoors to calibrate it) and the compass, which the magnetic zones bias.\n")
+    L.append("\nZergs: the wheel odometry detects slip (decision tree over wheel-speed differences, thesis 3.3) and takes "
+             "the slowest wheel then; the scan matcher (thesis 3.2.2) corrects it against a local map of recent laser "
+             "scans. The baseline rows integrate the same wheel odometry without the scan matcher. The IMU yaw jumps "
+             "where the scenario's magnetic zones bias the compass, which the scan matcher must absorb. Lurker: visual "
+             "odometry classifies each side-camera frame as forward, backward or none and takes the distance from the "
+             "relay speed (thesis 3.4), so it turns on the spot without moving and misses speed changes. PDR uses the "
+             "default step length (no GNSS indoors to calibrate it) and the compass, which the magnetic zones bias.\n")
     L.append("![odometry error](odometry_error.png)\n")
     L.append("## Files\n")
     L.append("- `trajectories/*.csv`: ground truth and estimates per agent (t, x, y, yaw; estimates with variances)")
@@ -314,9 +329,8 @@ def main():
     L.append("- `summary.json`: the figures of this report")
     L.append("- `demo.bag`: the recorded run (all topics but images), replayable with `rosbag play --clock`\n")
     L.append("## Not in this run yet\n")
-    L.append("Components still to come and so absent here: slip detection, scan matching, visual odometry (Lurker; its "
-             "odom frame follows ground truth in this run so that rviz can place its sensors), RFID-SLAM correction, "
-             "mapping, exploration and victim detection.")
+    L.append("Components still to come and so absent here: RFID-SLAM correction, mapping, exploration and victim "
+             "detection.")
     with open(os.path.join(a.out, "report.md"), "w") as f:
         f.write("\n".join(L) + "\n")
     print("demo_report: wrote %s" % os.path.join(a.out, "report.md"))

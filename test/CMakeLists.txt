@@ -33,6 +33,15 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(tests/scan_matcher_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
   add_rostest(tests/pedestrian_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
 
+  # The Lurker's visual odometry: a run recorded with its side camera, replayed into lurker.launch.
+  set(LURKER_BAG ${PROJECT_BINARY_DIR}/lurker_run.bag)
+  add_custom_command(OUTPUT ${LURKER_BAG}
+    COMMAND record_scenario --scenario ${rescue_sim_SOURCE_PREFIX}/test/data/lurker_run.yaml --output ${LURKER_BAG}
+    DEPENDS record_scenario ${rescue_sim_SOURCE_PREFIX}/test/data/lurker_run.yaml
+    COMMENT "Recording the Lurker run for the visual odometry replay test")
+  add_custom_target(rescue_test_lurker_bag DEPENDS ${LURKER_BAG})
+  add_rostest(tests/visual_odometry_replay.test ARGS bag:=${LURKER_BAG} DEPENDENCIES rescue_test_lurker_bag rescue_slam_nodelets)
+
   # The bag generator itself: its ground truth must close the circle it claims.
   catkin_run_tests_target("pytest" bag_generator "pytest-bag_generator.xml"
     COMMAND "${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-bag_generator.xml ${PROJECT_SOURCE_DIR}/tests/test_bag_generator.py")

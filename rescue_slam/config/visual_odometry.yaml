@@ -9,7 +9,7 @@ feature_quality: 0.01       # goodFeaturesToTrack quality level
 feature_min_distance: 8.0   # px between corners
 lk_window: 21               # px, pyramidal Lucas-Kanade window
 lk_levels: 3                # pyramid levels
-max_track_frames: 8         # a multi-frame tracking restarts after this many frames
+max_track_frames: 4         # a multi-frame tracking restarts after this many frames
 rotation_filter: true       # Algorithm 1 (pitch rotation from climbing and flippers)
 rotation_samples: 200       # random pairs of trackings
 rotation_min_centres: 10    # lambda: fewer rotation centres found -> no correction

@@ -1,6 +1,6 @@
 // Trains and evaluates the Lurker's visual odometry on vo_dataset sequences (rescue_sim): PGM frames + frames.csv.
 //   visual_odometry_eval --train DIR [DIR...] --model OUT.model
-//   visual_odometry_eval --eval DIR --model MODEL [--no-rotation-filter]
+//   visual_odometry_eval --eval DIR --model MODEL [--no-rotation-filter] [--max-track-frames N]
 // Training labels each multi-frame tracking with the motion of its frame (thesis 3.4: automatic labels from mild
 // tele-operation, checked frame by frame; here the simulator's speed does the checking). Evaluation prints one JSON line: frames, per-vector and per-frame (voted) classification accuracy,
 // distance travelled by truth and by VO, relative distance error (cm per m) overall and over 2 m segments
@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> train_dirs;
   std::string eval_dir, model;
   bool rotation_filter = true;
+  int max_track_frames = rescue_slam::VisualOdometryOptions().max_track_frames;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k == "--train") {
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
     } else if (k == "--eval" && i + 1 < argc) eval_dir = argv[++i];
     else if (k == "--model" && i + 1 < argc) model = argv[++i];
     else if (k == "--no-rotation-filter") rotation_filter = false;
+    else if (k == "--max-track-frames" && i + 1 < argc) max_track_frames = std::atoi(argv[++i]);
     else { std::cerr << "usage: visual_odometry_eval (--train DIR... | --eval DIR) --model MODEL [--no-rotation-filter]\n"; return 2; }
   }
   if (model.empty() || (train_dirs.empty() == eval_dir.empty())) {
@@ -69,6 +71,7 @@ int main(int argc, char** argv) {
   try {
     rescue_slam::VisualOdometryOptions o;
     o.rotation_filter = rotation_filter;
+    o.max_track_frames = max_track_frames;
     if (!train_dirs.empty()) {
       rescue_slam::TileCodingClassifier classifier;
       for (const auto& dir : train_dirs) {
