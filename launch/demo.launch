@@ -14,7 +14,11 @@
     <arg name="publish_images" value="$(arg publish_images)"/>
     <arg name="shutdown_when_finished" value="true"/>
     <arg name="truth_odom_agents" value="[]"/>
+    <arg name="publish_start_transforms" value="false"/>  <!-- the station publishes map -> <agent>/odom -->
   </include>
+
+  <!-- RFID-SLAM at the command post: the team and its entry poses are the scenario's agents list. -->
+  <include file="$(find rescue_launch)/station.launch"><arg name="agents_file" value="$(arg scenario)"/></include>
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
        PDR on the responders. -->

@@ -15,5 +15,8 @@
       <rosparam command="load" file="$(find rescue_slam)/config/dead_reckoning.yaml"/>
       <param name="sigma_d" value="0.15"/>
     </node>
+    <node pkg="nodelet" type="nodelet" name="rfid_edge_estimator" args="load rescue_slam/RfidEdgeEstimator $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_slam)/config/rfid_edge_estimator.yaml"/>
+    </node>
   </group>
 </launch>

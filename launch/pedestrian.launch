@@ -12,5 +12,9 @@
     <node pkg="nodelet" type="nodelet" name="dead_reckoning" args="load rescue_slam/DeadReckoning $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/dead_reckoning.yaml"/>
     </node>
+    <node pkg="nodelet" type="nodelet" name="rfid_edge_estimator" args="load rescue_slam/RfidEdgeEstimator $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_slam)/config/rfid_edge_estimator.yaml"/>
+      <param name="rearm_distance" value="0.6"/>  <!-- 2 d_M, human -->
+    </node>
   </group>
 </launch>

@@ -7,6 +7,8 @@
   <arg name="shutdown_when_finished" default="false"/>
   <!-- Agents without a pose tracker yet get odom -> base_link from ground truth, so that rviz can place their sensors. -->
   <arg name="truth_odom_agents" default="[]"/>
+  <!-- Static map -> <agent>/odom at each start pose; off when an RFID-SLAM station publishes these transforms. -->
+  <arg name="publish_start_transforms" default="true"/>
   <param name="use_sim_time" value="true"/>
   <group ns="sim">
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="$(arg shutdown_when_finished)"/>
@@ -16,6 +18,7 @@
       <param name="realtime_factor" value="$(arg realtime_factor)"/>
       <param name="publish_images" value="$(arg publish_images)"/>
       <param name="shutdown_when_finished" value="$(arg shutdown_when_finished)"/>
+      <param name="publish_start_transforms" value="$(arg publish_start_transforms)"/>
       <rosparam param="truth_odom_agents" subst_value="true">$(arg truth_odom_agents)</rosparam>
     </node>
   </group>

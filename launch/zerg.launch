@@ -27,5 +27,9 @@
     <node unless="$(arg scan_matching)" pkg="nodelet" type="nodelet" name="dead_reckoning" args="load rescue_slam/DeadReckoning $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/dead_reckoning.yaml"/>
     </node>
+    <node pkg="nodelet" type="nodelet" name="rfid_edge_estimator" args="load rescue_slam/RfidEdgeEstimator $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_slam)/config/rfid_edge_estimator.yaml"/>
+      <remap if="$(arg scan_matching)" from="displacement" to="scan_matcher/displacement"/>
+    </node>
   </group>
 </launch>

@@ -4,7 +4,7 @@ project(rescue_slam)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs nav_msgs geometry_msgs sensor_msgs tf2 tf2_ros diagnostic_updater)
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs nav_msgs geometry_msgs sensor_msgs visualization_msgs tf2 tf2_ros diagnostic_updater)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc video imgcodecs)
 # SuiteSparse 5.12 ships neither a CMake config nor pkg-config: find CHOLMOD directly.
@@ -26,7 +26,8 @@ add_library(rescue_slam_core
   src/pedestrian_dead_reckoning.cpp
   src/rfid_slam.cpp
   src/scan_matcher.cpp
-  src/slip_classifier.cpp)
+  src/slip_classifier.cpp
+  src/rfid_slam_graph.cpp)
 target_include_directories(rescue_slam_core PUBLIC include ${CHOLMOD_INCLUDE_DIR})
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY} yaml-cpp)
@@ -42,7 +43,9 @@ add_library(rescue_slam_nodelets
   src/nodelets/wheel_odometry_nodelet.cpp
   src/nodelets/pdr_nodelet.cpp
   src/nodelets/scan_matcher_nodelet.cpp
-  src/nodelets/visual_odometry_nodelet.cpp)
+  src/nodelets/visual_odometry_nodelet.cpp
+  src/nodelets/rfid_edge_estimator_nodelet.cpp
+  src/nodelets/rfid_slam_station_nodelet.cpp)
 target_include_directories(rescue_slam_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(rescue_slam_nodelets rescue_slam_core rescue_slam_vision ${catkin_LIBRARIES})
 add_dependencies(rescue_slam_nodelets ${catkin_EXPORTED_TARGETS})
@@ -87,6 +90,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_slip_classifier PRIVATE RESCUE_SLAM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   catkin_add_gtest(test_visual_odometry test/test_visual_odometry.cpp test/gtest_main.cpp)
   target_link_libraries(test_visual_odometry rescue_slam_vision)
+  catkin_add_gtest(test_rfid_slam_graph test/test_rfid_slam_graph.cpp test/gtest_main.cpp)
+  target_link_libraries(test_rfid_slam_graph rescue_slam_core)
   catkin_add_gtest(test_step_detector test/test_step_detector.cpp)
   target_link_libraries(test_step_detector rescue_slam_core)
   catkin_add_gtest(test_wheel_odometry test/test_wheel_odometry.cpp)

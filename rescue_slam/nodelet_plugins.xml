@@ -21,4 +21,14 @@
       rotation filter, tile-coding motion classifier, IMU yaw ("imu/data"); publishes rescue_msgs/VisualOdometry on
       "visual_odometry" and rescue_msgs/Displacement2D on "displacement".</description>
   </class>
+  <class name="rescue_slam/RfidEdgeEstimator" type="rescue_slam::RfidEdgeEstimatorNodelet" base_class_type="nodelet::Nodelet">
+    <description>RFID edge estimation on every agent (thesis 4.3, SPEC 3.6): integrates "displacement" between tag
+      reads ("rfid/detections") and publishes one rescue_msgs/RfidEdge per new tag on "rfid/edges", the first from
+      start/&lt;agent&gt;.</description>
+  </class>
+  <class name="rescue_slam/RfidSlamStation" type="rescue_slam::RfidSlamStationNodelet" base_class_type="nodelet::Nodelet">
+    <description>The RFID-SLAM station (thesis 4.3): joint graph of all agents' edges, optimised on each edge;
+      publishes rescue_msgs/RfidGraph, markers with covariance ellipses, corrected nav_msgs/Path per agent and
+      map -> &lt;agent&gt;/odom.</description>
+  </class>
 </library>

@@ -23,4 +23,5 @@
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>
   <depend>yaml-cpp</depend>
+  <depend>visualization_msgs</depend>
 </package>

@@ -38,9 +38,11 @@ def wrap(a):
 
 def read_bag(path):
     truth, odom, drops, radio, detections, starts = {}, {}, [], [], {}, {}
+    corrected = {}  # agent -> the station's last corrected path [(t, x, y, yaw)]
     with rosbag.Bag(path) as bag:
         topics = bag.get_type_and_topic_info().topics
-        wanted = [t for t in topics if t.endswith("/ground_truth") or t.endswith("/odom") or t.endswith("/wheel_odom") or t in ("/sim/tag_drops", "/sim/radio", "/tf_static") or t.endswith("/rfid/detections")]
+        wanted = [t for t in topics if t.endswith("/ground_truth") or t.endswith("/odom") or t.endswith("/wheel_odom") or
+                  (t.startswith("/station/") and t.endswith("/corrected_path")) or t in ("/sim/tag_drops", "/sim/radio", "/tf_static") or t.endswith("/rfid/detections")]
         for topic, m, _ in bag.read_messages(topics=wanted):
             if topic.endswith("/ground_truth"):
                 a = topic.split("/")[2]
@@ -52,6 +54,9 @@ def read_bag(path):
                 p = m.pose.pose.position
                 c = m.pose.covariance
                 odom.setdefault(a, []).append((m.header.stamp.to_sec(), p.x, p.y, yaw_of(m.pose.pose.orientation), c[0], c[7], c[35]))
+            elif topic.endswith("/corrected_path"):
+                corrected[topic.split("/")[2]] = [(p.header.stamp.to_sec(), p.pose.position.x, p.pose.position.y,
+                                                   yaw_of(p.pose.orientation)) for p in m.poses]
             elif topic == "/sim/tag_drops":
                 drops.append((m.header.stamp.to_sec(), m.agent, m.uid, m.pose.pose.position.x, m.pose.pose.position.y))
             elif topic == "/sim/radio":
@@ -62,7 +67,7 @@ def read_bag(path):
                 for t in m.transforms:
                     if t.header.frame_id == "map" and t.child_frame_id.endswith("/odom"):
                         starts[t.child_frame_id[:-5]] = (t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation))
-    return truth, odom, drops, radio, detections, starts
+    return truth, odom, drops, radio, detections, starts, corrected
 
 
 def to_map(est, start):
@@ -163,7 +168,13 @@ def main():
     with open(a.scenario) as f:
         sc = yaml.safe_load(f)
     agents = {ag["name"]: ag.get("type", "zerg") for ag in sc["agents"]}
-    truth, odom, drops, radio, detections, starts = read_bag(a.bag)
+    truth, odom, drops, radio, detections, starts, corrected = read_bag(a.bag)
+    # Without the simulator's static start transforms (the RFID-SLAM station publishes map -> <agent>/odom), the
+    # known entry poses come from the scenario.
+    for ag in sc["agents"]:
+        if ag["name"] not in starts and "start" in ag:
+            st = ag["start"]
+            starts[ag["name"]] = (st[0], st[1], st[2] if len(st) > 2 else 0.0)
     if not truth:
         print("demo_report: the bag %s has no ground truth" % a.bag, file=sys.stderr)
         return 1
@@ -216,6 +227,24 @@ def main():
                          "yaw_rms_deg": float(np.degrees(np.sqrt(np.mean(ang ** 2)))), "within_2sigma": float(inside)})
         else:
             rows.append({"agent": agent, "type": agents[agent], "estimator": "none yet", "distance_m": dist})
+
+    # RFID-SLAM: the station's corrected trajectories against ground truth, beside the uncorrected odometry.
+    rfid_rows = []
+    for name in agents:
+        if name not in corrected or name not in est_map or not truth.get(name):
+            continue
+        before = errors(truth[name], est_map[name])
+        after = errors(truth[name], [(t, x, y, th, 0.0, 0.0, 0.0) for t, x, y, th in corrected[name]])
+        if not before or not after:
+            continue
+        # Over the same span: the corrected path ends at the station's last update.
+        t_end = after[-1][0]
+        before = [e for e in before if e[0] <= t_end]
+        rb = float(np.sqrt(np.mean([e[1] ** 2 for e in before])))
+        ra = float(np.sqrt(np.mean([e[1] ** 2 for e in after])))
+        rfid_rows.append({"agent": name, "type": agents[name], "before_rms_m": rb, "after_rms_m": ra,
+                          "before_sq": [e[1] ** 2 for e in before], "after_sq": [e[1] ** 2 for e in after],
+                          "tags_read": len(detections.get(name, ()))})
 
     # Radio: fraction of the radio samples in which each agent had a link to the station.
     connected = {}
@@ -282,7 +311,8 @@ def main():
     write_kml(os.path.join(a.out, "trajectories.kml"), geo, tracks, wpts)
 
     summary = {"scenario": sc.get("name"), "sim_seconds": max(tr[-1][0] for tr in truth.values()) - t0,
-               "agents": rows, "tags_dropped": len(drops), "tags_preplaced": len(sc.get("tags", [])),
+               "agents": rows, "rfid_slam": [{k: v for k, v in r.items() if not k.endswith("_sq")} for r in rfid_rows],
+               "tags_dropped": len(drops), "tags_preplaced": len(sc.get("tags", [])),
                "radio_connected_fraction": {n: float(np.mean(v)) for n, v in connected.items()}}
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)
@@ -322,6 +352,26 @@ def main():
              "relay speed (thesis 3.4), so it turns on the spot without moving and misses speed changes. PDR uses the "
              "default step length (no GNSS indoors to calibrate it) and the compass, which the magnetic zones bias.\n")
     L.append("![odometry error](odometry_error.png)\n")
+    L.append("## RFID-SLAM: trajectories corrected at the station\n")
+    if rfid_rows:
+        L.append("Every agent's RFID edges (displacement between consecutive tag reads, from its pose tracking) joined "
+                 "at the station into one graph, loop edges wherever two reads hit the same tag (eq 4.46), optimised "
+                 "(sparse Gauss-Newton on CHOLMOD), and each trajectory bent onto its corrected reads (eq 4.45, "
+                 "arc-length weights). Position RMS error against ground truth (cf. thesis Table 4.1):\n")
+        L.append("| agent | type | tags read | odometry RMS (m) | RFID-SLAM RMS (m) | change |")
+        L.append("|---|---|---:|---:|---:|---:|")
+        for r in rfid_rows:
+            L.append("| %s | %s | %d | %.3f | %.3f | %+.0f %% |" % (r["agent"], r["type"], r["tags_read"], r["before_rms_m"],
+                     r["after_rms_m"], 100.0 * (r["after_rms_m"] - r["before_rms_m"]) / max(r["before_rms_m"], 1e-9)))
+        for label, sel in (("robots", [r for r in rfid_rows if r["type"] != "pedestrian"]),
+                           ("responders", [r for r in rfid_rows if r["type"] == "pedestrian"]), ("all agents", rfid_rows)):
+            if sel:
+                b = math.sqrt(np.mean([x for r in sel for x in r["before_sq"]]))
+                c = math.sqrt(np.mean([x for r in sel for x in r["after_sq"]]))
+                L.append("| **%s jointly** | | | %.3f | %.3f | %+.0f %% |" % (label, b, c, 100.0 * (c - b) / max(b, 1e-9)))
+        L.append("")
+    else:
+        L.append("The station published no corrected trajectory in this run.\n")
     L.append("## Files\n")
     L.append("- `trajectories/*.csv`: ground truth and estimates per agent (t, x, y, yaw; estimates with variances)")
     L.append("- `trajectories.gpx` (GPX 1.1) and `trajectories.kml` (Google Earth): tracks, tags and victims in WGS84 "
@@ -329,7 +379,7 @@ def main():
     L.append("- `summary.json`: the figures of this report")
     L.append("- `demo.bag`: the recorded run (all topics but images), replayable with `rosbag play --clock`\n")
     L.append("## Not in this run yet\n")
-    L.append("Components still to come and so absent here: RFID-SLAM correction, mapping, exploration and victim "
+    L.append("Components still to come and so absent here: DRFID-SLAM (tag memory), mapping, exploration and victim "
              "detection.")
     with open(os.path.join(a.out, "report.md"), "w") as f:
         f.write("\n".join(L) + "\n")

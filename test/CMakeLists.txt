@@ -1,8 +1,14 @@
 cmake_minimum_required(VERSION 3.10)
 project(rescue_test)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS rescue_sim rescue_slam)
+find_package(Eigen3 REQUIRED)
 catkin_package()
+
+# Experiments across packages (simulator + estimators, ROS-free cores): bench/rfid_slam_sweep runs this.
+add_executable(rfid_slam_sweep src/rfid_slam_sweep.cpp)
+target_include_directories(rfid_slam_sweep PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(rfid_slam_sweep ${catkin_LIBRARIES} Eigen3::Eigen)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

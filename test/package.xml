@@ -7,6 +7,9 @@
   <maintainer email="rescue-stack@example.org">Rescue stack maintainers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>rescue_sim</build_depend>
+  <build_depend>rescue_slam</build_depend>
+  <build_depend>eigen</build_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>rosbag</test_depend>

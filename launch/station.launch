@@ -1,0 +1,15 @@
+<!-- The command post's RFID-SLAM station: joint graph of every agent's RFID edges, corrected trajectories and the
+     map -> <agent>/odom transforms. The agents and their entry poses come from a file with an `agents` list
+     ({name, type, start: [x, y, theta]}); a rescue_sim scenario file is one.
+     roslaunch rescue_launch station.launch agents_file:=my_team.yaml -->
+<launch>
+  <arg name="agents_file"/>
+  <group ns="station">
+    <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
+    <node pkg="nodelet" type="nodelet" name="rfid_slam_station" args="load rescue_slam/RfidSlamStation manager" output="screen">
+      <rosparam command="load" file="$(find rescue_slam)/config/rfid_slam_station.yaml"/>
+      <!-- Only `agents` is read from this file. -->
+      <rosparam command="load" file="$(arg agents_file)"/>
+    </node>
+  </group>
+</launch>

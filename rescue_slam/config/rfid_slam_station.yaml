@@ -1,0 +1,14 @@
+# Parameters of the RFID-SLAM station nodelet (rescue_slam/RfidSlamStation). Defaults equal RfidSlamGraphOptions
+# and the nodelet's own.
+# agents: [{name: zerg1, type: zerg, start: [x, y, theta]}, ...]   required: who is out there and where each entered
+#   (m, m, rad in the map frame); type pedestrian/human uses the human reader radius. A rescue_sim scenario's
+#   agents list has this form, so station.launch can load a scenario file directly.
+detection_radius_robot: 0.20    # m, d_M of a robot's reader (thesis 4.3.5)
+detection_radius_human: 0.30    # m, d_M of a responder's reader
+loop_sigma_scale: 2.0           # loop edge position std = scale x d_M (thesis eq 4.46; SPEC A15)
+loop_sigma_theta_robot: 0.1745  # rad (10 deg), heading std of a robot's loop edge (SPEC A16)
+loop_sigma_theta_human: 0.2618  # rad (15 deg)
+map_frame: map
+odom_frame: odom                # the agents' odometry frames are <agent>/odom
+path_period: 2.0                # s between corrected-path updates when no edge arrives
+tf_rate: 10.0                   # Hz of map -> <agent>/odom

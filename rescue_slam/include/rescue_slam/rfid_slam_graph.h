@@ -1,0 +1,80 @@
+// The joint RFID graph at the station (thesis 4.3.1, SPEC 3.7, 3.10), in the per-observation variant: one vertex per
+// tag detection (the agent's pose at that moment), a chain of pose-tracking edges per agent from its start vertex,
+// and a loop pseudo-edge from every later observation of a tag to its first one (sensor model, eq 4.46). Start
+// vertices (the agents' known entry poses in the map) fix the gauge. Optimised by PoseGraphOptimizer (sparse GN/LM on
+// CHOLMOD); marginal covariances of every vertex for display. ROS-free.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rescue_slam/pose_graph.h"
+
+namespace rescue_slam {
+
+struct RfidSlamGraphOptions {
+  double detection_radius_robot = 0.20;  // m, d_M of a robot's reader (thesis 4.3.5)
+  double detection_radius_human = 0.30;  // m, d_M of a responder's reader
+  double loop_sigma_scale = 2.0;         // loop edge position std = scale x d_M (thesis: 2; SPEC A15)
+  double loop_sigma_theta_robot = 0.1745;  // rad (10 deg): a tag has no heading (SPEC A16)
+  double loop_sigma_theta_human = 0.2618;  // rad (15 deg)
+  double start_sigma = 0.0;              // m; 0 = start poses are fixed (known entry points)
+};
+
+struct RfidVertex {
+  int id = 0;
+  std::string uid;     // tag UID, or "start/<agent>"
+  std::string agent;
+  double t = 0.0;      // s
+  bool start = false;
+};
+
+class RfidSlamGraph {
+ public:
+  explicit RfidSlamGraph(const RfidSlamGraphOptions& options = RfidSlamGraphOptions()) : o_(options) {}
+
+  // Registers an agent with its start pose in the map (the station knows where everyone entered).
+  void addAgent(const std::string& agent, const Eigen::Vector3d& start_in_map, bool human);
+  bool hasAgent(const std::string& agent) const { return agents_.count(agent) > 0; }
+  // The agent read tag uid at time t; d is the pose of the new observation in the frame of the agent's previous one
+  // (its start for the first), with covariance cov. Returns the new vertex id, or -1 for an unknown agent or
+  // non-finite input. A tag seen before (by anyone) also gets a loop edge to its first observation.
+  int addEdge(const std::string& agent, const std::string& uid, double t, const Eigen::Vector3d& d,
+              const Eigen::Matrix3d& cov);
+
+  // Optimises all vertices (warm start from the last solution). Returns the optimiser's report.
+  PoseGraphOptimizerResult optimize(const PoseGraphOptimizerOptions& options = PoseGraphOptimizerOptions());
+  // Marginal covariance of every vertex at the current estimate (inverse of the information matrix, blockwise);
+  // zero for fixed vertices.
+  std::map<int, Eigen::Matrix3d> marginalCovariances() const;
+
+  const PoseGraph2D& graph() const { return graph_; }
+  const std::vector<RfidVertex>& vertices() const { return vertices_; }
+  // Pose before any optimisation: the agent's chain composed from its start (dead reckoning).
+  const Eigen::Vector3d& deadReckonedPose(int id) const { return dead_reckoned_.at(id); }
+  Eigen::Vector3d pose(int id) const { return graph_.vertices.at(id); }
+  // Vertices of one agent in time order (start first).
+  std::vector<int> agentVertices(const std::string& agent) const;
+  size_t loopEdges() const { return loop_edges_; }
+  bool optimized() const { return optimized_; }
+
+ private:
+  struct Agent {
+    int last_vertex = -1;
+    bool human = false;
+    std::vector<int> vertices;
+  };
+  RfidSlamGraphOptions o_;
+  PoseGraph2D graph_;
+  std::vector<RfidVertex> vertices_;
+  std::map<int, Eigen::Vector3d> dead_reckoned_;
+  std::map<std::string, Agent> agents_;
+  std::map<std::string, int> first_observation_;  // uid -> vertex
+  size_t loop_edges_ = 0;
+  bool optimized_ = false;
+};
+
+}  // namespace rescue_slam

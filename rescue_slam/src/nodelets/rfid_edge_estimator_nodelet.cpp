@@ -1,0 +1,106 @@
+// Thin ROS wrapper of RfidEdgeEstimator (every agent, SPEC 3.6): pose-tracking increments on "displacement" and tag
+// reads on "rfid/detections" in; one rescue_msgs/RfidEdge per new tag on "rfid/edges" out. The agent's start is the
+// first "tag" (start/<agent>), so the station can anchor the first edge at the agent's known entry pose.
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include <rescue_msgs/Displacement2D.h>
+#include <rescue_msgs/RfidDetection.h>
+#include <rescue_msgs/RfidEdge.h>
+
+#include "rescue_slam/dead_reckoning.h"
+#include "rescue_slam/rfid_slam.h"
+#include "rescue_slam/ros_frames.h"
+
+namespace rescue_slam {
+
+class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
+ public:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    RfidEdgeEstimatorOptions o;
+    pnh.param("rearm_distance", o.rearm_distance, o.rearm_distance);
+    pnh.param("sigma_d", noise_.sigma_d, noise_.sigma_d);
+    pnh.param("sigma_alpha", noise_.sigma_alpha, noise_.sigma_alpha);
+    pnh.param("sigma_alpha_floor", noise_.sigma_alpha_floor, noise_.sigma_alpha_floor);
+    estimator_.reset(new RfidEdgeEstimator(o));
+    agent_ = tfPrefix(pnh, nh.getNamespace());
+    pub_ = nh.advertise<rescue_msgs::RfidEdge>("rfid/edges", 50, true);
+    disp_sub_ = nh.subscribe("displacement", 1000, &RfidEdgeEstimatorNodelet::onDisplacement, this);
+    det_sub_ = nh.subscribe("rfid/detections", 100, &RfidEdgeEstimatorNodelet::onDetection, this);
+    diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
+    diagnostics_->setHardwareID(agent_.empty() ? "rfid_edge_estimator" : agent_);
+    diagnostics_->add("rfid edge estimator", this, &RfidEdgeEstimatorNodelet::diagnose);
+    timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+  }
+
+ private:
+  void onDisplacement(const rescue_msgs::Displacement2D::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (!std::isfinite(m->d) || !std::isfinite(m->alpha)) {
+      ++dropped_;
+      return;
+    }
+    if (!started_) {
+      // The start pose is the first node of the agent's chain.
+      estimator_->detection("start/" + agent_, m->header.stamp.toSec());
+      started_ = true;
+    }
+    Eigen::Matrix2d cov = Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(m->covariance.data());
+    if (!cov.allFinite() || cov.cwiseAbs().sum() == 0.0) cov = motionCovariance(m->d, m->absolute_heading ? 0.0 : m->alpha, noise_);
+    if (m->absolute_heading) estimator_->absoluteHeadingStep(m->d, m->alpha, cov);
+    else estimator_->increment(m->d, m->alpha, cov);
+  }
+
+  void onDetection(const rescue_msgs::RfidDetection::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (m->uid.empty() || !started_) return;
+    ++detections_;
+    const auto e = estimator_->detection(m->uid, m->header.stamp.toSec());
+    if (!e) return;
+    rescue_msgs::RfidEdgePtr out(new rescue_msgs::RfidEdge);
+    out->agent = agent_;
+    out->from_uid = e->from_uid;
+    out->to_uid = e->to_uid;
+    out->displacement.x = e->displacement.x();
+    out->displacement.y = e->displacement.y();
+    out->displacement.theta = e->displacement.z();
+    for (int i = 0; i < 9; ++i) out->covariance[i] = e->covariance(i / 3, i % 3);
+    out->t_from = ros::Time(e->t_from);
+    out->t_to = ros::Time(e->t_to);
+    out->kind = rescue_msgs::RfidEdge::ODOMETRY;
+    pub_.publish(out);
+    ++edges_;
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (!started_) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no pose-tracking increments yet");
+    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "integrating since " + estimator_->currentTag());
+    s.add("edges published", edges_);
+    s.add("tag reads", detections_);
+    s.add("dropped increments", dropped_);
+  }
+
+  std::unique_ptr<RfidEdgeEstimator> estimator_;
+  MotionNoiseOptions noise_;
+  std::string agent_;
+  bool started_ = false;
+  std::mutex mutex_;
+  unsigned long edges_ = 0, detections_ = 0, dropped_ = 0;
+  ros::Publisher pub_;
+  ros::Subscriber disp_sub_, det_sub_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  ros::WallTimer timer_;
+};
+
+}  // namespace rescue_slam
+
+PLUGINLIB_EXPORT_CLASS(rescue_slam::RfidEdgeEstimatorNodelet, nodelet::Nodelet)

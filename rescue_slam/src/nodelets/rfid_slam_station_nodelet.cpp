@@ -1,0 +1,324 @@
+// The station of RFID-SLAM (thesis 4.3, SPEC 3.7-3.11): collects every agent's RFID edges ("/<agent>/rfid/edges")
+// into the joint graph, optimises it on each new edge, and publishes the corrected graph (rescue_msgs/RfidGraph on
+// "rfid_graph", markers with covariance ellipses on "rfid_graph_markers"), each agent's corrected trajectory
+// (nav_msgs/Path on "<agent>/corrected_path", eq 4.45 over its odometry "/<agent>/odom") and the
+// map -> <agent>/odom transforms. Thin glue around RfidSlamGraph and interpolateTrajectory.
+#include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include <Eigen/Eigenvalues>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2/utils.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
+#include <xmlrpcpp/XmlRpcException.h>
+#include <xmlrpcpp/XmlRpcValue.h>
+
+#include <rescue_msgs/RfidEdge.h>
+#include <rescue_msgs/RfidGraph.h>
+
+#include "rescue_slam/rfid_slam.h"
+#include "rescue_slam/rfid_slam_graph.h"
+#include "rescue_slam/scan_matcher.h"
+
+namespace rescue_slam {
+
+namespace {
+geometry_msgs::Quaternion yawQuaternion(double yaw) {
+  tf2::Quaternion q;
+  q.setRPY(0, 0, yaw);
+  geometry_msgs::Quaternion m;
+  m.x = q.x(), m.y = q.y(), m.z = q.z(), m.w = q.w();
+  return m;
+}
+double number(const XmlRpc::XmlRpcValue& v) {
+  return v.getType() == XmlRpc::XmlRpcValue::TypeInt ? static_cast<double>(static_cast<int>(v)) : static_cast<double>(v);
+}
+}  // namespace
+
+class RfidSlamStationNodelet : public nodelet::Nodelet {
+ public:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    RfidSlamGraphOptions o;
+    pnh.param("detection_radius_robot", o.detection_radius_robot, o.detection_radius_robot);
+    pnh.param("detection_radius_human", o.detection_radius_human, o.detection_radius_human);
+    pnh.param("loop_sigma_scale", o.loop_sigma_scale, o.loop_sigma_scale);
+    pnh.param("loop_sigma_theta_robot", o.loop_sigma_theta_robot, o.loop_sigma_theta_robot);
+    pnh.param("loop_sigma_theta_human", o.loop_sigma_theta_human, o.loop_sigma_theta_human);
+    pnh.param("map_frame", map_frame_, map_frame_);
+    pnh.param("odom_frame", odom_frame_, odom_frame_);
+    pnh.param("path_period", path_period_, path_period_);
+    pnh.param("tf_rate", tf_rate_, tf_rate_);
+    graph_.reset(new RfidSlamGraph(o));
+    // agents: [{name, type, start: [x, y, theta]}, ...] -- the agents list of a rescue_sim scenario loads as is.
+    XmlRpc::XmlRpcValue agents;
+    if (!pnh.getParam("agents", agents) || agents.getType() != XmlRpc::XmlRpcValue::TypeArray || agents.size() == 0) {
+      NODELET_ERROR("rfid_slam_station: parameter ~agents (list of {name, type, start: [x, y, theta]}) is missing");
+      return;
+    }
+    for (int i = 0; i < agents.size(); ++i) {
+      try {
+        XmlRpc::XmlRpcValue& a = agents[i];
+        const std::string name = a["name"];
+        const std::string type = a.hasMember("type") ? std::string(a["type"]) : "zerg";
+        XmlRpc::XmlRpcValue& s = a["start"];
+        const Eigen::Vector3d start(number(s[0]), number(s[1]), s.size() > 2 ? number(s[2]) : 0.0);
+        const bool human = type == "pedestrian" || type == "human";
+        graph_->addAgent(name, start, human);
+        Track& t = tracks_[name];
+        t.start = start;
+        t.path_pub = nh.advertise<nav_msgs::Path>(name + "/corrected_path", 2, true);
+        subs_.push_back(nh.subscribe<rescue_msgs::RfidEdge>(
+            "/" + name + "/rfid/edges", 100, [this](const rescue_msgs::RfidEdge::ConstPtr& m) { onEdge(m); }));
+        subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
+            "/" + name + "/odom", 200, [this, name](const nav_msgs::Odometry::ConstPtr& m) { onOdom(name, m); }));
+      } catch (const XmlRpc::XmlRpcException& e) {
+        NODELET_ERROR("rfid_slam_station: agent %d of ~agents is malformed (%s); skipped", i, e.getMessage().c_str());
+      }
+    }
+    graph_pub_ = nh.advertise<rescue_msgs::RfidGraph>("rfid_graph", 2, true);
+    marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("rfid_graph_markers", 2, true);
+    diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
+    diagnostics_->setHardwareID("station");
+    diagnostics_->add("rfid slam", this, &RfidSlamStationNodelet::diagnose);
+    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    tf_timer_ = nh.createTimer(ros::Duration(1.0 / tf_rate_), [this](const ros::TimerEvent&) { publishTf(); });
+    path_timer_ = nh.createTimer(ros::Duration(path_period_), [this](const ros::TimerEvent&) { publishPaths(); });
+    NODELET_INFO("rfid_slam_station: %zu agents", tracks_.size());
+  }
+
+ private:
+  struct Track {
+    Eigen::Vector3d start = Eigen::Vector3d::Zero();
+    std::vector<double> t;
+    std::vector<Eigen::Vector3d> odom;            // agent's odometry poses in its odom frame
+    std::vector<std::pair<double, int>> anchors;  // (time of the read, graph vertex)
+    Eigen::Vector3d map_to_odom = Eigen::Vector3d::Zero();
+    bool have_correction = false;
+    ros::Publisher path_pub;
+  };
+
+  void onOdom(const std::string& agent, const nav_msgs::Odometry::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    Track& tr = tracks_[agent];
+    const double t = m->header.stamp.toSec();
+    const double yaw = tf2::getYaw(m->pose.pose.orientation);
+    if (!std::isfinite(m->pose.pose.position.x) || !std::isfinite(yaw) || (!tr.t.empty() && t <= tr.t.back())) return;
+    // Keep a pose every 5 cm or 0.1 s: enough for the path, bounded memory on long missions.
+    const Eigen::Vector3d p(m->pose.pose.position.x, m->pose.pose.position.y, yaw);
+    if (!tr.t.empty() && t - tr.t.back() < 0.1 && (p - tr.odom.back()).head<2>().norm() < 0.05) return;
+    tr.t.push_back(t);
+    tr.odom.push_back(p);
+  }
+
+  void onEdge(const rescue_msgs::RfidEdge::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (!graph_->hasAgent(m->agent)) {
+      ++rejected_;
+      NODELET_WARN_THROTTLE(5.0, "rfid_slam_station: edge from unknown agent '%s' dropped", m->agent.c_str());
+      return;
+    }
+    Eigen::Matrix3d cov = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m->covariance.data());
+    const Eigen::Vector3d d(m->displacement.x, m->displacement.y, m->displacement.theta);
+    const int v = graph_->addEdge(m->agent, m->to_uid, m->t_to.toSec(), d, cov);
+    if (v < 0) {
+      ++rejected_;
+      NODELET_WARN_THROTTLE(5.0, "rfid_slam_station: non-finite edge %s -> %s from %s dropped", m->from_uid.c_str(),
+                            m->to_uid.c_str(), m->agent.c_str());
+      return;
+    }
+    tracks_[m->agent].anchors.emplace_back(m->t_to.toSec(), v);
+    ++edges_;
+    const ros::WallTime t0 = ros::WallTime::now();
+    const auto r = graph_->optimize();
+    last_solve_s_ = (ros::WallTime::now() - t0).toSec();
+    last_chi2_ = r.final_chi2;
+    updateCorrections();
+    publishGraph(m->t_to);
+    publishPathsLocked();
+  }
+
+  // Odometry pose of an agent at time t (nearest sample), false if there is none within 0.5 s.
+  bool odomAt(const Track& tr, double t, size_t* index) const {
+    if (tr.t.empty()) return false;
+    const size_t k = std::lower_bound(tr.t.begin(), tr.t.end(), t) - tr.t.begin();
+    size_t best = std::min(k, tr.t.size() - 1);
+    if (k > 0 && (k == tr.t.size() || std::abs(tr.t[k - 1] - t) < std::abs(tr.t[best] - t))) best = k - 1;
+    if (std::abs(tr.t[best] - t) > 0.5) return false;
+    *index = best;
+    return true;
+  }
+
+  void updateCorrections() {
+    for (auto& kv : tracks_) {
+      Track& tr = kv.second;
+      if (tr.anchors.empty()) continue;
+      size_t k;
+      if (!odomAt(tr, tr.anchors.back().first, &k)) continue;
+      // map -> odom: the corrected pose of the last read, composed with the inverse of the odometry pose at it.
+      const Eigen::Vector3d r = graph_->pose(tr.anchors.back().second);
+      const Eigen::Vector3d inv = relativePose(tr.odom[k], Eigen::Vector3d::Zero());
+      tr.map_to_odom = composePose(r, inv);
+      tr.have_correction = true;
+    }
+  }
+
+  void publishTf() {
+    std::lock_guard<std::mutex> l(mutex_);
+    const ros::Time now = ros::Time::now();
+    for (const auto& kv : tracks_) {
+      const Eigen::Vector3d& c = kv.second.have_correction ? kv.second.map_to_odom : kv.second.start;
+      geometry_msgs::TransformStamped t;
+      t.header.stamp = now;
+      t.header.frame_id = map_frame_;
+      t.child_frame_id = kv.first + "/" + odom_frame_;
+      t.transform.translation.x = c.x();
+      t.transform.translation.y = c.y();
+      t.transform.rotation = yawQuaternion(c.z());
+      tf_.sendTransform(t);
+    }
+  }
+
+  void publishPaths() {
+    std::lock_guard<std::mutex> l(mutex_);
+    publishPathsLocked();
+  }
+
+  void publishPathsLocked() {
+    for (auto& kv : tracks_) {
+      Track& tr = kv.second;
+      if (tr.odom.empty()) continue;
+      std::vector<Eigen::Vector3d> x;
+      x.reserve(tr.odom.size());
+      for (const auto& p : tr.odom) x.push_back(composePose(tr.start, p));
+      std::vector<TrajectoryAnchor> anchors;
+      for (const auto& a : tr.anchors) {
+        size_t k;
+        if (odomAt(tr, a.first, &k)) anchors.push_back(TrajectoryAnchor{k, graph_->pose(a.second)});
+      }
+      const auto y = interpolateTrajectory(x, anchors, InterpolationWeight::ARC_LENGTH);
+      nav_msgs::PathPtr path(new nav_msgs::Path);
+      path->header.stamp = ros::Time(tr.t.back());
+      path->header.frame_id = map_frame_;
+      for (size_t i = 0; i < y.size(); ++i) {
+        geometry_msgs::PoseStamped ps;
+        ps.header.stamp = ros::Time(tr.t[i]);
+        ps.header.frame_id = map_frame_;
+        ps.pose.position.x = y[i].x();
+        ps.pose.position.y = y[i].y();
+        ps.pose.orientation = yawQuaternion(y[i].z());
+        path->poses.push_back(ps);
+      }
+      tr.path_pub.publish(path);
+    }
+  }
+
+  void publishGraph(const ros::Time& stamp) {
+    const auto marg = graph_->marginalCovariances();
+    rescue_msgs::RfidGraphPtr g(new rescue_msgs::RfidGraph);
+    g->header.stamp = stamp;
+    g->header.frame_id = map_frame_;
+    g->corrected = true;
+    g->chi2 = last_chi2_;
+    visualization_msgs::MarkerArray ma;
+    visualization_msgs::Marker clear;
+    clear.action = visualization_msgs::Marker::DELETEALL;
+    ma.markers.push_back(clear);
+    visualization_msgs::Marker lines;
+    lines.header = g->header;
+    lines.ns = "rfid_edges";
+    lines.type = visualization_msgs::Marker::LINE_LIST;
+    lines.scale.x = 0.03;
+    lines.color.r = 0.0, lines.color.g = 0.7, lines.color.b = 0.9, lines.color.a = 0.8;
+    lines.pose.orientation.w = 1.0;
+    for (const auto& v : graph_->vertices()) {
+      rescue_msgs::RfidNode n;
+      n.uid = v.uid;
+      n.type = v.start ? rescue_msgs::RfidNode::START : rescue_msgs::RfidNode::RFID;
+      const Eigen::Vector3d p = graph_->pose(v.id);
+      n.pose.x = p.x(), n.pose.y = p.y(), n.pose.theta = p.z();
+      const Eigen::Matrix3d c = marg.count(v.id) ? marg.at(v.id) : Eigen::Matrix3d::Zero();
+      for (int i = 0; i < 9; ++i) n.covariance[i] = c(i / 3, i % 3);
+      g->nodes.push_back(n);
+      // 2-sigma position ellipse: a flat cylinder scaled and turned along the covariance's eigenvectors.
+      visualization_msgs::Marker e;
+      e.header = g->header;
+      e.ns = "rfid_covariance";
+      e.id = v.id;
+      e.type = visualization_msgs::Marker::CYLINDER;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(c.topLeftCorner<2, 2>());
+      const Eigen::Vector2d ev = es.eigenvalues().cwiseMax(1e-6);
+      const Eigen::Vector2d ax = es.eigenvectors().col(1);
+      e.pose.position.x = p.x(), e.pose.position.y = p.y(), e.pose.position.z = 0.02;
+      e.pose.orientation = yawQuaternion(std::atan2(ax.y(), ax.x()));
+      e.scale.x = std::max(0.05, 4.0 * std::sqrt(ev(1)));
+      e.scale.y = std::max(0.05, 4.0 * std::sqrt(ev(0)));
+      e.scale.z = 0.01;
+      e.color.r = v.start ? 0.2 : 1.0, e.color.g = v.start ? 1.0 : 0.6, e.color.b = 0.1, e.color.a = 0.5;
+      ma.markers.push_back(e);
+    }
+    for (const auto& ed : graph_->graph().edges) {
+      const Eigen::Vector3d a = graph_->pose(ed.from), b = graph_->pose(ed.to);
+      geometry_msgs::Point pa, pb;
+      pa.x = a.x(), pa.y = a.y(), pb.x = b.x(), pb.y = b.y();
+      lines.points.push_back(pa);
+      lines.points.push_back(pb);
+      rescue_msgs::RfidEdge m;
+      m.agent = graph_->vertices()[ed.to].agent;
+      m.from_uid = graph_->vertices()[ed.from].uid;
+      m.to_uid = graph_->vertices()[ed.to].uid;
+      m.displacement.x = ed.measurement.x(), m.displacement.y = ed.measurement.y(), m.displacement.theta = ed.measurement.z();
+      const Eigen::Matrix3d cov = ed.information.inverse();
+      for (int i = 0; i < 9; ++i) m.covariance[i] = cov(i / 3, i % 3);
+      m.kind = m.from_uid == m.to_uid ? rescue_msgs::RfidEdge::LOOP : rescue_msgs::RfidEdge::ODOMETRY;
+      g->edges.push_back(m);
+    }
+    ma.markers.push_back(lines);
+    graph_pub_.publish(g);
+    marker_pub_.publish(ma);
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (tracks_.empty()) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no agents configured");
+    else if (edges_ == 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no RFID edge yet");
+    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "optimising");
+    s.add("agents", tracks_.size());
+    s.add("edges", edges_);
+    s.add("loop edges", graph_ ? graph_->loopEdges() : 0);
+    s.add("vertices", graph_ ? graph_->vertices().size() : 0);
+    s.add("last chi2", last_chi2_);
+    s.add("last solve (s)", last_solve_s_);
+    s.add("rejected edges", rejected_);
+  }
+
+  std::unique_ptr<RfidSlamGraph> graph_;
+  std::map<std::string, Track> tracks_;
+  std::string map_frame_ = "map", odom_frame_ = "odom";
+  double path_period_ = 2.0;  // s between corrected-path updates without new edges
+  double tf_rate_ = 10.0;     // Hz of map -> <agent>/odom
+  double last_chi2_ = 0.0, last_solve_s_ = 0.0;
+  unsigned long edges_ = 0, rejected_ = 0;
+  std::mutex mutex_;
+  std::vector<ros::Subscriber> subs_;
+  ros::Publisher graph_pub_, marker_pub_;
+  tf2_ros::TransformBroadcaster tf_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  ros::WallTimer diag_timer_;
+  ros::Timer tf_timer_, path_timer_;
+};
+
+}  // namespace rescue_slam
+
+PLUGINLIB_EXPORT_CLASS(rescue_slam::RfidSlamStationNodelet, nodelet::Nodelet)

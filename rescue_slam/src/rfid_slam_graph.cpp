@@ -1,0 +1,126 @@
+#include "rescue_slam/rfid_slam_graph.h"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+
+#include "rescue_slam/dead_reckoning.h"
+#include "rescue_slam/scan_matcher.h"
+
+namespace rescue_slam {
+
+void RfidSlamGraph::addAgent(const std::string& agent, const Eigen::Vector3d& start, bool human) {
+  if (agents_.count(agent)) return;
+  const int id = static_cast<int>(vertices_.size());
+  vertices_.push_back(RfidVertex{id, "start/" + agent, agent, 0.0, true});
+  graph_.vertices[id] = start;
+  dead_reckoned_[id] = start;
+  graph_.fixed.push_back(id);
+  Agent a;
+  a.last_vertex = id;
+  a.human = human;
+  a.vertices.push_back(id);
+  agents_[agent] = a;
+}
+
+int RfidSlamGraph::addEdge(const std::string& agent, const std::string& uid, double t, const Eigen::Vector3d& d,
+                           const Eigen::Matrix3d& cov) {
+  auto it = agents_.find(agent);
+  if (it == agents_.end() || !d.allFinite() || !cov.allFinite()) return -1;
+  Agent& a = it->second;
+  Eigen::Matrix3d c = 0.5 * (cov + cov.transpose());
+  // A zero-length edge (no motion since the last tag) would have zero covariance: keep it invertible.
+  c += Eigen::Vector3d(1e-6, 1e-6, 1e-8).asDiagonal();
+  const int id = static_cast<int>(vertices_.size());
+  vertices_.push_back(RfidVertex{id, uid, agent, t, false});
+  const Eigen::Vector3d guess = composePose(graph_.vertices.at(a.last_vertex), d);
+  graph_.vertices[id] = guess;
+  dead_reckoned_[id] = composePose(dead_reckoned_.at(a.last_vertex), d);
+  PoseGraphEdge e;
+  e.from = a.last_vertex;
+  e.to = id;
+  e.measurement = d;
+  e.information = c.inverse();
+  graph_.edges.push_back(e);
+  a.last_vertex = id;
+  a.vertices.push_back(id);
+
+  auto first = first_observation_.find(uid);
+  if (first == first_observation_.end()) {
+    first_observation_[uid] = id;
+  } else {
+    // Eq 4.46: the two observations lie within the reader's footprint of each other, at any heading.
+    const double dm = a.human ? o_.detection_radius_human : o_.detection_radius_robot;
+    const double s = o_.loop_sigma_scale * dm;
+    const double st = a.human ? o_.loop_sigma_theta_human : o_.loop_sigma_theta_robot;
+    PoseGraphEdge loop;
+    loop.from = first->second;
+    loop.to = id;
+    const Eigen::Vector3d& xi = graph_.vertices.at(first->second);
+    // Zero offset; the heading difference is the current estimate's, so the edge says little about heading.
+    loop.measurement = Eigen::Vector3d(0.0, 0.0, wrapAngle(guess.z() - xi.z()));
+    loop.information = Eigen::Vector3d(1.0 / (s * s), 1.0 / (s * s), 1.0 / (st * st)).asDiagonal();
+    graph_.edges.push_back(loop);
+    ++loop_edges_;
+  }
+  return id;
+}
+
+std::vector<int> RfidSlamGraph::agentVertices(const std::string& agent) const {
+  auto it = agents_.find(agent);
+  return it == agents_.end() ? std::vector<int>() : it->second.vertices;
+}
+
+PoseGraphOptimizerResult RfidSlamGraph::optimize(const PoseGraphOptimizerOptions& options) {
+  PoseGraphOptimizerOptions o = options;
+  // The chain composition is a good start, and the start vertices fix the gauge: no linear initialisation.
+  o.linear_initialization = false;
+  PoseGraphOptimizer opt(o);
+  const auto r = opt.optimize(&graph_);
+  optimized_ = true;
+  return r;
+}
+
+std::map<int, Eigen::Matrix3d> RfidSlamGraph::marginalCovariances() const {
+  std::map<int, Eigen::Matrix3d> out;
+  // Index the free vertices.
+  std::map<int, int> index;
+  for (const auto& v : graph_.vertices) {
+    bool fixed = false;
+    for (int f : graph_.fixed) fixed = fixed || f == v.first;
+    if (fixed) out[v.first] = Eigen::Matrix3d::Zero();
+    else index[v.first] = static_cast<int>(index.size());
+  }
+  const int n = static_cast<int>(index.size()) * 3;
+  if (n == 0) return out;
+  std::vector<Eigen::Triplet<double>> trip;
+  for (const auto& e : graph_.edges) {
+    Eigen::Matrix3d ji, jj;
+    edgeJacobians(graph_.vertices.at(e.from), graph_.vertices.at(e.to), e.measurement, &ji, &jj);
+    const Eigen::Matrix3d* j[2] = {&ji, &jj};
+    const int ids[2] = {e.from, e.to};
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) {
+        auto ia = index.find(ids[a]), ib = index.find(ids[b]);
+        if (ia == index.end() || ib == index.end()) continue;
+        const Eigen::Matrix3d blk = j[a]->transpose() * e.information * *j[b];
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) trip.emplace_back(3 * ia->second + r, 3 * ib->second + c, blk(r, c));
+      }
+  }
+  Eigen::SparseMatrix<double> h(n, n);
+  h.setFromTriplets(trip.begin(), trip.end());
+  // Factorise once, then one 3-column solve per vertex (Eigen's sparse Cholesky: a few hundred tags at most).
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
+  if (ldlt.info() != Eigen::Success) return out;
+  for (const auto& kv : index) {
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 3);
+    for (int k = 0; k < 3; ++k) rhs(3 * kv.second + k, k) = 1.0;
+    const Eigen::MatrixXd x = ldlt.solve(rhs);
+    out[kv.first] = x.block<3, 3>(3 * kv.second, 0);
+  }
+  return out;
+}
+
+}  // namespace rescue_slam
