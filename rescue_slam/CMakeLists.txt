@@ -27,7 +27,8 @@ add_library(rescue_slam_core
   src/rfid_slam.cpp
   src/scan_matcher.cpp
   src/slip_classifier.cpp
-  src/rfid_slam_graph.cpp)
+  src/rfid_slam_graph.cpp
+  src/drfid.cpp)
 target_include_directories(rescue_slam_core PUBLIC include ${CHOLMOD_INCLUDE_DIR})
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY} yaml-cpp)
@@ -92,6 +93,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_visual_odometry rescue_slam_vision)
   catkin_add_gtest(test_rfid_slam_graph test/test_rfid_slam_graph.cpp test/gtest_main.cpp)
   target_link_libraries(test_rfid_slam_graph rescue_slam_core)
+  catkin_add_gtest(test_drfid test/test_drfid.cpp test/gtest_main.cpp)
+  target_link_libraries(test_drfid rescue_slam_core)
   catkin_add_gtest(test_step_detector test/test_step_detector.cpp)
   target_link_libraries(test_step_detector rescue_slam_core)
   catkin_add_gtest(test_wheel_odometry test/test_wheel_odometry.cpp)

@@ -6,8 +6,9 @@
 detection_radius_robot: 0.20    # m, d_M of a robot's reader (thesis 4.3.5)
 detection_radius_human: 0.30    # m, d_M of a responder's reader
 loop_sigma_scale: 2.0           # loop edge position std = scale x d_M (thesis eq 4.46; SPEC A15)
-loop_sigma_theta_robot: 0.1745  # rad (10 deg), heading std of a robot's loop edge (SPEC A16)
-loop_sigma_theta_human: 0.2618  # rad (15 deg)
+loop_sigma_theta_robot: 3.0     # rad, heading std of a loop edge: a tag has no heading, so uninformative
+loop_sigma_theta_human: 3.0     # rad  (SPEC A16's 10/15 deg pin the dead-reckoned heading error)
+linear_initialization: true     # each optimisation starts from the linear solution (thesis eq 4.24)
 map_frame: map
 odom_frame: odom                # the agents' odometry frames are <agent>/odom
 path_period: 2.0                # s between corrected-path updates when no edge arrives

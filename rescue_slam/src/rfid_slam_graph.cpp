@@ -74,8 +74,7 @@ std::vector<int> RfidSlamGraph::agentVertices(const std::string& agent) const {
 
 PoseGraphOptimizerResult RfidSlamGraph::optimize(const PoseGraphOptimizerOptions& options) {
   PoseGraphOptimizerOptions o = options;
-  // The chain composition is a good start, and the start vertices fix the gauge: no linear initialisation.
-  o.linear_initialization = false;
+  o.linear_initialization = o_.linear_initialization;
   PoseGraphOptimizer opt(o);
   const auto r = opt.optimize(&graph_);
   optimized_ = true;

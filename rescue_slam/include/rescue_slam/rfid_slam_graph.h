@@ -19,9 +19,15 @@ struct RfidSlamGraphOptions {
   double detection_radius_robot = 0.20;  // m, d_M of a robot's reader (thesis 4.3.5)
   double detection_radius_human = 0.30;  // m, d_M of a responder's reader
   double loop_sigma_scale = 2.0;         // loop edge position std = scale x d_M (thesis: 2; SPEC A15)
-  double loop_sigma_theta_robot = 0.1745;  // rad (10 deg): a tag has no heading (SPEC A16)
-  double loop_sigma_theta_human = 0.2618;  // rad (15 deg)
-  double start_sigma = 0.0;              // m; 0 = start poses are fixed (known entry points)
+  // Heading std of a loop edge. A tag has no heading: the edge's heading difference can only be the estimate's own
+  // at the time it is built, so any real weight on it pins the dead-reckoned heading error in place. SPEC A16
+  // suggests 10 and 15 degrees; at the lowest noise level of bench/rfid_slam_sweep they leave twice the error.
+  double loop_sigma_theta_robot = 3.0;   // rad
+  double loop_sigma_theta_human = 3.0;   // rad
+  // Start each optimisation from the linear solution (orientations by least squares on a spanning tree, then
+  // positions; thesis eq 4.24) rather than from the last estimate: with heading drifts of tens of degrees the
+  // dead-reckoned chain is too far for Gauss-Newton (bench/rfid_slam_sweep, level 0.1: 1.4 vs 4.3 m after).
+  bool linear_initialization = true;
 };
 
 struct RfidVertex {

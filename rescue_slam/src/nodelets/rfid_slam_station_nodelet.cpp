@@ -56,6 +56,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     pnh.param("loop_sigma_scale", o.loop_sigma_scale, o.loop_sigma_scale);
     pnh.param("loop_sigma_theta_robot", o.loop_sigma_theta_robot, o.loop_sigma_theta_robot);
     pnh.param("loop_sigma_theta_human", o.loop_sigma_theta_human, o.loop_sigma_theta_human);
+    pnh.param("linear_initialization", o.linear_initialization, o.linear_initialization);
     pnh.param("map_frame", map_frame_, map_frame_);
     pnh.param("odom_frame", odom_frame_, odom_frame_);
     pnh.param("path_period", path_period_, path_period_);

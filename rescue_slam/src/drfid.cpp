@@ -1,0 +1,226 @@
+#include "rescue_slam/drfid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace rescue_slam {
+
+uint32_t uidSuffix(const std::string& uid) {
+  const std::string tail = uid.size() > 8 ? uid.substr(uid.size() - 8) : uid;
+  uint32_t v = 0;
+  for (char c : tail) {
+    v <<= 4;
+    if (c >= '0' && c <= '9') v |= static_cast<uint32_t>(c - '0');
+    else if (c >= 'a' && c <= 'f') v |= static_cast<uint32_t>(c - 'a' + 10);
+    else if (c >= 'A' && c <= 'F') v |= static_cast<uint32_t>(c - 'A' + 10);
+  }
+  return v;
+}
+
+int drfidCapacity(int memory_bytes) {
+  return std::max(0, std::min(16, (memory_bytes - kDrfidHeaderBytes) / kDrfidEntryBytes));
+}
+
+uint16_t crc16Ccitt(const uint8_t* data, size_t n) {
+  uint16_t crc = 0xFFFF;
+  for (size_t i = 0; i < n; ++i) {
+    crc ^= static_cast<uint16_t>(data[i]) << 8;
+    for (int b = 0; b < 8; ++b) crc = (crc & 0x8000) ? static_cast<uint16_t>((crc << 1) ^ 0x1021) : static_cast<uint16_t>(crc << 1);
+  }
+  return crc;
+}
+
+// IEEE 754 binary16, round to nearest; enough for covariances (3 significant digits).
+uint16_t floatToHalf(float f) {
+  uint32_t x;
+  std::memcpy(&x, &f, 4);
+  const uint16_t sign = static_cast<uint16_t>((x >> 16) & 0x8000);
+  const int exp = static_cast<int>((x >> 23) & 0xFF) - 127 + 15;
+  uint32_t mant = x & 0x7FFFFF;
+  if (((x >> 23) & 0xFF) == 0xFF) return sign | 0x7C00 | (mant ? 0x200 : 0);  // inf / NaN
+  if (exp >= 31) return sign | 0x7C00;                                       // overflow -> inf
+  if (exp <= 0) {                                                            // subnormal or zero
+    if (exp < -10) return sign;
+    mant |= 0x800000;
+    const int shift = 14 - exp;
+    uint16_t h = static_cast<uint16_t>(mant >> shift);
+    if ((mant >> (shift - 1)) & 1) ++h;
+    return sign | h;
+  }
+  uint16_t h = static_cast<uint16_t>(sign | (exp << 10) | (mant >> 13));
+  if (mant & 0x1000) ++h;  // round
+  return h;
+}
+
+float halfToFloat(uint16_t h) {
+  const uint32_t sign = static_cast<uint32_t>(h & 0x8000) << 16;
+  int exp = (h >> 10) & 0x1F;
+  uint32_t mant = h & 0x3FF;
+  uint32_t x;
+  if (exp == 0) {
+    if (mant == 0) {
+      x = sign;
+    } else {
+      exp = 1;
+      while (!(mant & 0x400)) mant <<= 1, --exp;
+      mant &= 0x3FF;
+      x = sign | static_cast<uint32_t>(exp - 15 + 127) << 23 | mant << 13;
+    }
+  } else if (exp == 31) {
+    x = sign | 0x7F800000 | mant << 13;
+  } else {
+    x = sign | static_cast<uint32_t>(exp - 15 + 127) << 23 | mant << 13;
+  }
+  float f;
+  std::memcpy(&f, &x, 4);
+  return f;
+}
+
+namespace {
+void put16(std::vector<uint8_t>& b, size_t at, uint16_t v) { b[at] = v & 0xFF, b[at + 1] = v >> 8; }
+void put32(std::vector<uint8_t>& b, size_t at, uint32_t v) {
+  for (int i = 0; i < 4; ++i) b[at + i] = (v >> (8 * i)) & 0xFF;
+}
+uint16_t get16(const std::vector<uint8_t>& b, size_t at) { return static_cast<uint16_t>(b[at] | (b[at + 1] << 8)); }
+uint32_t get32(const std::vector<uint8_t>& b, size_t at) {
+  uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(b[at + i]) << (8 * i);
+  return v;
+}
+int16_t quantise(double v, double unit) {
+  return static_cast<int16_t>(std::clamp(std::lround(v / unit), -32767L, 32767L));
+}
+uint16_t imageCrc(const std::vector<uint8_t>& b, size_t end) {
+  // Over the header without its CRC field, and the entries.
+  std::vector<uint8_t> all(b.begin(), b.begin() + 14);
+  all.insert(all.end(), b.begin() + kDrfidHeaderBytes, b.begin() + end);
+  return crc16Ccitt(all.data(), all.size());
+}
+}  // namespace
+
+std::vector<uint8_t> encodeDrfid(const DrfidTagImage& img, int memory_bytes) {
+  const int cap = drfidCapacity(memory_bytes);
+  const int n = std::min<int>(cap, static_cast<int>(img.entries.size()));
+  std::vector<uint8_t> b(static_cast<size_t>(std::max(memory_bytes, kDrfidHeaderBytes)), 0);
+  b[0] = 'R', b[1] = 'D', b[2] = kDrfidVersion, b[3] = static_cast<uint8_t>(n), b[4] = img.counter;
+  put32(b, 6, img.tag);
+  uint16_t bitmap = 0;
+  for (int i = 0; i < n; ++i)
+    if (i < static_cast<int>(img.managed.size()) && img.managed[i]) bitmap |= static_cast<uint16_t>(1u << i);
+  put16(b, 10, bitmap);
+  for (int i = 0; i < n; ++i) {
+    const DrfidEntry& e = img.entries[i];
+    const size_t at = kDrfidHeaderBytes + static_cast<size_t>(i) * kDrfidEntryBytes;
+    put32(b, at, e.from);
+    put32(b, at + 4, e.to);
+    b[at + 8] = e.counter;
+    put16(b, at + 9, static_cast<uint16_t>(quantise(e.d.x(), 0.01)));
+    put16(b, at + 11, static_cast<uint16_t>(quantise(e.d.y(), 0.01)));
+    put16(b, at + 13, static_cast<uint16_t>(quantise(e.d.z(), 1e-4)));
+    const double c[6] = {e.covariance(0, 0), e.covariance(0, 1), e.covariance(0, 2),
+                         e.covariance(1, 1), e.covariance(1, 2), e.covariance(2, 2)};
+    for (int k = 0; k < 6; ++k) put16(b, at + 15 + 2 * k, floatToHalf(static_cast<float>(c[k])));
+  }
+  put16(b, 14, imageCrc(b, kDrfidHeaderBytes + static_cast<size_t>(n) * kDrfidEntryBytes));
+  return b;
+}
+
+std::optional<DrfidTagImage> decodeDrfid(const std::vector<uint8_t>& b, uint32_t expected_tag, std::string* error) {
+  auto fail = [&](const char* why) -> std::optional<DrfidTagImage> {
+    if (error) *error = why;
+    return std::nullopt;
+  };
+  if (b.size() < static_cast<size_t>(kDrfidHeaderBytes)) return fail("shorter than the header");
+  const bool zeros = std::all_of(b.begin(), b.end(), [](uint8_t x) { return x == 0; });
+  const bool ones = std::all_of(b.begin(), b.end(), [](uint8_t x) { return x == 0xFF; });
+  if (zeros || ones) {
+    DrfidTagImage blank;
+    blank.tag = expected_tag;
+    return blank;
+  }
+  if (b[0] != 'R' || b[1] != 'D') return fail("not a DRFID image (magic)");
+  if (b[2] != kDrfidVersion) return fail("unknown DRFID version");
+  const int n = b[3];
+  if (n > drfidCapacity(static_cast<int>(b.size()))) return fail("entry count beyond the memory");
+  const size_t end = kDrfidHeaderBytes + static_cast<size_t>(n) * kDrfidEntryBytes;
+  if (get16(b, 14) != imageCrc(b, end)) return fail("CRC mismatch (corrupt memory)");
+  DrfidTagImage img;
+  img.tag = get32(b, 6);
+  if (img.tag != expected_tag) return fail("image of another tag (foreign)");
+  img.counter = b[4];
+  const uint16_t bitmap = get16(b, 10);
+  for (int i = 0; i < n; ++i) {
+    const size_t at = kDrfidHeaderBytes + static_cast<size_t>(i) * kDrfidEntryBytes;
+    DrfidEntry e;
+    e.from = get32(b, at);
+    e.to = get32(b, at + 4);
+    e.counter = b[at + 8];
+    e.d = Eigen::Vector3d(static_cast<int16_t>(get16(b, at + 9)) * 0.01, static_cast<int16_t>(get16(b, at + 11)) * 0.01,
+                          static_cast<int16_t>(get16(b, at + 13)) * 1e-4);
+    float c[6];
+    for (int k = 0; k < 6; ++k) c[k] = halfToFloat(get16(b, at + 15 + 2 * k));
+    e.covariance << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
+    if (!e.covariance.allFinite()) return fail("non-finite covariance");
+    img.entries.push_back(e);
+    img.managed.push_back((bitmap >> i) & 1);
+  }
+  return img;
+}
+
+bool DrfidGraph::contains(const DrfidEntry& e) const {
+  return std::any_of(entries_.begin(), entries_.end(), [&](const DrfidEntry& x) { return x.key() == e.key(); });
+}
+
+bool DrfidGraph::add(const DrfidEntry& e) {
+  if (contains(e)) return false;
+  entries_.push_back(e);
+  return true;
+}
+
+void drfidVisit(DrfidTagImage* tag, uint32_t from, const Eigen::Vector3d& d, const Eigen::Matrix3d& cov,
+                DrfidGraph* agent, int capacity) {
+  auto has = [&](const DrfidEntry& e) {
+    return std::any_of(tag->entries.begin(), tag->entries.end(), [&](const DrfidEntry& x) { return x.key() == e.key(); });
+  };
+  auto makeRoom = [&]() {
+    if (static_cast<int>(tag->entries.size()) < capacity) return true;
+    // The oldest propagated entry goes first; a managed one only if there is nothing else.
+    for (size_t i = 0; i < tag->entries.size(); ++i)
+      if (!tag->managed[i]) {
+        tag->entries.erase(tag->entries.begin() + i);
+        tag->managed.erase(tag->managed.begin() + i);
+        return true;
+      }
+    if (tag->entries.empty()) return false;
+    tag->entries.erase(tag->entries.begin());
+    tag->managed.erase(tag->managed.begin());
+    return true;
+  };
+  DrfidEntry mine;
+  mine.from = from;
+  mine.to = tag->tag;
+  mine.counter = tag->counter;
+  mine.d = d;
+  mine.covariance = cov;
+  tag->counter = static_cast<uint8_t>(tag->counter + 1);
+  if (capacity > 0 && makeRoom()) {
+    tag->entries.push_back(mine);
+    tag->managed.push_back(true);
+  }
+  // Propagated: what the agent knows and the tag does not, while there is room without evicting managed entries.
+  for (const auto& e : agent->entries()) {
+    if (has(e)) continue;
+    if (static_cast<int>(tag->entries.size()) >= capacity) {
+      const bool any_propagated = std::find(tag->managed.begin(), tag->managed.end(), false) != tag->managed.end();
+      if (!any_propagated) break;
+      makeRoom();
+    }
+    tag->entries.push_back(e);
+    tag->managed.push_back(false);
+  }
+  agent->unite(tag->entries);
+  agent->add(mine);
+}
+
+}  // namespace rescue_slam

@@ -1,0 +1,156 @@
+// DRFID-SLAM tag memory and Algorithm 2: encode/decode round trip, every single-bit corruption caught by the CRC,
+// foreign and blank tags, a fuzz run of the decoder, capacity handling, and the no-double-counting property under
+// random visit orders.
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "rescue_slam/drfid.h"
+
+using namespace rescue_slam;
+
+namespace {
+DrfidEntry entry(uint32_t from, uint32_t to, uint8_t c, double x) {
+  DrfidEntry e;
+  e.from = from, e.to = to, e.counter = c;
+  e.d = Eigen::Vector3d(x, -1.25, 0.5);
+  e.covariance << 0.04, 0.001, 0.0, 0.001, 0.09, 0.002, 0.0, 0.002, 0.01;
+  return e;
+}
+}  // namespace
+
+TEST(Drfid, HalfFloatAndCrcVectors) {
+  EXPECT_EQ(floatToHalf(1.0f), 0x3C00);
+  EXPECT_EQ(floatToHalf(-2.0f), 0xC000);
+  EXPECT_EQ(floatToHalf(0.0f), 0x0000);
+  EXPECT_FLOAT_EQ(halfToFloat(0x3555), 0.333251953125f);
+  EXPECT_NEAR(halfToFloat(floatToHalf(0.0123f)), 0.0123f, 1e-5);
+  // CRC-16/CCITT-FALSE check value of "123456789".
+  const uint8_t s[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  EXPECT_EQ(crc16Ccitt(s, 9), 0x29B1);
+  EXPECT_EQ(uidSuffix("E00700000263A001"), 0x0263A001u);
+}
+
+TEST(Drfid, RoundTripWithinQuantisation) {
+  DrfidTagImage img;
+  img.tag = 0xA001;
+  img.counter = 7;
+  for (int i = 0; i < 5; ++i) {
+    img.entries.push_back(entry(0x100 + i, 0xA001, static_cast<uint8_t>(i), 0.37 * i));
+    img.managed.push_back(i % 2 == 0);
+  }
+  const auto bytes = encodeDrfid(img, 256);
+  ASSERT_EQ(bytes.size(), 256u);
+  EXPECT_EQ(drfidCapacity(256), 8);  // (256 - 16) / 27
+  std::string err;
+  const auto back = decodeDrfid(bytes, 0xA001, &err);
+  ASSERT_TRUE(back) << err;
+  EXPECT_EQ(back->counter, 7);
+  ASSERT_EQ(back->entries.size(), 5u);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(back->entries[i].key(), img.entries[i].key());
+    EXPECT_EQ(back->managed[i], img.managed[i]);
+    EXPECT_NEAR(back->entries[i].d.x(), img.entries[i].d.x(), 0.005);   // cm
+    EXPECT_NEAR(back->entries[i].d.z(), img.entries[i].d.z(), 5e-5);    // 1e-4 rad
+    EXPECT_TRUE(back->entries[i].covariance.isApprox(img.entries[i].covariance, 2e-3));  // half floats
+  }
+}
+
+TEST(Drfid, EveryBitFlipIsCaughtAndForeignOrBlankTagsAreTold) {
+  DrfidTagImage img;
+  img.tag = 0xBEEF;
+  img.entries = {entry(1, 0xBEEF, 0, 1.0), entry(2, 0xBEEF, 1, 2.0)};
+  img.managed = {true, true};
+  const auto bytes = encodeDrfid(img, 256);
+  const size_t used = kDrfidHeaderBytes + 2 * kDrfidEntryBytes;
+  for (size_t i = 0; i < used; ++i)
+    for (int bit = 0; bit < 8; ++bit) {
+      auto b = bytes;
+      b[i] ^= static_cast<uint8_t>(1 << bit);
+      EXPECT_FALSE(decodeDrfid(b, 0xBEEF, nullptr)) << "byte " << i << " bit " << bit;
+    }
+  std::string err;
+  EXPECT_FALSE(decodeDrfid(bytes, 0xCAFE, &err));
+  EXPECT_NE(err.find("foreign"), std::string::npos);
+  const auto blank = decodeDrfid(std::vector<uint8_t>(256, 0), 0xCAFE, &err);
+  ASSERT_TRUE(blank);
+  EXPECT_TRUE(blank->entries.empty());
+  EXPECT_FALSE(decodeDrfid(std::vector<uint8_t>(8, 1), 0xCAFE, &err));  // truncated
+}
+
+TEST(Drfid, FuzzedMemoryNeverCrashesAndIsAlmostNeverAccepted) {
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<int> byte(0, 255), len(0, 300);
+  int accepted = 0;
+  for (int k = 0; k < 20000; ++k) {
+    std::vector<uint8_t> b(len(rng));
+    for (auto& x : b) x = static_cast<uint8_t>(byte(rng));
+    if (k % 3 == 0 && b.size() >= 3) b[0] = 'R', b[1] = 'D', b[2] = kDrfidVersion;  // get past the magic
+    accepted += static_cast<bool>(decodeDrfid(b, 0x1234, nullptr));
+  }
+  EXPECT_EQ(accepted, 0);
+}
+
+TEST(Drfid, FullTagKeepsManagedEntriesAndDropsOldestPropagated) {
+  const int cap = drfidCapacity(100);  // 3 entries
+  ASSERT_EQ(cap, 3);
+  DrfidTagImage tag;
+  tag.tag = 9;
+  DrfidGraph agent;
+  for (int i = 0; i < 4; ++i) agent.add(entry(100 + i, 200 + i, 0, i));  // what the agent carries
+  drfidVisit(&tag, 1, Eigen::Vector3d(1, 0, 0), Eigen::Matrix3d::Identity(), &agent, cap);
+  ASSERT_EQ(tag.entries.size(), 3u);
+  EXPECT_TRUE(tag.managed[0]);
+  EXPECT_EQ(tag.entries[0].key(), std::make_tuple(1u, 9u, uint8_t(0)));
+  EXPECT_EQ(tag.counter, 1);
+  // Two more agents arrive: managed entries accumulate, propagated ones make room.
+  DrfidGraph other;
+  drfidVisit(&tag, 2, Eigen::Vector3d(2, 0, 0), Eigen::Matrix3d::Identity(), &other, cap);
+  drfidVisit(&tag, 3, Eigen::Vector3d(3, 0, 0), Eigen::Matrix3d::Identity(), &other, cap);
+  int managed = 0;
+  for (size_t i = 0; i < tag.entries.size(); ++i) managed += tag.managed[i];
+  EXPECT_EQ(managed, 3);
+  EXPECT_EQ(tag.counter, 3);
+}
+
+TEST(Drfid, NothingIsCountedTwiceWhateverTheVisitOrder) {
+  // Five agents walk random routes over six tags, in random interleavings; unbounded memory (virtual tags). Every
+  // estimate is one managed write; however entries travel, each agent's graph must hold each key at most once, and
+  // the union of everything must equal the set of managed writes.
+  std::mt19937 rng(23);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::map<uint32_t, DrfidTagImage> tags;
+    for (uint32_t t = 1; t <= 6; ++t) tags[t].tag = t;
+    std::vector<DrfidGraph> agents(5);
+    std::vector<uint32_t> at(5, 0);
+    std::set<std::tuple<uint32_t, uint32_t, uint8_t>> written;
+    std::uniform_int_distribution<int> pick_agent(0, 4), pick_tag(1, 6);
+    for (int step = 0; step < 60; ++step) {
+      const int a = pick_agent(rng);
+      const uint32_t k = static_cast<uint32_t>(pick_tag(rng));
+      if (k == at[a]) continue;
+      written.insert({at[a], k, tags[k].counter});
+      drfidVisit(&tags[k], at[a], Eigen::Vector3d(1, 0, 0), Eigen::Matrix3d::Identity(), &agents[a], 1000);
+      at[a] = k;
+    }
+    std::set<std::tuple<uint32_t, uint32_t, uint8_t>> seen;
+    for (const auto& g : agents) {
+      std::set<std::tuple<uint32_t, uint32_t, uint8_t>> mine;
+      for (const auto& e : g.entries()) {
+        EXPECT_TRUE(mine.insert(e.key()).second) << "an agent holds an estimate twice";
+        seen.insert(e.key());
+      }
+    }
+    for (const auto& kv : tags) {
+      std::set<std::tuple<uint32_t, uint32_t, uint8_t>> mine;
+      for (const auto& e : kv.second.entries) {
+        EXPECT_TRUE(mine.insert(e.key()).second) << "a tag holds an estimate twice";
+        seen.insert(e.key());
+      }
+    }
+    EXPECT_EQ(seen, written);
+  }
+}
