@@ -3,7 +3,8 @@
      ({name, type, start: [x, y, theta]}); a rescue_sim scenario file is one.
      roslaunch rescue_launch station.launch agents_file:=my_team.yaml -->
 <launch>
-  <arg name="agents_file"/>
+  <!-- default: the demo scenario's team (for a try in the simulator) -->
+  <arg name="agents_file" default="$(find rescue_sim)/scenarios/demo.yaml"/>
   <group ns="station">
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="rfid_slam_station" args="load rescue_slam/RfidSlamStation manager" output="screen">
