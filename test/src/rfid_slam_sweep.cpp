@@ -2,8 +2,9 @@
 // 1240 m^2), the simulator drives the team once (ground truth and every tag read); then, for each odometry noise
 // level and seeded run, every agent's odometry is corrupted, its RFID edges estimated (RfidEdgeEstimator), all of them
 // joined at the station (RfidSlamGraph) and optimised. Prints one JSON line per scenario and level: mean position
-// error of the agents at their tag reads before and after the correction (mean and std over runs), and the
-// optimisation time.
+// error of the agents at their tag reads before and after the correction (mean and std over runs), the
+// optimisation time, and (thesis Table 4.1) the robots' and the responders' errors after correcting their graph
+// alone and the joint graph.
 //   rfid_slam_sweep --scenario A.yaml [--scenario B.yaml ...] [--levels 0.02,0.05,0.1,0.2,0.3] [--runs N] [--seed S]
 // Noise model at level s: each truth increment (d, alpha) over 20 ms becomes d (1 + e) + N(0, (s/5)^2 |d|) and
 // alpha + N(0, s^2 |d|) + b |d|, with a per-run scale error e ~ N(0, (s/5)^2) and heading drift b ~ N(0, (s/2)^2)
@@ -103,15 +104,17 @@ int main(int argc, char** argv) {
       for (const auto& r : kv.second.reads) uids.insert(r.second);
     for (double level : levels) {
       std::vector<double> before, after, secs;
+      // Thesis Table 4.1 pattern: robots' graph alone, responders' alone, and joint, each scored on its agents.
+      std::vector<double> robots_alone, humans_alone, joint_robots, joint_humans;
       for (int run = 0; run < runs; ++run) {
         std::mt19937 rng(seed * 7919u + run * 104729u + static_cast<unsigned>(level * 1e4));
         std::normal_distribution<double> n(0.0, 1.0);
-        rescue_slam::RfidSlamGraph graph;
-        std::vector<std::pair<int, Eigen::Vector3d>> truth_at;  // vertex -> true pose
+        // Each agent's edges once per run, so that every graph below sees the same noise.
+        struct Edge { rescue_slam::RfidEdgeEstimate e; Eigen::Vector3d truth; };
+        std::map<std::string, std::vector<Edge>> edges;
         for (auto& kv : logs) {
           const AgentLog& a = kv.second;
           if (a.pose.size() < 2) continue;
-          graph.addAgent(kv.first, a.pose.front(), a.human);
           rescue_slam::RfidEdgeEstimatorOptions eo;
           eo.rearm_distance = a.human ? 0.6 : 0.4;
           rescue_slam::RfidEdgeEstimator est(eo);
@@ -129,34 +132,62 @@ int main(int argc, char** argv) {
             est.increment(dm, am, cov);
             while (r < a.reads.size() && a.reads[r].first <= a.t[k]) {
               const auto e = est.detection(a.reads[r].second, a.reads[r].first);
-              if (e) {
-                const int v = graph.addEdge(kv.first, e->to_uid, e->t_to, e->displacement, e->covariance);
-                if (v >= 0) truth_at.emplace_back(v, a.pose[k]);
-              }
+              if (e) edges[kv.first].push_back(Edge{*e, a.pose[k]});
               ++r;
             }
           }
         }
-        if (truth_at.empty()) continue;
-        auto err = [&](bool optimised) {
-          double s = 0;
-          for (const auto& p : truth_at) {
-            const Eigen::Vector3d x = optimised ? graph.pose(p.first) : graph.deadReckonedPose(p.first);
-            s += (x.head<2>() - p.second.head<2>()).norm();
+        // Builds and optimises the graph of the agents `use` selects; returns the mean error before and after at the
+        // reads of the agents `score` selects, and the optimisation time.
+        auto solve = [&](auto use, auto score, double* b, double* a, double* s) {
+          rescue_slam::RfidSlamGraph graph;
+          std::vector<std::pair<int, Eigen::Vector3d>> truth_at;
+          for (const auto& kv : edges) {
+            const AgentLog& ag = logs.at(kv.first);
+            if (!use(ag)) continue;
+            graph.addAgent(kv.first, ag.pose.front(), ag.human);
+            for (const auto& e : kv.second) {
+              const int v = graph.addEdge(kv.first, e.e.to_uid, e.e.t_to, e.e.displacement, e.e.covariance);
+              if (v >= 0 && score(ag)) truth_at.emplace_back(v, e.truth);
+            }
           }
-          return s / truth_at.size();
+          if (truth_at.empty()) return false;
+          auto err = [&](bool optimised) {
+            double sum = 0;
+            for (const auto& p : truth_at) {
+              const Eigen::Vector3d x = optimised ? graph.pose(p.first) : graph.deadReckonedPose(p.first);
+              sum += (x.head<2>() - p.second.head<2>()).norm();
+            }
+            return sum / truth_at.size();
+          };
+          if (b) *b = err(false);
+          const auto t0 = std::chrono::steady_clock::now();
+          graph.optimize();
+          if (s) *s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          *a = err(true);
+          return true;
         };
-        before.push_back(err(false));
-        const auto t0 = std::chrono::steady_clock::now();
-        graph.optimize();
-        secs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-        after.push_back(err(true));
+        auto all = [](const AgentLog&) { return true; };
+        auto robots = [](const AgentLog& g) { return !g.human; };
+        auto humans = [](const AgentLog& g) { return g.human; };
+        double b, a, t;
+        if (!solve(all, all, &b, &a, &t)) continue;
+        before.push_back(b);
+        after.push_back(a);
+        secs.push_back(t);
+        if (solve(robots, robots, nullptr, &a, nullptr)) robots_alone.push_back(a);
+        if (solve(humans, humans, nullptr, &a, nullptr)) humans_alone.push_back(a);
+        if (solve(all, robots, nullptr, &a, nullptr)) joint_robots.push_back(a);
+        if (solve(all, humans, nullptr, &a, nullptr)) joint_humans.push_back(a);
       }
       std::cout << "{\"scenario\": \"" << sc.name << "\", \"level\": " << level << ", \"runs\": " << before.size()
                 << ", \"tags\": " << uids.size() << ", \"agents\": " << logs.size()
                 << ", \"before_m\": " << mean(before) << ", \"before_std\": " << stdev(before)
                 << ", \"after_m\": " << mean(after) << ", \"after_std\": " << stdev(after)
-                << ", \"optimise_s\": " << mean(secs) << "}" << std::endl;
+                << ", \"optimise_s\": " << mean(secs)
+                << ", \"robots_alone_m\": " << mean(robots_alone) << ", \"robots_joint_m\": " << mean(joint_robots)
+                << ", \"humans_alone_m\": " << mean(humans_alone) << ", \"humans_joint_m\": " << mean(joint_humans)
+                << "}" << std::endl;
     }
   }
   return 0;
