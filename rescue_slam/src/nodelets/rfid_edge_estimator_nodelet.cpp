@@ -48,11 +48,7 @@ class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
       ++dropped_;
       return;
     }
-    if (!started_) {
-      // The start pose is the first node of the agent's chain.
-      estimator_->detection("start/" + agent_, m->header.stamp.toSec());
-      started_ = true;
-    }
+    start(m->header.stamp.toSec());
     Eigen::Matrix2d cov = Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(m->covariance.data());
     if (!cov.allFinite() || cov.cwiseAbs().sum() == 0.0) cov = motionCovariance(m->d, m->absolute_heading ? 0.0 : m->alpha, noise_);
     if (m->absolute_heading) estimator_->absoluteHeadingStep(m->d, m->alpha, cov);
@@ -61,7 +57,9 @@ class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
 
   void onDetection(const rescue_msgs::RfidDetection::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (m->uid.empty() || !started_) return;
+    if (m->uid.empty()) return;
+    // A tag read before the first increment (one dropped at the start) still joins the chain, at the start pose.
+    start(m->header.stamp.toSec());
     ++detections_;
     const auto e = estimator_->detection(m->uid, m->header.stamp.toSec());
     if (!e) return;
@@ -78,6 +76,13 @@ class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
     out->kind = rescue_msgs::RfidEdge::ODOMETRY;
     pub_.publish(out);
     ++edges_;
+  }
+
+  // The start pose is the first node of the agent's chain.
+  void start(double t) {
+    if (started_) return;
+    estimator_->detection("start/" + agent_, t);
+    started_ = true;
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
