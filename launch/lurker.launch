@@ -5,6 +5,7 @@
 <launch>
   <arg name="agent" default="lurker1"/>
   <arg name="manager" default="manager"/>
+  <arg name="drfid" default="true"/>
   <group ns="$(arg agent)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="visual_odometry" args="load rescue_slam/VisualOdometry $(arg manager)" output="screen">
@@ -17,6 +18,10 @@
     </node>
     <node pkg="nodelet" type="nodelet" name="rfid_edge_estimator" args="load rescue_slam/RfidEdgeEstimator $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/rfid_edge_estimator.yaml"/>
+    </node>
+    <!-- DRFID-SLAM: the graph shared through the tags' memory (needs the reader's rfid/read and rfid/write). -->
+    <node if="$(arg drfid)" pkg="nodelet" type="nodelet" name="drfid_agent" args="load rescue_slam/DrfidAgent $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_slam)/config/drfid_agent.yaml"/>
     </node>
   </group>
 </launch>

@@ -6,6 +6,7 @@
 <launch>
   <arg name="agent" default="zerg1"/>
   <arg name="manager" default="manager"/>
+  <arg name="drfid" default="true"/>
   <arg name="scan_matching" default="true"/>
   <arg name="slip_detection" default="true"/>
   <group ns="$(arg agent)">
@@ -30,6 +31,10 @@
     <node pkg="nodelet" type="nodelet" name="rfid_edge_estimator" args="load rescue_slam/RfidEdgeEstimator $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/rfid_edge_estimator.yaml"/>
       <remap if="$(arg scan_matching)" from="displacement" to="scan_matcher/displacement"/>
+    </node>
+    <!-- DRFID-SLAM: the graph shared through the tags' memory (needs the reader's rfid/read and rfid/write). -->
+    <node if="$(arg drfid)" pkg="nodelet" type="nodelet" name="drfid_agent" args="load rescue_slam/DrfidAgent $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_slam)/config/drfid_agent.yaml"/>
     </node>
   </group>
 </launch>

@@ -46,7 +46,8 @@ add_library(rescue_slam_nodelets
   src/nodelets/scan_matcher_nodelet.cpp
   src/nodelets/visual_odometry_nodelet.cpp
   src/nodelets/rfid_edge_estimator_nodelet.cpp
-  src/nodelets/rfid_slam_station_nodelet.cpp)
+  src/nodelets/rfid_slam_station_nodelet.cpp
+  src/nodelets/drfid_agent_nodelet.cpp)
 target_include_directories(rescue_slam_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(rescue_slam_nodelets rescue_slam_core rescue_slam_vision ${catkin_LIBRARIES})
 add_dependencies(rescue_slam_nodelets ${catkin_EXPORTED_TARGETS})

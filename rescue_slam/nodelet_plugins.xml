@@ -31,4 +31,9 @@
       publishes rescue_msgs/RfidGraph, markers with covariance ellipses, corrected nav_msgs/Path per agent and
       map -> &lt;agent&gt;/odom.</description>
   </class>
+  <class name="rescue_slam/DrfidAgent" type="rescue_slam::DrfidAgentNodelet" base_class_type="nodelet::Nodelet">
+    <description>DRFID-SLAM on one agent (thesis 4.4, Algorithm 2): on each edge ("rfid/edges") reads the tag just
+      reached ("rfid/read"), merges by (from, managing tag, counter), writes it back ("rfid/write"); publishes the
+      agent's union graph on "drfid/graph".</description>
+  </class>
 </library>

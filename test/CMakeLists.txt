@@ -21,6 +21,7 @@ if(CATKIN_ENABLE_TESTING)
   # 1. Nodelets under a manager, checked on their topics by a Python test node.
   add_rostest(tests/dead_reckoning_nodelet.test DEPENDENCIES rescue_slam_nodelets)
   add_rostest(tests/scan_matcher_nodelet.test DEPENDENCIES rescue_slam_nodelets)
+  add_rostest(tests/drfid_sim.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets)
 
   # 2. Bag replay: a bag generated at build time by a script of this package, played into a nodelet.
   set(DR_BAG ${PROJECT_BINARY_DIR}/dead_reckoning_circle.bag)

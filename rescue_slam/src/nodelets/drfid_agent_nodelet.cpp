@@ -1,0 +1,205 @@
+// DRFID-SLAM on one agent (thesis 4.4, Algorithm 2): on each edge of the agent's edge estimator ("rfid/edges") it
+// reads the memory of the tag it has just reached ("rfid/read"), decodes it (a corrupt or foreign image is reported
+// and never merged), writes its managed edge and the entries the tag lacks, takes what the tag knew into its own graph,
+// and writes the tag back ("rfid/write"). Publishes the agent's union graph (rescue_msgs/RfidGraph on "drfid/graph")
+// and the tag image it wrote (rescue_msgs/DrfidTagImage on "drfid/tag_image"). Thin glue around rescue_slam/drfid.h.
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include <rescue_msgs/DrfidTagImage.h>
+#include <rescue_msgs/ReadTag.h>
+#include <rescue_msgs/RfidDetection.h>
+#include <rescue_msgs/RfidEdge.h>
+#include <rescue_msgs/RfidGraph.h>
+#include <rescue_msgs/WriteTag.h>
+
+#include "rescue_slam/drfid.h"
+#include "rescue_slam/ros_frames.h"
+
+namespace rescue_slam {
+
+// Tags by their UID suffix; an agent's start ("start/<agent>") by a hash in a range ISO 15693 suffixes do not use
+// here (tags are E007...: manufacturer code in the high bytes, not in the suffix's top nibble E).
+uint32_t idOf(const std::string& uid) {
+  if (uid.rfind("start/", 0) == 0) return 0xE0000000u | (static_cast<uint32_t>(std::hash<std::string>()(uid)) & 0x0FFFFFFFu);
+  return uidSuffix(uid);
+}
+
+class DrfidAgentNodelet : public nodelet::Nodelet {
+ public:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    pnh.param("tag_memory_bytes", memory_bytes_, memory_bytes_);
+    pnh.param("service_timeout", service_timeout_, service_timeout_);
+    pnh.param("give_up_after", give_up_after_, give_up_after_);
+    agent_ = tfPrefix(pnh, nh.getNamespace());
+    read_ = nh.serviceClient<rescue_msgs::ReadTag>("rfid/read");
+    write_ = nh.serviceClient<rescue_msgs::WriteTag>("rfid/write");
+    graph_pub_ = nh.advertise<rescue_msgs::RfidGraph>("drfid/graph", 2, true);
+    image_pub_ = nh.advertise<rescue_msgs::DrfidTagImage>("drfid/tag_image", 10);
+    sub_ = nh.subscribe("rfid/edges", 50, &DrfidAgentNodelet::onEdge, this);
+    det_sub_ = nh.subscribe("rfid/detections", 50, &DrfidAgentNodelet::onDetection, this);
+    diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
+    diagnostics_->setHardwareID(agent_.empty() ? "drfid_agent" : agent_);
+    diagnostics_->add("drfid", this, &DrfidAgentNodelet::diagnose);
+    timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+  }
+
+ private:
+  void onEdge(const rescue_msgs::RfidEdge::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    // Kept until the tag has been read and written: the reader sees the tag a few times while the agent passes
+    // over it, and a read or write can fail at the edge of its range.
+    pending_[m->to_uid] = m;
+    attempt(m->to_uid);
+  }
+
+  void onDetection(const rescue_msgs::RfidDetection::ConstPtr& d) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (pending_.count(d->uid)) attempt(d->uid);
+    // Passed it: a pending edge of another tag can no longer be written.
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      if (it->first != d->uid && it->second->t_to + ros::Duration(give_up_after_) < d->header.stamp) {
+        ++given_up_;
+        NODELET_WARN("drfid: gave up writing tag %s (out of reach since the read)", it->first.c_str());
+        it = pending_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+
+  void attempt(const std::string& tag_uid) {
+    const rescue_msgs::RfidEdge::ConstPtr m = pending_.at(tag_uid);
+    uid_of_[idOf(m->to_uid)] = m->to_uid;
+    uid_of_[idOf(m->from_uid)] = m->from_uid;
+    const uint32_t tag_id = idOf(m->to_uid);
+    if (!read_.waitForExistence(ros::Duration(service_timeout_))) {
+      ++service_failures_;
+      NODELET_WARN_THROTTLE(10.0, "drfid: no tag reader service %s", read_.getService().c_str());
+      return;
+    }
+    rescue_msgs::ReadTag rd;
+    rd.request.uid = m->to_uid;
+    rd.request.offset = 0;
+    rd.request.length = static_cast<uint16_t>(memory_bytes_);
+    if (!read_.call(rd) || !rd.response.success) {
+      ++read_retries_;
+      return;  // tried again at the next read of this tag
+    }
+    std::string why;
+    auto image = decodeDrfid(rd.response.memory.data, tag_id, &why);
+    if (!image) {
+      // Never merge what cannot be trusted. A tag whose image is damaged (CRC) is ours to rewrite; anything else
+      // (another system's data, an image copied from another tag) is left as it is.
+      ++rejected_images_;
+      NODELET_WARN("drfid: tag %s holds no valid DRFID image (%s)", m->to_uid.c_str(), why.c_str());
+      if (why.find("CRC") == std::string::npos) {
+        pending_.erase(tag_uid);
+        return;
+      }
+      image = DrfidTagImage();
+      image->tag = tag_id;
+    }
+    Eigen::Matrix3d cov = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m->covariance.data());
+    DrfidGraph merged = graph_;
+    drfidVisit(&*image, idOf(m->from_uid), Eigen::Vector3d(m->displacement.x, m->displacement.y, m->displacement.theta),
+               cov, &merged, drfidCapacity(memory_bytes_));
+    rescue_msgs::WriteTag wr;
+    wr.request.uid = m->to_uid;
+    wr.request.offset = 0;
+    wr.request.data = encodeDrfid(*image, memory_bytes_);
+    if (!write_.call(wr) || !wr.response.success) {
+      ++write_retries_;
+      return;  // nothing taken over: the tag still holds its old image, tried again at its next read
+    }
+    ++writes_;
+    graph_ = merged;  // what the tag knew is ours only once the tag knows what we know
+    pending_.erase(tag_uid);
+    publish(*image, m->t_to);
+  }
+
+  std::string uid(uint32_t suffix) const {
+    auto it = uid_of_.find(suffix);
+    if (it != uid_of_.end()) return it->second;
+    char buf[24];
+    std::snprintf(buf, sizeof buf, "*%08X", suffix);  // known only by its suffix (from another agent's edge)
+    return buf;
+  }
+
+  rescue_msgs::RfidEdge toMsg(const DrfidEntry& e) const {
+    rescue_msgs::RfidEdge r;
+    r.from_uid = uid(e.from);
+    r.to_uid = uid(e.to);
+    r.counter = e.counter;
+    r.displacement.x = e.d.x(), r.displacement.y = e.d.y(), r.displacement.theta = e.d.z();
+    for (int i = 0; i < 9; ++i) r.covariance[i] = e.covariance(i / 3, i % 3);
+    r.kind = rescue_msgs::RfidEdge::ODOMETRY;
+    return r;
+  }
+
+  void publish(const DrfidTagImage& image, const ros::Time& stamp) {
+    rescue_msgs::DrfidTagImagePtr img(new rescue_msgs::DrfidTagImage);
+    img->header.stamp = stamp;
+    img->uid = uid(image.tag);
+    img->counter = image.counter;
+    for (size_t i = 0; i < image.entries.size(); ++i) {
+      rescue_msgs::DrfidEntry e;
+      e.role = image.managed[i] ? rescue_msgs::DrfidEntry::MANAGED : rescue_msgs::DrfidEntry::PROPAGATED;
+      e.managing_uid = uid(image.entries[i].to);
+      e.edge = toMsg(image.entries[i]);
+      img->entries.push_back(e);
+    }
+    image_pub_.publish(img);
+    rescue_msgs::RfidGraphPtr g(new rescue_msgs::RfidGraph);
+    g->header.stamp = stamp;
+    g->corrected = false;
+    for (const auto& e : graph_.entries()) g->edges.push_back(toMsg(e));
+    graph_pub_.publish(g);
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (service_failures_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no tag reader service");
+    else if (given_up_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some tags could not be written in passing");
+    else if (rejected_images_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "tags with invalid images seen");
+    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
+    s.add("tags written", writes_);
+    s.add("entries known", graph_.entries().size());
+    s.add("invalid tag images (not merged)", rejected_images_);
+    s.add("reader service missing", service_failures_);
+    s.add("read retries", read_retries_);
+    s.add("write retries", write_retries_);
+    s.add("tags given up", given_up_);
+    s.add("tags pending", pending_.size());
+  }
+
+  int memory_bytes_ = 256;          // bytes of user memory per tag (2048 bit, thesis)
+  double service_timeout_ = 1.0;    // s to wait for the reader's services
+  std::string agent_;
+  DrfidGraph graph_;
+  std::map<uint32_t, std::string> uid_of_;
+  std::mutex mutex_;
+  unsigned long writes_ = 0, rejected_images_ = 0, service_failures_ = 0, read_retries_ = 0, write_retries_ = 0,
+                given_up_ = 0;
+  double give_up_after_ = 3.0;  // s after its read before a pending tag is given up
+  std::map<std::string, rescue_msgs::RfidEdge::ConstPtr> pending_;
+  ros::Subscriber det_sub_;
+  ros::ServiceClient read_, write_;
+  ros::Publisher graph_pub_, image_pub_;
+  ros::Subscriber sub_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  ros::WallTimer timer_;
+};
+
+}  // namespace rescue_slam
+
+PLUGINLIB_EXPORT_CLASS(rescue_slam::DrfidAgentNodelet, nodelet::Nodelet)
