@@ -15,6 +15,7 @@
 #include <rescue_msgs/Displacement2D.h>
 
 #include "rescue_slam/dead_reckoning.h"
+#include "rescue_slam/ros_conversions.h"
 #include "rescue_slam/ros_frames.h"
 
 namespace rescue_slam {
@@ -88,35 +89,9 @@ class DeadReckoningNodelet : public nodelet::Nodelet {
   }
 
   void publish(const ros::Time& stamp) {
-    const Pose2D& p = filter_.pose();
-    const Eigen::Matrix3d& c = filter_.covariance();
-    tf2::Quaternion q;
-    q.setRPY(0.0, 0.0, p.theta);
-    nav_msgs::OdometryPtr odom(new nav_msgs::Odometry);
-    odom->header.stamp = stamp;
-    odom->header.frame_id = odom_frame_;
-    odom->child_frame_id = base_frame_;
-    odom->pose.pose.position.x = p.x;
-    odom->pose.pose.position.y = p.y;
-    odom->pose.pose.orientation.x = q.x();
-    odom->pose.pose.orientation.y = q.y();
-    odom->pose.pose.orientation.z = q.z();
-    odom->pose.pose.orientation.w = q.w();
-    // 6x6 (x, y, z, roll, pitch, yaw): planar entries from the filter, the unobserved ones marked large.
-    const int idx[3] = {0, 1, 5};
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) odom->pose.covariance[idx[i] * 6 + idx[j]] = c(i, j);
-    for (int k : {2, 3, 4}) odom->pose.covariance[k * 6 + k] = 1e6;
+    const nav_msgs::OdometryPtr odom = toOdometry(stamp, odom_frame_, base_frame_, filter_.pose(), filter_.covariance());
     odom_pub_.publish(odom);
-    if (options_.publish_tf) {
-      geometry_msgs::TransformStamped t;
-      t.header = odom->header;
-      t.child_frame_id = base_frame_;
-      t.transform.translation.x = p.x;
-      t.transform.translation.y = p.y;
-      t.transform.rotation = odom->pose.pose.orientation;
-      tf_.sendTransform(t);
-    }
+    if (options_.publish_tf) tf_.sendTransform(toTransform(*odom));
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {

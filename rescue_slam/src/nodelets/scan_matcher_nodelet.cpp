@@ -22,6 +22,7 @@
 #include <rescue_msgs/Displacement2D.h>
 
 #include "rescue_slam/dead_reckoning.h"
+#include "rescue_slam/ros_conversions.h"
 #include "rescue_slam/ros_frames.h"
 #include "rescue_slam/scan_matcher.h"
 
@@ -186,32 +187,9 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
   }
 
   void publish(const ros::Time& stamp, const ScanMatchResult& r) {
-    tf2::Quaternion q;
-    q.setRPY(0.0, 0.0, r.pose.theta);
-    nav_msgs::OdometryPtr odom(new nav_msgs::Odometry);
-    odom->header.stamp = stamp;
-    odom->header.frame_id = odom_frame_;
-    odom->child_frame_id = base_frame_;
-    odom->pose.pose.position.x = r.pose.x;
-    odom->pose.pose.position.y = r.pose.y;
-    odom->pose.pose.orientation.x = q.x();
-    odom->pose.pose.orientation.y = q.y();
-    odom->pose.pose.orientation.z = q.z();
-    odom->pose.pose.orientation.w = q.w();
-    const int idx[3] = {0, 1, 5};
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) odom->pose.covariance[idx[i] * 6 + idx[j]] = r.covariance(i, j);
-    for (int k : {2, 3, 4}) odom->pose.covariance[k * 6 + k] = 1e6;
+    const nav_msgs::OdometryPtr odom = toOdometry(stamp, odom_frame_, base_frame_, r.pose, r.covariance);
     odom_pub_.publish(odom);
-    if (publish_tf_) {
-      geometry_msgs::TransformStamped t;
-      t.header = odom->header;
-      t.child_frame_id = base_frame_;
-      t.transform.translation.x = r.pose.x;
-      t.transform.translation.y = r.pose.y;
-      t.transform.rotation = odom->pose.pose.orientation;
-      tf_.sendTransform(t);
-    }
+    if (publish_tf_) tf_.sendTransform(toTransform(*odom));
     // The fused increment in the (d, alpha) form of Displacement2D: the chord length with the sign of the forward
     // component, and the turn. The lateral part of one scan period's correction (millimetres) is folded into d.
     rescue_msgs::Displacement2DPtr inc(new rescue_msgs::Displacement2D);
