@@ -1,4 +1,3 @@
 # Parameters of the drfid_agent nodelet (rescue_slam/DrfidAgent).
 tag_memory_bytes: 256    # user memory per tag (2048 bit, thesis); 8 entries of 27 bytes after the 16-byte header
-service_timeout: 1.0     # s to wait for the reader's rfid/read and rfid/write services
 give_up_after: 3.0        # s after its read before an edge whose tag could not be written is given up

@@ -31,4 +31,4 @@ odom_frame: odom               # prefixed with the agent's namespace
 base_frame: base_link          # prefixed with the agent's namespace
 publish_tf: true               # broadcast odom -> base_link
 laser_tf_timeout: 0.5          # s to wait for base_link -> laser before skipping a scan
-max_odometry_wait: 0.5         # s: scans wait this long for odometry up to their stamp (wheel odometry lags the laser)
+max_odometry_wait: 1.0         # s: scans wait this long for odometry up to their stamp (wheel odometry lags the laser)

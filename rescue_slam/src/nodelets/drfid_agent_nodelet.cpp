@@ -38,7 +38,6 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     pnh.param("tag_memory_bytes", memory_bytes_, memory_bytes_);
-    pnh.param("service_timeout", service_timeout_, service_timeout_);
     pnh.param("give_up_after", give_up_after_, give_up_after_);
     agent_ = tfPrefix(pnh, nh.getNamespace());
     read_ = nh.serviceClient<rescue_msgs::ReadTag>("rfid/read");
@@ -82,9 +81,11 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     uid_of_[idOf(m->to_uid)] = m->to_uid;
     uid_of_[idOf(m->from_uid)] = m->from_uid;
     const uint32_t tag_id = idOf(m->to_uid);
-    if (!read_.waitForExistence(ros::Duration(service_timeout_))) {
+    // Never wait here: this callback shares the manager's threads with the pose tracker.
+    if (!read_.exists()) {
       ++service_failures_;
       NODELET_WARN_THROTTLE(10.0, "drfid: no tag reader service %s", read_.getService().c_str());
+      pending_.erase(tag_uid);
       return;
     }
     rescue_msgs::ReadTag rd;
@@ -183,7 +184,6 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
   }
 
   int memory_bytes_ = 256;          // bytes of user memory per tag (2048 bit, thesis)
-  double service_timeout_ = 1.0;    // s to wait for the reader's services
   std::string agent_;
   DrfidGraph graph_;
   std::map<uint32_t, std::string> uid_of_;

@@ -236,7 +236,7 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
   KalmanDeadReckoning since_scan_;
   std::deque<sensor_msgs::LaserScan::ConstPtr> pending_;  // scans waiting for their odometry
   ros::Time last_displacement_stamp_;
-  double max_odometry_wait_ = 0.5;  // s of scans to hold back for lagging odometry
+  double max_odometry_wait_ = 1.0;  // s of scans to hold back for lagging odometry
   unsigned long matched_without_odometry_ = 0;
   bool publish_tf_ = true, have_laser_pose_ = false, have_stamp_ = false;
   double laser_tf_timeout_ = 0.5;  // s to wait for base_link -> laser
