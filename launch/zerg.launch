@@ -32,8 +32,9 @@
       <rosparam command="load" file="$(find rescue_slam)/config/rfid_edge_estimator.yaml"/>
       <remap if="$(arg scan_matching)" from="displacement" to="scan_matcher/displacement"/>
     </node>
-    <!-- DRFID-SLAM: the graph shared through the tags' memory (needs the reader's rfid/read and rfid/write). -->
-    <node if="$(arg drfid)" pkg="nodelet" type="nodelet" name="drfid_agent" args="load rescue_slam/DrfidAgent $(arg manager)" output="screen">
+    <!-- DRFID-SLAM: the graph shared through the tags' memory (needs the reader's rfid/read and rfid/write). In a
+         process of its own: its service calls to the reader must never hold up the pose tracker. -->
+    <node if="$(arg drfid)" pkg="nodelet" type="nodelet" name="drfid_agent" args="standalone rescue_slam/DrfidAgent" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/drfid_agent.yaml"/>
     </node>
   </group>
