@@ -263,10 +263,11 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
       const Eigen::Vector2d ax = es.eigenvectors().col(1);
       e.pose.position.x = p.x(), e.pose.position.y = p.y(), e.pose.position.z = 0.02;
       e.pose.orientation = yawQuaternion(std::atan2(ax.y(), ax.x()));
-      e.scale.x = std::max(0.05, 4.0 * std::sqrt(ev(1)));
-      e.scale.y = std::max(0.05, 4.0 * std::sqrt(ev(0)));
+      // Clamped at 4 m across: a vertex known only through a long dead-reckoned chain would cover the whole map.
+      e.scale.x = std::min(4.0, std::max(0.05, 4.0 * std::sqrt(ev(1))));
+      e.scale.y = std::min(4.0, std::max(0.05, 4.0 * std::sqrt(ev(0))));
       e.scale.z = 0.01;
-      e.color.r = v.start ? 0.2 : 1.0, e.color.g = v.start ? 1.0 : 0.6, e.color.b = 0.1, e.color.a = 0.5;
+      e.color.r = v.start ? 0.2 : 1.0, e.color.g = v.start ? 1.0 : 0.6, e.color.b = 0.1, e.color.a = 0.35;
       ma.markers.push_back(e);
     }
     for (const auto& ed : graph_->graph().edges) {
