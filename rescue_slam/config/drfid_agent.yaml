@@ -1,3 +1,8 @@
 # Parameters of the drfid_agent nodelet (rescue_slam/DrfidAgent).
 tag_memory_bytes: 256    # user memory per tag (2048 bit, thesis); 8 entries of 27 bytes after the 16-byte header
 give_up_after: 3.0        # s after its read before an edge whose tag could not be written is given up
+radio_exchange: true     # exchange entries with agents in radio range (union by key, as through a tag)
+exchange_period: 2.0     # s between broadcasts of the agent's entries (sent only when it learned something)
+exchange_topic: /drfid/exchange   # shared by all agents
+radio_links_topic: /sim/radio     # rescue_msgs/RadioLinks: who is connected to whom (the simulator's; a real
+                                  # deployment remaps it to its mesh radio's link report)

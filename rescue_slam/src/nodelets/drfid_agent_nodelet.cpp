@@ -2,8 +2,12 @@
 // reads the memory of the tag it has just reached ("rfid/read"), decodes it (a corrupt or foreign image is reported
 // and never merged), writes its managed edge and the entries the tag lacks, takes what the tag knew into its own graph,
 // and writes the tag back ("rfid/write"). Publishes the agent's union graph (rescue_msgs/RfidGraph on "drfid/graph")
-// and the tag image it wrote (rescue_msgs/DrfidTagImage on "drfid/tag_image"). Thin glue around rescue_slam/drfid.h.
+// and the tag image it wrote (rescue_msgs/DrfidTagImage on "drfid/tag_image"). When agents meet in radio range they
+// exchange the same entries (union by key) over a shared topic ("/drfid/exchange"), accepted only from agents the
+// radio links ("/sim/radio" in the simulator) say are connected. Thin glue around rescue_slam/drfid.h.
+#include <cstdlib>
 #include <functional>
+#include <set>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -14,6 +18,7 @@
 #include <ros/ros.h>
 
 #include <rescue_msgs/DrfidTagImage.h>
+#include <rescue_msgs/RadioLinks.h>
 #include <rescue_msgs/ReadTag.h>
 #include <rescue_msgs/RfidDetection.h>
 #include <rescue_msgs/RfidEdge.h>
@@ -46,6 +51,17 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     image_pub_ = nh.advertise<rescue_msgs::DrfidTagImage>("drfid/tag_image", 10);
     sub_ = nh.subscribe("rfid/edges", 50, &DrfidAgentNodelet::onEdge, this);
     det_sub_ = nh.subscribe("rfid/detections", 50, &DrfidAgentNodelet::onDetection, this);
+    pnh.param("radio_exchange", radio_exchange_, radio_exchange_);
+    pnh.param("exchange_period", exchange_period_, exchange_period_);
+    std::string exchange_topic = "/drfid/exchange", links_topic = "/sim/radio";
+    pnh.param("exchange_topic", exchange_topic, exchange_topic);
+    pnh.param("radio_links_topic", links_topic, links_topic);
+    if (radio_exchange_) {
+      exchange_pub_ = nh.advertise<rescue_msgs::RfidGraph>(exchange_topic, 10);
+      exchange_sub_ = nh.subscribe(exchange_topic, 20, &DrfidAgentNodelet::onExchange, this);
+      links_sub_ = nh.subscribe(links_topic, 5, &DrfidAgentNodelet::onLinks, this);
+      exchange_timer_ = nh.createWallTimer(ros::WallDuration(exchange_period_), [this](const ros::WallTimerEvent&) { broadcast(); });
+    }
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(agent_.empty() ? "drfid_agent" : agent_);
     diagnostics_->add("drfid", this, &DrfidAgentNodelet::diagnose);
@@ -128,6 +144,59 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     publish(*image, m->t_to);
   }
 
+  void onLinks(const rescue_msgs::RadioLinks::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    have_links_ = true;
+    connected_.clear();
+    for (const auto& k : m->links)
+      if (k.connected && (k.a == agent_ || k.b == agent_)) connected_.insert(k.a == agent_ ? k.b : k.a);
+  }
+
+  void broadcast() {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (graph_.entries().size() == last_broadcast_size_) return;  // nothing new to tell
+    last_broadcast_size_ = graph_.entries().size();
+    rescue_msgs::RfidGraphPtr g(new rescue_msgs::RfidGraph);
+    g->header.stamp = ros::Time::now();
+    g->header.frame_id = agent_;  // the sender
+    for (const auto& e : graph_.entries()) g->edges.push_back(toMsg(e));
+    exchange_pub_.publish(g);
+  }
+
+  void onExchange(const rescue_msgs::RfidGraph::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    const std::string& from = m->header.frame_id;
+    if (from == agent_) return;
+    // Without any link information every message that arrives counts as a link; with it, only connected agents.
+    if (have_links_ && !connected_.count(from)) return;
+    size_t added = 0;
+    for (const auto& r : m->edges) {
+      DrfidEntry e;
+      e.from = parseId(r.from_uid);
+      e.to = parseId(r.to_uid);
+      e.counter = static_cast<uint8_t>(r.counter);
+      e.d = Eigen::Vector3d(r.displacement.x, r.displacement.y, r.displacement.theta);
+      e.covariance = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r.covariance.data());
+      if (!e.d.allFinite() || !e.covariance.allFinite()) continue;
+      if (r.from_uid[0] != '*') uid_of_[e.from] = r.from_uid;
+      if (r.to_uid[0] != '*') uid_of_[e.to] = r.to_uid;
+      added += graph_.add(e);
+    }
+    if (added) {
+      radio_entries_ += added;
+      rescue_msgs::RfidGraphPtr g(new rescue_msgs::RfidGraph);
+      g->header.stamp = ros::Time::now();
+      for (const auto& e : graph_.entries()) g->edges.push_back(toMsg(e));
+      graph_pub_.publish(g);
+    }
+  }
+
+  // Inverse of uid(): a full UID, start/<agent>, or "*XXXXXXXX" for a tag known only by its suffix.
+  static uint32_t parseId(const std::string& s) {
+    if (!s.empty() && s[0] == '*') return static_cast<uint32_t>(std::strtoul(s.c_str() + 1, nullptr, 16));
+    return idOf(s);
+  }
+
   std::string uid(uint32_t suffix) const {
     auto it = uid_of_.find(suffix);
     if (it != uid_of_.end()) return it->second;
@@ -181,6 +250,8 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     s.add("write retries", write_retries_);
     s.add("tags given up", given_up_);
     s.add("tags pending", pending_.size());
+    s.add("entries received by radio", radio_entries_);
+    s.add("agents in radio contact", connected_.size());
   }
 
   int memory_bytes_ = 256;          // bytes of user memory per tag (2048 bit, thesis)
@@ -192,6 +263,14 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
                 given_up_ = 0;
   double give_up_after_ = 3.0;  // s after its read before a pending tag is given up
   std::map<std::string, rescue_msgs::RfidEdge::ConstPtr> pending_;
+  bool radio_exchange_ = true, have_links_ = false;
+  double exchange_period_ = 2.0;  // s between broadcasts of the agent's entries (only when it learned something)
+  size_t last_broadcast_size_ = 0;
+  unsigned long radio_entries_ = 0;
+  std::set<std::string> connected_;
+  ros::Publisher exchange_pub_;
+  ros::Subscriber exchange_sub_, links_sub_;
+  ros::WallTimer exchange_timer_;
   ros::Subscriber det_sub_;
   ros::ServiceClient read_, write_;
   ros::Publisher graph_pub_, image_pub_;

@@ -1,0 +1,47 @@
+#!/usr/bin/env python3
+"""rostest node: with the radio exchange on, the Zerg's DRFID graph must hold every entry the responder's held a few
+seconds earlier (and the other way round), each only once."""
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+
+from rescue_msgs.msg import RfidGraph
+
+
+class DrfidRadio(unittest.TestCase):
+    def test_entries_are_shared_by_radio(self):
+        lock = threading.Lock()
+        history = {"zerg1": [], "responder1": []}
+
+        def on_graph(agent, m):
+            with lock:
+                history[agent].append((time.time(), {(e.from_uid, e.to_uid, e.counter) for e in m.edges},
+                                       len(m.edges)))
+
+        for a in history:
+            rospy.Subscriber("/%s/drfid/graph" % a, RfidGraph, lambda m, a=a: on_graph(a, m), queue_size=20)
+        deadline = time.time() + 75.0
+        while time.time() < deadline and rospy.Time.now().to_sec() - 1767225600.0 < 19.0:
+            time.sleep(0.5)
+        time.sleep(5.0)  # two exchange periods after the last tag
+        end = time.time()
+        with lock:
+            for a, b in (("zerg1", "responder1"), ("responder1", "zerg1")):
+                self.assertTrue(history[a] and history[b], "no DRFID graph from %s or %s" % (a, b))
+                older = [h for h in history[b] if h[0] < end - 4.5]
+                if not older:
+                    continue
+                known_then = older[-1][1]
+                now = history[a][-1][1]
+                # Placeholders ("*XXXXXXXX") name a tag by its suffix: compare on the suffix.
+                norm = lambda ks: {(f[-8:], t[-8:], c) for f, t, c in ks}
+                self.assertTrue(norm(known_then) <= norm(now), "%s misses %s" % (a, sorted(norm(known_then) - norm(now))))
+                self.assertEqual(len(history[a][-1][1]), history[a][-1][2], "%s holds an entry twice" % a)
+
+
+if __name__ == "__main__":
+    rospy.init_node("drfid_radio_test")
+    rostest.rosrun("rescue_test", "drfid_radio", DrfidRadio)
