@@ -107,6 +107,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     std::vector<std::pair<double, int>> anchors;  // (time of the read, graph vertex)
     Eigen::Vector3d map_to_odom = Eigen::Vector3d::Zero();
     bool have_correction = false;
+    bool path_stale = true;  // odometry or corrections changed since the path was last published
     ros::Publisher path_pub;
   };
 
@@ -121,6 +122,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     if (!tr.t.empty() && t - tr.t.back() < 0.1 && (p - tr.odom.back()).head<2>().norm() < 0.05) return;
     tr.t.push_back(t);
     tr.odom.push_back(p);
+    tr.path_stale = true;
   }
 
   void onEdge(const rescue_msgs::RfidEdge::ConstPtr& m) {
@@ -147,6 +149,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     last_chi2_ = r.final_chi2;
     updateCorrections();
     publishGraph(m->t_to);
+    for (auto& kv : tracks_) kv.second.path_stale = true;  // every corrected read may have moved
     publishPathsLocked();
   }
 
@@ -199,7 +202,9 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
   void publishPathsLocked() {
     for (auto& kv : tracks_) {
       Track& tr = kv.second;
-      if (tr.odom.empty()) continue;
+      // The timer only republishes what changed: interpolating a long track again for nothing costs O(track).
+      if (tr.odom.empty() || !tr.path_stale) continue;
+      tr.path_stale = false;
       std::vector<Eigen::Vector3d> x;
       x.reserve(tr.odom.size());
       for (const auto& p : tr.odom) x.push_back(composePose(tr.start, p));
