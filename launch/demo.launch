@@ -22,11 +22,11 @@
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
        PDR on the responders. -->
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/></include>
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/></include>
-  <include file="$(find rescue_launch)/lurker.launch"><arg name="agent" value="lurker1"/></include>
-  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder1"/></include>
-  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder2"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="agents_file" value="$(arg scenario)"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="agents_file" value="$(arg scenario)"/></include>
+  <include file="$(find rescue_launch)/lurker.launch"><arg name="agent" value="lurker1"/><arg name="agents_file" value="$(arg scenario)"/></include>
+  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder1"/><arg name="agents_file" value="$(arg scenario)"/></include>
+  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder2"/><arg name="agents_file" value="$(arg scenario)"/></include>
 
   <include if="$(arg record)" file="$(find rescue_launch)/record.launch"><arg name="bag" value="$(arg bag)"/></include>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find rescue_launch)/rviz/demo.rviz"/>

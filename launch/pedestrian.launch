@@ -5,6 +5,9 @@
   <arg name="agent" default="responder1"/>
   <arg name="manager" default="manager"/>
   <arg name="drfid" default="true"/>
+  <!-- A team list (e.g. the rescue_sim scenario) giving this agent's start in the map, for DRFID's local correction;
+       empty: the agent starts at the map's origin. -->
+  <arg name="agents_file" default=""/>
   <group ns="$(arg agent)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="pdr" args="load rescue_slam/Pdr $(arg manager)" output="screen">
@@ -21,6 +24,7 @@
          process of its own: its service calls to the reader must never hold up the pose tracker. -->
     <node if="$(arg drfid)" pkg="nodelet" type="nodelet" name="drfid_agent" args="standalone rescue_slam/DrfidAgent" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/drfid_agent.yaml"/>
+      <rosparam if="$(eval agents_file != '')" command="load" file="$(arg agents_file)"/>
     </node>
   </group>
 </launch>

@@ -7,6 +7,9 @@
   <arg name="agent" default="zerg1"/>
   <arg name="manager" default="manager"/>
   <arg name="drfid" default="true"/>
+  <!-- A team list (e.g. the rescue_sim scenario) giving this agent's start in the map, for DRFID's local correction;
+       empty: the agent starts at the map's origin. -->
+  <arg name="agents_file" default=""/>
   <arg name="scan_matching" default="true"/>
   <arg name="slip_detection" default="true"/>
   <group ns="$(arg agent)">
@@ -36,6 +39,7 @@
          process of its own: its service calls to the reader must never hold up the pose tracker. -->
     <node if="$(arg drfid)" pkg="nodelet" type="nodelet" name="drfid_agent" args="standalone rescue_slam/DrfidAgent" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/drfid_agent.yaml"/>
+      <rosparam if="$(eval agents_file != '')" command="load" file="$(arg agents_file)"/>
     </node>
   </group>
 </launch>

@@ -4,18 +4,32 @@
 #include <cmath>
 #include <cstring>
 
+#include <Eigen/Dense>
+
+#include "rescue_slam/pose_graph.h"
+
 namespace rescue_slam {
 
-uint32_t uidSuffix(const std::string& uid) {
-  const std::string tail = uid.size() > 8 ? uid.substr(uid.size() - 8) : uid;
-  uint32_t v = 0;
-  for (char c : tail) {
-    v <<= 4;
-    if (c >= '0' && c <= '9') v |= static_cast<uint32_t>(c - '0');
-    else if (c >= 'a' && c <= 'f') v |= static_cast<uint32_t>(c - 'a' + 10);
-    else if (c >= 'A' && c <= 'F') v |= static_cast<uint32_t>(c - 'A' + 10);
+uint32_t drfidKey(const std::string& uid) {
+  auto fnv1a = [](const uint8_t* p, size_t n) {
+    uint32_t h = 2166136261u;
+    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 16777619u;
+    return h;
+  };
+  if (uid.rfind("start/", 0) == 0)
+    return fnv1a(reinterpret_cast<const uint8_t*>(uid.data()), uid.size()) | 0x80000000u;
+  std::vector<uint8_t> bytes;
+  int nibble = -1;
+  for (char c : uid) {
+    int v = -1;
+    if (c >= '0' && c <= '9') v = c - '0';
+    else if (c >= 'a' && c <= 'f') v = c - 'a' + 10;
+    else if (c >= 'A' && c <= 'F') v = c - 'A' + 10;
+    if (v < 0) continue;
+    if (nibble < 0) nibble = v;
+    else bytes.push_back(static_cast<uint8_t>(nibble << 4 | v)), nibble = -1;
   }
-  return v;
+  return fnv1a(bytes.data(), bytes.size()) & 0x7FFFFFFFu;
 }
 
 int drfidCapacity(int memory_bytes) {
@@ -221,6 +235,66 @@ void drfidVisit(DrfidTagImage* tag, uint32_t from, const Eigen::Vector3d& d, con
   }
   agent->unite(tag->entries);
   agent->add(mine);
+}
+
+void northAlign(double heading_from, const Eigen::Vector3d& d, const Eigen::Matrix3d& cov, Eigen::Vector3d* d_map,
+                Eigen::Matrix3d* cov_map) {
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  const double c = std::cos(heading_from), s = std::sin(heading_from);
+  r.topLeftCorner<2, 2>() << c, -s, s, c;
+  *d_map = r * d;
+  *cov_map = r * cov * r.transpose();
+}
+
+std::map<uint32_t, Eigen::Vector2d> drfidCorrectPositions(const DrfidGraph& graph, uint32_t anchor,
+                                                          const Eigen::Vector2d& anchor_position,
+                                                          const std::map<uint32_t, Eigen::Vector2d>& initial_guess) {
+  // Only what is connected to the anchor can be placed.
+  std::map<uint32_t, std::vector<uint32_t>> adjacent;
+  for (const auto& e : graph.entries())
+    if (e.d.allFinite() && e.covariance.allFinite()) {
+      adjacent[e.from].push_back(e.to);
+      adjacent[e.to].push_back(e.from);
+    }
+  std::map<uint32_t, int> id{{anchor, 0}};
+  std::vector<uint32_t> queue{anchor};
+  for (size_t q = 0; q < queue.size(); ++q)
+    for (uint32_t n : adjacent[queue[q]])
+      if (!id.count(n)) {
+        id[n] = static_cast<int>(id.size());
+        queue.push_back(n);
+      }
+  PoseGraph2D pg;
+  for (const auto& kv : id) {
+    auto g = initial_guess.find(kv.first);
+    pg.vertices[kv.second] = g == initial_guess.end() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(g->second.x(), g->second.y(), 0.0);
+  }
+  pg.vertices[0] = Eigen::Vector3d(anchor_position.x(), anchor_position.y(), 0.0);
+  pg.fixed.push_back(0);
+  for (const auto& e : graph.entries()) {
+    auto a = id.find(e.from), b = id.find(e.to);
+    if (a == id.end() || b == id.end() || a->second == b->second) continue;
+    PoseGraphEdge pe;
+    pe.from = a->second;
+    pe.to = b->second;
+    pe.measurement = Eigen::Vector3d(e.d.x(), e.d.y(), 0.0);
+    Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+    c.topLeftCorner<2, 2>() = 0.5 * (e.covariance.topLeftCorner<2, 2>() + e.covariance.topLeftCorner<2, 2>().transpose());
+    c.topLeftCorner<2, 2>() += 1e-6 * Eigen::Matrix2d::Identity();  // a zero-length edge stays invertible
+    c(2, 2) = 1e-6;  // all vertex headings stay 0: the edges are north-aligned, headings are not estimated
+    pe.information = c.inverse();
+    pg.edges.push_back(pe);
+  }
+  std::map<uint32_t, Eigen::Vector2d> out;
+  if (pg.edges.empty()) {
+    out[anchor] = anchor_position;
+    return out;
+  }
+  PoseGraphOptimizerOptions o;
+  o.linear_initialization = true;  // with headings 0 the linear solution is the answer; LM only confirms it
+  PoseGraphOptimizer(o).optimize(&pg);
+  for (const auto& kv : id) out[kv.first] = pg.vertices.at(kv.second).head<2>();
+  return out;
 }
 
 }  // namespace rescue_slam

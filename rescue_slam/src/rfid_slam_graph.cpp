@@ -75,9 +75,27 @@ std::vector<int> RfidSlamGraph::agentVertices(const std::string& agent) const {
 PoseGraphOptimizerResult RfidSlamGraph::optimize(const PoseGraphOptimizerOptions& options) {
   PoseGraphOptimizerOptions o = options;
   o.linear_initialization = o_.linear_initialization;
+  const size_t new_edges = graph_.edges.size() - edges_at_solve_;
+  const bool few = optimized_ && o_.incremental_max_new_edges > 0 &&
+                   new_edges <= static_cast<size_t>(o_.incremental_max_new_edges);
+  if (few && loop_edges_ == loops_at_solve_) {
+    // Every new edge hangs a new vertex off a chain's end, placed by composition from the solved one (addEdge):
+    // its residual is zero and nothing else moves, so this is the optimum of the extended graph.
+    PoseGraphOptimizerResult r;
+    r.initial_chi2 = r.final_chi2 = chi2(graph_);
+    r.converged = true;
+    r.message = "incremental: chains extended";
+    edges_at_solve_ = graph_.edges.size();
+    return r;
+  }
+  // The first loops move everything (a full solve); later, a few new edges move the solution a little.
+  if (few && loops_at_solve_ > 0) o.linear_initialization = false;
   PoseGraphOptimizer opt(o);
-  const auto r = opt.optimize(&graph_);
+  auto r = opt.optimize(&graph_);
+  if (few && loops_at_solve_ > 0) r.message = "incremental (warm start): " + r.message;
   optimized_ = true;
+  edges_at_solve_ = graph_.edges.size();
+  loops_at_solve_ = loop_edges_;
   return r;
 }
 

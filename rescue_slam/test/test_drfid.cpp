@@ -2,6 +2,7 @@
 // foreign and blank tags, a fuzz run of the decoder, capacity handling, and the no-double-counting property under
 // random visit orders.
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <random>
 #include <set>
@@ -31,7 +32,13 @@ TEST(Drfid, HalfFloatAndCrcVectors) {
   // CRC-16/CCITT-FALSE check value of "123456789".
   const uint8_t s[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
   EXPECT_EQ(crc16Ccitt(s, 9), 0x29B1);
-  EXPECT_EQ(uidSuffix("E00700000263A001"), 0x0263A001u);
+  // FNV-1a of the bytes E0 07 00 00 02 63 A0 01 (by hand with Python), top bit cleared; case does not matter.
+  EXPECT_EQ(drfidKey("E00700000263A001"), 0x135DEA6Cu);  // top bit already clear
+  EXPECT_EQ(drfidKey("e00700000263a001"), drfidKey("E00700000263A001"));
+  // The simulator's UIDs of two agents' first tags share their low 32 bits, not their key.
+  EXPECT_NE(drfidKey("E007000100000001"), drfidKey("E007000300000001"));
+  EXPECT_TRUE(drfidIsStart(drfidKey("start/zerg1")));
+  EXPECT_FALSE(drfidIsStart(drfidKey("E007000100000001")));
 }
 
 TEST(Drfid, RoundTripWithinQuantisation) {
@@ -153,4 +160,45 @@ TEST(Drfid, NothingIsCountedTwiceWhateverTheVisitOrder) {
     }
     EXPECT_EQ(seen, written);
   }
+}
+
+TEST(Drfid, NorthAlignRotatesDisplacementAndCovariance) {
+  Eigen::Matrix3d cov = Eigen::Vector3d(0.04, 0.01, 0.001).asDiagonal();
+  Eigen::Vector3d d_map;
+  Eigen::Matrix3d cov_map;
+  // Heading north (pi/2): one metre ahead in the agent's frame is one metre north (+y) in the map.
+  northAlign(M_PI / 2, Eigen::Vector3d(1.0, 0.0, 0.3), cov, &d_map, &cov_map);
+  EXPECT_NEAR(d_map.x(), 0.0, 1e-12);
+  EXPECT_NEAR(d_map.y(), 1.0, 1e-12);
+  EXPECT_NEAR(d_map.z(), 0.3, 1e-12);  // the heading change stays
+  EXPECT_NEAR(cov_map(0, 0), 0.01, 1e-12);  // the along-track variance now lies along y
+  EXPECT_NEAR(cov_map(1, 1), 0.04, 1e-12);
+  EXPECT_NEAR(cov_map(2, 2), 0.001, 1e-12);
+}
+
+TEST(Drfid, LocalCorrectionFusesEntriesOfSeveralAgents) {
+  const uint32_t start_a = 0xE0000001u, start_b = 0xE0000002u, t1 = 0xA1, t2 = 0xA2, lone = 0xB1, lone2 = 0xB2;
+  auto e = [](uint32_t from, uint32_t to, uint8_t c, double x, double y, double var) {
+    DrfidEntry r;
+    r.from = from, r.to = to, r.counter = c;
+    r.d = Eigen::Vector3d(x, y, 0.0);
+    r.covariance = Eigen::Vector3d(var, var, 1e-4).asDiagonal();
+    return r;
+  };
+  DrfidGraph g;
+  g.add(e(start_a, t1, 0, 0.0, 1.0, 0.01));   // A: start -> t1, one metre north
+  g.add(e(t1, t2, 0, 1.0, 0.0, 0.01));        // A: t1 -> t2, 1.0 m east
+  g.add(e(start_b, t2, 1, -2.0, 0.0, 0.01));  // B came from elsewhere (its start is free)
+  g.add(e(t1, t2, 2, 1.3, 0.0, 0.02));        // B also measured t1 -> t2: 1.3 m with twice the variance
+  g.add(e(lone, lone2, 0, 1.0, 0.0, 0.01));   // not connected to A's start
+  const auto p = drfidCorrectPositions(g, start_a, Eigen::Vector2d(5.0, 5.0));
+  ASSERT_TRUE(p.count(t1) && p.count(t2) && p.count(start_b));
+  EXPECT_FALSE(p.count(lone)) << "a vertex not connected to the anchor cannot be placed";
+  EXPECT_NEAR(p.at(start_a).x(), 5.0, 1e-9);
+  EXPECT_NEAR(p.at(t1).x(), 5.0, 1e-4);
+  EXPECT_NEAR(p.at(t1).y(), 6.0, 1e-4);
+  // t1 -> t2 fused from 1.0 (var 0.01) and 1.3 (var 0.02): (1.0 / 0.01 + 1.3 / 0.02) / (1 / 0.01 + 1 / 0.02) = 1.1.
+  EXPECT_NEAR(p.at(t2).x(), 6.1, 1e-4);
+  EXPECT_NEAR(p.at(t2).y(), 6.0, 1e-4);
+  EXPECT_NEAR(p.at(start_b).x(), 8.1, 1e-4);
 }

@@ -1,6 +1,7 @@
 // The station's joint RFID graph: an analytic two-agent case, marginal covariances, bad input, and a square walked by
 // two agents with biased odometry, where the joint solution must beat each agent's dead reckoning.
 #include <cmath>
+#include <map>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -99,4 +100,46 @@ TEST(RfidSlamGraph, JointCorrectionBeatsEachAgentAlone) {
   EXPECT_GT(g.loopEdges(), 6u);
   EXPECT_LT(after_a, 0.5 * before_a) << before_a << " -> " << after_a;
   EXPECT_LT(after_b, 0.5 * before_b) << before_b << " -> " << after_b;
+}
+
+TEST(RfidSlamGraph, IncrementalResolveMatchesFullSolve) {
+  // Two agents walk a 4 x 4 m square of tags in opposite directions with opposite heading biases; the station
+  // optimises after every edge. Incrementally (chains extended without a solve, warm starts for a few new edges)
+  // and with a full solve every time, the graphs must end at the same estimate.
+  const std::vector<Eigen::Vector2d> tags = {{2, 0}, {4, 0}, {4, 2}, {4, 4}, {2, 4}, {0, 4}, {0, 2}, {0, 0.2}};
+  rescue_slam::RfidSlamGraphOptions full_options;
+  full_options.incremental_max_new_edges = 0;
+  RfidSlamGraph inc, full(full_options);
+  for (RfidSlamGraph* g : {&inc, &full}) {
+    g->addAgent("a", Eigen::Vector3d::Zero(), false);
+    g->addAgent("b", Eigen::Vector3d::Zero(), false);
+  }
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::map<std::string, Eigen::Vector3d> prev{{"a", Eigen::Vector3d::Zero()}, {"b", Eigen::Vector3d::Zero()}};
+  const std::vector<int> oa = {0, 1, 2, 3, 4, 5, 6, 7}, ob = {6, 5, 4, 3, 2, 1, 0, 7};
+  int chains_extended = 0, warm = 0;
+  for (size_t k = 0; k < oa.size(); ++k) {
+    for (const std::string agent : {"a", "b"}) {
+      const int tag = agent == "a" ? oa[k] : ob[k];
+      Eigen::Vector3d truth(tags[tag].x(), tags[tag].y(), 0.0);
+      truth.z() = std::atan2(truth.y() - prev[agent].y(), truth.x() - prev[agent].x());
+      Eigen::Vector3d d = rescue_slam::relativePose(prev[agent], truth);
+      d.z() += (agent == "a" ? 0.04 : -0.04) + 0.01 * n(rng);
+      d.head<2>() += 0.03 * Eigen::Vector2d(n(rng), n(rng));
+      const double len = d.head<2>().norm();
+      const Eigen::Matrix3d cov = Eigen::Vector3d(0.0025 * len, 0.0025 * len, 0.03 * 0.03).asDiagonal();
+      prev[agent] = truth;
+      for (RfidSlamGraph* g : {&inc, &full}) ASSERT_GE(g->addEdge(agent, "T" + std::to_string(tag), 0.0, d, cov), 0);
+      const auto ri = inc.optimize();
+      const auto rf = full.optimize();
+      chains_extended += ri.message == "incremental: chains extended";
+      warm += ri.message.rfind("incremental (warm start)", 0) == 0;
+      EXPECT_NEAR(ri.final_chi2, rf.final_chi2, 1e-6 + 1e-6 * rf.final_chi2) << "after tag " << k << " of " << agent;
+    }
+  }
+  EXPECT_GT(chains_extended, 0) << "edges that only extend chains need no solve";
+  EXPECT_GT(warm, 0) << "a few new edges with loops start from the last solution";
+  for (const auto& kv : full.graph().vertices)
+    EXPECT_LT((inc.pose(kv.first).head<2>() - kv.second.head<2>()).norm(), 1e-3) << "vertex " << kv.first;
 }

@@ -10,6 +10,8 @@ import rostest
 
 from rescue_msgs.msg import RfidGraph
 
+from drfid_keys import key  # beside this script
+
 
 class DrfidRadio(unittest.TestCase):
     def test_entries_are_shared_by_radio(self):
@@ -36,8 +38,8 @@ class DrfidRadio(unittest.TestCase):
                     continue
                 known_then = older[-1][1]
                 now = history[a][-1][1]
-                # Placeholders ("*XXXXXXXX") name a tag by its suffix: compare on the suffix.
-                norm = lambda ks: {(f[-8:], t[-8:], c) for f, t, c in ks}
+                # Placeholders ("*XXXXXXXX") name a tag or start by its key: compare on the keys.
+                norm = lambda ks: {(key(f), key(t), c) for f, t, c in ks}
                 self.assertTrue(norm(known_then) <= norm(now), "%s misses %s" % (a, sorted(norm(known_then) - norm(now))))
                 self.assertEqual(len(history[a][-1][1]), history[a][-1][2], "%s holds an entry twice" % a)
 

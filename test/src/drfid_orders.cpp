@@ -35,13 +35,13 @@ struct Recorder : rescue_sim::SimSink {
   bool wantsSideImages() const override { return false; }
   void rfid(const rescue_sim::RfidOut& o) override {
     auto& v = reads[o.agent];
-    const uint32_t t = rescue_slam::uidSuffix(o.uid);
+    const uint32_t t = rescue_slam::drfidKey(o.uid);
     if (!v.empty() && v.back().tag == t) return;
     const auto& p = sim->agentTruth(sim->agentIndex(o.agent)).pose;
     v.push_back(Read{t, Eigen::Vector2d(p.x, p.y)});
   }
 };
-constexpr uint32_t kEntry = 0xE0000000u;  // the door every walker enters by (a known, fixed vertex)
+constexpr uint32_t kEntry = 0x80000000u;  // the door every walker enters by (a known, fixed vertex)
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -112,43 +112,15 @@ int main(int argc, char** argv) {
         Eigen::Matrix3d cov = Eigen::Vector3d(wk.var[k], wk.var[k], 1e-6).asDiagonal();
         drfidVisit(&tag, wk.from[k], Eigen::Vector3d(wk.d[k].x(), wk.d[k].y(), 0.0), cov, &agent, capacity);
       }
-      // The walker's union graph: tag vertices, the entry fixed; headings are not estimated (north-aligned edges).
-      rescue_slam::PoseGraph2D pg;
-      std::map<uint32_t, int> id;
-      auto vid = [&](uint32_t t) {
-        auto it = id.find(t);
-        if (it != id.end()) return it->second;
-        const int v = static_cast<int>(id.size());
-        id[t] = v;
-        pg.vertices[v] = Eigen::Vector3d::Zero();
-        return v;
-      };
-      vid(kEntry);
-      pg.vertices[0] = Eigen::Vector3d(entry.x(), entry.y(), 0.0);
-      pg.fixed.push_back(0);
-      // Dead reckoning: the walker's own chain.
+      // Dead reckoning: the walker's own chain; then its local correction with the union graph it collected.
       Eigen::Vector2d dr = entry;
       std::map<uint32_t, Eigen::Vector2d> own;
       for (size_t k = 0; k < wk.to.size(); ++k) own[wk.to[k]] = dr += wk.d[k];
-      for (const auto& e : agent.entries()) {
-        rescue_slam::PoseGraphEdge pe;
-        pe.from = vid(e.from == kEntry ? kEntry : e.from);
-        pe.to = vid(e.to);
-        pe.measurement = Eigen::Vector3d(e.d.x(), e.d.y(), 0.0);
-        Eigen::Matrix3d c = e.covariance;
-        c(2, 2) = 1e-6;  // headings stay 0: the edges are north-aligned
-        pe.information = c.inverse();
-        pg.edges.push_back(pe);
-      }
-      // Initial guess: dead reckoning where known, else the tag's first edge from a known vertex.
-      for (const auto& kv : own) pg.vertices[vid(kv.first)] = Eigen::Vector3d(kv.second.x(), kv.second.y(), 0.0);
-      rescue_slam::PoseGraphOptimizerOptions o;
-      o.linear_initialization = true;
-      rescue_slam::PoseGraphOptimizer(o).optimize(&pg);
+      const auto corrected = rescue_slam::drfidCorrectPositions(agent, kEntry, entry, own);
       double b = 0.0, a = 0.0;
       for (size_t k = 0; k < wk.to.size(); ++k) {
         b += (own[wk.to[k]] - wk.truth[k]).norm();
-        a += (pg.vertices[vid(wk.to[k])].head<2>() - wk.truth[k]).norm();
+        a += (corrected.at(wk.to[k]) - wk.truth[k]).norm();
       }
       before_sum[pos] += b / wk.to.size();
       after_sum[pos] += a / wk.to.size();

@@ -9,6 +9,7 @@
 // Noise model at level s: each truth increment (d, alpha) over 20 ms becomes d (1 + e) + N(0, (s/5)^2 |d|) and
 // alpha + N(0, s^2 |d|) + b |d|, with a per-run scale error e ~ N(0, (s/5)^2) and heading drift b ~ N(0, (s/2)^2)
 // (rad per metre) per agent: s is the heading noise in rad/sqrt(m).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -17,6 +18,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "rescue_sim/map.h"
@@ -104,6 +106,8 @@ int main(int argc, char** argv) {
       for (const auto& r : kv.second.reads) uids.insert(r.second);
     for (double level : levels) {
       std::vector<double> before, after, secs;
+      double online_inc_s = 0.0, online_full_s = 0.0, online_inc_m = 0.0, online_full_m = 0.0;
+      size_t online_edges = 0;
       // Thesis Table 4.1 pattern: robots' graph alone, responders' alone, and joint, each scored on its agents.
       std::vector<double> robots_alone, humans_alone, joint_robots, joint_humans;
       for (int run = 0; run < runs; ++run) {
@@ -167,6 +171,35 @@ int main(int argc, char** argv) {
           *a = err(true);
           return true;
         };
+        // The station online (first run of each level): edges in the order of their reads, a solve after each, once
+        // incrementally (RfidSlamGraphOptions::incremental_max_new_edges) and once with a full solve every time.
+        if (before.empty()) {
+          std::vector<std::tuple<double, std::string, const Edge*>> order;
+          for (const auto& kv : edges)
+            for (const auto& e : kv.second) order.emplace_back(e.e.t_to, kv.first, &e);
+          std::sort(order.begin(), order.end(), [](const auto& x, const auto& y) { return std::get<0>(x) < std::get<0>(y); });
+          for (int incremental = 1; incremental >= 0; --incremental) {
+            rescue_slam::RfidSlamGraphOptions go;
+            if (!incremental) go.incremental_max_new_edges = 0;
+            rescue_slam::RfidSlamGraph graph(go);
+            for (const auto& kv : edges) graph.addAgent(kv.first, logs.at(kv.first).pose.front(), logs.at(kv.first).human);
+            std::vector<std::pair<int, Eigen::Vector3d>> truth_at;
+            double total = 0.0;
+            for (const auto& o : order) {
+              const Edge& e = *std::get<2>(o);
+              const int v = graph.addEdge(std::get<1>(o), e.e.to_uid, e.e.t_to, e.e.displacement, e.e.covariance);
+              if (v >= 0) truth_at.emplace_back(v, e.truth);
+              const auto t0 = std::chrono::steady_clock::now();
+              graph.optimize();
+              total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            }
+            double sum = 0.0;
+            for (const auto& p : truth_at) sum += (graph.pose(p.first).head<2>() - p.second.head<2>()).norm();
+            (incremental ? online_inc_s : online_full_s) = total;
+            (incremental ? online_inc_m : online_full_m) = truth_at.empty() ? 0.0 : sum / truth_at.size();
+            online_edges = order.size();
+          }
+        }
         auto all = [](const AgentLog&) { return true; };
         auto robots = [](const AgentLog& g) { return !g.human; };
         auto humans = [](const AgentLog& g) { return g.human; };
@@ -187,7 +220,9 @@ int main(int argc, char** argv) {
                 << ", \"optimise_s\": " << mean(secs)
                 << ", \"robots_alone_m\": " << mean(robots_alone) << ", \"robots_joint_m\": " << mean(joint_robots)
                 << ", \"humans_alone_m\": " << mean(humans_alone) << ", \"humans_joint_m\": " << mean(joint_humans)
-                << "}" << std::endl;
+                << ", \"online_edges\": " << online_edges << ", \"online_incremental_s\": " << online_inc_s
+                << ", \"online_full_s\": " << online_full_s << ", \"online_incremental_after_m\": " << online_inc_m
+                << ", \"online_full_after_m\": " << online_full_m << "}" << std::endl;
     }
   }
   return 0;

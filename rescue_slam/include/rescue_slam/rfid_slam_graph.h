@@ -28,6 +28,11 @@ struct RfidSlamGraphOptions {
   // positions; thesis eq 4.24) rather than from the last estimate: with heading drifts of tens of degrees the
   // dead-reckoned chain is too far for Gauss-Newton (bench/rfid_slam_sweep, level 0.1: 1.4 vs 4.3 m after).
   bool linear_initialization = true;
+  // Incremental re-solve when a few edges arrive after a solve of a graph that already had loops: edges that only
+  // extend chains change nothing already solved (their new vertices are placed by composition, the optimum
+  // exactly: no iteration); with at most this many new edges, loops among them, the previous solution is the warm
+  // start instead of the linear one. More new edges, or the first loops: a full solve. 0: always a full solve.
+  int incremental_max_new_edges = 5;
 };
 
 struct RfidVertex {
@@ -51,7 +56,9 @@ class RfidSlamGraph {
   int addEdge(const std::string& agent, const std::string& uid, double t, const Eigen::Vector3d& d,
               const Eigen::Matrix3d& cov);
 
-  // Optimises all vertices (warm start from the last solution). Returns the optimiser's report.
+  // Optimises all vertices: incrementally where options allow (see incremental_max_new_edges), else from the linear
+  // solution (or the current estimate without linear_initialization). Returns the optimiser's report; iterations
+  // 0 and message "incremental: chains extended" when no solve was needed.
   PoseGraphOptimizerResult optimize(const PoseGraphOptimizerOptions& options = PoseGraphOptimizerOptions());
   // Marginal covariance of every vertex at the current estimate (inverse of the information matrix, blockwise);
   // zero for fixed vertices.
@@ -79,6 +86,7 @@ class RfidSlamGraph {
   std::map<int, Eigen::Vector3d> dead_reckoned_;
   std::map<std::string, Agent> agents_;
   std::map<std::string, int> first_observation_;  // uid -> vertex
+  size_t edges_at_solve_ = 0, loops_at_solve_ = 0;  // graph size at the last optimisation
   size_t loop_edges_ = 0;
   bool optimized_ = false;
 };

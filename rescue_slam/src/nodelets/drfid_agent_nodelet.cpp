@@ -4,7 +4,11 @@
 // and writes the tag back ("rfid/write"). Publishes the agent's union graph (rescue_msgs/RfidGraph on "drfid/graph")
 // and the tag image it wrote (rescue_msgs/DrfidTagImage on "drfid/tag_image"). When agents meet in radio range they
 // exchange the same entries (union by key) over a shared topic ("/drfid/exchange"), accepted only from agents the
-// radio links ("/sim/radio" in the simulator) say are connected. Thin glue around rescue_slam/drfid.h.
+// radio links ("/sim/radio" in the simulator) say are connected. Edges go to the tags north-aligned (map axes, from
+// the agent's start pose and its own heading), and after each merge the agent corrects itself locally: the positions
+// of all tags it knows, its start fixed ("drfid/corrected_graph", rescue_msgs/RfidGraph with nodes in the map frame).
+// Thin glue around rescue_slam/drfid.h.
+#include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <set>
@@ -16,6 +20,8 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <xmlrpcpp/XmlRpcException.h>
+#include <xmlrpcpp/XmlRpcValue.h>
 
 #include <rescue_msgs/DrfidTagImage.h>
 #include <rescue_msgs/RadioLinks.h>
@@ -27,15 +33,11 @@
 
 #include "rescue_slam/drfid.h"
 #include "rescue_slam/ros_frames.h"
+#include "rescue_slam/scan_matcher.h"  // composePose
 
 namespace rescue_slam {
 
-// Tags by their UID suffix; an agent's start ("start/<agent>") by a hash in a range ISO 15693 suffixes do not use
-// here (tags are E007...: manufacturer code in the high bytes, not in the suffix's top nibble E).
-uint32_t idOf(const std::string& uid) {
-  if (uid.rfind("start/", 0) == 0) return 0xE0000000u | (static_cast<uint32_t>(std::hash<std::string>()(uid)) & 0x0FFFFFFFu);
-  return uidSuffix(uid);
-}
+uint32_t idOf(const std::string& uid) { return drfidKey(uid); }
 
 class DrfidAgentNodelet : public nodelet::Nodelet {
  public:
@@ -45,6 +47,33 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     pnh.param("tag_memory_bytes", memory_bytes_, memory_bytes_);
     pnh.param("give_up_after", give_up_after_, give_up_after_);
     agent_ = tfPrefix(pnh, nh.getNamespace());
+    std::vector<double> start{0.0, 0.0, 0.0};
+    pnh.param("start_pose", start, start);
+    // Or the agent's entry of a team list (a rescue_sim scenario's agents: [{name, start: [x, y, yaw]}, ...]).
+    XmlRpc::XmlRpcValue team;
+    if (pnh.getParam("agents", team) && team.getType() == XmlRpc::XmlRpcValue::TypeArray) {
+      try {
+        for (int i = 0; i < team.size(); ++i)
+          if (team[i].hasMember("name") && static_cast<std::string>(team[i]["name"]) == agent_ && team[i].hasMember("start")) {
+            XmlRpc::XmlRpcValue& v = team[i]["start"];
+            start.clear();
+            for (int k = 0; k < v.size(); ++k)
+              start.push_back(v[k].getType() == XmlRpc::XmlRpcValue::TypeInt ? static_cast<double>(static_cast<int>(v[k]))
+                                                                              : static_cast<double>(v[k]));
+          }
+      } catch (const XmlRpc::XmlRpcException& e) {
+        NODELET_ERROR("drfid: ~agents is malformed (%s); using ~start_pose", e.getMessage().c_str());
+      }
+    }
+    if (start.size() != 3 || !std::isfinite(start[0]) || !std::isfinite(start[1]) || !std::isfinite(start[2])) {
+      NODELET_ERROR("drfid: start_pose must be [x, y, yaw] (m, m, rad); using [0, 0, 0]");
+      start = {0.0, 0.0, 0.0};
+    }
+    start_ = Eigen::Vector3d(start[0], start[1], start[2]);
+    pnh.param("north_aligned", north_aligned_, north_aligned_);
+    pnh.param("map_frame", map_frame_, map_frame_);
+    own_pose_[idOf("start/" + agent_)] = start_;
+    corrected_pub_ = nh.advertise<rescue_msgs::RfidGraph>("drfid/corrected_graph", 2, true);
     read_ = nh.serviceClient<rescue_msgs::ReadTag>("rfid/read");
     write_ = nh.serviceClient<rescue_msgs::WriteTag>("rfid/write");
     graph_pub_ = nh.advertise<rescue_msgs::RfidGraph>("drfid/graph", 2, true);
@@ -74,6 +103,10 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     // Kept until the tag has been read and written: the reader sees the tag a few times while the agent passes
     // over it, and a read or write can fail at the edge of its range.
     pending_[m->to_uid] = m;
+    // The agent's own dead-reckoned pose at each tag, in the map: gives each edge's heading for north alignment.
+    auto from = own_pose_.find(idOf(m->from_uid));
+    const Eigen::Vector3d d(m->displacement.x, m->displacement.y, m->displacement.theta);
+    if (from != own_pose_.end() && d.allFinite()) own_pose_[idOf(m->to_uid)] = composePose(from->second, d);
     attempt(m->to_uid);
   }
 
@@ -127,9 +160,11 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
       image->tag = tag_id;
     }
     Eigen::Matrix3d cov = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m->covariance.data());
+    Eigen::Vector3d d(m->displacement.x, m->displacement.y, m->displacement.theta);
+    auto from = own_pose_.find(idOf(m->from_uid));
+    if (north_aligned_ && from != own_pose_.end()) northAlign(from->second.z(), d, cov, &d, &cov);
     DrfidGraph merged = graph_;
-    drfidVisit(&*image, idOf(m->from_uid), Eigen::Vector3d(m->displacement.x, m->displacement.y, m->displacement.theta),
-               cov, &merged, drfidCapacity(memory_bytes_));
+    drfidVisit(&*image, idOf(m->from_uid), d, cov, &merged, drfidCapacity(memory_bytes_));
     rescue_msgs::WriteTag wr;
     wr.request.uid = m->to_uid;
     wr.request.offset = 0;
@@ -142,6 +177,33 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     graph_ = merged;  // what the tag knew is ours only once the tag knows what we know
     pending_.erase(tag_uid);
     publish(*image, m->t_to);
+    correctLocally(m->t_to, tag_id);
+  }
+
+  // Thesis 4.4: with what it has learned, the agent places every tag it knows (its start fixed).
+  void correctLocally(const ros::Time& stamp, uint32_t at_tag) {
+    if (!north_aligned_) return;  // entries in each agent's own frames cannot be joined without headings
+    std::map<uint32_t, Eigen::Vector2d> guess;
+    for (const auto& kv : own_pose_) guess[kv.first] = kv.second.head<2>();
+    const auto placed = drfidCorrectPositions(graph_, idOf("start/" + agent_), start_.head<2>(), guess);
+    rescue_msgs::RfidGraphPtr out(new rescue_msgs::RfidGraph);
+    out->header.stamp = stamp;
+    out->header.frame_id = map_frame_;
+    out->corrected = true;
+    for (const auto& kv : placed) {
+      rescue_msgs::RfidNode n;
+      n.uid = uid(kv.first);
+      n.type = drfidIsStart(kv.first) ? rescue_msgs::RfidNode::START : rescue_msgs::RfidNode::RFID;
+      n.pose.x = kv.second.x();
+      n.pose.y = kv.second.y();
+      out->nodes.push_back(n);  // heading and covariance are not estimated by the position-only correction
+    }
+    for (const auto& e : graph_.entries()) out->edges.push_back(toMsg(e));
+    corrected_pub_.publish(out);
+    ++corrections_;
+    auto c = placed.find(at_tag);
+    auto o = own_pose_.find(at_tag);
+    if (c != placed.end() && o != own_pose_.end()) last_shift_ = (c->second - o->second.head<2>()).norm();
   }
 
   void onLinks(const rescue_msgs::RadioLinks::ConstPtr& m) {
@@ -188,20 +250,21 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
       g->header.stamp = ros::Time::now();
       for (const auto& e : graph_.entries()) g->edges.push_back(toMsg(e));
       graph_pub_.publish(g);
+      correctLocally(ros::Time::now(), 0);
     }
   }
 
-  // Inverse of uid(): a full UID, start/<agent>, or "*XXXXXXXX" for a tag known only by its suffix.
+  // Inverse of uid(): a full UID, start/<agent>, or "*XXXXXXXX" for a tag or start known only by its key.
   static uint32_t parseId(const std::string& s) {
     if (!s.empty() && s[0] == '*') return static_cast<uint32_t>(std::strtoul(s.c_str() + 1, nullptr, 16));
     return idOf(s);
   }
 
-  std::string uid(uint32_t suffix) const {
-    auto it = uid_of_.find(suffix);
+  std::string uid(uint32_t key) const {
+    auto it = uid_of_.find(key);
     if (it != uid_of_.end()) return it->second;
     char buf[24];
-    std::snprintf(buf, sizeof buf, "*%08X", suffix);  // known only by its suffix (from another agent's edge)
+    std::snprintf(buf, sizeof buf, "*%08X", key);  // known only by its key (from another agent's edge)
     return buf;
   }
 
@@ -252,9 +315,18 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     s.add("tags pending", pending_.size());
     s.add("entries received by radio", radio_entries_);
     s.add("agents in radio contact", connected_.size());
+    s.add("local corrections", corrections_);
+    s.add("shift of the last tag by the local correction (m)", last_shift_);
   }
 
   int memory_bytes_ = 256;          // bytes of user memory per tag (2048 bit, thesis)
+  Eigen::Vector3d start_ = Eigen::Vector3d::Zero();   // the agent's start in the map (m, m, rad)
+  bool north_aligned_ = true;
+  std::string map_frame_ = "map";
+  std::map<uint32_t, Eigen::Vector3d> own_pose_;     // dead-reckoned pose at each own tag, map (m, m, rad)
+  unsigned long corrections_ = 0;
+  double last_shift_ = 0.0;
+  ros::Publisher corrected_pub_;
   std::string agent_;
   DrfidGraph graph_;
   std::map<uint32_t, std::string> uid_of_;
