@@ -1,4 +1,39 @@
 cmake_minimum_required(VERSION 3.10)
 project(rescue_mapping)
-find_package(catkin REQUIRED)
-catkin_package()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs nav_msgs geometry_msgs sensor_msgs
+  visualization_msgs tf2 tf2_ros tf2_eigen diagnostic_updater pcl_conversions)
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(octomap REQUIRED)
+find_package(PCL REQUIRED COMPONENTS common)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES rescue_mapping_core rescue_mapping_images
+  CATKIN_DEPENDS rescue_msgs nav_msgs geometry_msgs sensor_msgs
+  DEPENDS EIGEN3)
+
+# ROS-free core: Eigen only. Nothing in src/ outside src/nodelets may include a ROS header.
+add_library(rescue_mapping_core
+  src/occupancy_grid.cpp
+  src/elevation_map.cpp
+  src/pose3d_tracker.cpp
+  src/global_elevation.cpp)
+target_include_directories(rescue_mapping_core PUBLIC include)
+target_link_libraries(rescue_mapping_core PUBLIC Eigen3::Eigen)
+
+# Map images (OpenCV), apart so that the core stays Eigen-only.
+add_library(rescue_mapping_images src/map_images.cpp)
+target_include_directories(rescue_mapping_images PUBLIC include ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(rescue_mapping_images PUBLIC rescue_mapping_core ${OpenCV_LIBS})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_occupancy_grid test/test_occupancy_grid.cpp test/gtest_main.cpp)
+  target_link_libraries(test_occupancy_grid rescue_mapping_core)
+  catkin_add_gtest(test_elevation_map test/test_elevation_map.cpp test/gtest_main.cpp)
+  target_link_libraries(test_elevation_map rescue_mapping_core)
+endif()

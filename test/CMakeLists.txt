@@ -1,8 +1,9 @@
 cmake_minimum_required(VERSION 3.10)
 project(rescue_test)
 
-find_package(catkin REQUIRED COMPONENTS rescue_sim rescue_slam)
+find_package(catkin REQUIRED COMPONENTS rescue_sim rescue_slam rescue_mapping)
 find_package(Eigen3 REQUIRED)
+find_package(octomap REQUIRED)
 catkin_package()
 
 # Experiments across packages (simulator + estimators, ROS-free cores): bench/rfid_slam_sweep runs this.
@@ -12,6 +13,10 @@ target_link_libraries(rfid_slam_sweep ${catkin_LIBRARIES} Eigen3::Eigen)
 add_executable(drfid_orders src/drfid_orders.cpp)
 target_include_directories(drfid_orders PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(drfid_orders ${catkin_LIBRARIES} Eigen3::Eigen)
+# Elevation mapping against ground truth and OctoMap (bench/elevation_accuracy, bench/elevation_vs_octomap).
+add_executable(elevation_bench src/elevation_bench.cpp)
+target_include_directories(elevation_bench PRIVATE ${catkin_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(elevation_bench ${catkin_LIBRARIES} ${OCTOMAP_LIBRARIES} Eigen3::Eigen)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

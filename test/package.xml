@@ -9,6 +9,8 @@
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>rescue_sim</build_depend>
   <build_depend>rescue_slam</build_depend>
+  <build_depend>rescue_mapping</build_depend>
+  <build_depend>octomap</build_depend>
   <build_depend>eigen</build_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
