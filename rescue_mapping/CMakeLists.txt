@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs nav_msgs geometry_msgs sensor_msgs
-  visualization_msgs tf2 tf2_ros tf2_eigen diagnostic_updater pcl_conversions)
+  visualization_msgs tf2 tf2_ros tf2_eigen tf2_geometry_msgs diagnostic_updater pcl_conversions rescue_slam)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(octomap REQUIRED)
@@ -30,6 +30,29 @@ target_link_libraries(rescue_mapping_core PUBLIC Eigen3::Eigen)
 add_library(rescue_mapping_images src/map_images.cpp)
 target_include_directories(rescue_mapping_images PUBLIC include ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(rescue_mapping_images PUBLIC rescue_mapping_core ${OpenCV_LIBS})
+
+# Nodelets: thin glue between messages, parameters and the core.
+add_library(rescue_mapping_nodelets
+  src/nodelets/elevation_mapper_nodelet.cpp
+  src/nodelets/local_grid_nodelet.cpp
+  src/nodelets/global_grid_nodelet.cpp
+  src/nodelets/octomap_builder_nodelet.cpp)
+target_include_directories(rescue_mapping_nodelets PRIVATE include ${catkin_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
+target_compile_definitions(rescue_mapping_nodelets PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(rescue_mapping_nodelets rescue_mapping_core rescue_mapping_images ${catkin_LIBRARIES} ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES})
+add_dependencies(rescue_mapping_nodelets ${catkin_EXPORTED_TARGETS})
+
+# Renders a CARMEN laser log (its FLASER poses, e.g. a corrected log) into an occupancy grid: PNG, PGM + YAML.
+add_executable(render_laser_log src/tools/render_laser_log.cpp)
+target_link_libraries(render_laser_log rescue_mapping_images)
+
+install(TARGETS rescue_mapping_core rescue_mapping_images rescue_mapping_nodelets render_laser_log
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_occupancy_grid test/test_occupancy_grid.cpp test/gtest_main.cpp)

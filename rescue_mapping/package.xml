@@ -17,8 +17,10 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
+  <depend>tf2_geometry_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>pcl_conversions</depend>
+  <depend>rescue_slam</depend>
   <depend>eigen</depend>
   <depend>octomap</depend>
   <depend>libpcl-all-dev</depend>

@@ -60,6 +60,15 @@ if(CATKIN_ENABLE_TESTING)
   add_custom_target(rescue_test_lurker_bag DEPENDS ${LURKER_BAG})
   add_rostest(tests/visual_odometry_replay.test ARGS bag:=${LURKER_BAG} DEPENDENCIES rescue_test_lurker_bag rescue_slam_nodelets)
 
+  # The mapping nodelets: a Lurker run over a ramp, without images, with truth odometry and tf.
+  set(RAMP_BAG ${PROJECT_BINARY_DIR}/lurker_ramp.bag)
+  add_custom_command(OUTPUT ${RAMP_BAG}
+    COMMAND record_scenario --scenario ${rescue_sim_SOURCE_PREFIX}/test/data/lurker_ramp.yaml --output ${RAMP_BAG} --no-images --truth-tf
+    DEPENDS record_scenario ${rescue_sim_SOURCE_PREFIX}/test/data/lurker_ramp.yaml
+    COMMENT "Recording the Lurker ramp run for the elevation replay test")
+  add_custom_target(rescue_test_ramp_bag DEPENDS ${RAMP_BAG})
+  add_rostest(tests/elevation_replay.test ARGS bag:=${RAMP_BAG} DEPENDENCIES rescue_test_ramp_bag rescue_mapping_nodelets)
+
   # The bag generator itself: its ground truth must close the circle it claims.
   catkin_run_tests_target("pytest" bag_generator "pytest-bag_generator.xml"
     COMMAND "${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-bag_generator.xml ${PROJECT_SOURCE_DIR}/tests/test_bag_generator.py")

@@ -22,4 +22,7 @@
   <test_depend>rescue_sim</test_depend>
   <test_depend>rescue_launch</test_depend>
   <test_depend>nav_msgs</test_depend>
+  <test_depend>rescue_mapping</test_depend>
+  <test_depend>visualization_msgs</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
 </package>

@@ -76,17 +76,17 @@ class Mapper : public rescue_sim::SimSink {
     const double phi = -pitch;                     // the tracker's: climbing positive
     const auto t0 = std::chrono::steady_clock::now();
     tracker.predict(delta, phi, imu_.yaw);
+    // A localised robot (scan matching): the planar position is the truth's, the height the tracker's. With
+    // --planar-dead-reckoning the tracker's own x, y (distance and IMU yaw) are used, and a position error shows
+    // as a misplaced ramp.
+    if (planar_truth_) tracker.setPlanarPosition(truth.pose.x, truth.pose.y);
     if (correct_) tracker.correctFromMap(map);
     pose_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++pose_updates;
     map.addMotion(delta, imu_.yaw - last_yaw_);
     last_yaw_ = imu_.yaw;
     Scan s;
-    Eigen::Vector3d q = tracker.position();
-    // A localised robot (scan matching): the planar position is the truth's, the height the tracker's. With
-    // --planar-dead-reckoning the tracker's own x, y (distance and IMU yaw) are used, and a position error shows
-    // as a misplaced ramp.
-    if (planar_truth_) q.head<2>() = Eigen::Vector2d(truth.pose.x, truth.pose.y);
+    const Eigen::Vector3d q = tracker.position();
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
     base.linear() = bodyRotation(imu_.roll, laser_pitch, imu_.yaw);
     base.translation() = q;

@@ -104,6 +104,7 @@ class ElevationMap {
   size_t modifiedCells() const { return dirty_.size(); }
   // Cells updated since the last call (for cutting patches, global_elevation.h), and clears the list.
   std::vector<uint32_t> takeTouched();
+  const std::vector<uint32_t>& touchedCells() const { return touched_; }  // the same, without clearing
   static void cellOfIndex(uint32_t k, int cells, int* i, int* j) { *i = static_cast<int>(k % cells), *j = static_cast<int>(k / cells); }
 
   // Rolls the map so that (x, y) lies in its centre cell, by whole cells; cells that stay keep their values.

@@ -5,6 +5,8 @@
 // Convention: phi > 0 climbs (the thesis's). REP 103 pitch is positive nose down: phi = -pitch. ROS-free.
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 
 #include "rescue_mapping/elevation_map.h"
@@ -36,6 +38,11 @@ class Pose3DTracker {
   const Eigen::Vector3d& position() const { return x_; }  // (x, y, h), m
   const Eigen::Matrix3d& covariance() const { return cov_; }
   void reset(const Eigen::Vector3d& start) { x_ = start, cov_.setZero(); }
+  // When a planar localisation (odometry in its frame, scan matching) gives x, y, the tracker keeps only its height
+  // (and the map the robot is corrected against is in that localisation's frame).
+  void setPlanarPosition(double x, double y) {
+    if (std::isfinite(x) && std::isfinite(y)) x_.x() = x, x_.y() = y;
+  }
 
  private:
   Pose3DTrackerOptions o_;

@@ -1,0 +1,179 @@
+// The local rolling occupancy grid of a robot (thesis 6.2.1, SPEC 4.2; rescue_mapping/occupancy_grid.h): every
+// "scan" (sensor_msgs/LaserScan) is inserted at the laser's pose in the odometry frame (tf2, at the scan's stamp);
+// the grid (4 m at 40 mm by default) follows the robot by whole cells. Out: "local_grid" (nav_msgs/OccupancyGrid,
+// odom frame) and its Gaussian-inflated planning copy "local_costmap" (same layout, 0..100).
+#include <cmath>
+#include <deque>
+#include <memory>
+#include <mutex>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>  // tf2::fromMsg(geometry_msgs::Quaternion, tf2::Quaternion)
+#include <tf2/LinearMath/Matrix3x3.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "rescue_mapping/occupancy_grid.h"
+#include "rescue_slam/ros_frames.h"
+
+namespace rescue_mapping {
+
+class LocalGridNodelet : public nodelet::Nodelet {
+ public:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    OccupancyGridOptions& o = options_;
+    double size = o.width * o.resolution;
+    pnh.param("resolution", o.resolution, o.resolution);
+    pnh.param("size", size, size);
+    o.width = o.height = std::max(3, static_cast<int>(std::lround(size / o.resolution)));
+    pnh.param("p_occupied", o.p_occupied, o.p_occupied);
+    pnh.param("p_free", o.p_free, o.p_free);
+    pnh.param("log_odds_clamp", o.log_odds_clamp, o.log_odds_clamp);
+    pnh.param("inflation_sigma", inflation_sigma_, inflation_sigma_);
+    pnh.param("publish_period", publish_period_, publish_period_);
+    pnh.param("max_tf_wait", max_wait_, max_wait_);
+    std::string odom_frame = "odom";
+    pnh.param("odom_frame", odom_frame, odom_frame);
+    prefix_ = rescue_slam::tfPrefix(pnh, nh.getNamespace());
+    odom_frame_ = rescue_slam::prefixedFrame(prefix_, odom_frame);
+    tf_buffer_.reset(new tf2_ros::Buffer);
+    tf_listener_.reset(new tf2_ros::TransformListener(*tf_buffer_));
+    grid_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("local_grid", 2);
+    cost_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("local_costmap", 2);
+    scan_sub_ = nh.subscribe("scan", 20, &LocalGridNodelet::onScan, this);
+    diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
+    diagnostics_->setHardwareID(prefix_.empty() ? "local_grid" : prefix_);
+    diagnostics_->add("local grid", this, &LocalGridNodelet::diagnose);
+    publish_timer_ = nh.createWallTimer(ros::WallDuration(publish_period_), [this](const ros::WallTimerEvent&) { publish(); });
+    drain_timer_ = nh.createWallTimer(ros::WallDuration(0.02), [this](const ros::WallTimerEvent&) { drain(); });
+    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+  }
+
+ private:
+  // Scans wait until the odometry has reached their stamp (it is published after the scan matcher has seen the
+  // same scan); never block a callback thread for it.
+  void onScan(const sensor_msgs::LaserScan::ConstPtr& s) {
+    std::lock_guard<std::mutex> l(mutex_);
+    queue_.push_back(s);
+    while (queue_.size() > 50) {
+      queue_.pop_front();
+      ++missing_tf_;
+    }
+  }
+
+  void drain() {
+    for (;;) {
+      sensor_msgs::LaserScan::ConstPtr s;
+      {
+        std::lock_guard<std::mutex> l(mutex_);
+        if (queue_.empty()) return;
+        s = queue_.front();
+      }
+      std::string err;
+      if (!tf_buffer_->canTransform(odom_frame_, s->header.frame_id, s->header.stamp, &err)) {
+        std::lock_guard<std::mutex> l(mutex_);
+        const ros::Time now = ros::Time::now();
+        if (now - s->header.stamp > ros::Duration(max_wait_) || now < s->header.stamp - ros::Duration(max_wait_)) {
+          queue_.pop_front();
+          ++missing_tf_;
+          NODELET_WARN_THROTTLE(5.0, "local_grid: no transform %s -> %s at a scan within %.1f s (%s); scan skipped",
+                                odom_frame_.c_str(), s->header.frame_id.c_str(), max_wait_, err.c_str());
+          continue;
+        }
+        return;  // not yet
+      }
+      {
+        std::lock_guard<std::mutex> l(mutex_);
+        queue_.pop_front();
+      }
+      insert(s, tf_buffer_->lookupTransform(odom_frame_, s->header.frame_id, s->header.stamp));
+    }
+  }
+
+  void insert(const sensor_msgs::LaserScan::ConstPtr& s, const geometry_msgs::TransformStamped& t) {
+    tf2::Quaternion q;
+    tf2::fromMsg(t.transform.rotation, q);
+    double roll, pitch, yaw;
+    tf2::Matrix3x3(q).getRPY(roll, pitch, yaw);
+    const Eigen::Vector3d pose(t.transform.translation.x, t.transform.translation.y, yaw);
+    const std::vector<float> ranges(s->ranges.begin(), s->ranges.end());
+    std::lock_guard<std::mutex> l(mutex_);
+    if (!pose.allFinite() || !std::isfinite(s->angle_min) || !std::isfinite(s->angle_increment)) {
+      ++bad_scans_;
+      return;
+    }
+    if (!grid_) grid_.reset(new OccupancyGrid(options_, pose.head<2>() - 0.5 * options_.resolution * Eigen::Vector2d(options_.width, options_.height)));
+    grid_->recenter(pose.x(), pose.y());
+    const auto st = grid_->insertScan(pose, ranges, s->angle_min, s->angle_increment, s->range_min, s->range_max);
+    ++scans_;
+    rejected_beams_ += st.rejected;
+    stamp_ = s->header.stamp;
+  }
+
+  nav_msgs::OccupancyGrid toMsg(const std::vector<int8_t>& data) const {
+    nav_msgs::OccupancyGrid g;
+    g.header.stamp = stamp_;
+    g.header.frame_id = odom_frame_;
+    g.info.map_load_time = stamp_;
+    g.info.resolution = static_cast<float>(grid_->resolution());
+    g.info.width = grid_->width();
+    g.info.height = grid_->height();
+    g.info.origin.position.x = grid_->origin().x();
+    g.info.origin.position.y = grid_->origin().y();
+    g.info.origin.orientation.w = 1.0;
+    g.data = data;
+    return g;
+  }
+
+  void publish() {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (!grid_) return;
+    grid_pub_.publish(toMsg(grid_->occupancyValues()));
+    if (cost_pub_.getNumSubscribers()) {
+      const auto p = inflatedProbabilities(*grid_, inflation_sigma_);
+      std::vector<int8_t> v(p.size());
+      for (size_t k = 0; k < p.size(); ++k) v[k] = static_cast<int8_t>(std::lround(100.0 * p[k]));
+      cost_pub_.publish(toMsg(v));
+    }
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (!grid_) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no scan inserted yet");
+    else if (missing_tf_ > 0 || bad_scans_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some scans skipped");
+    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "mapping");
+    s.add("scans inserted", scans_);
+    s.add("scans skipped: no transform", missing_tf_);
+    s.add("scans skipped: invalid", bad_scans_);
+    s.add("beams rejected (NaN, negative, below range_min)", rejected_beams_);
+  }
+
+  OccupancyGridOptions options_;
+  double inflation_sigma_ = 0.2;  // m, about half the Zerg's width (SPEC 4.2)
+  double publish_period_ = 0.5;   // s
+  double max_wait_ = 1.0;         // s (ROS time) a scan waits for the odometry at its stamp
+  std::string prefix_, odom_frame_;
+  std::unique_ptr<OccupancyGrid> grid_;
+  ros::Time stamp_;
+  unsigned long scans_ = 0, missing_tf_ = 0, bad_scans_ = 0, rejected_beams_ = 0;
+  std::mutex mutex_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  ros::Publisher grid_pub_, cost_pub_;
+  ros::Subscriber scan_sub_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  ros::WallTimer publish_timer_, diag_timer_, drain_timer_;
+  std::deque<sensor_msgs::LaserScan::ConstPtr> queue_;
+};
+
+}  // namespace rescue_mapping
+
+PLUGINLIB_EXPORT_CLASS(rescue_mapping::LocalGridNodelet, nodelet::Nodelet)
