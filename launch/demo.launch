@@ -7,6 +7,7 @@
   <arg name="record" default="true"/>
   <arg name="rviz" default="false"/>
   <arg name="publish_images" default="$(arg rviz)"/>
+  <arg name="map_dir" default="/tmp"/>  <!-- where the maps go (global grid, elevation PNGs, OctoMap .bt) -->
 
   <include file="$(find rescue_launch)/sim.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -18,13 +19,21 @@
   </include>
 
   <!-- RFID-SLAM at the command post: the team and its entry poses are the scenario's agents list. -->
-  <include file="$(find rescue_launch)/station.launch"><arg name="agents_file" value="$(arg scenario)"/></include>
+  <include file="$(find rescue_launch)/station.launch">
+    <arg name="agents_file" value="$(arg scenario)"/>
+    <arg name="global_map_prefix" value="$(arg map_dir)/global_grid"/>
+  </include>
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
        PDR on the responders. -->
   <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="agents_file" value="$(arg scenario)"/></include>
   <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="agents_file" value="$(arg scenario)"/></include>
-  <include file="$(find rescue_launch)/lurker.launch"><arg name="agent" value="lurker1"/><arg name="agents_file" value="$(arg scenario)"/></include>
+  <include file="$(find rescue_launch)/lurker.launch">
+    <arg name="agent" value="lurker1"/>
+    <arg name="agents_file" value="$(arg scenario)"/>
+    <arg name="elevation_image_prefix" value="$(arg map_dir)/lurker1_elevation"/>
+    <arg name="octomap_bt" value="$(arg map_dir)/lurker1_octomap.bt"/>
+  </include>
   <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder1"/><arg name="agents_file" value="$(arg scenario)"/></include>
   <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder2"/><arg name="agents_file" value="$(arg scenario)"/></include>
 

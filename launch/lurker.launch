@@ -9,6 +9,10 @@
   <!-- A team list (e.g. the rescue_sim scenario) giving this agent's start in the map, for DRFID's local correction;
        empty: the agent starts at the map's origin. -->
   <arg name="agents_file" default=""/>
+  <!-- Mapping (rescue_mapping): local grid, elevation map from the tilted laser, OctoMap. -->
+  <arg name="mapping" default="true"/>
+  <arg name="elevation_image_prefix" default=""/>  <!-- PNGs of the elevation maps, e.g. /tmp/lurker1_elevation -->
+  <arg name="octomap_bt" default=""/>              <!-- .bt file of the OctoMap -->
   <group ns="$(arg agent)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="visual_odometry" args="load rescue_slam/VisualOdometry $(arg manager)" output="screen">
@@ -21,6 +25,18 @@
     </node>
     <node pkg="nodelet" type="nodelet" name="rfid_edge_estimator" args="load rescue_slam/RfidEdgeEstimator $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/rfid_edge_estimator.yaml"/>
+    </node>
+    <node if="$(arg mapping)" pkg="nodelet" type="nodelet" name="local_grid" args="load rescue_mapping/LocalGrid $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_mapping)/config/local_grid.yaml"/>
+    </node>
+    <node if="$(arg mapping)" pkg="nodelet" type="nodelet" name="elevation_mapper" args="load rescue_mapping/ElevationMapper $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_mapping)/config/elevation_mapper.yaml"/>
+      <param name="image_prefix" value="$(arg elevation_image_prefix)"/>
+      <param name="image_period" value="20.0"/>
+    </node>
+    <node if="$(arg mapping)" pkg="nodelet" type="nodelet" name="octomap_builder" args="load rescue_mapping/OctomapBuilder $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_mapping)/config/octomap_builder.yaml"/>
+      <param name="bt_path" value="$(arg octomap_bt)"/>
     </node>
     <!-- DRFID-SLAM: the graph shared through the tags' memory (needs the reader's rfid/read and rfid/write). In a
          process of its own: its service calls to the reader must never hold up the pose tracker. -->

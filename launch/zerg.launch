@@ -12,6 +12,7 @@
   <arg name="agents_file" default=""/>
   <arg name="scan_matching" default="true"/>
   <arg name="slip_detection" default="true"/>
+  <arg name="mapping" default="true"/>  <!-- the local rolling occupancy grid (rescue_mapping) -->
   <group ns="$(arg agent)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="wheel_odometry" args="load rescue_slam/WheelOdometry $(arg manager)" output="screen">
@@ -34,6 +35,9 @@
     <node pkg="nodelet" type="nodelet" name="rfid_edge_estimator" args="load rescue_slam/RfidEdgeEstimator $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/rfid_edge_estimator.yaml"/>
       <remap if="$(arg scan_matching)" from="displacement" to="scan_matcher/displacement"/>
+    </node>
+    <node if="$(arg mapping)" pkg="nodelet" type="nodelet" name="local_grid" args="load rescue_mapping/LocalGrid $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_mapping)/config/local_grid.yaml"/>
     </node>
     <!-- DRFID-SLAM: the graph shared through the tags' memory (needs the reader's rfid/read and rfid/write). In a
          process of its own: its service calls to the reader must never hold up the pose tracker. -->

@@ -8,13 +8,13 @@ OUT="$REPO_ROOT/out"
 SCENARIO=${SCENARIO:-$REPO_ROOT/rescue_sim/scenarios/demo.yaml}
 RVIZ=${RVIZ:-false}
 rm -rf "$OUT"
-mkdir -p "$OUT/logs"
+mkdir -p "$OUT/logs" "$OUT/maps"
 # A private master on a free port, so that the demo never meets another ROS system on this machine.
 PORT=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 export ROS_MASTER_URI=http://127.0.0.1:$PORT ROS_HOSTNAME=127.0.0.1 ROS_LOG_DIR="$OUT/logs"
 echo "demo: running $(basename "$SCENARIO") (master on port $PORT, logs in out/logs)"
 set +e
-roslaunch -p "$PORT" rescue_launch demo.launch scenario:="$SCENARIO" bag:="$OUT/demo.bag" rviz:="$RVIZ" \
+roslaunch -p "$PORT" rescue_launch demo.launch scenario:="$SCENARIO" bag:="$OUT/demo.bag" rviz:="$RVIZ" map_dir:="$OUT/maps" \
   > "$OUT/logs/roslaunch.log" 2>&1 &
 LAUNCH=$!
 tail -n +1 -f "$OUT/logs/roslaunch.log" --pid=$LAUNCH 2>/dev/null \
@@ -26,6 +26,12 @@ for i in $(seq 50); do [ -f "$OUT/demo.bag" ] && break; sleep 0.2; done   # rosb
 if [ ! -f "$OUT/demo.bag" ]; then
   echo "demo: no bag was recorded; see $OUT/logs/roslaunch.log" >&2
   exit 1
+fi
+# A real building's grid from a corrected laser log, when the developers' data set is beside the clone (optional).
+LOG="${RESCUE_DATA:-$REPO_ROOT/../shared/data}/laser_logs/corrected/intel-corrected.log.gz"
+if [ -f "$LOG" ]; then
+  zcat "$LOG" | "$WS/devel/lib/rescue_mapping/render_laser_log" - --out "$OUT/maps/intel_corrected" --max-range 10 \
+    > "$OUT/maps/intel_corrected.json" || echo "demo: rendering $LOG failed" >&2
 fi
 /usr/bin/python3 "$REPO_ROOT/scripts/demo_report.py" --bag "$OUT/demo.bag" --scenario "$SCENARIO" --out "$OUT"
 echo "demo: done. Open out/report.md"

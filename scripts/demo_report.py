@@ -70,6 +70,25 @@ def read_bag(path):
     return truth, odom, drops, radio, detections, starts, corrected
 
 
+def height_errors(path, agent):
+    """The 3D pose tracker's height (<agent>/pose3d) against the true ground height under the agent: (RMS, final)."""
+    truth, est = [], []
+    with rosbag.Bag(path) as bag:
+        for topic, m, _ in bag.read_messages(topics=["/sim/%s/ground_truth" % agent, "/%s/pose3d" % agent]):
+            (truth if topic.endswith("ground_truth") else est).append((m.header.stamp.to_sec(), m.pose.pose.position.z))
+    if not truth or not est:
+        return None
+    tt = [t for t, _ in truth]
+    errs = []
+    for t, z in est:
+        k = min(bisect.bisect_left(tt, t), len(tt) - 1)
+        if abs(tt[k] - t) < 0.1:
+            errs.append(z - truth[k][1])
+    if not errs:
+        return None
+    return math.sqrt(sum(e * e for e in errs) / len(errs)), errs[-1], max(abs(e) for e in errs)
+
+
 def to_map(est, start):
     """Odometry poses (in <agent>/odom) into the map frame through the start transform."""
     sx, sy, sth = start
@@ -372,6 +391,43 @@ def main():
         L.append("")
     else:
         L.append("The station published no corrected trajectory in this run.\n")
+    L.append("## Maps\n")
+    maps = os.path.join(a.out, "maps")
+    def have(name):
+        return os.path.exists(os.path.join(maps, name))
+    if have("global_grid.png"):
+        L.append("Global occupancy grid at the station: every robot's laser scans (keyframes every 0.3 m), rendered "
+                 "with log-odds (eq 5.2) along the trajectories corrected by RFID-SLAM (`maps/global_grid.pgm` + "
+                 "`.yaml` load in map_server):\n")
+        L.append("![global grid](maps/global_grid.png)\n")
+    else:
+        L.append("The station's global grid wrote no image in this run.\n")
+    if have("lurker1_elevation_height.png"):
+        L.append("The Lurker's elevation map from its 35-degree tilted laser (thesis 5.3, Fig. 5.6 pattern; the local "
+                 "15 m map rolling with the robot, in its odometry frame): height (blue -0.05 m to red 0.40 m), "
+                 "smoothed, and standard deviation (black 0 to white 0.10 m); then the global elevation map, patches "
+                 "anchored at the Lurker's tag reads and re-placed along its corrected trajectory:\n")
+        imgs = ["lurker1_elevation_height.png", "lurker1_elevation_height_smoothed.png", "lurker1_elevation_sigma.png",
+                "lurker1_elevation_global_height.png"]
+        L.append(" ".join("![%s](maps/%s)" % (i.replace(".png", ""), i) for i in imgs if have(i)) + "\n")
+        he = height_errors(a.bag, "lurker1")
+        if he:
+            L.append("The Lurker's height from its 3D pose tracker (IMU pitch, visual odometry distance, corrected by "
+                     "the map under it) against the true ground height: RMS %.3f m, largest %.3f m, %+.3f m at the "
+                     "end.%s\n" % (he[0], he[2], he[1],
+                     " A height error left after the stairs (where the distance from visual odometry is least "
+                     "reliable) is not observable from the map afterwards: the ground ahead is measured from the same "
+                     "height." if abs(he[1]) > 0.1 else ""))
+            summary["lurker1_height_rms_m"] = he[0]
+        L.append("Accuracy against the simulator's height field: `bench/elevation_accuracy`; speed against OctoMap: "
+                 "`bench/elevation_vs_octomap` (README of rescue_mapping).\n")
+    if have("intel_corrected.png"):
+        L.append("A real building for comparison: the Intel Research Lab's corrected laser log (Radish; "
+                 "`../shared/data`, not in a user's clone) rendered by the same occupancy grid (`render_laser_log`):\n")
+        L.append("![Intel lab](maps/intel_corrected.png)\n")
+    if have("lurker1_octomap.bt"):
+        L.append("OctoMap of the Lurker's tilted-laser sweeps: `maps/lurker1_octomap.bt` (%.1f MiB; open with "
+                 "octovis).\n" % (os.path.getsize(os.path.join(maps, "lurker1_octomap.bt")) / 2**20))
     L.append("## Files\n")
     L.append("- `trajectories/*.csv`: ground truth and estimates per agent (t, x, y, yaw; estimates with variances)")
     L.append("- `trajectories.gpx` (GPX 1.1) and `trajectories.kml` (Google Earth): tracks, tags and victims in WGS84 "
@@ -379,10 +435,11 @@ def main():
     L.append("- `summary.json`: the figures of this report")
     L.append("- `demo.bag`: the recorded run (all topics but images), replayable with `rosbag play --clock`\n")
     L.append("## Not in this run yet\n")
-    L.append("Components still to come and so absent here: DRFID-SLAM (tag memory), mapping, exploration and victim "
-             "detection.")
+    L.append("Components still to come and so absent here: exploration, victim detection and the operator GUIs.")
     with open(os.path.join(a.out, "report.md"), "w") as f:
         f.write("\n".join(L) + "\n")
+    with open(os.path.join(a.out, "summary.json"), "w") as f:  # again, with the figures added while writing
+        json.dump(summary, f, indent=2)
     print("demo_report: wrote %s" % os.path.join(a.out, "report.md"))
     for r in rows:
         if "ate_rms_m" in r:
