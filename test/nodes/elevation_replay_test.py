@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """rostest node for elevation_replay.test: the elevation map of a Lurker run over a ramp against the scenario's true
 ramp heights (RMS bound), the 3D pose's height at the end, the OctoMap markers and the local grid; bad input injected
-on the mapper's own topics must be counted in its diagnostics and must not disturb the map."""
+on the mapper's own topics (NaN ranges, a frame without transform, a scan 2 s late, a NaN IMU orientation) must be
+counted in its diagnostics and must not disturb the map."""
 import math
 import threading
 import time
@@ -80,6 +81,12 @@ class ElevationReplay(unittest.TestCase):
                 lost.angle_min, lost.angle_increment, lost.range_min, lost.range_max = -2.0, 0.01, 0.02, 4.0
                 lost.ranges = [1.0] * 400
                 scan_pub.publish(lost)
+                late = LaserScan()  # stamped 2 s before the odometry it would be placed at
+                late.header.stamp = now - rospy.Duration(2.0)
+                late.header.frame_id = "lurker1/laser_tilt"
+                late.angle_min, late.angle_increment, late.range_min, late.range_max = -2.0, 0.01, 0.02, 4.0
+                late.ranges = [0.3] * 400  # would put a wall 0.3 m ahead of the robot if it were used
+                scan_pub.publish(late)
                 imu = Imu()
                 imu.header.stamp = now
                 imu.orientation.x = float("nan")
@@ -130,6 +137,7 @@ class ElevationReplay(unittest.TestCase):
         self.assertGreater(int(diag.get("scans skipped: no mount transform", "0")), 0, diag)
         self.assertGreater(int(diag.get("bad odometry/IMU messages", "0")), 0, diag)
         self.assertGreater(int(diag.get("beams rejected (NaN, out of range)", "0")), 400, diag)
+        self.assertGreater(int(diag.get("scans skipped: odometry too old", "0")), 0, diag)
 
 
 if __name__ == "__main__":
