@@ -1,4 +1,46 @@
 cmake_minimum_required(VERSION 3.10)
 project(rescue_drivers)
-find_package(catkin REQUIRED)
-catkin_package()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib sensor_msgs std_msgs diagnostic_updater rescue_slam)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES rescue_drivers_core
+  CATKIN_DEPENDS sensor_msgs)
+
+# ROS-free protocol libraries (device and host side). Nothing in src/ outside src/nodelets and src/ros may include
+# a ROS header.
+add_library(rescue_drivers_core src/scip2.cpp src/serial_port.cpp)
+target_include_directories(rescue_drivers_core PUBLIC include)
+target_compile_options(rescue_drivers_core PRIVATE -fPIC)
+
+# Nodelets.
+add_library(rescue_drivers_nodelets src/nodelets/hokuyo_nodelet.cpp)
+target_include_directories(rescue_drivers_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(rescue_drivers_nodelets rescue_drivers_core ${catkin_LIBRARIES})
+add_dependencies(rescue_drivers_nodelets ${catkin_EXPORTED_TARGETS})
+
+# Device emulators: a pseudo-terminal that speaks the device's protocol, fed by rescue_sim's topics.
+add_executable(hokuyo_emulator src/ros/hokuyo_emulator.cpp)
+target_include_directories(hokuyo_emulator PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(hokuyo_emulator rescue_drivers_core ${catkin_LIBRARIES} util)
+add_dependencies(hokuyo_emulator ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS rescue_drivers_core rescue_drivers_nodelets hokuyo_emulator
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_scip2 test/test_scip2.cpp test/gtest_main.cpp)
+  target_link_libraries(test_scip2 rescue_drivers_core)
+  target_compile_definitions(test_scip2 PRIVATE TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data")
+  find_package(rostest REQUIRED)
+  add_rostest(test/ros/hokuyo_emulated.test DEPENDENCIES rescue_drivers_nodelets hokuyo_emulator)
+endif()

@@ -2,8 +2,22 @@
 <package format="2">
   <name>rescue_drivers</name>
   <version>0.1.0</version>
-  <description>Device drivers of the rescue robots (CardS12 MCU, Hokuyo URG-04LX, Xsens MTi/MTx, ThermalEye, ISO 15693 RFID reader, joypad), each a ROS-free protocol library, a nodelet and a device emulator.</description>
+  <description>Device drivers (nodelets) with ROS-free protocol libraries and device emulators: Hokuyo URG-04LX (SCIP 2.0) so far; Xsens, MCU, ThermalEye, RFID reader and joypad to come.</description>
   <maintainer email="rescue-stack@example.org">Rescue stack maintainers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>sensor_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>rescue_slam</depend>
+  <test_depend>rosunit</test_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

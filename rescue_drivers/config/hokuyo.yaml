@@ -1,0 +1,9 @@
+# Parameters of the hokuyo nodelet (rescue_drivers/Hokuyo): a URG-04LX on SCIP 2.0.
+port: /dev/ttyACM0       # serial or USB-ACM device (the emulator links a pseudo-terminal at a path of its choice)
+baud: 115200             # RS-232 only; USB-ACM ignores it
+cluster: 1               # steps per reading (1: 683 readings over 240 deg)
+frame_id: laser          # prefixed with the agent's namespace
+scan_timeout: 1.0        # s without a scan before the device counts as gone and is reopened
+reconnect_min: 0.5       # s, first back-off
+reconnect_max: 8.0       # s, back-off doubles up to this
+time_sync_window: 100    # scans over which the least-delayed clock offset is taken

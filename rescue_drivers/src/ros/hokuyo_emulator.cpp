@@ -1,0 +1,133 @@
+// A Hokuyo URG-04LX that is not there: opens a pseudo-terminal linked at ~link (e.g. /tmp/zerg1_hokuyo) and speaks
+// SCIP 2.0 on it (rescue_drivers::scip2::Device), streaming the scans it is fed on "scan_in" (sensor_msgs/LaserScan,
+// e.g. rescue_sim's) as MD replies, with the device clock taken from their stamps. Faults on command
+// ("~fault", std_msgs/String): "corrupt N" (a flipped bit in each of the next N scan replies), "garbage N" (junk
+// bytes before the next N replies), "truncate N" (the next N replies cut in half), "silence S" (no reply for S
+// seconds), "unplug S" (the terminal disappears for S seconds, then a new one is linked in its place).
+#include <cmath>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_msgs/String.h>
+
+#include "rescue_drivers/scip2.h"
+#include "rescue_drivers/serial_port.h"
+
+using namespace rescue_drivers;
+
+class HokuyoEmulator {
+ public:
+  HokuyoEmulator(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
+    std::string link = "/tmp/hokuyo_emulator";
+    pnh.param("link", link, link);
+    int beams = 683;
+    pnh.param("beams", beams, beams);
+    pnh.param("dmin", params_.dmin, params_.dmin);
+    pnh.param("dmax", params_.dmax, params_.dmax);
+    pnh.param("serial", params_.serial, std::string("EMU0000001"));
+    params_.amax = params_.amin + beams - 1;  // the rescue_sim laser's 683 beams over steps 44..726
+    device_.reset(new scip2::Device(params_));
+    pty_.reset(new PseudoTerminal(link));
+    std::string err;
+    if (!pty_->plug(&err)) ROS_FATAL("hokuyo_emulator: %s", err.c_str());
+    ROS_INFO("hokuyo_emulator: URG-04LX on %s", link.c_str());
+    scan_sub_ = nh.subscribe("scan_in", 10, &HokuyoEmulator::onScan, this);
+    fault_sub_ = pnh.subscribe("fault", 10, &HokuyoEmulator::onFault, this);
+    timer_ = nh.createWallTimer(ros::WallDuration(0.005), [this](const ros::WallTimerEvent&) { poll(); });
+  }
+
+ private:
+  void onFault(const std_msgs::String::ConstPtr& m) {
+    std::istringstream in(m->data);
+    std::string what;
+    double v = 1;
+    in >> what >> v;
+    if (what == "corrupt") corrupt_ += static_cast<int>(v);
+    else if (what == "garbage") garbage_ += static_cast<int>(v);
+    else if (what == "truncate") truncate_ += static_cast<int>(v);
+    else if (what == "silence") silent_until_ = ros::WallTime::now() + ros::WallDuration(v);
+    else if (what == "unplug") {
+      pty_->unplug();
+      replug_at_ = ros::WallTime::now() + ros::WallDuration(v);
+    } else {
+      ROS_WARN("hokuyo_emulator: unknown fault '%s'", m->data.c_str());
+      return;
+    }
+    ROS_INFO("hokuyo_emulator: fault %s", m->data.c_str());
+  }
+
+  bool silent() const { return ros::WallTime::now() < silent_until_; }
+
+  void send(std::string bytes) {
+    if (bytes.empty() || silent() || !pty_->plugged()) return;
+    if (corrupt_ > 0 && bytes.size() > 40) {
+      bytes[30 + rng_() % (bytes.size() - 40)] ^= static_cast<char>(1 << (rng_() % 6));
+      --corrupt_;
+    }
+    if (truncate_ > 0) {
+      bytes = bytes.substr(0, bytes.size() / 2);
+      --truncate_;
+    }
+    if (garbage_ > 0) {
+      std::string junk;
+      for (int i = 0; i < 17; ++i) junk += static_cast<char>(rng_() % 256);
+      bytes = junk + bytes;
+      --garbage_;
+    }
+    pty_->write(bytes);
+  }
+
+  void onScan(const sensor_msgs::LaserScan::ConstPtr& s) {
+    std::vector<uint32_t> mm(s->ranges.size());
+    for (size_t i = 0; i < mm.size(); ++i) {
+      const float r = s->ranges[i];
+      // No return (inf), NaN or beyond reach: the URG's error code 0 ("no object in range").
+      mm[i] = std::isfinite(r) && r * 1000.0f >= params_.dmin && r * 1000.0f <= params_.dmax ? static_cast<uint32_t>(std::lround(r * 1000.0f)) : 0;
+    }
+    send(device_->scanReply(mm, static_cast<uint32_t>(static_cast<uint64_t>(s->header.stamp.toNSec() / 1000000ULL) & 0xFFFFFF)));
+  }
+
+  void poll() {
+    if (!pty_->plugged()) {
+      if (!replug_at_.isZero() && ros::WallTime::now() >= replug_at_) {
+        std::string err;
+        if (pty_->plug(&err)) ROS_INFO("hokuyo_emulator: plugged in again at %s", pty_->linkPath().c_str());
+        replug_at_ = ros::WallTime();
+        pending_.clear();
+      }
+      return;
+    }
+    char buf[1024];
+    const int n = pty_->read(buf, sizeof buf, 0);
+    if (n <= 0) return;
+    pending_.append(buf, n);
+    for (size_t e; (e = pending_.find('\n')) != std::string::npos;) {
+      const std::string cmd = pending_.substr(0, e);
+      pending_.erase(0, e + 1);
+      if (!silent()) pty_->write(device_->handle(cmd));
+    }
+    if (pending_.size() > 4096) pending_.clear();
+  }
+
+  scip2::SensorParameters params_;
+  std::unique_ptr<scip2::Device> device_;
+  std::unique_ptr<PseudoTerminal> pty_;
+  std::string pending_;
+  int corrupt_ = 0, garbage_ = 0, truncate_ = 0;
+  ros::WallTime silent_until_, replug_at_;
+  std::mt19937 rng_{1};
+  ros::Subscriber scan_sub_, fault_sub_;
+  ros::WallTimer timer_;
+};
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "hokuyo_emulator");
+  ros::NodeHandle nh, pnh("~");
+  HokuyoEmulator e(nh, pnh);
+  ros::spin();
+  return 0;
+}
