@@ -18,6 +18,7 @@ PACKAGES=(
   python3-std-srvs python3-nodelet python3-tf2-ros python3-pytest python3-nose
   python3-yaml python3-numpy python3-matplotlib python3-venv python3-sklearn
   xvfb xauth x11-apps imagemagick
+  clang libclang-rt-14-dev
 )
 
 missing=()
