@@ -4,7 +4,7 @@ project(rescue_drivers)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib sensor_msgs std_msgs diagnostic_updater rescue_slam)
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib sensor_msgs std_msgs diagnostic_updater rescue_msgs tf2_ros rescue_slam)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -18,7 +18,7 @@ target_include_directories(rescue_drivers_core PUBLIC include)
 target_compile_options(rescue_drivers_core PRIVATE -fPIC)
 
 # Nodelets.
-add_library(rescue_drivers_nodelets src/nodelets/hokuyo_nodelet.cpp)
+add_library(rescue_drivers_nodelets src/nodelets/hokuyo_nodelet.cpp src/nodelets/rfid_reader_nodelet.cpp)
 target_include_directories(rescue_drivers_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(rescue_drivers_nodelets rescue_drivers_core ${catkin_LIBRARIES})
 add_dependencies(rescue_drivers_nodelets ${catkin_EXPORTED_TARGETS})
@@ -29,7 +29,12 @@ target_include_directories(hokuyo_emulator PRIVATE include ${catkin_INCLUDE_DIRS
 target_link_libraries(hokuyo_emulator rescue_drivers_core ${catkin_LIBRARIES} util)
 add_dependencies(hokuyo_emulator ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS rescue_drivers_core rescue_drivers_nodelets hokuyo_emulator
+add_executable(rfid_emulator src/ros/rfid_emulator.cpp)
+target_include_directories(rfid_emulator PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(rfid_emulator rescue_drivers_core ${catkin_LIBRARIES} util)
+add_dependencies(rfid_emulator ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS rescue_drivers_core rescue_drivers_nodelets hokuyo_emulator rfid_emulator
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -46,4 +51,5 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_iso15693 PRIVATE TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data")
   find_package(rostest REQUIRED)
   add_rostest(test/ros/hokuyo_emulated.test DEPENDENCIES rescue_drivers_nodelets hokuyo_emulator)
+  add_rostest(test/ros/rfid_emulated.test DEPENDENCIES rescue_drivers_nodelets rfid_emulator)
 endif()

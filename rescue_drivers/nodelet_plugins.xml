@@ -2,4 +2,7 @@
   <class name="rescue_drivers/Hokuyo" type="rescue_drivers::HokuyoNodelet" base_class_type="nodelet::Nodelet">
     <description>Hokuyo URG-04LX over SCIP 2.0: checked replies, continuous MD scans as sensor_msgs/LaserScan with the device's angles and synchronised stamps, reconnection with back-off.</description>
   </class>
+  <class name="rescue_drivers/RfidReader" type="rescue_drivers::RfidReaderNodelet" base_class_type="nodelet::Nodelet">
+    <description>ISO 15693 RFID reader: inventory as rescue_msgs/RfidDetection, tag memory through the rfid/read and rfid/write services, CRC-checked frames, retries and reconnection.</description>
+  </class>
 </library>

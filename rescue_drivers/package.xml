@@ -13,6 +13,8 @@
   <depend>std_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>rescue_slam</depend>
+  <depend>rescue_msgs</depend>
+  <depend>tf2_ros</depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>

@@ -1,0 +1,139 @@
+// An RFID reader that is not there: a pseudo-terminal linked at ~link speaking the reader framing of
+// rescue_drivers/iso15693.h (rescue_drivers::iso15693::ReaderDevice). The tags in its antenna field: ~tags (UIDs
+// always in reach, e.g. for tests) plus "tags_in_field" (std_msgs/String, space-separated UIDs, replacing the
+// dynamic part), and a tag seen on "detections_in" (rescue_msgs/RfidDetection, e.g. rescue_sim's) stays in reach for
+// ~reach_hold seconds. Tag memory is the emulator's own (zeros at first). Faults on "~fault" (std_msgs/String):
+// "corrupt N", "garbage N", "silence S", "unplug S", as the Hokuyo emulator's.
+#include <map>
+#include <memory>
+#include <set>
+#include <random>
+#include <sstream>
+
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+
+#include <rescue_msgs/RfidDetection.h>
+
+#include "rescue_drivers/iso15693.h"
+#include "rescue_drivers/serial_port.h"
+
+using namespace rescue_drivers;
+namespace iso = rescue_drivers::iso15693;
+
+class RfidEmulator {
+ public:
+  RfidEmulator(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
+    std::string link = "/tmp/rfid_emulator";
+    pnh.param("link", link, link);
+    pnh.param("reach_hold", reach_hold_, reach_hold_);
+    std::vector<std::string> tags;
+    pnh.param("tags", tags, tags);
+    for (const auto& t : tags) addFixed(t);
+    pty_.reset(new PseudoTerminal(link));
+    std::string err;
+    if (!pty_->plug(&err)) ROS_FATAL("rfid_emulator: %s", err.c_str());
+    ROS_INFO("rfid_emulator: reader on %s, %zu tags in reach", link.c_str(), fixed_.size());
+    field_sub_ = nh.subscribe("tags_in_field", 10, &RfidEmulator::onField, this);
+    det_sub_ = nh.subscribe("detections_in", 50, &RfidEmulator::onDetection, this);
+    fault_sub_ = pnh.subscribe("fault", 10, &RfidEmulator::onFault, this);
+    timer_ = nh.createWallTimer(ros::WallDuration(0.002), [this](const ros::WallTimerEvent&) { poll(); });
+  }
+
+ private:
+  void addFixed(const std::string& hex) {
+    iso::Uid u;
+    if (iso::uidFromHex(hex, &u)) fixed_.insert(u);
+    else ROS_WARN("rfid_emulator: '%s' is not a 16-digit UID", hex.c_str());
+  }
+
+  void onField(const std_msgs::String::ConstPtr& m) {
+    dynamic_.clear();
+    std::istringstream in(m->data);
+    std::string hex;
+    iso::Uid u;
+    while (in >> hex)
+      if (iso::uidFromHex(hex, &u)) dynamic_[u] = ros::WallTime(1e9);  // until replaced
+  }
+
+  void onDetection(const rescue_msgs::RfidDetection::ConstPtr& d) {
+    iso::Uid u;
+    if (iso::uidFromHex(d->uid, &u)) dynamic_[u] = ros::WallTime::now() + ros::WallDuration(reach_hold_);
+  }
+
+  void onFault(const std_msgs::String::ConstPtr& m) {
+    std::istringstream in(m->data);
+    std::string what;
+    double v = 1;
+    in >> what >> v;
+    if (what == "corrupt") corrupt_ += static_cast<int>(v);
+    else if (what == "garbage") garbage_ += static_cast<int>(v);
+    else if (what == "silence") silent_until_ = ros::WallTime::now() + ros::WallDuration(v);
+    else if (what == "unplug") pty_->unplug(), replug_at_ = ros::WallTime::now() + ros::WallDuration(v);
+    else {
+      ROS_WARN("rfid_emulator: unknown fault '%s'", m->data.c_str());
+      return;
+    }
+    ROS_INFO("rfid_emulator: fault %s", m->data.c_str());
+  }
+
+  void poll() {
+    if (!pty_->plugged()) {
+      std::string err;
+      if (!replug_at_.isZero() && ros::WallTime::now() >= replug_at_ && pty_->plug(&err)) {
+        ROS_INFO("rfid_emulator: plugged in again");
+        replug_at_ = ros::WallTime();
+        parser_.clear();
+      }
+      return;
+    }
+    char buf[512];
+    const int n = pty_->read(buf, sizeof buf, 0);
+    if (n <= 0) return;
+    parser_.feed(reinterpret_cast<const uint8_t*>(buf), n);
+    iso::Frame cmd;
+    while (parser_.next(&cmd)) {
+      // The field now: the fixed tags, and the dynamic ones still in reach; memory persists for every tag seen.
+      const ros::WallTime now = ros::WallTime::now();
+      std::map<iso::Uid, std::vector<uint8_t>> field;
+      for (const auto& u : fixed_) field[u] = memory_[u];
+      for (const auto& kv : dynamic_)
+        if (kv.second > now) field[kv.first] = memory_[kv.first];
+      device_.field = field;
+      std::vector<uint8_t> reply = device_.handle(cmd);
+      for (auto& kv : device_.field) memory_[kv.first] = kv.second;
+      if (now < silent_until_) continue;
+      if (corrupt_ > 0 && reply.size() > 3) {
+        reply[2 + rng_() % (reply.size() - 2)] ^= static_cast<uint8_t>(1 << (rng_() % 8));
+        --corrupt_;
+      }
+      std::string bytes(reply.begin(), reply.end());
+      if (garbage_ > 0) {
+        for (int i = 0; i < 11; ++i) bytes.insert(bytes.begin(), static_cast<char>(rng_() % 256));
+        --garbage_;
+      }
+      pty_->write(bytes);
+    }
+  }
+
+  std::unique_ptr<PseudoTerminal> pty_;
+  iso::StreamParser parser_;
+  iso::ReaderDevice device_;
+  std::set<iso::Uid> fixed_;
+  std::map<iso::Uid, ros::WallTime> dynamic_;
+  std::map<iso::Uid, std::vector<uint8_t>> memory_;
+  double reach_hold_ = 0.3;
+  int corrupt_ = 0, garbage_ = 0;
+  ros::WallTime silent_until_, replug_at_;
+  std::mt19937 rng_{2};
+  ros::Subscriber field_sub_, det_sub_, fault_sub_;
+  ros::WallTimer timer_;
+};
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "rfid_emulator");
+  ros::NodeHandle nh, pnh("~");
+  RfidEmulator e(nh, pnh);
+  ros::spin();
+  return 0;
+}
