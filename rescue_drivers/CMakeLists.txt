@@ -13,7 +13,7 @@ catkin_package(
 
 # ROS-free protocol libraries (device and host side). Nothing in src/ outside src/nodelets and src/ros may include
 # a ROS header.
-add_library(rescue_drivers_core src/scip2.cpp src/iso15693.cpp src/serial_port.cpp)
+add_library(rescue_drivers_core src/scip2.cpp src/iso15693.cpp src/xbus.cpp src/serial_port.cpp)
 target_include_directories(rescue_drivers_core PUBLIC include)
 target_compile_options(rescue_drivers_core PRIVATE -fPIC)
 
@@ -49,6 +49,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_iso15693 test/test_iso15693.cpp test/gtest_main.cpp)
   target_link_libraries(test_iso15693 rescue_drivers_core)
   target_compile_definitions(test_iso15693 PRIVATE TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data")
+  catkin_add_gtest(test_xbus test/test_xbus.cpp test/gtest_main.cpp)
+  target_link_libraries(test_xbus rescue_drivers_core)
+  target_compile_definitions(test_xbus PRIVATE TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data")
   find_package(rostest REQUIRED)
   add_rostest(test/ros/hokuyo_emulated.test DEPENDENCIES rescue_drivers_nodelets hokuyo_emulator)
   add_rostest(test/ros/rfid_emulated.test DEPENDENCIES rescue_drivers_nodelets rfid_emulator)
