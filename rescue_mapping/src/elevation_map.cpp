@@ -232,29 +232,19 @@ void ElevationMap::recenter(double x, double y) {
     }
   cells_.swap(moved);
   origin_ += o_.cell_size * Eigen::Vector2d(si, sj);
-  // Pending smoothing work moves with its cells.
-  std::vector<uint32_t> dirty;
-  for (uint32_t k : dirty_) {
-    dirty_flag_[k] = 0;
-    const int i = static_cast<int>(k % o_.cells) - si, j = static_cast<int>(k / o_.cells) - sj;
-    if (inside(i, j)) dirty.push_back(static_cast<uint32_t>(index(i, j)));
-  }
-  dirty_.clear();
-  for (uint32_t k : dirty) {
-    dirty_flag_[k] = 1;
-    dirty_.push_back(k);
-  }
-  std::vector<uint32_t> touched;
-  for (uint32_t k : touched_) {
-    touched_flag_[k] = 0;
-    const int i = static_cast<int>(k % o_.cells) - si, j = static_cast<int>(k / o_.cells) - sj;
-    if (inside(i, j)) touched.push_back(static_cast<uint32_t>(index(i, j)));
-  }
-  touched_.clear();
-  for (uint32_t k : touched) {
-    touched_flag_[k] = 1;
-    touched_.push_back(k);
-  }
+  // Pending smoothing work and the cells touched since the last patch move with their cells.
+  auto shift = [&](std::vector<uint32_t>* list, std::vector<uint8_t>* flag) {
+    std::vector<uint32_t> moved_list;
+    for (uint32_t k : *list) {
+      (*flag)[k] = 0;
+      const int i = static_cast<int>(k % o_.cells) - si, j = static_cast<int>(k / o_.cells) - sj;
+      if (inside(i, j)) moved_list.push_back(static_cast<uint32_t>(index(i, j)));
+    }
+    for (uint32_t k : moved_list) (*flag)[k] = 1;
+    list->swap(moved_list);
+  };
+  shift(&dirty_, &dirty_flag_);
+  shift(&touched_, &touched_flag_);
 }
 
 bool ElevationMap::recenterIfNear(double x, double y, double margin) {

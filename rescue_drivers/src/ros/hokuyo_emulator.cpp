@@ -6,7 +6,6 @@
 // seconds), "unplug S" (the terminal disappears for S seconds, then a new one is linked in its place).
 #include <cmath>
 #include <memory>
-#include <random>
 #include <sstream>
 #include <string>
 
@@ -14,6 +13,7 @@
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/String.h>
 
+#include "rescue_drivers/emulated_faults.h"
 #include "rescue_drivers/scip2.h"
 #include "rescue_drivers/serial_port.h"
 
@@ -42,43 +42,23 @@ class HokuyoEmulator {
 
  private:
   void onFault(const std_msgs::String::ConstPtr& m) {
-    std::istringstream in(m->data);
-    std::string what;
-    double v = 1;
-    in >> what >> v;
-    if (what == "corrupt") corrupt_ += static_cast<int>(v);
-    else if (what == "garbage") garbage_ += static_cast<int>(v);
-    else if (what == "truncate") truncate_ += static_cast<int>(v);
-    else if (what == "silence") silent_until_ = ros::WallTime::now() + ros::WallDuration(v);
-    else if (what == "unplug") {
-      pty_->unplug();
-      replug_at_ = ros::WallTime::now() + ros::WallDuration(v);
-    } else {
+    double unplug_for;
+    if (!faults_.command(m->data, ros::WallTime::now().toSec(), &unplug_for)) {
       ROS_WARN("hokuyo_emulator: unknown fault '%s'", m->data.c_str());
       return;
+    }
+    if (unplug_for > 0) {
+      pty_->unplug();
+      replug_at_ = ros::WallTime::now() + ros::WallDuration(unplug_for);
     }
     ROS_INFO("hokuyo_emulator: fault %s", m->data.c_str());
   }
 
-  bool silent() const { return ros::WallTime::now() < silent_until_; }
+  bool silent() const { return faults_.silent(ros::WallTime::now().toSec()); }
 
-  void send(std::string bytes) {
+  void send(const std::string& bytes) {
     if (bytes.empty() || silent() || !pty_->plugged()) return;
-    if (corrupt_ > 0 && bytes.size() > 40) {
-      bytes[30 + rng_() % (bytes.size() - 40)] ^= static_cast<char>(1 << (rng_() % 6));
-      --corrupt_;
-    }
-    if (truncate_ > 0) {
-      bytes = bytes.substr(0, bytes.size() / 2);
-      --truncate_;
-    }
-    if (garbage_ > 0) {
-      std::string junk;
-      for (int i = 0; i < 17; ++i) junk += static_cast<char>(rng_() % 256);
-      bytes = junk + bytes;
-      --garbage_;
-    }
-    pty_->write(bytes);
+    pty_->write(faults_.apply(bytes, 30));  // past the echo and status: the data lines' checksums are tested
   }
 
   void onScan(const sensor_msgs::LaserScan::ConstPtr& s) {
@@ -117,9 +97,8 @@ class HokuyoEmulator {
   std::unique_ptr<scip2::Device> device_;
   std::unique_ptr<PseudoTerminal> pty_;
   std::string pending_;
-  int corrupt_ = 0, garbage_ = 0, truncate_ = 0;
-  ros::WallTime silent_until_, replug_at_;
-  std::mt19937 rng_{1};
+  EmulatedFaults faults_;
+  ros::WallTime replug_at_;
   ros::Subscriber scan_sub_, fault_sub_;
   ros::WallTimer timer_;
 };

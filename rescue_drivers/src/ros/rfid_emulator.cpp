@@ -3,11 +3,10 @@
 // always in reach, e.g. for tests) plus "tags_in_field" (std_msgs/String, space-separated UIDs, replacing the
 // dynamic part), and a tag seen on "detections_in" (rescue_msgs/RfidDetection, e.g. rescue_sim's) stays in reach for
 // ~reach_hold seconds. Tag memory is the emulator's own (zeros at first). Faults on "~fault" (std_msgs/String):
-// "corrupt N", "garbage N", "silence S", "unplug S", as the Hokuyo emulator's.
+// as the Hokuyo emulator's (rescue_drivers/emulated_faults.h).
 #include <map>
 #include <memory>
 #include <set>
-#include <random>
 #include <sstream>
 
 #include <ros/ros.h>
@@ -15,6 +14,7 @@
 
 #include <rescue_msgs/RfidDetection.h>
 
+#include "rescue_drivers/emulated_faults.h"
 #include "rescue_drivers/iso15693.h"
 #include "rescue_drivers/serial_port.h"
 
@@ -62,17 +62,14 @@ class RfidEmulator {
   }
 
   void onFault(const std_msgs::String::ConstPtr& m) {
-    std::istringstream in(m->data);
-    std::string what;
-    double v = 1;
-    in >> what >> v;
-    if (what == "corrupt") corrupt_ += static_cast<int>(v);
-    else if (what == "garbage") garbage_ += static_cast<int>(v);
-    else if (what == "silence") silent_until_ = ros::WallTime::now() + ros::WallDuration(v);
-    else if (what == "unplug") pty_->unplug(), replug_at_ = ros::WallTime::now() + ros::WallDuration(v);
-    else {
+    double unplug_for;
+    if (!faults_.command(m->data, ros::WallTime::now().toSec(), &unplug_for)) {
       ROS_WARN("rfid_emulator: unknown fault '%s'", m->data.c_str());
       return;
+    }
+    if (unplug_for > 0) {
+      pty_->unplug();
+      replug_at_ = ros::WallTime::now() + ros::WallDuration(unplug_for);
     }
     ROS_INFO("rfid_emulator: fault %s", m->data.c_str());
   }
@@ -102,17 +99,8 @@ class RfidEmulator {
       device_.field = field;
       std::vector<uint8_t> reply = device_.handle(cmd);
       for (auto& kv : device_.field) memory_[kv.first] = kv.second;
-      if (now < silent_until_) continue;
-      if (corrupt_ > 0 && reply.size() > 3) {
-        reply[2 + rng_() % (reply.size() - 2)] ^= static_cast<uint8_t>(1 << (rng_() % 8));
-        --corrupt_;
-      }
-      std::string bytes(reply.begin(), reply.end());
-      if (garbage_ > 0) {
-        for (int i = 0; i < 11; ++i) bytes.insert(bytes.begin(), static_cast<char>(rng_() % 256));
-        --garbage_;
-      }
-      pty_->write(bytes);
+      if (faults_.silent(now.toSec())) continue;
+      pty_->write(faults_.apply(std::string(reply.begin(), reply.end())));
     }
   }
 
@@ -123,9 +111,8 @@ class RfidEmulator {
   std::map<iso::Uid, ros::WallTime> dynamic_;
   std::map<iso::Uid, std::vector<uint8_t>> memory_;
   double reach_hold_ = 0.3;
-  int corrupt_ = 0, garbage_ = 0;
-  ros::WallTime silent_until_, replug_at_;
-  std::mt19937 rng_{2};
+  EmulatedFaults faults_;
+  ros::WallTime replug_at_;
   ros::Subscriber field_sub_, det_sub_, fault_sub_;
   ros::WallTimer timer_;
 };
