@@ -18,7 +18,7 @@ target_include_directories(rescue_drivers_core PUBLIC include)
 target_compile_options(rescue_drivers_core PRIVATE -fPIC)
 
 # Nodelets.
-add_library(rescue_drivers_nodelets src/nodelets/hokuyo_nodelet.cpp src/nodelets/rfid_reader_nodelet.cpp)
+add_library(rescue_drivers_nodelets src/nodelets/hokuyo_nodelet.cpp src/nodelets/rfid_reader_nodelet.cpp src/nodelets/xsens_nodelet.cpp)
 target_include_directories(rescue_drivers_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(rescue_drivers_nodelets rescue_drivers_core ${catkin_LIBRARIES})
 add_dependencies(rescue_drivers_nodelets ${catkin_EXPORTED_TARGETS})
@@ -34,7 +34,12 @@ target_include_directories(rfid_emulator PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(rfid_emulator rescue_drivers_core ${catkin_LIBRARIES} util)
 add_dependencies(rfid_emulator ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS rescue_drivers_core rescue_drivers_nodelets hokuyo_emulator rfid_emulator
+add_executable(xsens_emulator src/ros/xsens_emulator.cpp)
+target_include_directories(xsens_emulator PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(xsens_emulator rescue_drivers_core ${catkin_LIBRARIES} util)
+add_dependencies(xsens_emulator ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS rescue_drivers_core rescue_drivers_nodelets hokuyo_emulator rfid_emulator xsens_emulator
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -55,4 +60,5 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/ros/hokuyo_emulated.test DEPENDENCIES rescue_drivers_nodelets hokuyo_emulator)
   add_rostest(test/ros/rfid_emulated.test DEPENDENCIES rescue_drivers_nodelets rfid_emulator)
+  add_rostest(test/ros/xsens_emulated.test DEPENDENCIES rescue_drivers_nodelets xsens_emulator)
 endif()

@@ -5,4 +5,7 @@
   <class name="rescue_drivers/RfidReader" type="rescue_drivers::RfidReaderNodelet" base_class_type="nodelet::Nodelet">
     <description>ISO 15693 RFID reader: inventory as rescue_msgs/RfidDetection, tag memory through the rfid/read and rfid/write services, CRC-checked frames, retries and reconnection.</description>
   </class>
+  <class name="rescue_drivers/Xsens" type="rescue_drivers::XsensNodelet" base_class_type="nodelet::Nodelet">
+    <description>Xsens MTi/MTx/MTi-600 over Xbus: MTData2 output configuration, sensor_msgs/Imu and MagneticField, checksum-checked frames, reconnection.</description>
+  </class>
 </library>

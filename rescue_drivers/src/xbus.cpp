@@ -179,6 +179,36 @@ bool decodeMtData(const std::vector<uint8_t>& payload, uint16_t mode, uint32_t s
   return true;
 }
 
+std::vector<uint8_t> encodeMtData2(const Sample& s) {
+  std::vector<uint8_t> p;
+  auto group = [&](uint16_t id, const std::vector<uint8_t>& d) {
+    p.push_back(static_cast<uint8_t>(id >> 8));
+    p.push_back(static_cast<uint8_t>(id & 0xFF));
+    p.push_back(static_cast<uint8_t>(d.size()));
+    p.insert(p.end(), d.begin(), d.end());
+  };
+  auto floats = [](const double* v, int n) {
+    std::vector<uint8_t> d;
+    for (int i = 0; i < n; ++i) {
+      const float f = static_cast<float>(v[i]);
+      uint32_t u;
+      std::memcpy(&u, &f, 4);
+      for (int k = 3; k >= 0; --k) d.push_back(static_cast<uint8_t>(u >> (8 * k)));
+    }
+    return d;
+  };
+  auto u32 = [](uint32_t v) { return std::vector<uint8_t>{uint8_t(v >> 24), uint8_t(v >> 16), uint8_t(v >> 8), uint8_t(v)}; };
+  if (s.has_counter) group(0x1020, {static_cast<uint8_t>(s.counter >> 8), static_cast<uint8_t>(s.counter & 0xFF)});
+  if (s.has_sample_time) group(0x1060, u32(s.sample_time_fine));
+  if (s.has_quaternion) group(0x2010, floats(s.quaternion.data(), 4));
+  if (s.has_euler) group(0x2030, floats(s.euler_deg.data(), 3));
+  if (s.has_acceleration) group(0x4020, floats(s.acceleration.data(), 3));
+  if (s.has_rate_of_turn) group(0x8020, floats(s.rate_of_turn.data(), 3));
+  if (s.has_magnetic) group(0xC020, floats(s.magnetic.data(), 3));
+  if (s.has_status) group(0xE020, u32(s.status));
+  return p;
+}
+
 Message outputConfiguration(const std::vector<std::pair<uint16_t, uint16_t>>& items) {
   Message m;
   m.mid = SET_OUTPUT_CONFIGURATION;

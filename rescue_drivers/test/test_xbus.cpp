@@ -136,3 +136,23 @@ TEST(Xbus, OutputConfigurationMessage) {
   for (size_t i = 1; i < f.size(); ++i) sum += f[i];
   EXPECT_EQ(sum, 0);
 }
+
+TEST(Xbus, EncodedSamplesDecodeBack) {
+  Sample s;
+  s.has_quaternion = s.has_acceleration = s.has_rate_of_turn = s.has_magnetic = s.has_counter = s.has_sample_time = true;
+  s.quaternion = {0.9238795, 0.0, 0.0, 0.3826834};  // 45 deg about z
+  s.acceleration = {0.1, -0.2, 9.81};
+  s.rate_of_turn = {0.01, 0.02, -0.5};
+  s.magnetic = {0.4, 0.1, -0.9};
+  s.counter = 4242;
+  s.sample_time_fine = 123456789;
+  Sample back;
+  std::string err;
+  ASSERT_TRUE(decodeMtData2(encodeMtData2(s), &back, &err)) << err;
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(back.quaternion[i], s.quaternion[i], 1e-6);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(back.acceleration[i], s.acceleration[i], 1e-6);
+  EXPECT_NEAR(back.rate_of_turn[2], -0.5, 1e-6);
+  EXPECT_EQ(back.counter, 4242);
+  EXPECT_EQ(back.sample_time_fine, 123456789u);
+  EXPECT_FALSE(back.has_euler);
+}

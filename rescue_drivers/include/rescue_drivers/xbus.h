@@ -61,6 +61,11 @@ bool decodeMtData2(const std::vector<uint8_t>& payload, Sample* out, std::string
 bool decodeMtData(const std::vector<uint8_t>& payload, uint16_t output_mode, uint32_t output_settings, Sample* out,
                   std::string* error);
 
+// The device side (emulator): an MTData2 payload with the parts the sample has (float32, ENU).
+std::vector<uint8_t> encodeMtData2(const Sample& s);
+
+constexpr uint8_t SET_FILTER_PROFILE = 0x64;  // MTi-600 SetFilterProfile (legacy MTi/MTx: SetScenario, same MID)
+
 // MTData2 output configuration for SetOutputConfiguration: (data id, rate Hz) pairs.
 Message outputConfiguration(const std::vector<std::pair<uint16_t, uint16_t>>& items);
 

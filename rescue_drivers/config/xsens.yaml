@@ -1,0 +1,12 @@
+# Parameters of the xsens nodelet (rescue_drivers/Xsens): an MTi/MTx/MTi-600 on Xbus (MTData2 output).
+port: /dev/ttyUSB1        # serial device (the emulator links a pseudo-terminal at a path of its choice)
+baud: 115200
+rate: 100                 # Hz of orientation, acceleration, rate of turn and magnetic field
+filter_profile: 0         # device scenario / filter profile id to set (0: leave the device's); choose the one with
+                          # magnetic-disturbance adaptation (AMD) indoors, per the device's documentation
+data_timeout: 0.5         # s without a sample before the device counts as gone and is reopened
+reconnect_min: 0.5        # s, first back-off
+reconnect_max: 8.0        # s
+sigma_roll_pitch_deg: 0.5 # datasheet accuracy, into the orientation covariance
+sigma_yaw_deg: 1.0
+frame_id: imu             # prefixed with the agent's namespace

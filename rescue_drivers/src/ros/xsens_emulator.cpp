@@ -1,0 +1,120 @@
+// An Xsens MTi that is not there: a pseudo-terminal linked at ~link speaking Xbus (rescue_drivers/xbus.h). It
+// acknowledges GoToConfig, SetOutputConfiguration, SetFilterProfile and GoToMeasurement, and while measuring turns
+// each sensor_msgs/Imu it is fed on "imu_in" (e.g. rescue_sim's imu/data) into an MTData2 message (quaternion,
+// acceleration, rate of turn, a magnetic field from the heading, packet counter, sample time). Faults on "~fault"
+// as the other emulators (rescue_drivers/emulated_faults.h).
+#include <cmath>
+#include <memory>
+
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <std_msgs/String.h>
+
+#include "rescue_drivers/emulated_faults.h"
+#include "rescue_drivers/serial_port.h"
+#include "rescue_drivers/xbus.h"
+
+using namespace rescue_drivers;
+
+class XsensEmulator {
+ public:
+  XsensEmulator(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
+    std::string link = "/tmp/xsens_emulator";
+    pnh.param("link", link, link);
+    pty_.reset(new PseudoTerminal(link));
+    std::string err;
+    if (!pty_->plug(&err)) ROS_FATAL("xsens_emulator: %s", err.c_str());
+    ROS_INFO("xsens_emulator: MTi on %s", link.c_str());
+    imu_sub_ = nh.subscribe("imu_in", 50, &XsensEmulator::onImu, this);
+    fault_sub_ = pnh.subscribe("fault", 10, &XsensEmulator::onFault, this);
+    timer_ = nh.createWallTimer(ros::WallDuration(0.002), [this](const ros::WallTimerEvent&) { poll(); });
+  }
+
+ private:
+  void onFault(const std_msgs::String::ConstPtr& m) {
+    double unplug_for;
+    if (!faults_.command(m->data, ros::WallTime::now().toSec(), &unplug_for)) {
+      ROS_WARN("xsens_emulator: unknown fault '%s'", m->data.c_str());
+      return;
+    }
+    if (unplug_for > 0) {
+      pty_->unplug();
+      measuring_ = false;
+      replug_at_ = ros::WallTime::now() + ros::WallDuration(unplug_for);
+    }
+    ROS_INFO("xsens_emulator: fault %s", m->data.c_str());
+  }
+
+  void send(const xbus::Message& m, bool faulty) {
+    const auto b = xbus::encode(m);
+    std::string bytes(b.begin(), b.end());
+    if (faults_.silent(ros::WallTime::now().toSec()) || !pty_->plugged()) return;
+    pty_->write(faulty ? faults_.apply(bytes, 4) : bytes);
+  }
+
+  void onImu(const sensor_msgs::Imu::ConstPtr& i) {
+    if (!measuring_) return;
+    xbus::Sample s;
+    s.has_quaternion = s.has_acceleration = s.has_rate_of_turn = s.has_magnetic = s.has_counter = s.has_sample_time = true;
+    s.quaternion = {i->orientation.w, i->orientation.x, i->orientation.y, i->orientation.z};
+    s.acceleration = {i->linear_acceleration.x, i->linear_acceleration.y, i->linear_acceleration.z};
+    s.rate_of_turn = {i->angular_velocity.x, i->angular_velocity.y, i->angular_velocity.z};
+    const double yaw = std::atan2(2 * (s.quaternion[0] * s.quaternion[3] + s.quaternion[1] * s.quaternion[2]),
+                                  1 - 2 * (s.quaternion[2] * s.quaternion[2] + s.quaternion[3] * s.quaternion[3]));
+    s.magnetic = {std::cos(yaw), -std::sin(yaw), -0.8};  // north in the sensor frame, dipping down
+    s.counter = counter_++;
+    s.sample_time_fine = static_cast<uint32_t>(i->header.stamp.toSec() * 1e4);
+    xbus::Message m;
+    m.mid = xbus::MT_DATA2;
+    m.payload = xbus::encodeMtData2(s);
+    send(m, true);
+  }
+
+  void poll() {
+    if (!pty_->plugged()) {
+      std::string err;
+      if (!replug_at_.isZero() && ros::WallTime::now() >= replug_at_ && pty_->plug(&err)) {
+        ROS_INFO("xsens_emulator: plugged in again");
+        replug_at_ = ros::WallTime();
+        parser_ = xbus::StreamParser();
+      }
+      return;
+    }
+    char buf[512];
+    const int n = pty_->read(buf, sizeof buf, 0);
+    if (n <= 0) return;
+    parser_.feed(reinterpret_cast<const uint8_t*>(buf), n);
+    xbus::Message m;
+    while (parser_.next(&m)) {
+      if (m.mid == xbus::GO_TO_CONFIG) measuring_ = false;
+      else if (m.mid == xbus::GO_TO_MEASUREMENT) measuring_ = true;
+      else if (m.mid != xbus::SET_OUTPUT_CONFIGURATION && m.mid != xbus::SET_FILTER_PROFILE && m.mid != xbus::REQ_DID) {
+        xbus::Message e;
+        e.mid = xbus::ERROR;
+        e.payload = {0x04};  // invalid message
+        send(e, false);
+        continue;
+      }
+      xbus::Message ack;
+      ack.mid = static_cast<uint8_t>(m.mid + 1);
+      send(ack, false);
+    }
+  }
+
+  std::unique_ptr<PseudoTerminal> pty_;
+  xbus::StreamParser parser_;
+  EmulatedFaults faults_;
+  bool measuring_ = false;
+  uint16_t counter_ = 0;
+  ros::WallTime replug_at_;
+  ros::Subscriber imu_sub_, fault_sub_;
+  ros::WallTimer timer_;
+};
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "xsens_emulator");
+  ros::NodeHandle nh, pnh("~");
+  XsensEmulator e(nh, pnh);
+  ros::spin();
+  return 0;
+}
