@@ -4,7 +4,7 @@ project(rescue_drivers)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib sensor_msgs std_msgs diagnostic_updater rescue_msgs tf2_ros rescue_slam)
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib sensor_msgs std_msgs geometry_msgs diagnostic_updater rescue_msgs tf2_ros rescue_slam)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -13,12 +13,13 @@ catkin_package(
 
 # ROS-free protocol libraries (device and host side). Nothing in src/ outside src/nodelets and src/ros may include
 # a ROS header.
-add_library(rescue_drivers_core src/scip2.cpp src/iso15693.cpp src/xbus.cpp src/serial_port.cpp)
+add_library(rescue_drivers_core src/scip2.cpp src/iso15693.cpp src/xbus.cpp src/joystick.cpp src/serial_port.cpp)
 target_include_directories(rescue_drivers_core PUBLIC include)
 target_compile_options(rescue_drivers_core PRIVATE -fPIC)
 
 # Nodelets.
-add_library(rescue_drivers_nodelets src/nodelets/hokuyo_nodelet.cpp src/nodelets/rfid_reader_nodelet.cpp src/nodelets/xsens_nodelet.cpp)
+add_library(rescue_drivers_nodelets src/nodelets/hokuyo_nodelet.cpp src/nodelets/rfid_reader_nodelet.cpp src/nodelets/xsens_nodelet.cpp
+  src/nodelets/joy_nodelet.cpp src/nodelets/teleop_nodelet.cpp)
 target_include_directories(rescue_drivers_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(rescue_drivers_nodelets rescue_drivers_core ${catkin_LIBRARIES})
 add_dependencies(rescue_drivers_nodelets ${catkin_EXPORTED_TARGETS})
@@ -39,7 +40,12 @@ target_include_directories(xsens_emulator PRIVATE include ${catkin_INCLUDE_DIRS}
 target_link_libraries(xsens_emulator rescue_drivers_core ${catkin_LIBRARIES} util)
 add_dependencies(xsens_emulator ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS rescue_drivers_core rescue_drivers_nodelets hokuyo_emulator rfid_emulator xsens_emulator
+add_executable(joystick_emulator src/ros/joystick_emulator.cpp)
+target_include_directories(joystick_emulator PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(joystick_emulator rescue_drivers_core ${catkin_LIBRARIES})
+add_dependencies(joystick_emulator ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS rescue_drivers_core rescue_drivers_nodelets hokuyo_emulator rfid_emulator xsens_emulator joystick_emulator
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -57,8 +63,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_xbus test/test_xbus.cpp test/gtest_main.cpp)
   target_link_libraries(test_xbus rescue_drivers_core)
   target_compile_definitions(test_xbus PRIVATE TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data")
+  catkin_add_gtest(test_joystick test/test_joystick.cpp test/gtest_main.cpp)
+  target_link_libraries(test_joystick rescue_drivers_core)
   find_package(rostest REQUIRED)
   add_rostest(test/ros/hokuyo_emulated.test DEPENDENCIES rescue_drivers_nodelets hokuyo_emulator)
   add_rostest(test/ros/rfid_emulated.test DEPENDENCIES rescue_drivers_nodelets rfid_emulator)
   add_rostest(test/ros/xsens_emulated.test DEPENDENCIES rescue_drivers_nodelets xsens_emulator)
+  add_rostest(test/ros/joystick_emulated.test DEPENDENCIES rescue_drivers_nodelets joystick_emulator)
 endif()

@@ -8,4 +8,10 @@
   <class name="rescue_drivers/Xsens" type="rescue_drivers::XsensNodelet" base_class_type="nodelet::Nodelet">
     <description>Xsens MTi/MTx/MTi-600 over Xbus: MTData2 output configuration, sensor_msgs/Imu and MagneticField, checksum-checked frames, reconnection.</description>
   </class>
+  <class name="rescue_drivers/Joy" type="rescue_drivers::JoyNodelet" base_class_type="nodelet::Nodelet">
+    <description>Joypad through the Linux joystick API as sensor_msgs/Joy, with autorepeat and reconnection.</description>
+  </class>
+  <class name="rescue_drivers/Teleop" type="rescue_drivers::TeleopNodelet" base_class_type="nodelet::Nodelet">
+    <description>Joy to cmd_vel and the Lurker's relay commands, with a dead-man button and an input timeout.</description>
+  </class>
 </library>

@@ -2,7 +2,7 @@
 <package format="2">
   <name>rescue_drivers</name>
   <version>0.1.0</version>
-  <description>Device drivers (nodelets) with ROS-free protocol libraries and device emulators: Hokuyo URG-04LX (SCIP 2.0), Xsens MTi (Xbus), ISO 15693 RFID reader; MCU, ThermalEye and joypad to come.</description>
+  <description>Device drivers (nodelets) with ROS-free protocol libraries and device emulators: Hokuyo URG-04LX (SCIP 2.0), Xsens MTi (Xbus), ISO 15693 RFID reader, joypad and teleop; MCU and ThermalEye to come.</description>
   <maintainer email="rescue-stack@example.org">Rescue stack maintainers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
@@ -11,6 +11,7 @@
   <depend>pluginlib</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
+  <depend>geometry_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>rescue_slam</depend>
   <depend>rescue_msgs</depend>
