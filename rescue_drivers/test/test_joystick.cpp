@@ -1,7 +1,9 @@
 // Joystick records and the teleop mapping: byte layout by hand, initial-state events, out-of-range numbers ignored,
-// axis scaling and clipping, dead zone, the dead-man button, the Lurker's relay mix and flippers.
+// axis scaling and clipping, dead zone, the dead-man button, the Lurker's relay mix and flippers; the drivers'
+// reconnection back-off.
 #include <gtest/gtest.h>
 
+#include "rescue_drivers/backoff.h"
 #include "rescue_drivers/joystick.h"
 
 using namespace rescue_drivers::joystick;
@@ -63,4 +65,17 @@ TEST(Joystick, TeleopNeedsTheDeadman) {
   EXPECT_FALSE(c.active);
   EXPECT_EQ(c.left_track, 0);
   EXPECT_EQ(c.angular, 0.0);
+}
+
+TEST(Backoff, DoublesUpToTheMaximumAndResets) {
+  rescue_drivers::Backoff b(0.2, 1.0);
+  EXPECT_DOUBLE_EQ(b.delay(), 0.2);
+  b.grow();
+  EXPECT_DOUBLE_EQ(b.delay(), 0.4);
+  b.wait([] { return false; });  // returns at once when told to stop, and still grows
+  EXPECT_DOUBLE_EQ(b.delay(), 0.8);
+  b.grow();
+  EXPECT_DOUBLE_EQ(b.delay(), 1.0);
+  b.reset();
+  EXPECT_DOUBLE_EQ(b.delay(), 0.2);
 }

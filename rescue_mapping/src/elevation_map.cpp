@@ -189,9 +189,8 @@ float ElevationMap::smoothCell(int i, int j) const {
 
 size_t ElevationMap::updateSmoothing() {
   // The smoothed value of a cell depends on its 3x3 neighbourhood: recompute each cell next to a modified one once.
-  std::vector<uint32_t> todo;
-  todo.reserve(dirty_.size() * 3);
-  std::vector<uint32_t> marked;
+  std::vector<uint32_t> recompute;
+  recompute.reserve(dirty_.size() * 3);
   for (uint32_t k : dirty_) dirty_flag_[k] = 0;
   for (uint32_t k : dirty_) {
     const int i = static_cast<int>(k % o_.cells), j = static_cast<int>(k / o_.cells);
@@ -202,13 +201,13 @@ size_t ElevationMap::updateSmoothing() {
         const size_t n = index(ii, jj);
         if (dirty_flag_[n] == 2) continue;
         dirty_flag_[n] = 2;
-        todo.push_back(static_cast<uint32_t>(n));
+        recompute.push_back(static_cast<uint32_t>(n));
       }
   }
-  for (uint32_t n : todo) cells_[n].smoothed = smoothCell(static_cast<int>(n % o_.cells), static_cast<int>(n / o_.cells));
-  for (uint32_t n : todo) dirty_flag_[n] = 0;
+  for (uint32_t n : recompute) cells_[n].smoothed = smoothCell(static_cast<int>(n % o_.cells), static_cast<int>(n / o_.cells));
+  for (uint32_t n : recompute) dirty_flag_[n] = 0;
   dirty_.clear();
-  return todo.size();
+  return recompute.size();
 }
 
 void ElevationMap::smoothAll() {

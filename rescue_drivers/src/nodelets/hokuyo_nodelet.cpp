@@ -19,6 +19,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 
+#include "rescue_drivers/backoff.h"
 #include "rescue_drivers/scip2.h"
 #include "rescue_drivers/serial_port.h"
 #include "rescue_slam/ros_frames.h"
@@ -39,8 +40,10 @@ class HokuyoNodelet : public nodelet::Nodelet {
     pnh.param("baud", baud_, baud_);
     pnh.param("cluster", cluster_, cluster_);
     pnh.param("scan_timeout", scan_timeout_, scan_timeout_);
-    pnh.param("reconnect_min", backoff_min_, backoff_min_);
-    pnh.param("reconnect_max", backoff_max_, backoff_max_);
+    double backoff_min = 0.5, backoff_max = 8.0;
+    pnh.param("reconnect_min", backoff_min, backoff_min);
+    pnh.param("reconnect_max", backoff_max, backoff_max);
+    backoff_.set(backoff_min, backoff_max);
     pnh.param("time_sync_window", sync_window_, sync_window_);
     std::string frame = "laser";
     pnh.param("frame_id", frame, frame);
@@ -115,20 +118,17 @@ class HokuyoNodelet : public nodelet::Nodelet {
   }
 
   void run() {
-    double backoff = backoff_min_;
     char buf[8192];
     while (running_ && ros::ok()) {
       if (!serial_.isOpen() || !connected_) {
         if (connect()) {
-          backoff = backoff_min_;
+          backoff_.reset();
           last_scan_ = std::chrono::steady_clock::now();
           NODELET_INFO("hokuyo: streaming from %s (serial %s)", port_.c_str(), serial_number_.c_str());
         } else {
           serial_.close();
-          NODELET_WARN_THROTTLE(10.0, "hokuyo: %s: %s; retrying in %.1f s", port_.c_str(), last_error_.c_str(), backoff);
-          const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(backoff);
-          while (running_ && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-          backoff = std::min(backoff_max_, 2.0 * backoff);
+          NODELET_WARN_THROTTLE(10.0, "hokuyo: %s: %s; retrying in %.1f s", port_.c_str(), last_error_.c_str(), backoff_.delay());
+          backoff_.wait([this] { return running_.load(); });
           continue;
         }
       }
@@ -222,7 +222,8 @@ class HokuyoNodelet : public nodelet::Nodelet {
 
   std::string port_ = "/dev/ttyACM0", frame_;
   int baud_ = 115200, cluster_ = 1, sync_window_ = 100;
-  double scan_timeout_ = 1.0, backoff_min_ = 0.5, backoff_max_ = 8.0;
+  double scan_timeout_ = 1.0;
+  Backoff backoff_;
   SerialPort serial_;
   scip2::StreamParser parser_;
   scip2::ParserStats parser_stats_;

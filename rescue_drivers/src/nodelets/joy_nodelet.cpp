@@ -18,6 +18,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Joy.h>
 
+#include "rescue_drivers/backoff.h"
 #include "rescue_drivers/joystick.h"
 
 namespace rescue_drivers {
@@ -35,8 +36,10 @@ class JoyNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     pnh.param("device", device_, device_);
     pnh.param("autorepeat_rate", autorepeat_rate_, autorepeat_rate_);
-    pnh.param("reconnect_min", backoff_min_, backoff_min_);
-    pnh.param("reconnect_max", backoff_max_, backoff_max_);
+    double backoff_min = 0.5, backoff_max = 4.0;
+    pnh.param("reconnect_min", backoff_min, backoff_min);
+    pnh.param("reconnect_max", backoff_max, backoff_max);
+    backoff_.set(backoff_min, backoff_max);
     pnh.param("frame_id", frame_, frame_);
     pub_ = nh.advertise<sensor_msgs::Joy>("joy", 20);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
@@ -61,7 +64,6 @@ class JoyNodelet : public nodelet::Nodelet {
   }
 
   void run() {
-    double backoff = backoff_min_;
     uint8_t buf[joystick::kEventBytes * 64];
     size_t have = 0;
     while (running_ && ros::ok()) {
@@ -72,13 +74,11 @@ class JoyNodelet : public nodelet::Nodelet {
             std::lock_guard<std::mutex> l(mutex_);
             last_error_ = device_ + ": " + std::strerror(errno);
           }
-          NODELET_WARN_THROTTLE(10.0, "joy: %s; retrying in %.1f s", last_error_.c_str(), backoff);
-          const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(backoff);
-          while (running_ && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-          backoff = std::min(backoff_max_, 2 * backoff);
+          NODELET_WARN_THROTTLE(10.0, "joy: %s; retrying in %.1f s", last_error_.c_str(), backoff_.delay());
+          backoff_.wait([this] { return running_.load(); });
           continue;
         }
-        backoff = backoff_min_;
+        backoff_.reset();
         have = 0;
         state_ = joystick::State();
         std::lock_guard<std::mutex> l(mutex_);
@@ -142,7 +142,8 @@ class JoyNodelet : public nodelet::Nodelet {
   }
 
   std::string device_ = "/dev/input/js0", frame_ = "joy", last_error_;
-  double autorepeat_rate_ = 20.0, backoff_min_ = 0.5, backoff_max_ = 4.0;
+  double autorepeat_rate_ = 20.0;
+  Backoff backoff_;
   std::atomic<int> fd_{-1};
   joystick::State state_;
   std::chrono::steady_clock::time_point last_pub_;

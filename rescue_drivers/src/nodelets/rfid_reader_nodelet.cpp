@@ -25,6 +25,7 @@
 #include <rescue_msgs/RfidDetection.h>
 #include <rescue_msgs/WriteTag.h>
 
+#include "rescue_drivers/backoff.h"
 #include "rescue_drivers/iso15693.h"
 #include "rescue_drivers/serial_port.h"
 #include "rescue_slam/ros_frames.h"
@@ -50,8 +51,10 @@ class RfidReaderNodelet : public nodelet::Nodelet {
     pnh.param("reply_timeout", reply_timeout_, reply_timeout_);
     pnh.param("retries", retries_, retries_);
     pnh.param("service_timeout", service_timeout_, service_timeout_);
-    pnh.param("reconnect_min", backoff_min_, backoff_min_);
-    pnh.param("reconnect_max", backoff_max_, backoff_max_);
+    double backoff_min = 0.5, backoff_max = 8.0;
+    pnh.param("reconnect_min", backoff_min, backoff_min);
+    pnh.param("reconnect_max", backoff_max, backoff_max);
+    backoff_.set(backoff_min, backoff_max);
     pnh.param("memory_bytes", memory_bytes_, memory_bytes_);
     std::string odom = "odom", base = "base_link";
     pnh.param("odom_frame", odom, odom);
@@ -104,7 +107,6 @@ class RfidReaderNodelet : public nodelet::Nodelet {
   }
 
   void run() {
-    double backoff = backoff_min_;
     auto next_inventory = std::chrono::steady_clock::now();
     while (running_ && ros::ok()) {
       if (!connected_) {
@@ -114,14 +116,14 @@ class RfidReaderNodelet : public nodelet::Nodelet {
         parser_.clear();
         if (serial_.open(port_, baud_, &err) && transact(iso::inventoryRequest(), &f) && iso::parseInventory(f, &uids, &err)) {
           connected_ = true;
-          backoff = backoff_min_;
+          backoff_.reset();
           std::lock_guard<std::mutex> l(mutex_);
           ++connects_;
           NODELET_INFO("rfid_reader: connected on %s", port_.c_str());
         } else {
           if (!err.empty()) fail(err);
           serial_.close();
-          NODELET_WARN_THROTTLE(10.0, "rfid_reader: %s: %s; retrying in %.1f s", port_.c_str(), last_error_.c_str(), backoff);
+          NODELET_WARN_THROTTLE(10.0, "rfid_reader: %s: %s; retrying in %.1f s", port_.c_str(), last_error_.c_str(), backoff_.delay());
           // Requests that were waiting fail now (against the closed port), rather than at their timeout.
           std::deque<std::function<void()>> stale;
           {
@@ -130,8 +132,9 @@ class RfidReaderNodelet : public nodelet::Nodelet {
           }
           for (auto& j : stale) j();
           std::unique_lock<std::mutex> l(mutex_);
-          cv_.wait_for(l, std::chrono::duration<double>(backoff), [this] { return !running_; });
-          backoff = std::min(backoff_max_, 2 * backoff);
+          // On the condition variable rather than Backoff::wait: the destructor wakes it at once.
+          cv_.wait_for(l, std::chrono::duration<double>(backoff_.delay()), [this] { return !running_; });
+          backoff_.grow();
           continue;
         }
       }
@@ -319,7 +322,8 @@ class RfidReaderNodelet : public nodelet::Nodelet {
 
   std::string port_ = "/dev/ttyUSB0", agent_, odom_frame_, base_frame_, last_error_;
   int baud_ = 115200, retries_ = 2, memory_bytes_ = 256;
-  double inventory_rate_ = 10.0, reply_timeout_ = 0.2, service_timeout_ = 2.0, backoff_min_ = 0.5, backoff_max_ = 8.0;
+  double inventory_rate_ = 10.0, reply_timeout_ = 0.2, service_timeout_ = 2.0;
+  Backoff backoff_;
   SerialPort serial_;
   iso::StreamParser parser_;
   std::atomic<bool> running_{false}, connected_{false};

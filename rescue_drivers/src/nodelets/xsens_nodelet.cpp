@@ -19,6 +19,7 @@
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/MagneticField.h>
 
+#include "rescue_drivers/backoff.h"
 #include "rescue_drivers/serial_port.h"
 #include "rescue_drivers/xbus.h"
 #include "rescue_slam/ros_frames.h"
@@ -40,8 +41,10 @@ class XsensNodelet : public nodelet::Nodelet {
     pnh.param("rate", rate_, rate_);
     pnh.param("filter_profile", filter_profile_, filter_profile_);
     pnh.param("data_timeout", data_timeout_, data_timeout_);
-    pnh.param("reconnect_min", backoff_min_, backoff_min_);
-    pnh.param("reconnect_max", backoff_max_, backoff_max_);
+    double backoff_min = 0.5, backoff_max = 8.0;
+    pnh.param("reconnect_min", backoff_min, backoff_min);
+    pnh.param("reconnect_max", backoff_max, backoff_max);
+    backoff_.set(backoff_min, backoff_max);
     pnh.param("sigma_roll_pitch_deg", sigma_rp_deg_, sigma_rp_deg_);
     pnh.param("sigma_yaw_deg", sigma_yaw_deg_, sigma_yaw_deg_);
     std::string frame = "imu";
@@ -110,20 +113,17 @@ class XsensNodelet : public nodelet::Nodelet {
   }
 
   void run() {
-    double backoff = backoff_min_;
     char buf[4096];
     while (running_ && ros::ok()) {
       if (!connected_) {
         if (connect()) {
-          backoff = backoff_min_;
+          backoff_.reset();
           last_data_ = std::chrono::steady_clock::now();
           NODELET_INFO("xsens: measuring on %s", port_.c_str());
         } else {
           serial_.close();
-          NODELET_WARN_THROTTLE(10.0, "xsens: %s: %s; retrying in %.1f s", port_.c_str(), last_error_.c_str(), backoff);
-          const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(backoff);
-          while (running_ && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-          backoff = std::min(backoff_max_, 2 * backoff);
+          NODELET_WARN_THROTTLE(10.0, "xsens: %s: %s; retrying in %.1f s", port_.c_str(), last_error_.c_str(), backoff_.delay());
+          backoff_.wait([this] { return running_.load(); });
           continue;
         }
       }
@@ -229,7 +229,8 @@ class XsensNodelet : public nodelet::Nodelet {
 
   std::string port_ = "/dev/ttyUSB1", frame_, last_error_;
   int baud_ = 115200, rate_ = 100, filter_profile_ = 0;
-  double data_timeout_ = 0.5, backoff_min_ = 0.5, backoff_max_ = 8.0, sigma_rp_deg_ = 0.5, sigma_yaw_deg_ = 1.0;
+  double data_timeout_ = 0.5, sigma_rp_deg_ = 0.5, sigma_yaw_deg_ = 1.0;
+  Backoff backoff_;
   SerialPort serial_;
   xbus::StreamParser parser_;
   std::atomic<bool> running_{false}, connected_{false};
