@@ -13,13 +13,13 @@ catkin_package(
 
 # ROS-free protocol libraries (device and host side). Nothing in src/ outside src/nodelets and src/ros may include
 # a ROS header.
-add_library(rescue_drivers_core src/scip2.cpp src/iso15693.cpp src/xbus.cpp src/joystick.cpp src/serial_port.cpp)
+add_library(rescue_drivers_core src/scip2.cpp src/iso15693.cpp src/xbus.cpp src/joystick.cpp src/serial_port.cpp src/mcu.cpp src/clock_sync.cpp)
 target_include_directories(rescue_drivers_core PUBLIC include)
 target_compile_options(rescue_drivers_core PRIVATE -fPIC)
 
 # Nodelets.
 add_library(rescue_drivers_nodelets src/nodelets/hokuyo_nodelet.cpp src/nodelets/rfid_reader_nodelet.cpp src/nodelets/xsens_nodelet.cpp
-  src/nodelets/joy_nodelet.cpp src/nodelets/teleop_nodelet.cpp)
+  src/nodelets/joy_nodelet.cpp src/nodelets/teleop_nodelet.cpp src/nodelets/mcu_nodelet.cpp)
 target_include_directories(rescue_drivers_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(rescue_drivers_nodelets rescue_drivers_core ${catkin_LIBRARIES})
 add_dependencies(rescue_drivers_nodelets ${catkin_EXPORTED_TARGETS})
@@ -45,7 +45,12 @@ target_include_directories(joystick_emulator PRIVATE include ${catkin_INCLUDE_DI
 target_link_libraries(joystick_emulator rescue_drivers_core ${catkin_LIBRARIES})
 add_dependencies(joystick_emulator ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS rescue_drivers_core rescue_drivers_nodelets hokuyo_emulator rfid_emulator xsens_emulator joystick_emulator
+add_executable(mcu_emulator src/ros/mcu_emulator.cpp)
+target_include_directories(mcu_emulator PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(mcu_emulator rescue_drivers_core ${catkin_LIBRARIES} util)
+add_dependencies(mcu_emulator ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS rescue_drivers_core rescue_drivers_nodelets hokuyo_emulator rfid_emulator xsens_emulator joystick_emulator mcu_emulator
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -65,9 +70,12 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_xbus PRIVATE TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data")
   catkin_add_gtest(test_joystick test/test_joystick.cpp test/gtest_main.cpp)
   target_link_libraries(test_joystick rescue_drivers_core)
+  catkin_add_gtest(test_mcu test/test_mcu.cpp test/gtest_main.cpp)
+  target_link_libraries(test_mcu rescue_drivers_core)
   find_package(rostest REQUIRED)
   add_rostest(test/ros/hokuyo_emulated.test DEPENDENCIES rescue_drivers_nodelets hokuyo_emulator)
   add_rostest(test/ros/rfid_emulated.test DEPENDENCIES rescue_drivers_nodelets rfid_emulator)
   add_rostest(test/ros/xsens_emulated.test DEPENDENCIES rescue_drivers_nodelets xsens_emulator)
   add_rostest(test/ros/joystick_emulated.test DEPENDENCIES rescue_drivers_nodelets joystick_emulator)
+  add_rostest(test/ros/mcu_emulated.test DEPENDENCIES rescue_drivers_nodelets mcu_emulator)
 endif()

@@ -14,4 +14,7 @@
   <class name="rescue_drivers/Teleop" type="rescue_drivers::TeleopNodelet" base_class_type="nodelet::Nodelet">
     <description>Joy to cmd_vel and the Lurker's relay commands, with a dead-man button and an input timeout.</description>
   </class>
+  <class name="rescue_drivers/Mcu" type="rescue_drivers::McuNodelet" base_class_type="nodelet::Nodelet">
+    <description>CardS12 MCU: wheel encoders and MCU state from CRC-checked sensor frames, drive commands from cmd_vel and lurker_cmd at a fixed rate, laser tilt, tag releaser service, watchdog trips reported and re-armed, reconnection.</description>
+  </class>
 </library>

@@ -330,17 +330,5 @@ std::string Device::scanReply(const std::vector<uint32_t>& ranges, uint32_t time
   return s + rangeBlock(ranges, md_start_, md_end_, md_cluster_, md_chars_, timestamp_ms) + "\n";
 }
 
-double ClockSync::stamp(uint32_t sensor_ms, double received) {
-  sensor_ms &= 0xFFFFFF;
-  if (have_last_ && sensor_ms < last_ && last_ - sensor_ms > 0x800000) ++wraps_;  // 24-bit wrap (4.66 h)
-  last_ = sensor_ms;
-  have_last_ = true;
-  const double sensor_s = (static_cast<double>(wraps_) * 16777216.0 + sensor_ms) * 1e-3;
-  samples_.push_back(received - sensor_s);
-  if (samples_.size() > window_) samples_.erase(samples_.begin());
-  const double offset = *std::min_element(samples_.begin(), samples_.end());
-  return sensor_s + offset;
-}
-
 }  // namespace scip2
 }  // namespace rescue_drivers

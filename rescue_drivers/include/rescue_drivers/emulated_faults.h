@@ -1,6 +1,7 @@
 // The faults a device emulator makes on command (both emulators share them): "corrupt N" flips a bit in each of the
 // next N replies, "garbage N" puts junk bytes before them, "truncate N" cuts them in half, "silence S" drops every
-// reply for S seconds, "unplug S" makes the device disappear for S seconds. ROS-free; times in seconds of any clock.
+// reply for S seconds, "deaf S" ignores every byte the host sends for S seconds (a cut transmit line), "unplug S" makes
+// the device disappear for S seconds. ROS-free; times in seconds of any clock.
 #pragma once
 
 #include <cstdint>
@@ -23,11 +24,13 @@ class EmulatedFaults {
     else if (what == "garbage") garbage_ += static_cast<int>(v);
     else if (what == "truncate") truncate_ += static_cast<int>(v);
     else if (what == "silence") silent_until_ = now + v;
+    else if (what == "deaf") deaf_until_ = now + v;
     else if (what == "unplug") *unplug_for = v;
     else return false;
     return true;
   }
   bool silent(double now) const { return now < silent_until_; }
+  bool deaf(double now) const { return now < deaf_until_; }
   // The reply as the faulty device sends it; `protect` leading bytes are left intact (a flip there would only make
   // the reply unrecognisable, which garbage already tests).
   std::string apply(std::string bytes, size_t protect = 2) {
@@ -50,7 +53,7 @@ class EmulatedFaults {
 
  private:
   int corrupt_ = 0, garbage_ = 0, truncate_ = 0;
-  double silent_until_ = -1e300;
+  double silent_until_ = -1e300, deaf_until_ = -1e300;
   std::mt19937 rng_{1};
 };
 

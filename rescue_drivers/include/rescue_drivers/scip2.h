@@ -4,6 +4,8 @@
 // side used by the emulator. Protocol: Hokuyo "URG Series Communication Protocol Specification SCIP 2.0".
 #pragma once
 
+#include "rescue_drivers/clock_sync.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -103,22 +105,9 @@ class Device {
   uint32_t clock_ms = 0;
 };
 
-// Time synchronisation of the sensor's clock with the host's: each scan gives host_time - sensor_time = offset +
-// delay (delay >= 0); the smallest over a sliding window is the best estimate of the offset, and the 24-bit clock's
-// wrap is unrolled.
-class ClockSync {
- public:
-  explicit ClockSync(size_t window = 100) : window_(window) {}
-  // Host time (s) of a scan taken at sensor time `sensor_ms`, received at host time `received`.
-  double stamp(uint32_t sensor_ms, double received);
-  void reset() { samples_.clear(), wraps_ = 0, have_last_ = false; }
-
- private:
-  size_t window_;
-  std::vector<double> samples_;
-  uint32_t last_ = 0;
-  int64_t wraps_ = 0;
-  bool have_last_ = false;
+// The sensor's 24-bit millisecond clock against the host's (rescue_drivers/clock_sync.h).
+struct ClockSync : rescue_drivers::ClockSync {
+  explicit ClockSync(size_t window = 100) : rescue_drivers::ClockSync(window, 24, 1e-3) {}
 };
 
 }  // namespace scip2

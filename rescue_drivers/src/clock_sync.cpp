@@ -1,0 +1,23 @@
+#include "rescue_drivers/clock_sync.h"
+
+#include <algorithm>
+
+namespace rescue_drivers {
+
+double ClockSync::unrolled(uint32_t count) {
+  const uint64_t modulus = bits_ >= 32 ? (uint64_t(1) << 32) : (uint64_t(1) << bits_);
+  count = static_cast<uint32_t>(count & (modulus - 1));
+  if (have_last_ && count < last_ && last_ - count > modulus / 2) ++wraps_;
+  last_ = count;
+  have_last_ = true;
+  return (static_cast<double>(wraps_) * static_cast<double>(modulus) + count) * tick_;
+}
+
+double ClockSync::stamp(uint32_t count, double received) {
+  const double device_s = unrolled(count);
+  samples_.push_back(received - device_s);
+  if (samples_.size() > window_) samples_.erase(samples_.begin());
+  return device_s + *std::min_element(samples_.begin(), samples_.end());
+}
+
+}  // namespace rescue_drivers
