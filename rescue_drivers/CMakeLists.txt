@@ -4,11 +4,13 @@ project(rescue_drivers)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib sensor_msgs std_msgs geometry_msgs diagnostic_updater rescue_msgs tf2_ros rescue_slam)
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib sensor_msgs std_msgs geometry_msgs diagnostic_updater rescue_msgs tf2_ros rescue_slam
+  image_transport cv_bridge camera_calibration_parsers)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES rescue_drivers_core
+  LIBRARIES rescue_drivers_core rescue_drivers_thermal
   CATKIN_DEPENDS sensor_msgs)
 
 # ROS-free protocol libraries (device and host side). Nothing in src/ outside src/nodelets and src/ros may include
@@ -16,12 +18,18 @@ catkin_package(
 add_library(rescue_drivers_core src/scip2.cpp src/iso15693.cpp src/xbus.cpp src/joystick.cpp src/serial_port.cpp src/mcu.cpp src/clock_sync.cpp)
 target_include_directories(rescue_drivers_core PUBLIC include)
 target_compile_options(rescue_drivers_core PRIVATE -fPIC)
+# The ThermalEye's frames (OpenCV only).
+add_library(rescue_drivers_thermal src/thermal_camera.cpp)
+target_include_directories(rescue_drivers_thermal PUBLIC include ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(rescue_drivers_thermal ${OpenCV_LIBS})
+target_compile_options(rescue_drivers_thermal PRIVATE -fPIC)
 
 # Nodelets.
 add_library(rescue_drivers_nodelets src/nodelets/hokuyo_nodelet.cpp src/nodelets/rfid_reader_nodelet.cpp src/nodelets/xsens_nodelet.cpp
-  src/nodelets/joy_nodelet.cpp src/nodelets/teleop_nodelet.cpp src/nodelets/mcu_nodelet.cpp)
+  src/nodelets/joy_nodelet.cpp src/nodelets/teleop_nodelet.cpp src/nodelets/mcu_nodelet.cpp
+  src/nodelets/thermaleye_nodelet.cpp)
 target_include_directories(rescue_drivers_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(rescue_drivers_nodelets rescue_drivers_core ${catkin_LIBRARIES})
+target_link_libraries(rescue_drivers_nodelets rescue_drivers_core rescue_drivers_thermal ${catkin_LIBRARIES})
 add_dependencies(rescue_drivers_nodelets ${catkin_EXPORTED_TARGETS})
 
 # Device emulators: a pseudo-terminal that speaks the device's protocol, fed by rescue_sim's topics.
@@ -50,7 +58,7 @@ target_include_directories(mcu_emulator PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(mcu_emulator rescue_drivers_core ${catkin_LIBRARIES} util)
 add_dependencies(mcu_emulator ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS rescue_drivers_core rescue_drivers_nodelets hokuyo_emulator rfid_emulator xsens_emulator joystick_emulator mcu_emulator
+install(TARGETS rescue_drivers_core rescue_drivers_thermal rescue_drivers_nodelets hokuyo_emulator rfid_emulator xsens_emulator joystick_emulator mcu_emulator
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -72,10 +80,13 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_joystick rescue_drivers_core)
   catkin_add_gtest(test_mcu test/test_mcu.cpp test/gtest_main.cpp)
   target_link_libraries(test_mcu rescue_drivers_core)
+  catkin_add_gtest(test_thermal_camera test/test_thermal_camera.cpp test/gtest_main.cpp)
+  target_link_libraries(test_thermal_camera rescue_drivers_thermal)
   find_package(rostest REQUIRED)
   add_rostest(test/ros/hokuyo_emulated.test DEPENDENCIES rescue_drivers_nodelets hokuyo_emulator)
   add_rostest(test/ros/rfid_emulated.test DEPENDENCIES rescue_drivers_nodelets rfid_emulator)
   add_rostest(test/ros/xsens_emulated.test DEPENDENCIES rescue_drivers_nodelets xsens_emulator)
   add_rostest(test/ros/joystick_emulated.test DEPENDENCIES rescue_drivers_nodelets joystick_emulator)
   add_rostest(test/ros/mcu_emulated.test DEPENDENCIES rescue_drivers_nodelets mcu_emulator)
+  add_rostest(test/ros/thermaleye_replay.test DEPENDENCIES rescue_drivers_nodelets)
 endif()

@@ -17,4 +17,7 @@
   <class name="rescue_drivers/Mcu" type="rescue_drivers::McuNodelet" base_class_type="nodelet::Nodelet">
     <description>CardS12 MCU: wheel encoders and MCU state from CRC-checked sensor frames, drive commands from cmd_vel and lurker_cmd at a fixed rate, laser tilt, tag releaser service, watchdog trips reported and re-armed, reconnection.</description>
   </class>
+  <class name="rescue_drivers/ThermalEye" type="rescue_drivers::ThermalEyeNodelet" base_class_type="nodelet::Nodelet">
+    <description>ThermalEye 3600AS IR camera behind a V4L2 frame grabber (or a video file / image sequence for replay): 160x120 mono8 through image_transport with CameraInfo from a calibration file, no-signal frames dropped, reopening with back-off.</description>
+  </class>
 </library>
