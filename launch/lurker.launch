@@ -5,6 +5,17 @@
 <launch>
   <arg name="agent" default="lurker1"/>
   <arg name="manager" default="manager"/>
+  <!-- Device drivers (launch/drivers.launch): drivers:=false when the sensor topics come from rescue_sim or a bag;
+       drivers:=true on the robot (device paths as the *_port arguments); emulate:=true for the drivers against
+       their emulators fed by rescue_sim (sim.launch device_agents:="[<agent>]"). -->
+  <arg name="emulate" default="false"/>
+  <arg name="drivers" default="$(arg emulate)"/>
+  <arg name="hokuyo_port" default="/dev/ttyACM0"/>
+  <arg name="hokuyo_tilt_port" default="/dev/ttyACM1"/>
+  <arg name="xsens_port" default="/dev/ttyUSB1"/>
+  <arg name="mcu_port" default="/dev/ttyUSB2"/>
+  <arg name="rfid_port" default="/dev/ttyUSB0"/>
+  <arg name="thermal_source" default="$(eval '' if emulate else '/dev/video0')"/>
   <arg name="drfid" default="true"/>
   <!-- A team list (e.g. the rescue_sim scenario) giving this agent's start in the map, for DRFID's local correction;
        empty: the agent starts at the map's origin. -->
@@ -45,4 +56,16 @@
       <rosparam if="$(eval agents_file != '')" command="load" file="$(arg agents_file)"/>
     </node>
   </group>
+  <include if="$(arg drivers)" file="$(find rescue_launch)/drivers.launch">
+    <arg name="agent" value="$(arg agent)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="robot" value="lurker"/>
+    <arg name="emulate" value="$(arg emulate)"/>
+    <arg name="hokuyo_port" value="$(arg hokuyo_port)"/>
+    <arg name="hokuyo_tilt_port" value="$(arg hokuyo_tilt_port)"/>
+    <arg name="xsens_port" value="$(arg xsens_port)"/>
+    <arg name="mcu_port" value="$(arg mcu_port)"/>
+    <arg name="rfid_port" value="$(arg rfid_port)"/>
+    <arg name="thermal_source" value="$(arg thermal_source)"/>
+  </include>
 </launch>

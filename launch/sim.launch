@@ -9,6 +9,9 @@
   <arg name="truth_odom_agents" default="[]"/>
   <!-- Static map -> <agent>/odom at each start pose; off when an RFID-SLAM station publishes these transforms. -->
   <arg name="publish_start_transforms" default="true"/>
+  <!-- Agents whose devices are emulated (rescue_drivers): their device topics, cmd_vel, lurker_cmd and tag services
+       move under /<agent>/device/, between the simulator and the emulators; e.g. "[zerg1]". -->
+  <arg name="device_agents" default="[]"/>
   <param name="use_sim_time" value="true"/>
   <group ns="sim">
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="$(arg shutdown_when_finished)"/>
@@ -20,6 +23,7 @@
       <param name="shutdown_when_finished" value="$(arg shutdown_when_finished)"/>
       <param name="publish_start_transforms" value="$(arg publish_start_transforms)"/>
       <rosparam param="truth_odom_agents" subst_value="true">$(arg truth_odom_agents)</rosparam>
+      <rosparam param="device_agents" subst_value="true">$(arg device_agents)</rosparam>
     </node>
   </group>
 </launch>

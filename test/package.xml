@@ -13,6 +13,7 @@
   <build_depend>octomap</build_depend>
   <build_depend>eigen</build_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rescue_drivers</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>rosbag</test_depend>
   <test_depend>nodelet</test_depend>

@@ -2,8 +2,10 @@
 // rescue_drivers/iso15693.h (rescue_drivers::iso15693::ReaderDevice). The tags in its antenna field: ~tags (UIDs
 // always in reach, e.g. for tests) plus "tags_in_field" (std_msgs/String, space-separated UIDs, replacing the
 // dynamic part), and a tag seen on "detections_in" (rescue_msgs/RfidDetection, e.g. rescue_sim's) stays in reach for
-// ~reach_hold seconds. Tag memory is the emulator's own (zeros at first). Faults on "~fault" (std_msgs/String):
-// as the Hokuyo emulator's (rescue_drivers/emulated_faults.h).
+// ~reach_hold seconds. Tag memory is the emulator's own (zeros at first), or with ~memory_service (e.g.
+// "device/rfid", rescue_sim's per-agent tag services) the simulated tags' memory, read before every READ and written
+// through after every WRITE, so that agents share their tags as in the real world. Faults on "~fault"
+// (std_msgs/String): as the Hokuyo emulator's (rescue_drivers/emulated_faults.h).
 #include <map>
 #include <memory>
 #include <set>
@@ -12,7 +14,9 @@
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 
+#include <rescue_msgs/ReadTag.h>
 #include <rescue_msgs/RfidDetection.h>
+#include <rescue_msgs/WriteTag.h>
 
 #include "rescue_drivers/emulated_faults.h"
 #include "rescue_drivers/iso15693.h"
@@ -27,6 +31,13 @@ class RfidEmulator {
     std::string link = "/tmp/rfid_emulator";
     pnh.param("link", link, link);
     pnh.param("reach_hold", reach_hold_, reach_hold_);
+    std::string memory_service;
+    pnh.param("memory_service", memory_service, memory_service);
+    if (!memory_service.empty()) {
+      read_client_ = nh.serviceClient<rescue_msgs::ReadTag>(memory_service + "/read");
+      write_client_ = nh.serviceClient<rescue_msgs::WriteTag>(memory_service + "/write");
+      memory_service_ = memory_service;
+    }
     std::vector<std::string> tags;
     pnh.param("tags", tags, tags);
     for (const auto& t : tags) addFixed(t);
@@ -97,14 +108,41 @@ class RfidEmulator {
       for (const auto& kv : dynamic_)
         if (kv.second > now) field[kv.first] = memory_[kv.first];
       device_.field = field;
+      const bool memory_command = (cmd.code == iso::READ_BLOCKS || cmd.code == iso::WRITE_BLOCKS) && cmd.data.size() >= 10;
+      iso::Uid uid{};
+      if (memory_command) std::copy(cmd.data.begin(), cmd.data.begin() + 8, uid.begin());
+      if (memory_command && !memory_service_.empty() && device_.field.count(uid) && !fetch(uid, &device_.field[uid]))
+        device_.field.erase(uid);  // the simulated tag is out of the simulated reader's range after all
       std::vector<uint8_t> reply = device_.handle(cmd);
       for (auto& kv : device_.field) memory_[kv.first] = kv.second;
+      if (memory_command && cmd.code == iso::WRITE_BLOCKS && !memory_service_.empty() && reply.size() > 2 && reply[2] == iso::OK &&
+          !store(uid, cmd.data[8] * iso::kBlockSize, std::vector<uint8_t>(cmd.data.begin() + 10, cmd.data.end())))
+        reply = iso::frame(iso::RF_ERROR, {});
       if (faults_.silent(now.toSec())) continue;
       pty_->write(faults_.apply(std::string(reply.begin(), reply.end())));
     }
   }
 
+  // The simulated tag's memory, or false when the simulator cannot reach it.
+  bool fetch(const iso::Uid& uid, std::vector<uint8_t>* memory) {
+    rescue_msgs::ReadTag srv;
+    srv.request.uid = iso::uidToHex(uid);
+    if (!read_client_.call(srv) || !srv.response.success) return false;
+    *memory = srv.response.memory.data;
+    memory->resize(device_.blocks_per_tag * iso::kBlockSize, 0);
+    return true;
+  }
+  bool store(const iso::Uid& uid, int offset, const std::vector<uint8_t>& data) {
+    rescue_msgs::WriteTag srv;
+    srv.request.uid = iso::uidToHex(uid);
+    srv.request.offset = static_cast<uint16_t>(offset);
+    srv.request.data = data;
+    return write_client_.call(srv) && srv.response.success;
+  }
+
   std::unique_ptr<PseudoTerminal> pty_;
+  std::string memory_service_;
+  ros::ServiceClient read_client_, write_client_;
   iso::StreamParser parser_;
   iso::ReaderDevice device_;
   std::set<iso::Uid> fixed_;

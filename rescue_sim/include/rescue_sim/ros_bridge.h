@@ -57,6 +57,13 @@ class BridgeSink : public SimSink {
       : w_(writer), sim_(sim), images_(images), side_images_(side_images), truth_tf_(truth_tf) {}
   // Agents whose odom -> base_link the simulator publishes from ground truth, like a perfect odometry.
   void setTruthOdometry(const std::set<std::string>& agents) { truth_odom_ = agents; }
+  // Agents whose devices are emulated (rescue_drivers' emulators between the simulator and the real drivers): their
+  // device topics move to /<agent>/device/..., where the emulators read them, and the drivers publish the usual names.
+  void setDeviceAgents(const std::set<std::string>& agents) { device_agents_ = agents; }
+  // The topic of an agent's device output: /<agent>/<name>, or /<agent>/device/<name> when it is emulated.
+  std::string deviceTopic(const std::string& agent, const std::string& name) const {
+    return "/" + agent + (device_agents_.count(agent) ? "/device/" : "/") + name;
+  }
   bool wantsImages() const override { return images_; }
   bool wantsSideImages() const override { return side_images_; }
   void clock(double stamp) override {
@@ -64,14 +71,14 @@ class BridgeSink : public SimSink {
     c.clock = toRosTime(stamp);
     w_.write("/clock", c, c.clock);
   }
-  void laser(const LaserScanOut& o) override { w_.write("/" + o.agent + "/" + o.spec->name, toMsg(o), toRosTime(o.stamp)); }
-  void imu(const ImuOut& o) override { w_.write("/" + o.agent + "/imu/data", toMsg(o), toRosTime(o.stamp)); }
+  void laser(const LaserScanOut& o) override { w_.write(deviceTopic(o.agent, o.spec->name), toMsg(o), toRosTime(o.stamp)); }
+  void imu(const ImuOut& o) override { w_.write(deviceTopic(o.agent, "imu/data"), toMsg(o), toRosTime(o.stamp)); }
   void wheels(const WheelOut& o) override {
-    w_.write("/" + o.agent + "/wheel_encoders", toMsg(o), toRosTime(o.stamp));
+    w_.write(deviceTopic(o.agent, "wheel_encoders"), toMsg(o), toRosTime(o.stamp));
     mcu(o.agent, o.stamp, 0.0, 0.0);
   }
   void lurker(const LurkerStateOut& o) override { mcu(o.agent, o.stamp, o.front_flipper, o.rear_flipper); }
-  void rfid(const RfidOut& o) override { w_.write("/" + o.agent + "/rfid/detections", toMsg(o), toRosTime(o.stamp)); }
+  void rfid(const RfidOut& o) override { w_.write(deviceTopic(o.agent, "rfid/detections"), toMsg(o), toRosTime(o.stamp)); }
   void tagDropped(const TagDropOut& o) override { w_.write("/sim/tag_drops", toMsg(o), toRosTime(o.stamp)); }
   void image(const ImageOut& o) override {
     if (o.camera == "camera_side" ? side_images_ : images_)
@@ -89,13 +96,13 @@ class BridgeSink : public SimSink {
  private:
   void mcu(const std::string& agent, double stamp, double front, double rear) {
     const int i = sim_.agentIndex(agent);
-    w_.write("/" + agent + "/mcu_state", mcuState(agent, stamp, i >= 0 ? sim_.tagsRemaining(i) : 0, front, rear),
+    w_.write(deviceTopic(agent, "mcu_state"), mcuState(agent, stamp, i >= 0 ? sim_.tagsRemaining(i) : 0, front, rear),
              toRosTime(stamp));
   }
   Writer& w_;
   const Simulator& sim_;
   bool images_, side_images_, truth_tf_;
-  std::set<std::string> truth_odom_;
+  std::set<std::string> truth_odom_, device_agents_;
 };
 
 }  // namespace rescue_sim

@@ -39,6 +39,8 @@ struct SimulatorNodeOptions {
   int seed = -1;                        // override the scenario's seed if >= 0
   double duration = -1.0;               // override the scenario's duration (s) if > 0
   std::vector<std::string> truth_odom_agents;  // agents whose odom -> base_link comes from ground truth (no tracker yet)
+  std::vector<std::string> device_agents;      // agents whose devices are emulated: their device topics, cmd_vel,
+                                               // lurker_cmd and tag services under /<agent>/device/
 };
 
 class PublisherWriter {
@@ -90,6 +92,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     pnh.param("seed", o.seed, o.seed);
     pnh.param("duration", o.duration, o.duration);
     pnh.param("truth_odom_agents", o.truth_odom_agents, o.truth_odom_agents);
+    pnh.param("device_agents", o.device_agents, o.device_agents);
     if (o.scenario.empty()) {
       NODELET_FATAL("rescue_sim: parameter ~scenario (path of a scenario YAML) is required");
       return;
@@ -113,6 +116,14 @@ class SimulatorNodelet : public nodelet::Nodelet {
       else truth_odom.insert(a);
     }
     sink_->setTruthOdometry(truth_odom);
+    std::set<std::string> device_agents;
+    for (const std::string& a : o.device_agents) {
+      if (sim_->agentIndex(a) < 0) NODELET_WARN("rescue_sim: device_agents names '%s', which is not in the scenario", a.c_str());
+      else if (sim_->agentSpec(sim_->agentIndex(a)).type == AgentSpec::PEDESTRIAN)
+        NODELET_WARN("rescue_sim: '%s' is a responder; it has no emulated devices", a.c_str());
+      else device_agents.insert(a);
+    }
+    sink_->setDeviceAgents(device_agents);
     advertiseAll(nh);
 
     std::vector<geometry_msgs::TransformStamped> statics = sensorMounts(*sim_);
@@ -126,7 +137,9 @@ class SimulatorNodelet : public nodelet::Nodelet {
 
     for (size_t i = 0; i < sim_->agentCount(); ++i) {
       const std::string a = "/" + sim_->agentSpec(i).name;
-      subs_.push_back(nh.subscribe<geometry_msgs::Twist>(a + "/cmd_vel", 10, [this, i](const geometry_msgs::Twist::ConstPtr& m) {
+      // Commands and the tag services of an agent with emulated devices reach the simulator through its emulators.
+      const std::string d = sink_->deviceTopic(sim_->agentSpec(i).name, "");
+      subs_.push_back(nh.subscribe<geometry_msgs::Twist>(d + "cmd_vel", 10, [this, i](const geometry_msgs::Twist::ConstPtr& m) {
         if (!std::isfinite(m->linear.x) || !std::isfinite(m->angular.z)) {
           NODELET_WARN_THROTTLE(5.0, "rescue_sim: ignored a non-finite cmd_vel");
           return;
@@ -135,7 +148,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
         sim_->commandVelocity(i, m->linear.x, m->angular.z);
       }));
       if (sim_->agentSpec(i).type == AgentSpec::LURKER)
-        subs_.push_back(nh.subscribe<rescue_msgs::LurkerCommand>(a + "/lurker_cmd", 10, [this, i](const rescue_msgs::LurkerCommand::ConstPtr& m) {
+        subs_.push_back(nh.subscribe<rescue_msgs::LurkerCommand>(d + "lurker_cmd", 10, [this, i](const rescue_msgs::LurkerCommand::ConstPtr& m) {
           std::lock_guard<std::mutex> l(sim_mutex_);
           sim_->commandLurker(i, m->left_track, m->right_track, m->front_flipper, m->rear_flipper);
         }));
@@ -150,7 +163,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
                        m->pose.position.x, m->pose.position.y);
       }));
       services_.push_back(nh.advertiseService<rescue_msgs::DeployTag::Request, rescue_msgs::DeployTag::Response>(
-          a + "/deploy_tag", [this, i](rescue_msgs::DeployTag::Request&, rescue_msgs::DeployTag::Response& res) {
+          d + "deploy_tag", [this, i](rescue_msgs::DeployTag::Request&, rescue_msgs::DeployTag::Response& res) {
             std::lock_guard<std::mutex> l(sim_mutex_);
             const Simulator::DeployResult r = sim_->deployTag(i, sink_.get());
             res.success = r.success;
@@ -161,7 +174,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
             return true;
           }));
       services_.push_back(nh.advertiseService<rescue_msgs::ReadTag::Request, rescue_msgs::ReadTag::Response>(
-          a + "/rfid/read", [this, i](rescue_msgs::ReadTag::Request& req, rescue_msgs::ReadTag::Response& res) {
+          d + "rfid/read", [this, i](rescue_msgs::ReadTag::Request& req, rescue_msgs::ReadTag::Response& res) {
             std::lock_guard<std::mutex> l(sim_mutex_);
             res.success = sim_->readTag(i, req.uid, req.offset, req.length, &res.memory.data, &res.message);
             res.memory.header.stamp = toRosTime(sim_->time());
@@ -172,7 +185,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
             return true;
           }));
       services_.push_back(nh.advertiseService<rescue_msgs::WriteTag::Request, rescue_msgs::WriteTag::Response>(
-          a + "/rfid/write", [this, i](rescue_msgs::WriteTag::Request& req, rescue_msgs::WriteTag::Response& res) {
+          d + "rfid/write", [this, i](rescue_msgs::WriteTag::Request& req, rescue_msgs::WriteTag::Response& res) {
             std::lock_guard<std::mutex> l(sim_mutex_);
             int written = 0;
             res.success = sim_->writeTag(i, req.uid, req.offset, req.data, &written, &res.message);
@@ -202,12 +215,12 @@ class SimulatorNodelet : public nodelet::Nodelet {
       const AgentSpec& a = sim_->agentSpec(i);
       const std::string p = "/" + a.name + "/";
       w.advertise<nav_msgs::Odometry>("/sim/" + a.name + "/ground_truth");
-      w.advertise<sensor_msgs::Imu>(p + "imu/data");
-      w.advertise<rescue_msgs::RfidDetection>(p + "rfid/detections");
-      for (const LaserSpec& l : a.lasers) w.advertise<sensor_msgs::LaserScan>(p + l.name);
-      if (a.type == AgentSpec::ZERG) w.advertise<rescue_msgs::WheelEncoders>(p + "wheel_encoders");
+      w.advertise<sensor_msgs::Imu>(sink_->deviceTopic(a.name, "imu/data"));
+      w.advertise<rescue_msgs::RfidDetection>(sink_->deviceTopic(a.name, "rfid/detections"));
+      for (const LaserSpec& l : a.lasers) w.advertise<sensor_msgs::LaserScan>(sink_->deviceTopic(a.name, l.name));
+      if (a.type == AgentSpec::ZERG) w.advertise<rescue_msgs::WheelEncoders>(sink_->deviceTopic(a.name, "wheel_encoders"));
       if (a.type != AgentSpec::PEDESTRIAN) {
-        w.advertise<rescue_msgs::McuState>(p + "mcu_state");
+        w.advertise<rescue_msgs::McuState>(sink_->deviceTopic(a.name, "mcu_state"));
         if (options_.publish_images && sim_->scenario().camera.enabled) {
           w.advertise<sensor_msgs::Image>(p + "camera_color/image_raw");
           w.advertise<sensor_msgs::Image>(p + "camera_thermal/image_raw");

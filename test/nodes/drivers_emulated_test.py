@@ -1,0 +1,149 @@
+#!/usr/bin/env python3
+"""rostest node of drivers_emulated.test: the Zerg's sensor topics must come from its drivers (not the simulator),
+carry exactly what the simulator fed the emulators (every scan's 683 ranges to the millimetre, every encoder reading
+to the tick: no corrupt reading passes the protocols), stamped within a few milliseconds of the simulator's time
+stamps (the drivers' clock synchronisation), with every tag the simulator's reader saw also read by the real RFID
+driver; a cmd_vel reaches the simulator through the MCU protocol; and the stack above the drivers works: the scan
+matcher's odometry ends near the true pose, and DRFID-SLAM learns the responder's edge through a tag's memory that
+was read and written over the reader's serial protocol."""
+import math
+import threading
+import time
+import unittest
+
+import rosgraph
+import rospy
+import rostest
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from rescue_msgs.msg import McuState, RfidDetection, RfidGraph, WheelEncoders
+from sensor_msgs.msg import Imu, LaserScan
+
+from drfid_keys import key  # beside this script
+
+SIM_EPOCH = 1767225600.0  # rescue_sim's clock at the start of a scenario
+START = (0.5, 0.6)        # zerg1's start in arena.yaml (heading 0)
+TOPICS = {"/zerg1/scan": LaserScan, "/zerg1/imu/data": Imu, "/zerg1/wheel_encoders": WheelEncoders,
+          "/zerg1/mcu_state": McuState, "/zerg1/rfid/detections": RfidDetection}
+
+
+class DriversEmulated(unittest.TestCase):
+    def test_stack_on_emulated_drivers(self):
+        lock = threading.Lock()
+        got = {t: [] for t in TOPICS}
+        fed = {"scan": [], "enc": [], "rfid": []}
+        odom, truth, graphs, forwarded = [], [], {}, []
+
+        def keep(store, m):
+            with lock:
+                store.append(m)
+
+        for t, cls in TOPICS.items():
+            rospy.Subscriber(t, cls, lambda m, t=t: keep(got[t], m), queue_size=500)
+        rospy.Subscriber("/zerg1/device/scan", LaserScan, lambda m: keep(fed["scan"], m), queue_size=500)
+        rospy.Subscriber("/zerg1/device/wheel_encoders", WheelEncoders, lambda m: keep(fed["enc"], m), queue_size=500)
+        rospy.Subscriber("/zerg1/device/rfid/detections", RfidDetection, lambda m: keep(fed["rfid"], m), queue_size=500)
+        rospy.Subscriber("/zerg1/device/cmd_vel", Twist, lambda m: keep(forwarded, m), queue_size=50)
+        rospy.Subscriber("/zerg1/odom", Odometry, lambda m: keep(odom, m), queue_size=500)
+        rospy.Subscriber("/sim/zerg1/ground_truth", Odometry, lambda m: keep(truth, m), queue_size=2000)
+        for a in ("zerg1", "responder1"):
+            rospy.Subscriber("/%s/drfid/graph" % a, RfidGraph, lambda m, a=a: graphs.__setitem__(a, m), queue_size=5)
+        cmd = rospy.Publisher("/zerg1/cmd_vel", Twist, queue_size=10)
+
+        # Wall-clock sleeps throughout: the simulated clock stops when the scenario ends.
+        sent = False
+        deadline = time.time() + 85.0
+        while time.time() < deadline:
+            time.sleep(0.1)
+            t = rospy.Time.now().to_sec() - SIM_EPOCH
+            if t > 16.0 and not sent:  # a second of teleoperation near the end, through the MCU protocol
+                tw = Twist()
+                tw.linear.x, tw.angular.z = 0.2, 0.5
+                for _ in range(10):
+                    cmd.publish(tw)
+                    time.sleep(0.1)
+                sent = True
+            if t > 19.5:
+                break
+        time.sleep(1.0)
+
+        # The sensor topics are published by the drivers in the robot's manager, not by the simulator.
+        pubs = {t: nodes for t, nodes in rosgraph.Master("/drivers_emulated_test").getSystemState()[0]}
+        for t in TOPICS:
+            self.assertEqual(pubs.get(t), ["/zerg1/manager"], "%s published by %s" % (t, pubs.get(t)))
+
+        with lock:
+            g = {t: list(v) for t, v in got.items()}
+            f = {k: list(v) for k, v in fed.items()}
+            od, tr, fw, gr = list(odom), list(truth), list(forwarded), dict(graphs)
+        self.assertGreater(len(g["/zerg1/scan"]), 150, "scans: %d in 20 s at 10 Hz" % len(g["/zerg1/scan"]))
+        self.assertGreater(len(g["/zerg1/imu/data"]), 1500)
+        self.assertGreater(len(g["/zerg1/wheel_encoders"]), 300)
+
+        # Every scan is one the simulator fed, to the millimetre, stamped within 15 ms of it (the sensor's clock counts
+        # milliseconds; the host's is the simulator's, in 10 ms steps).
+        fed_scans = {round(m.header.stamp.to_sec(), 3): m for m in f["scan"]}
+        worst_stamp = 0.0
+        for m in g["/zerg1/scan"]:
+            self.assertEqual(m.header.frame_id, "zerg1/laser")
+            self.assertEqual(len(m.ranges), 683)
+            src = min(fed_scans.values(), key=lambda s: abs((s.header.stamp - m.header.stamp).to_sec()))
+            dt = abs((src.header.stamp - m.header.stamp).to_sec())
+            worst_stamp = max(worst_stamp, dt)
+            for a, b in zip(m.ranges, src.ranges):
+                if src.range_min <= b <= src.range_max and math.isfinite(b):
+                    self.assertAlmostEqual(a, b, delta=0.0011, msg="a range differs from the fed scan")
+        self.assertLess(worst_stamp, 0.015, "a scan's stamp is %.3f s off the simulator's" % worst_stamp)
+
+        # Every encoder reading is one the simulator fed, to the tick, stamped within 12 ms of it: the host clock the
+        # drivers synchronise to is the simulator's /clock, which advances in 10 ms steps.
+        fed_enc = {}  # ticks -> stamps (a robot at rest repeats its ticks)
+        for m in f["enc"]:
+            fed_enc.setdefault(tuple(m.ticks), []).append(m.header.stamp.to_sec())
+        worst = 0.0
+        for m in g["/zerg1/wheel_encoders"]:
+            self.assertIn(tuple(m.ticks), fed_enc, "an encoder reading that was never fed: %s" % (m.ticks,))
+            worst = max(worst, min(abs(t - m.header.stamp.to_sec()) for t in fed_enc[tuple(m.ticks)]))
+            self.assertEqual(m.ticks_per_meter, 20000.0)
+        self.assertLess(worst, 0.012, "an encoder stamp is %.4f s off the simulator's" % worst)
+        st = g["/zerg1/mcu_state"][-1]
+        self.assertTrue(st.motors_enabled and not st.watchdog_tripped)
+        self.assertEqual(st.frames_dropped, 0)
+
+        # Every tag the simulated reader saw, the real driver read too, within 0.3 s.
+        first_fed, first_read = {}, {}
+        for m in f["rfid"]:
+            first_fed.setdefault(m.uid, m.header.stamp.to_sec())
+        for m in g["/zerg1/rfid/detections"]:
+            first_read.setdefault(m.uid, m.header.stamp.to_sec())
+            self.assertEqual(m.agent, "zerg1")
+        self.assertTrue(first_fed, "the simulator's reader saw no tag")
+        for uid, t in first_fed.items():
+            self.assertIn(uid, first_read, "tag %s never read by the driver" % uid)
+            self.assertLess(abs(first_read[uid] - t), 0.3, "tag %s first read %.2f s after the simulator's" % (uid, first_read[uid] - t))
+
+        # The teleoperation reached the simulator through the MCU (side speeds in mm/s and back).
+        self.assertTrue(fw, "no cmd_vel forwarded by the MCU emulator")
+        self.assertTrue(any(abs(m.linear.x - 0.2) < 0.002 and abs(m.angular.z - 0.5) < 0.01 for m in fw), fw[:3])
+
+        # The scan matcher on the drivers' data ends near the truth (odom is the start frame; heading 0 at the start).
+        self.assertTrue(od and tr)
+        end = od[-1]
+        tt = min(tr, key=lambda m: abs((m.header.stamp - end.header.stamp).to_sec()))
+        ex = end.pose.pose.position.x - (tt.pose.pose.position.x - START[0])
+        ey = end.pose.pose.position.y - (tt.pose.pose.position.y - START[1])
+        self.assertLess(math.hypot(ex, ey), 0.3, "odometry ends %.2f m from the truth" % math.hypot(ex, ey))
+        print("drivers_emulated: %d scans (worst stamp %.1f ms), %d encoder readings (worst stamp %.1f ms), %d tags read, "
+              "odometry ends %.3f m from the truth" % (len(g["/zerg1/scan"]), 1e3 * worst_stamp, len(g["/zerg1/wheel_encoders"]),
+                                                      1e3 * worst, len(first_read), math.hypot(ex, ey)))
+
+        # DRFID through the tags, read and written over the reader's protocol.
+        self.assertIn("zerg1", gr, "the Zerg's DRFID agent published no graph")
+        knows = {e.from_uid for e in gr["zerg1"].edges}
+        self.assertTrue(any(key(u) == key("start/responder1") for u in knows),
+                        "the Zerg never learned the responder's edge through a tag: %s" % sorted(knows))
+
+
+if __name__ == "__main__":
+    rospy.init_node("drivers_emulated_test")
+    rostest.rosrun("rescue_test", "drivers_emulated", DriversEmulated)
