@@ -8,6 +8,9 @@
   <arg name="rviz" default="false"/>
   <arg name="publish_images" default="$(arg rviz)"/>
   <arg name="map_dir" default="/tmp"/>  <!-- where the maps go (global grid, elevation PNGs, OctoMap .bt) -->
+  <!-- The robots' sensors through their real drivers (rescue_drivers) and device emulators fed by the simulator
+       (serial protocols on pseudo-terminals), instead of straight from the simulator. -->
+  <arg name="emulated_drivers" default="false"/>
 
   <include file="$(find rescue_launch)/sim.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -16,6 +19,7 @@
     <arg name="shutdown_when_finished" value="true"/>
     <arg name="truth_odom_agents" value="[]"/>
     <arg name="publish_start_transforms" value="false"/>  <!-- the station publishes map -> <agent>/odom -->
+    <arg name="device_agents" value="$(eval '[zerg1, zerg2, lurker1]' if emulated_drivers else '[]')"/>
   </include>
 
   <!-- RFID-SLAM at the command post: the team and its entry poses are the scenario's agents list. -->
@@ -26,11 +30,12 @@
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
        PDR on the responders. -->
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="agents_file" value="$(arg scenario)"/></include>
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="agents_file" value="$(arg scenario)"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/></include>
   <include file="$(find rescue_launch)/lurker.launch">
     <arg name="agent" value="lurker1"/>
     <arg name="agents_file" value="$(arg scenario)"/>
+    <arg name="emulate" value="$(arg emulated_drivers)"/>
     <arg name="elevation_image_prefix" value="$(arg map_dir)/lurker1_elevation"/>
     <arg name="octomap_bt" value="$(arg map_dir)/lurker1_octomap.bt"/>
   </include>

@@ -5,7 +5,8 @@
        emulate:=false  the real devices, at the paths given (udev names are best: /dev/serial/by-id/...)
        emulate:=true   each serial device replaced by its emulator on a pseudo-terminal (/tmp/<agent>_<device>),
                        fed by rescue_sim's /<agent>/device/* topics (start the simulator with device_agents
-                       listing this agent); the camera images then come from the simulator directly (a V4L2 grabber
+                       listing this agent); the emulated devices' clocks are the simulator's, so the drivers
+                       take their stamps from them (device_clock_is_ros_time); the camera images then come from the simulator directly (a V4L2 grabber
                        cannot be emulated without a kernel module), unless thermal_source names a recording.
      Included by zerg.launch and lurker.launch with drivers:=true. -->
 <launch>
@@ -28,20 +29,24 @@
     <node pkg="nodelet" type="nodelet" name="hokuyo" args="load rescue_drivers/Hokuyo $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_drivers)/config/hokuyo.yaml"/>
       <param name="port" value="$(eval link + 'hokuyo' if emulate else hokuyo_port)"/>
+      <param name="device_clock_is_ros_time" value="$(arg emulate)"/>
     </node>
     <node if="$(arg lurker)" pkg="nodelet" type="nodelet" name="hokuyo_tilt" args="load rescue_drivers/Hokuyo $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_drivers)/config/hokuyo.yaml"/>
       <param name="port" value="$(eval link + 'hokuyo_tilt' if emulate else hokuyo_tilt_port)"/>
+      <param name="device_clock_is_ros_time" value="$(arg emulate)"/>
       <param name="frame_id" value="laser_tilt"/>
       <remap from="scan" to="scan_tilt"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="xsens" args="load rescue_drivers/Xsens $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_drivers)/config/xsens.yaml"/>
       <param name="port" value="$(eval link + 'xsens' if emulate else xsens_port)"/>
+      <param name="device_clock_is_ros_time" value="$(arg emulate)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="mcu" args="load rescue_drivers/Mcu $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_drivers)/config/mcu.yaml"/>
       <param name="port" value="$(eval link + 'mcu' if emulate else mcu_port)"/>
+      <param name="device_clock_is_ros_time" value="$(arg emulate)"/>
       <param name="robot" value="$(arg robot)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="rfid_reader" args="load rescue_drivers/RfidReader $(arg manager)" output="screen">
@@ -81,7 +86,7 @@
       <node pkg="rescue_drivers" type="rfid_emulator" name="rfid_emulator" output="screen">
         <param name="link" value="$(arg link)rfid"/>
         <param name="memory_service" value="device/rfid"/>
-        <param name="reach_hold" value="0.15"/>
+        <param name="reach_hold" value="0.3"/>  <!-- s of sim time: the simulated reader reports at 5 Hz -->
         <remap from="detections_in" to="device/rfid/detections"/>
       </node>
     </group>

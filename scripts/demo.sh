@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
 # The main job: runs the default scenario headless with every stack component and writes out/report.md.
 #   RVIZ=true scripts/demo.sh   also opens rviz (needs a display)
+#   EMULATED_DRIVERS=false      the robots' sensor topics straight from the simulator instead of through the real
+#                               drivers and their device emulators (launch/drivers.launch)
+#   DEMO_OUT=dir                where the report, bag, maps and logs go (default out/; its demo products are replaced)
 set -eo pipefail
 source "$(dirname "$0")/env.sh"
 source_workspace
-OUT="$REPO_ROOT/out"
+OUT=${DEMO_OUT:-$REPO_ROOT/out}
+EMULATED_DRIVERS=${EMULATED_DRIVERS:-true}
 SCENARIO=${SCENARIO:-$REPO_ROOT/rescue_sim/scenarios/demo.yaml}
 RVIZ=${RVIZ:-false}
-rm -rf "$OUT"
+# Only the demo's own products: out/ also holds the benches' and the fuzzers' results.
+rm -rf "$OUT/logs" "$OUT/maps" "$OUT/demo.bag" "$OUT"/demo.bag.active "$OUT/report.md" "$OUT/map_trajectories.png" "$OUT/odometry_error.png"
 mkdir -p "$OUT/logs" "$OUT/maps"
 # A private master on a free port, so that the demo never meets another ROS system on this machine.
 PORT=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
@@ -15,6 +20,7 @@ export ROS_MASTER_URI=http://127.0.0.1:$PORT ROS_HOSTNAME=127.0.0.1 ROS_LOG_DIR=
 echo "demo: running $(basename "$SCENARIO") (master on port $PORT, logs in out/logs)"
 set +e
 roslaunch -p "$PORT" rescue_launch demo.launch scenario:="$SCENARIO" bag:="$OUT/demo.bag" rviz:="$RVIZ" map_dir:="$OUT/maps" \
+  emulated_drivers:="$EMULATED_DRIVERS" \
   > "$OUT/logs/roslaunch.log" 2>&1 &
 LAUNCH=$!
 tail -n +1 -f "$OUT/logs/roslaunch.log" --pid=$LAUNCH 2>/dev/null \

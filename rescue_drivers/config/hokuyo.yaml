@@ -7,3 +7,5 @@ scan_timeout: 1.0        # s without a scan before the device counts as gone and
 reconnect_min: 0.5       # s, first back-off
 reconnect_max: 8.0       # s, back-off doubles up to this
 time_sync_window: 100    # scans over which the least-delayed clock offset is taken
+device_clock_is_ros_time: false  # true when the device counts ROS time itself (an emulator under
+                                 # rescue_sim): stamps from its clock, no offset estimated

@@ -10,6 +10,8 @@ data_timeout: 0.5        # s without a sensor frame before the MCU counts as gon
 release_timeout: 3.0     # s a deploy_tag call waits for the releaser
 rearm_after_trip: true   # re-arm the motors, from rest, after a watchdog trip once commands get through again
 time_sync_window: 100    # frames over which the least-delayed clock offset is taken
+device_clock_is_ros_time: false  # true when the device counts ROS time itself (an emulator under
+                                 # rescue_sim): stamps from its clock, no offset estimated
 battery_low: 22.0        # V: diagnostics warn below (2 x 12 V lead batteries)
 frame_id: base_link      # prefixed with the agent's namespace
 reconnect_min: 0.5       # s, first back-off

@@ -9,4 +9,6 @@ reconnect_min: 0.5        # s, first back-off
 reconnect_max: 8.0        # s
 sigma_roll_pitch_deg: 0.5 # datasheet accuracy, into the orientation covariance
 sigma_yaw_deg: 1.0
+time_sync_window: 100     # samples over which the least-delayed offset of the sample time (10 kHz) is taken
+device_clock_is_ros_time: false  # true when the device counts ROS time itself (an emulator under rescue_sim)
 frame_id: imu             # prefixed with the agent's namespace

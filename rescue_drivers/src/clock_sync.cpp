@@ -1,6 +1,7 @@
 #include "rescue_drivers/clock_sync.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace rescue_drivers {
 
@@ -14,6 +15,12 @@ double ClockSync::unrolled(uint32_t count) {
 }
 
 double ClockSync::stamp(uint32_t count, double received) {
+  if (same_clock_) {
+    const double period = (bits_ >= 32 ? 4294967296.0 : static_cast<double>(uint64_t(1) << bits_)) * tick_;
+    const uint64_t modulus = bits_ >= 32 ? (uint64_t(1) << 32) : (uint64_t(1) << bits_);
+    const double device = static_cast<double>(count & (modulus - 1)) * tick_;
+    return device + std::round((received - device) / period) * period;
+  }
   const double device_s = unrolled(count);
   samples_.push_back(received - device_s);
   if (samples_.size() > window_) samples_.erase(samples_.begin());

@@ -207,3 +207,18 @@ TEST(ClockSync, MicrosecondCounterWrapsAt32Bits) {
   EXPECT_NEAR(b - a, 512e-6, 1e-9);
   EXPECT_NEAR(c.unrolled(0x00000200u) - c.unrolled(0x00000300u), -256e-6, 1e-9);
 }
+
+TEST(ClockSync, SameClockTakesTheCounterAtItsNearestWrap) {
+  // A 24-bit millisecond counter running on simulated time 1767225613.29 s; the host's view of that clock lags by
+  // 0.3 s (more than any transmission delay): the stamp is still the counter's own time.
+  const double t = 1767225613.290;
+  const uint32_t count = static_cast<uint32_t>(static_cast<uint64_t>(std::llround(t * 1000.0)) & 0xFFFFFF);
+  ClockSync c(10, 24, 1e-3);
+  c.setSameClock(true);
+  EXPECT_NEAR(c.stamp(count, t - 0.3), t, 1e-6);
+  EXPECT_NEAR(c.stamp(count, t + 0.3), t, 1e-6);
+  // The least-delay estimate would be biased by the lag.
+  ClockSync d(10, 24, 1e-3);
+  d.stamp(count, t - 0.3);
+  EXPECT_NEAR(d.stamp(count, t - 0.3), t - 0.3, 1e-6);
+}

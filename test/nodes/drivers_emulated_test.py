@@ -6,6 +6,7 @@ stamps (the drivers' clock synchronisation), with every tag the simulator's read
 driver; a cmd_vel reaches the simulator through the MCU protocol; and the stack above the drivers works: the scan
 matcher's odometry ends near the true pose, and DRFID-SLAM learns the responder's edge through a tag's memory that
 was read and written over the reader's serial protocol."""
+import bisect
 import math
 import threading
 import time
@@ -31,7 +32,7 @@ class DriversEmulated(unittest.TestCase):
     def test_stack_on_emulated_drivers(self):
         lock = threading.Lock()
         got = {t: [] for t in TOPICS}
-        fed = {"scan": [], "enc": [], "rfid": []}
+        fed = {"scan": [], "enc": [], "rfid": [], "imu": []}
         odom, truth, graphs, forwarded = [], [], {}, []
 
         def keep(store, m):
@@ -43,6 +44,7 @@ class DriversEmulated(unittest.TestCase):
         rospy.Subscriber("/zerg1/device/scan", LaserScan, lambda m: keep(fed["scan"], m), queue_size=500)
         rospy.Subscriber("/zerg1/device/wheel_encoders", WheelEncoders, lambda m: keep(fed["enc"], m), queue_size=500)
         rospy.Subscriber("/zerg1/device/rfid/detections", RfidDetection, lambda m: keep(fed["rfid"], m), queue_size=500)
+        rospy.Subscriber("/zerg1/device/imu/data", Imu, lambda m: keep(fed["imu"], m), queue_size=2000)
         rospy.Subscriber("/zerg1/device/cmd_vel", Twist, lambda m: keep(forwarded, m), queue_size=50)
         rospy.Subscriber("/zerg1/odom", Odometry, lambda m: keep(odom, m), queue_size=500)
         rospy.Subscriber("/sim/zerg1/ground_truth", Odometry, lambda m: keep(truth, m), queue_size=2000)
@@ -80,8 +82,9 @@ class DriversEmulated(unittest.TestCase):
         self.assertGreater(len(g["/zerg1/imu/data"]), 1500)
         self.assertGreater(len(g["/zerg1/wheel_encoders"]), 300)
 
-        # Every scan is one the simulator fed, to the millimetre, stamped within 15 ms of it (the sensor's clock counts
-        # milliseconds; the host's is the simulator's, in 10 ms steps).
+        # Every scan is one the simulator fed, to the millimetre, stamped within 1.5 ms of it: the emulated sensor's
+        # millisecond clock is the simulator's, and the driver takes its stamps from it (device_clock_is_ros_time),
+        # not from its own view of /clock, which lags under load.
         fed_scans = {round(m.header.stamp.to_sec(), 3): m for m in f["scan"]}
         worst_stamp = 0.0
         for m in g["/zerg1/scan"]:
@@ -93,10 +96,9 @@ class DriversEmulated(unittest.TestCase):
             for a, b in zip(m.ranges, src.ranges):
                 if src.range_min <= b <= src.range_max and math.isfinite(b):
                     self.assertAlmostEqual(a, b, delta=0.0011, msg="a range differs from the fed scan")
-        self.assertLess(worst_stamp, 0.015, "a scan's stamp is %.3f s off the simulator's" % worst_stamp)
+        self.assertLess(worst_stamp, 0.0015, "a scan's stamp is %.3f s off the simulator's" % worst_stamp)
 
-        # Every encoder reading is one the simulator fed, to the tick, stamped within 12 ms of it: the host clock the
-        # drivers synchronise to is the simulator's /clock, which advances in 10 ms steps.
+        # Every encoder reading is one the simulator fed, to the tick, stamped within 1 ms of it (the MCU counts us).
         fed_enc = {}  # ticks -> stamps (a robot at rest repeats its ticks)
         for m in f["enc"]:
             fed_enc.setdefault(tuple(m.ticks), []).append(m.header.stamp.to_sec())
@@ -105,7 +107,20 @@ class DriversEmulated(unittest.TestCase):
             self.assertIn(tuple(m.ticks), fed_enc, "an encoder reading that was never fed: %s" % (m.ticks,))
             worst = max(worst, min(abs(t - m.header.stamp.to_sec()) for t in fed_enc[tuple(m.ticks)]))
             self.assertEqual(m.ticks_per_meter, 20000.0)
-        self.assertLess(worst, 0.012, "an encoder stamp is %.4f s off the simulator's" % worst)
+        self.assertLess(worst, 0.001, "an encoder stamp is %.4f s off the simulator's" % worst)
+        # Every IMU sample is one the simulator fed (orientation to float precision), with its stamp to the Xsens'
+        # 0.1 ms sample time.
+        fed_imu = sorted((m.header.stamp.to_sec(), m) for m in f["imu"])
+        fed_t = [t for t, _ in fed_imu]
+        worst_imu = 0.0
+        for m in g["/zerg1/imu/data"]:
+            self.assertEqual(m.header.frame_id, "zerg1/imu")
+            t = m.header.stamp.to_sec()
+            i = bisect.bisect_left(fed_t, t)
+            src = min((fed_imu[j] for j in (i - 1, i) if 0 <= j < len(fed_imu)), key=lambda p: abs(p[0] - t))
+            worst_imu = max(worst_imu, abs(src[0] - t))
+            self.assertAlmostEqual(m.orientation.z, src[1].orientation.z, delta=1e-5, msg="an IMU sample that was never fed")
+        self.assertLess(worst_imu, 0.0002, "an IMU stamp is %.4f s off the simulator's" % worst_imu)
         st = g["/zerg1/mcu_state"][-1]
         self.assertTrue(st.motors_enabled and not st.watchdog_tripped)
         self.assertEqual(st.frames_dropped, 0)
@@ -133,9 +148,9 @@ class DriversEmulated(unittest.TestCase):
         ex = end.pose.pose.position.x - (tt.pose.pose.position.x - START[0])
         ey = end.pose.pose.position.y - (tt.pose.pose.position.y - START[1])
         self.assertLess(math.hypot(ex, ey), 0.3, "odometry ends %.2f m from the truth" % math.hypot(ex, ey))
-        print("drivers_emulated: %d scans (worst stamp %.1f ms), %d encoder readings (worst stamp %.1f ms), %d tags read, "
+        print("drivers_emulated: %d scans (worst stamp %.1f ms), %d encoder readings (worst stamp %.1f ms), %d IMU samples (worst %.2f ms), %d tags read, "
               "odometry ends %.3f m from the truth" % (len(g["/zerg1/scan"]), 1e3 * worst_stamp, len(g["/zerg1/wheel_encoders"]),
-                                                      1e3 * worst, len(first_read), math.hypot(ex, ey)))
+                                                      1e3 * worst, len(g["/zerg1/imu/data"]), 1e3 * worst_imu, len(first_read), math.hypot(ex, ey)))
 
         # DRFID through the tags, read and written over the reader's protocol.
         self.assertIn("zerg1", gr, "the Zerg's DRFID agent published no graph")

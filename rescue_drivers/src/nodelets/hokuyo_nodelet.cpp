@@ -45,6 +45,7 @@ class HokuyoNodelet : public nodelet::Nodelet {
     pnh.param("reconnect_max", backoff_max, backoff_max);
     backoff_.set(backoff_min, backoff_max);
     pnh.param("time_sync_window", sync_window_, sync_window_);
+    pnh.param("device_clock_is_ros_time", same_clock_, same_clock_);
     std::string frame = "laser";
     pnh.param("frame_id", frame, frame);
     frame_ = rescue_slam::prefixedFrame(rescue_slam::tfPrefix(pnh, nh.getNamespace()), frame);
@@ -112,6 +113,7 @@ class HokuyoNodelet : public nodelet::Nodelet {
     serial_number_ = vv.count("SERI") ? vv["SERI"] : "";
     firmware_ = vv.count("FIRM") ? vv["FIRM"] : "";
     sync_ = scip2::ClockSync(static_cast<size_t>(std::max(1, sync_window_)));
+    sync_.setSameClock(same_clock_);
     connected_ = true;
     ++connects_;
     return true;
@@ -193,6 +195,10 @@ class HokuyoNodelet : public nodelet::Nodelet {
       m->ranges[i] = s.ranges[i] < static_cast<uint32_t>(p.dmin) ? std::numeric_limits<float>::infinity() : s.ranges[i] * 1e-3f;
     {
       std::lock_guard<std::mutex> l(mutex_);
+      if (received <= 0.0) {  // simulated time not running yet: a stamp cannot be given (nor a sample taken)
+        ++no_clock_;
+        return;
+      }
       m->header.stamp = ros::Time(std::max(0.0, sync_.stamp(s.timestamp, received)));
       ++scans_;
     }
@@ -211,6 +217,7 @@ class HokuyoNodelet : public nodelet::Nodelet {
     st.add("serial", serial_number_);
     st.add("firmware", firmware_);
     st.add("scans published", scans_);
+    st.add("scans dropped: no ROS time yet", no_clock_);
     st.add("replies dropped: bad checksum", parser_stats_.bad_checksum);
     st.add("replies dropped: malformed", parser_stats_.malformed);
     st.add("scans dropped: undecodable", bad_scans_);
@@ -222,6 +229,8 @@ class HokuyoNodelet : public nodelet::Nodelet {
 
   std::string port_ = "/dev/ttyACM0", frame_;
   int baud_ = 115200, cluster_ = 1, sync_window_ = 100;
+  bool same_clock_ = false;  // the sensor's clock is ROS time (an emulator under rescue_sim)
+  unsigned long no_clock_ = 0;  // scans dropped before ROS time started (use_sim_time, no /clock yet)
   double scan_timeout_ = 1.0;
   Backoff backoff_;
   SerialPort serial_;

@@ -50,6 +50,7 @@ struct McuDriverOptions {
   double release_timeout = 3.0;       // s a deploy_tag call waits for the releaser
   bool rearm_after_trip = true;       // re-arm the motors (from rest) after a watchdog trip once commands flow
   int time_sync_window = 100;         // frames over which the least-delayed clock offset is taken
+  bool device_clock_is_ros_time = false;  // the MCU's clock is ROS time (an emulator under rescue_sim): no offset
   double battery_low = 22.0;          // V: diagnostics warn below
   std::string frame_id = "base_link"; // prefixed with the agent's namespace
 };
@@ -77,6 +78,7 @@ class McuNodelet : public nodelet::Nodelet {
     pnh.param("release_timeout", o.release_timeout, o.release_timeout);
     pnh.param("rearm_after_trip", o.rearm_after_trip, o.rearm_after_trip);
     pnh.param("time_sync_window", o.time_sync_window, o.time_sync_window);
+    pnh.param("device_clock_is_ros_time", o.device_clock_is_ros_time, o.device_clock_is_ros_time);
     pnh.param("battery_low", o.battery_low, o.battery_low);
     pnh.param("frame_id", o.frame_id, o.frame_id);
     double backoff_min = 0.5, backoff_max = 8.0;
@@ -91,6 +93,7 @@ class McuNodelet : public nodelet::Nodelet {
     agent_ = rescue_slam::tfPrefix(pnh, nh.getNamespace());
     frame_ = rescue_slam::prefixedFrame(agent_, o.frame_id);
     sync_ = ClockSync(static_cast<size_t>(std::max(1, o.time_sync_window)), 32, 1e-6);
+    sync_.setSameClock(o.device_clock_is_ros_time);
     if (o.robot == "zerg") enc_pub_ = nh.advertise<rescue_msgs::WheelEncoders>("wheel_encoders", 100);
     state_pub_ = nh.advertise<rescue_msgs::McuState>("mcu_state", 20);
     cmd_sub_ = nh.subscribe("cmd_vel", 10, &McuNodelet::onCmdVel, this);
@@ -323,8 +326,12 @@ class McuNodelet : public nodelet::Nodelet {
       last_error_ = "sensor frame: " + err;
       return;
     }
-    const ros::Time stamp(sync_.stamp(s.mcu_time_us, received.toSec()));
     std::unique_lock<std::mutex> l(mutex_);
+    if (received.isZero()) {  // simulated time not running yet: no stamp can be given (nor a sync sample taken)
+      ++no_clock_;
+      return;
+    }
+    const ros::Time stamp(sync_.stamp(s.mcu_time_us, received.toSec()));
     last_data_ = Clock::now();
     ++frames_;
     const bool tripped = s.flags & mcu::WATCHDOG_TRIPPED;
@@ -394,6 +401,7 @@ class McuNodelet : public nodelet::Nodelet {
     st.add("battery (V)", battery_);
     st.add("sensor frames", frames_);
     st.add("sensor frames lost (sequence gaps)", lost_frames_);
+    st.add("sensor frames dropped: no ROS time yet", no_clock_);
     st.add("frames dropped: bad CRC", ps.bad_crc);
     st.add("frames dropped: bad length", ps.bad_length);
     st.add("frames dropped: undecodable", undecodable_);
@@ -423,7 +431,7 @@ class McuNodelet : public nodelet::Nodelet {
   mcu::SensorFrame last_;
   bool have_last_ = false, tripped_ = false, rearm_pending_ = false, motors_enabled_ = false;
   float battery_ = 0;
-  unsigned long frames_ = 0, lost_frames_ = 0, undecodable_ = 0, device_errors_ = 0, bad_commands_ = 0, trips_ = 0,
+  unsigned long no_clock_ = 0, frames_ = 0, lost_frames_ = 0, undecodable_ = 0, device_errors_ = 0, bad_commands_ = 0, trips_ = 0,
                 rearms_ = 0, connects_ = 0, disconnects_ = 0;
   std::mutex mutex_;
   std::condition_variable cv_;

@@ -80,6 +80,9 @@ class RfidReaderNodelet : public nodelet::Nodelet {
   bool transact(const std::vector<uint8_t>& request, iso::Frame* reply) {
     for (int attempt = 0; attempt <= retries_; ++attempt) {
       std::string err;
+      // A late reply to an earlier (timed-out) request must not be taken for this one's.
+      serial_.flushInput();
+      parser_.clear();
       if (!serial_.write(std::string(request.begin(), request.end()), &err)) return fail("write: " + err);
       const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(reply_timeout_);
       char buf[1024];

@@ -20,6 +20,7 @@
 #include <sensor_msgs/MagneticField.h>
 
 #include "rescue_drivers/backoff.h"
+#include "rescue_drivers/clock_sync.h"
 #include "rescue_drivers/serial_port.h"
 #include "rescue_drivers/xbus.h"
 #include "rescue_slam/ros_frames.h"
@@ -41,6 +42,12 @@ class XsensNodelet : public nodelet::Nodelet {
     pnh.param("rate", rate_, rate_);
     pnh.param("filter_profile", filter_profile_, filter_profile_);
     pnh.param("data_timeout", data_timeout_, data_timeout_);
+    int sync_window = 100;
+    bool same_clock = false;
+    pnh.param("time_sync_window", sync_window, sync_window);
+    pnh.param("device_clock_is_ros_time", same_clock, same_clock);
+    sync_ = ClockSync(static_cast<size_t>(std::max(1, sync_window)), 32, 1e-4);
+    sync_.setSameClock(same_clock);
     double backoff_min = 0.5, backoff_max = 8.0;
     pnh.param("reconnect_min", backoff_min, backoff_min);
     pnh.param("reconnect_max", backoff_max, backoff_max);
@@ -107,6 +114,7 @@ class XsensNodelet : public nodelet::Nodelet {
     m.mid = xbus::GO_TO_MEASUREMENT;
     if (!request(m, 1.0)) return false;
     std::lock_guard<std::mutex> l(mutex_);
+    sync_.reset();  // the device's counter may have restarted
     connected_ = true;
     ++connects_;
     return true;
@@ -158,6 +166,11 @@ class XsensNodelet : public nodelet::Nodelet {
       return;
     }
     if (m.mid != xbus::MT_DATA2) return;
+    if (stamp.isZero()) {  // simulated time not running yet: no stamp can be given (nor a sync sample taken)
+      std::lock_guard<std::mutex> l(mutex_);
+      ++no_clock_;
+      return;
+    }
     xbus::Sample s;
     std::string err;
     if (!xbus::decodeMtData2(m.payload, &s, &err) || !s.has_quaternion) {
@@ -175,7 +188,8 @@ class XsensNodelet : public nodelet::Nodelet {
       return;
     }
     sensor_msgs::ImuPtr imu(new sensor_msgs::Imu);
-    imu->header.stamp = stamp;
+    // The device's sample time (10 kHz counter) synchronised to ROS time when it sends one; else the arrival.
+    imu->header.stamp = s.has_sample_time ? ros::Time(std::max(0.0, sync_.stamp(s.sample_time_fine, stamp.toSec()))) : stamp;
     imu->header.frame_id = frame_;
     imu->orientation.w = s.quaternion[0] / qn;
     imu->orientation.x = s.quaternion[1] / qn;
@@ -218,6 +232,7 @@ class XsensNodelet : public nodelet::Nodelet {
     else st.summary(diagnostic_msgs::DiagnosticStatus::OK, "measuring");
     st.add("port", port_);
     st.add("samples published", samples_);
+    st.add("samples dropped: no ROS time yet", no_clock_);
     st.add("samples lost (packet counter gaps)", lost_samples_);
     st.add("frames dropped: bad checksum", ps.bad_checksum);
     st.add("samples dropped: undecodable", bad_samples_);
@@ -231,13 +246,14 @@ class XsensNodelet : public nodelet::Nodelet {
   int baud_ = 115200, rate_ = 100, filter_profile_ = 0;
   double data_timeout_ = 0.5, sigma_rp_deg_ = 0.5, sigma_yaw_deg_ = 1.0;
   Backoff backoff_;
+  ClockSync sync_{100, 32, 1e-4};
   SerialPort serial_;
   xbus::StreamParser parser_;
   std::atomic<bool> running_{false}, connected_{false};
   std::chrono::steady_clock::time_point last_data_;
   uint16_t last_counter_ = 0;
   bool have_counter_ = false;
-  unsigned long samples_ = 0, lost_samples_ = 0, bad_samples_ = 0, device_errors_ = 0, connects_ = 0, disconnects_ = 0;
+  unsigned long no_clock_ = 0, samples_ = 0, lost_samples_ = 0, bad_samples_ = 0, device_errors_ = 0, connects_ = 0, disconnects_ = 0;
   std::mutex mutex_;
   std::thread thread_;
   ros::Publisher imu_pub_, mag_pub_;

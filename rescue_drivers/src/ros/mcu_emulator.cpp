@@ -149,6 +149,7 @@ class McuEmulator {
   }
 
   void checkWatchdog() {
+    drain();
     if (!device_.update(now())) return;
     ROS_WARN("mcu_emulator: watchdog: no command for %u ms, motors stopped", device_.ident().watchdog_ms);
     forward();
@@ -201,23 +202,29 @@ class McuEmulator {
         replug_at_ = ros::WallTime();
         parser_.clear();
       }
-      checkWatchdog();
-      return;
     }
-    char buf[512];
-    const int n = pty_->read(buf, sizeof buf, 0);
     checkWatchdog();
-    if (n <= 0 || faults_.deaf(now())) return;
-    parser_.feed(reinterpret_cast<const uint8_t*>(buf), n);
-    mcu::Frame cmd;
+  }
+
+  // Handles every command waiting on the line. A real MCU takes bytes as they arrive (receive interrupt); the
+  // emulator, a process that may be scheduled late, reads what is waiting before it judges the watchdog.
+  void drain() {
+    if (!pty_->plugged()) return;
+    char buf[512];
+    int n;
     bool drive = false;
-    while (parser_.next(&cmd)) {
-      for (const mcu::Frame& r : device_.handle(cmd, now())) send(r, false);
-      drive |= cmd.type == mcu::DRIVE_WHEELS || cmd.type == mcu::DRIVE_RELAYS || cmd.type == mcu::ENABLE;
-      while (!device_.release_requests.empty()) {
-        const uint8_t id = device_.release_requests.front();
-        device_.release_requests.erase(device_.release_requests.begin());
-        release(id);
+    while ((n = pty_->read(buf, sizeof buf, 0)) > 0) {
+      if (faults_.deaf(now())) continue;
+      parser_.feed(reinterpret_cast<const uint8_t*>(buf), n);
+      mcu::Frame cmd;
+      while (parser_.next(&cmd)) {
+        for (const mcu::Frame& r : device_.handle(cmd, now())) send(r, false);
+        drive |= cmd.type == mcu::DRIVE_WHEELS || cmd.type == mcu::DRIVE_RELAYS || cmd.type == mcu::ENABLE;
+        while (!device_.release_requests.empty()) {
+          const uint8_t id = device_.release_requests.front();
+          device_.release_requests.erase(device_.release_requests.begin());
+          release(id);
+        }
       }
     }
     if (drive) forward();

@@ -2,9 +2,10 @@
 // rescue_drivers/iso15693.h (rescue_drivers::iso15693::ReaderDevice). The tags in its antenna field: ~tags (UIDs
 // always in reach, e.g. for tests) plus "tags_in_field" (std_msgs/String, space-separated UIDs, replacing the
 // dynamic part), and a tag seen on "detections_in" (rescue_msgs/RfidDetection, e.g. rescue_sim's) stays in reach for
-// ~reach_hold seconds. Tag memory is the emulator's own (zeros at first), or with ~memory_service (e.g.
-// "device/rfid", rescue_sim's per-agent tag services) the simulated tags' memory, read before every READ and written
-// through after every WRITE, so that agents share their tags as in the real world. Faults on "~fault"
+// ~reach_hold seconds of ROS time (the simulator's clock under it, whatever its speed against the wall). Tag memory is the emulator's own (zeros at first), or with ~memory_service (e.g.
+// "device/rfid", rescue_sim's per-agent tag services) the simulated tags' memory, fetched at the first READ of a
+// visit (a tag unread for ~refetch_after seconds) and written through after every WRITE, so that agents share their
+// tags as in the real world. Faults on "~fault"
 // (std_msgs/String): as the Hokuyo emulator's (rescue_drivers/emulated_faults.h).
 #include <map>
 #include <memory>
@@ -34,9 +35,9 @@ class RfidEmulator {
     std::string memory_service;
     pnh.param("memory_service", memory_service, memory_service);
     if (!memory_service.empty()) {
-      read_client_ = nh.serviceClient<rescue_msgs::ReadTag>(memory_service + "/read");
-      write_client_ = nh.serviceClient<rescue_msgs::WriteTag>(memory_service + "/write");
-      memory_service_ = memory_service;
+      memory_service_ = nh.resolveName(memory_service);
+      pnh.param("refetch_after", refetch_after_, refetch_after_);
+      connectClients();
     }
     std::vector<std::string> tags;
     pnh.param("tags", tags, tags);
@@ -64,12 +65,12 @@ class RfidEmulator {
     std::string hex;
     iso::Uid u;
     while (in >> hex)
-      if (iso::uidFromHex(hex, &u)) dynamic_[u] = ros::WallTime(1e9);  // until replaced
+      if (iso::uidFromHex(hex, &u)) dynamic_[u] = ros::TIME_MAX;  // until replaced
   }
 
   void onDetection(const rescue_msgs::RfidDetection::ConstPtr& d) {
     iso::Uid u;
-    if (iso::uidFromHex(d->uid, &u)) dynamic_[u] = ros::WallTime::now() + ros::WallDuration(reach_hold_);
+    if (iso::uidFromHex(d->uid, &u)) dynamic_[u] = ros::Time::now() + ros::Duration(reach_hold_);
   }
 
   void onFault(const std_msgs::String::ConstPtr& m) {
@@ -103,10 +104,11 @@ class RfidEmulator {
     while (parser_.next(&cmd)) {
       // The field now: the fixed tags, and the dynamic ones still in reach; memory persists for every tag seen.
       const ros::WallTime now = ros::WallTime::now();
+      const ros::Time ros_now = ros::Time::now();
       std::map<iso::Uid, std::vector<uint8_t>> field;
       for (const auto& u : fixed_) field[u] = memory_[u];
       for (const auto& kv : dynamic_)
-        if (kv.second > now) field[kv.first] = memory_[kv.first];
+        if (kv.second > ros_now) field[kv.first] = memory_[kv.first];
       device_.field = field;
       const bool memory_command = (cmd.code == iso::READ_BLOCKS || cmd.code == iso::WRITE_BLOCKS) && cmd.data.size() >= 10;
       iso::Uid uid{};
@@ -117,19 +119,39 @@ class RfidEmulator {
       for (auto& kv : device_.field) memory_[kv.first] = kv.second;
       if (memory_command && cmd.code == iso::WRITE_BLOCKS && !memory_service_.empty() && reply.size() > 2 && reply[2] == iso::OK &&
           !store(uid, cmd.data[8] * iso::kBlockSize, std::vector<uint8_t>(cmd.data.begin() + 10, cmd.data.end())))
-        reply = iso::frame(iso::RF_ERROR, {});
+        reply = iso::frame(iso::RF_ERROR, {}), fetched_at_.erase(uid);  // the copy no longer matches the tag
       if (faults_.silent(now.toSec())) continue;
       pty_->write(faults_.apply(std::string(reply.begin(), reply.end())));
     }
   }
 
-  // The simulated tag's memory, or false when the simulator cannot reach it.
+  // Persistent connections to the simulator's services (a lookup per call costs more than the reader's timeout
+  // under load); made again when the simulator has gone away.
+  void connectClients() {
+    ros::NodeHandle nh;
+    read_client_ = nh.serviceClient<rescue_msgs::ReadTag>(memory_service_ + "/read", true);
+    write_client_ = nh.serviceClient<rescue_msgs::WriteTag>(memory_service_ + "/write", true);
+  }
+  template <class Srv>
+  bool call(ros::ServiceClient& client, Srv& srv) {
+    if (!client.isValid()) connectClients();
+    return client.call(srv);
+  }
+  // The simulated tag's memory (the copy from earlier in this visit, if any), or false when the simulator cannot
+  // reach the tag.
   bool fetch(const iso::Uid& uid, std::vector<uint8_t>* memory) {
+    const ros::Time now = ros::Time::now();
+    auto it = fetched_at_.find(uid);
+    if (it != fetched_at_.end() && now - it->second < ros::Duration(refetch_after_)) {
+      it->second = now;
+      return true;
+    }
     rescue_msgs::ReadTag srv;
     srv.request.uid = iso::uidToHex(uid);
-    if (!read_client_.call(srv) || !srv.response.success) return false;
+    if (!call(read_client_, srv) || !srv.response.success) return false;
     *memory = srv.response.memory.data;
     memory->resize(device_.blocks_per_tag * iso::kBlockSize, 0);
+    fetched_at_[uid] = now;
     return true;
   }
   bool store(const iso::Uid& uid, int offset, const std::vector<uint8_t>& data) {
@@ -137,7 +159,7 @@ class RfidEmulator {
     srv.request.uid = iso::uidToHex(uid);
     srv.request.offset = static_cast<uint16_t>(offset);
     srv.request.data = data;
-    return write_client_.call(srv) && srv.response.success;
+    return call(write_client_, srv) && srv.response.success;
   }
 
   std::unique_ptr<PseudoTerminal> pty_;
@@ -146,7 +168,9 @@ class RfidEmulator {
   iso::StreamParser parser_;
   iso::ReaderDevice device_;
   std::set<iso::Uid> fixed_;
-  std::map<iso::Uid, ros::WallTime> dynamic_;
+  std::map<iso::Uid, ros::Time> dynamic_;
+  std::map<iso::Uid, ros::Time> fetched_at_;
+  double refetch_after_ = 1.0;  // s of ROS time: a tag unread for longer is fetched again (a new visit)
   std::map<iso::Uid, std::vector<uint8_t>> memory_;
   double reach_hold_ = 0.3;
   EmulatedFaults faults_;

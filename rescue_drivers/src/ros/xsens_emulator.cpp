@@ -63,7 +63,7 @@ class XsensEmulator {
                                   1 - 2 * (s.quaternion[2] * s.quaternion[2] + s.quaternion[3] * s.quaternion[3]));
     s.magnetic = {std::cos(yaw), -std::sin(yaw), -0.8};  // north in the sensor frame, dipping down
     s.counter = counter_++;
-    s.sample_time_fine = static_cast<uint32_t>(i->header.stamp.toSec() * 1e4);
+    s.sample_time_fine = static_cast<uint32_t>(static_cast<uint64_t>(std::llround(i->header.stamp.toSec() * 1e4)) & 0xFFFFFFFFu);
     xbus::Message m;
     m.mid = xbus::MT_DATA2;
     m.payload = xbus::encodeMtData2(s);

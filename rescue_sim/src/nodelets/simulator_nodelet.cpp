@@ -144,12 +144,12 @@ class SimulatorNodelet : public nodelet::Nodelet {
           NODELET_WARN_THROTTLE(5.0, "rescue_sim: ignored a non-finite cmd_vel");
           return;
         }
-        std::lock_guard<std::mutex> l(sim_mutex_);
+        CallerLock l(*this);
         sim_->commandVelocity(i, m->linear.x, m->angular.z);
       }));
       if (sim_->agentSpec(i).type == AgentSpec::LURKER)
         subs_.push_back(nh.subscribe<rescue_msgs::LurkerCommand>(d + "lurker_cmd", 10, [this, i](const rescue_msgs::LurkerCommand::ConstPtr& m) {
-          std::lock_guard<std::mutex> l(sim_mutex_);
+          CallerLock l(*this);
           sim_->commandLurker(i, m->left_track, m->right_track, m->front_flipper, m->rear_flipper);
         }));
       subs_.push_back(nh.subscribe<geometry_msgs::PoseStamped>(a + "/goal", 10, [this, i](const geometry_msgs::PoseStamped::ConstPtr& m) {
@@ -157,14 +157,14 @@ class SimulatorNodelet : public nodelet::Nodelet {
           NODELET_WARN("rescue_sim: goals must be in frame map, got '%s'", m->header.frame_id.c_str());
           return;
         }
-        std::lock_guard<std::mutex> l(sim_mutex_);
+        CallerLock l(*this);
         if (!sim_->commandGoal(i, m->pose.position.x, m->pose.position.y))
           NODELET_WARN("rescue_sim: %s has no path to (%.2f, %.2f)", sim_->agentSpec(i).name.c_str(),
                        m->pose.position.x, m->pose.position.y);
       }));
       services_.push_back(nh.advertiseService<rescue_msgs::DeployTag::Request, rescue_msgs::DeployTag::Response>(
           d + "deploy_tag", [this, i](rescue_msgs::DeployTag::Request&, rescue_msgs::DeployTag::Response& res) {
-            std::lock_guard<std::mutex> l(sim_mutex_);
+            CallerLock l(*this);
             const Simulator::DeployResult r = sim_->deployTag(i, sink_.get());
             res.success = r.success;
             res.uid = r.uid;
@@ -175,7 +175,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
           }));
       services_.push_back(nh.advertiseService<rescue_msgs::ReadTag::Request, rescue_msgs::ReadTag::Response>(
           d + "rfid/read", [this, i](rescue_msgs::ReadTag::Request& req, rescue_msgs::ReadTag::Response& res) {
-            std::lock_guard<std::mutex> l(sim_mutex_);
+            CallerLock l(*this);
             res.success = sim_->readTag(i, req.uid, req.offset, req.length, &res.memory.data, &res.message);
             res.memory.header.stamp = toRosTime(sim_->time());
             res.memory.uid = req.uid;
@@ -186,7 +186,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
           }));
       services_.push_back(nh.advertiseService<rescue_msgs::WriteTag::Request, rescue_msgs::WriteTag::Response>(
           d + "rfid/write", [this, i](rescue_msgs::WriteTag::Request& req, rescue_msgs::WriteTag::Response& res) {
-            std::lock_guard<std::mutex> l(sim_mutex_);
+            CallerLock l(*this);
             int written = 0;
             res.success = sim_->writeTag(i, req.uid, req.offset, req.data, &written, &res.message);
             res.written = static_cast<uint16_t>(written);
@@ -259,6 +259,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
                        10 * tenth, sim_->elapsed(), sim_->scenario().duration, achieved_factor_.load(), sim_->tags().size());
         }
       }
+      // Let waiting callbacks in before the next step (a few ms at most: the simulation must go on).
+      for (int k = 0; k < 50 && callers_waiting_.load() > 0; ++k) std::this_thread::sleep_for(std::chrono::microseconds(100));
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       if (wall > 0) achieved_factor_ = (sim_elapsed_ - sim0) / wall;
       if (options_.realtime_factor > 0) {
@@ -288,6 +290,19 @@ class SimulatorNodelet : public nodelet::Nodelet {
   std::unique_ptr<PublisherWriter> writer_;
   std::unique_ptr<BridgeSink<PublisherWriter>> sink_;
   std::mutex sim_mutex_;
+  // Commands and service calls waiting for sim_mutex_. A simulation that cannot keep up with its real-time factor
+  // steps back to back, and std::mutex is not fair: without this the loop would take the lock again at once and
+  // starve the callbacks (tag reads and writes then fail as the agent drives past).
+  std::atomic<int> callers_waiting_{0};
+  struct CallerLock {
+    explicit CallerLock(SimulatorNodelet& n) : n_(n) {
+      ++n_.callers_waiting_;
+      n_.sim_mutex_.lock();
+      --n_.callers_waiting_;
+    }
+    ~CallerLock() { n_.sim_mutex_.unlock(); }
+    SimulatorNodelet& n_;
+  };
   std::thread thread_;
   std::atomic<bool> running_{false}, finished_{false};
   std::atomic<double> sim_elapsed_{0.0}, achieved_factor_{0.0};
