@@ -98,7 +98,9 @@ bool StreamParser::next(Response* out) {
       size_t p = 0;
       while (p + 1 < echo.size() && !(std::isupper(static_cast<unsigned char>(echo[p])) && std::isupper(static_cast<unsigned char>(echo[p + 1])))) ++p;
       echo = echo.substr(p);
-      if (isCommandEcho(echo) && lines[i + 1].size() == 3 && lineOk(lines[i + 1], &st)) {
+      // The status is two characters and its checksum: a parameter line's "X;S" form (checksum before the ';')
+      // would pass lineOk with a one-character status (found by fuzzing).
+      if (isCommandEcho(echo) && lines[i + 1].size() == 3 && lineOk(lines[i + 1], &st) && st.size() == 2) {
         first = i;
         lines[i] = echo;
         break;

@@ -172,3 +172,19 @@ TEST(Scip2, ClockSyncTakesTheLeastDelayedSampleAndUnrollsTheWrap) {
   const double b = w.stamp(0x000010, 5000.032);
   EXPECT_NEAR(b - a, 0.032, 1e-6);
 }
+
+TEST(Scip2, StatusIsTwoCharactersNotAParameterLine) {
+  // Found by fuzzing (bench/fuzz_parsers): a status line "0;`" passed as status "0", because parameter lines may
+  // carry their checksum after a ';' ("0" sums to 0x30, checksum '`'). A status has two characters: dropped.
+  StreamParser p;
+  const std::string bad = "BM\n0;`\n\n";
+  p.feed(bad.data(), bad.size());
+  Response r;
+  EXPECT_FALSE(p.next(&r)) << "status '" << r.status << "'";
+  EXPECT_EQ(p.stats().malformed, 1u);
+  // The same reply with a proper status still parses.
+  const std::string good = "BM\n00P\n\n";
+  p.feed(good.data(), good.size());
+  ASSERT_TRUE(p.next(&r));
+  EXPECT_EQ(r.status, "00");
+}

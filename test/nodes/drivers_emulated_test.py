@@ -82,7 +82,7 @@ class DriversEmulated(unittest.TestCase):
         self.assertGreater(len(g["/zerg1/imu/data"]), 1500)
         self.assertGreater(len(g["/zerg1/wheel_encoders"]), 300)
 
-        # Every scan is one the simulator fed, to the millimetre, stamped within 1.5 ms of it: the emulated sensor's
+        # Every scan is one the simulator fed, at the URG's angles (within half a beam), to the millimetre, stamped within 1.5 ms of it: the emulated sensor's
         # millisecond clock is the simulator's, and the driver takes its stamps from it (device_clock_is_ros_time),
         # not from its own view of /clock, which lags under load.
         fed_scans = {round(m.header.stamp.to_sec(), 3): m for m in f["scan"]}
@@ -93,9 +93,14 @@ class DriversEmulated(unittest.TestCase):
             src = min(fed_scans.values(), key=lambda s: abs((s.header.stamp - m.header.stamp).to_sec()))
             dt = abs((src.header.stamp - m.header.stamp).to_sec())
             worst_stamp = max(worst_stamp, dt)
-            for a, b in zip(m.ranges, src.ranges):
+            # The URG measures at its own step angles; the emulator gives each step the fed beam nearest its angle.
+            for k, a in enumerate(m.ranges):
+                j = int(round((m.angle_min + k * m.angle_increment - src.angle_min) / src.angle_increment))
+                b = src.ranges[j] if 0 <= j < len(src.ranges) else float("inf")
                 if src.range_min <= b <= src.range_max and math.isfinite(b):
-                    self.assertAlmostEqual(a, b, delta=0.0011, msg="a range differs from the fed scan")
+                    self.assertAlmostEqual(a, b, delta=0.0011, msg="beam %d differs from the fed scan" % k)
+                else:
+                    self.assertTrue(math.isinf(a), "beam %d: a return where the fed scan has none" % k)
         self.assertLess(worst_stamp, 0.0015, "a scan's stamp is %.3f s off the simulator's" % worst_stamp)
 
         # Every encoder reading is one the simulator fed, to the tick, stamped within 1 ms of it (the MCU counts us).

@@ -1,6 +1,6 @@
 // A Hokuyo URG-04LX that is not there: opens a pseudo-terminal linked at ~link (e.g. /tmp/zerg1_hokuyo) and speaks
 // SCIP 2.0 on it (rescue_drivers::scip2::Device), streaming the scans it is fed on "scan_in" (sensor_msgs/LaserScan,
-// e.g. rescue_sim's) as MD replies, with the device clock taken from their stamps. Faults on command
+// e.g. rescue_sim's) as MD replies at the URG's own step angles, with the device clock taken from their stamps. Faults on command
 // ("~fault", std_msgs/String): "corrupt N" (a flipped bit in each of the next N scan replies), "garbage N" (junk
 // bytes before the next N replies), "truncate N" (the next N replies cut in half), "silence S" (no reply for S
 // seconds), "unplug S" (the terminal disappears for S seconds, then a new one is linked in its place).
@@ -61,12 +61,19 @@ class HokuyoEmulator {
     pty_->write(faults_.apply(bytes, 30));  // past the echo and status: the data lines' checksums are tested
   }
 
+  // The device measures at its own angles (step k at (k - AFRT) 2 pi / ARES): each step takes the fed beam nearest
+  // its angle, so that a scan of any geometry (rescue_sim's spans 240 deg evenly) becomes what a URG would see.
   void onScan(const sensor_msgs::LaserScan::ConstPtr& s) {
-    std::vector<uint32_t> mm(s->ranges.size());
-    for (size_t i = 0; i < mm.size(); ++i) {
-      const float r = s->ranges[i];
+    const int steps = params_.amax - params_.amin + 1;
+    std::vector<uint32_t> mm(steps, 0);
+    const bool angles_ok = std::isfinite(s->angle_min) && std::isfinite(s->angle_increment) && s->angle_increment > 0;
+    for (int k = 0; k < steps; ++k) {
+      const double angle = (params_.amin + k - params_.afrt) * 2.0 * M_PI / params_.ares;
+      const long j = angles_ok ? std::lround((angle - s->angle_min) / s->angle_increment) : k;
+      if (j < 0 || j >= static_cast<long>(s->ranges.size())) continue;
+      const float r = s->ranges[j];
       // No return (inf), NaN or beyond reach: the URG's error code 0 ("no object in range").
-      mm[i] = std::isfinite(r) && r * 1000.0f >= params_.dmin && r * 1000.0f <= params_.dmax ? static_cast<uint32_t>(std::lround(r * 1000.0f)) : 0;
+      if (std::isfinite(r) && r * 1000.0f >= params_.dmin && r * 1000.0f <= params_.dmax) mm[k] = static_cast<uint32_t>(std::lround(r * 1000.0f));
     }
     send(device_->scanReply(mm, static_cast<uint32_t>(static_cast<uint64_t>(s->header.stamp.toNSec() / 1000000ULL) & 0xFFFFFF)));
   }
