@@ -70,6 +70,29 @@ def read_bag(path):
     return truth, odom, drops, radio, detections, starts, corrected
 
 
+DRIVERS = ("hokuyo", "hokuyo_tilt", "xsens", "mcu", "rfid_reader")
+
+
+def driver_status(path):
+    """The last diagnostics of each robot's device drivers: {agent: {driver: {key: value}}}, and whether the run
+    went through the device emulators (the simulator's outputs under /<agent>/device/)."""
+    last, emulated = {}, set()
+    with rosbag.Bag(path) as bag:
+        topics = bag.get_type_and_topic_info().topics
+        emulated = {t.split("/")[1] for t in topics if t.startswith("/") and "/device/" in t}
+        if "/diagnostics" not in topics:
+            return last, emulated
+        for _, m, _ in bag.read_messages(topics=["/diagnostics"]):
+            for st in m.status:
+                head = st.name.split(":")[0]
+                if "/" not in head or ": " not in st.name or st.name.endswith("Frequency Status"):
+                    continue
+                agent, node = head.split("/")[-2:]
+                if node in DRIVERS:
+                    last.setdefault(agent, {})[node] = dict({kv.key: kv.value for kv in st.values}, _message=st.message)
+    return last, emulated
+
+
 def height_errors(path, agent):
     """The 3D pose tracker's height (<agent>/pose3d) against the true ground height under the agent: (RMS, final)."""
     truth, est = [], []
@@ -371,6 +394,39 @@ def main():
              "relay speed (thesis 3.4), so it turns on the spot without moving and misses speed changes. PDR uses the "
              "default step length (no GNSS indoors to calibrate it) and the compass, which the magnetic zones bias.\n")
     L.append("![odometry error](odometry_error.png)\n")
+    drivers, emulated = driver_status(a.bag)
+    if drivers:
+        L.append("## Device drivers\n")
+        L.append("The robots' sensors came %s the real drivers (rescue_drivers nodelets: SCIP 2.0, Xbus, the MCU and RFID "
+                 "reader protocols over serial lines). Counts from each driver's last diagnostics:\n"
+                 % ("through their device emulators (pseudo-terminals fed by the simulator) and" if emulated else "through"))
+        L.append("| robot | scans | IMU samples | MCU frames | tag reads | tag memory reads / writes | frames dropped (corrupt) | "
+                 "samples lost in transit | MCU watchdog trips | reconnections |")
+        L.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+        def num(d, k):
+            try:
+                return int(float(d.get(k, 0)))
+            except ValueError:
+                return 0
+        for agent in sorted(drivers):
+            d = drivers[agent]
+            h = [d[n] for n in ("hokuyo", "hokuyo_tilt") if n in d]
+            x, m, r = d.get("xsens", {}), d.get("mcu", {}), d.get("rfid_reader", {})
+            dropped = (sum(num(v, "replies dropped: bad checksum") + num(v, "replies dropped: malformed") for v in h) +
+                       num(x, "frames dropped: bad checksum") + num(m, "frames dropped: bad CRC") + num(m, "frames dropped: bad length") +
+                       num(r, "replies dropped: bad CRC"))
+            lost = num(x, "samples lost (packet counter gaps)") + num(m, "sensor frames lost (sequence gaps)")
+            reconnect = sum(num(v, "connections lost") for v in list(d.values()))
+            summary.setdefault("drivers", {})[agent] = {"frames_dropped": dropped, "watchdog_trips": num(m, "watchdog trips")}
+            L.append("| %s | %d | %d | %d | %d | %d / %d | %d | %d | %d | %d |" % (
+                agent, sum(num(v, "scans published") for v in h), num(x, "samples published"), num(m, "sensor frames"),
+                num(r, "tag reads"), num(r, "memory reads"), num(r, "memory writes"), dropped, lost, num(m, "watchdog trips"), reconnect))
+        L.append("\nCorrupt frames are dropped by their checksums and counted, never published; samples lost in transit are "
+                 "gaps in the devices' sequence counters (a pseudo-terminal whose reader is late drops bytes, as a serial "
+                 "line does); a watchdog trip means no drive command reached the MCU for 300 ms (in the demo: when the "
+                 "loaded machine holds up the driver's process) and the MCU stopped the motors until the driver re-armed "
+                 "them; reconnections include the simulator's start "
+                 "and end.\n")
     L.append("## RFID-SLAM: trajectories corrected at the station\n")
     if rfid_rows:
         L.append("Every agent's RFID edges (displacement between consecutive tag reads, from its pose tracking) joined "
