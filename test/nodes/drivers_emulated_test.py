@@ -25,7 +25,8 @@ from drfid_keys import key  # beside this script
 SIM_EPOCH = 1767225600.0  # rescue_sim's clock at the start of a scenario
 START = (0.5, 0.6)        # zerg1's start in arena.yaml (heading 0)
 TOPICS = {"/zerg1/scan": LaserScan, "/zerg1/imu/data": Imu, "/zerg1/wheel_encoders": WheelEncoders,
-          "/zerg1/mcu_state": McuState, "/zerg1/rfid/detections": RfidDetection}
+          "/zerg1/mcu_state": McuState, "/zerg1/rfid/detections": RfidDetection,
+          "/lurker1/scan": LaserScan, "/lurker1/scan_tilt": LaserScan, "/lurker1/imu/data": Imu, "/lurker1/mcu_state": McuState}
 
 
 class DriversEmulated(unittest.TestCase):
@@ -72,7 +73,8 @@ class DriversEmulated(unittest.TestCase):
         # The sensor topics are published by the drivers in the robot's manager, not by the simulator.
         pubs = {t: nodes for t, nodes in rosgraph.Master("/drivers_emulated_test").getSystemState()[0]}
         for t in TOPICS:
-            self.assertEqual(pubs.get(t), ["/zerg1/manager"], "%s published by %s" % (t, pubs.get(t)))
+            manager = "/%s/manager" % t.split("/")[1]
+            self.assertEqual(pubs.get(t), [manager], "%s published by %s" % (t, pubs.get(t)))
 
         with lock:
             g = {t: list(v) for t, v in got.items()}
@@ -126,6 +128,14 @@ class DriversEmulated(unittest.TestCase):
             worst_imu = max(worst_imu, abs(src[0] - t))
             self.assertAlmostEqual(m.orientation.z, src[1].orientation.z, delta=1e-5, msg="an IMU sample that was never fed")
         self.assertLess(worst_imu, 0.0002, "an IMU stamp is %.4f s off the simulator's" % worst_imu)
+        # The Lurker: both lasers in their own frames, flipper angles from its MCU, no wheel encoders.
+        self.assertGreater(len(g["/lurker1/scan_tilt"]), 150)
+        self.assertTrue(all(m.header.frame_id == "lurker1/laser_tilt" for m in g["/lurker1/scan_tilt"]))
+        self.assertTrue(all(m.header.frame_id == "lurker1/laser" for m in g["/lurker1/scan"]))
+        lst = g["/lurker1/mcu_state"]
+        self.assertGreater(len(lst), 100)
+        self.assertTrue(all(math.isfinite(m.front_flipper_angle) and math.isfinite(m.rear_flipper_angle) for m in lst))
+        self.assertNotIn("/lurker1/wheel_encoders", pubs)
         st = g["/zerg1/mcu_state"][-1]
         self.assertTrue(st.motors_enabled and not st.watchdog_tripped)
         self.assertEqual(st.frames_dropped, 0)
