@@ -1,6 +1,7 @@
-# Parameters of the xsens nodelet (rescue_drivers/Xsens): an MTi/MTx/MTi-600 on Xbus (MTData2 output).
+# Parameters of the xsens nodelet (rescue_drivers/Xsens): an MTi/MTx/MTi-600 on Xbus (MTData2 or legacy MTData).
 port: /dev/ttyUSB1        # serial device (the emulator links a pseudo-terminal at a path of its choice)
 baud: 115200
+message_format: mtdata2   # mtdata2 (MTi-1/600 series) | mtdata_quaternion, mtdata_euler (legacy MTi/MTx, the thesis's)
 rate: 100                 # Hz of orientation, acceleration, rate of turn and magnetic field
 filter_profile: 0         # device scenario / filter profile id to set (0: leave the device's); choose the one with
                           # magnetic-disturbance adaptation (AMD) indoors, per the device's documentation

@@ -209,6 +209,56 @@ std::vector<uint8_t> encodeMtData2(const Sample& s) {
   return p;
 }
 
+std::vector<uint8_t> encodeMtData(const Sample& s, uint16_t mode, uint32_t settings) {
+  std::vector<uint8_t> p;
+  auto floats = [&](const double* v, int n) {
+    for (int i = 0; i < n; ++i) {
+      const float f = static_cast<float>(v[i]);
+      uint32_t u;
+      std::memcpy(&u, &f, 4);
+      for (int k = 3; k >= 0; --k) p.push_back(static_cast<uint8_t>(u >> (8 * k)));
+    }
+  };
+  if (mode & 0x0002) {
+    floats(s.acceleration.data(), 3);
+    floats(s.rate_of_turn.data(), 3);
+    floats(s.magnetic.data(), 3);
+  }
+  if (mode & 0x0004) {
+    if (((settings >> 2) & 0x3) == 1) {
+      const auto e = eulerFromQuaternion(s.quaternion);
+      floats(e.data(), 3);
+    } else {
+      floats(s.quaternion.data(), 4);
+    }
+  }
+  if (settings & 0x1) {
+    p.push_back(static_cast<uint8_t>(s.counter >> 8));
+    p.push_back(static_cast<uint8_t>(s.counter & 0xFF));
+  }
+  return p;
+}
+
+std::array<double, 4> quaternionFromEuler(const std::array<double, 3>& e) {
+  const double r = e[0] * M_PI / 360.0, p = e[1] * M_PI / 360.0, y = e[2] * M_PI / 360.0;  // half angles
+  const double cr = std::cos(r), sr = std::sin(r), cp = std::cos(p), sp = std::sin(p), cy = std::cos(y), sy = std::sin(y);
+  return {cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy};
+}
+
+std::array<double, 3> eulerFromQuaternion(const std::array<double, 4>& q) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  const double k = 180.0 / M_PI;
+  return {k * std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)), k * std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0)),
+          k * std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))};
+}
+
+bool orientation(const Sample& s, std::array<double, 4>* q) {
+  if (s.has_quaternion) *q = s.quaternion;
+  else if (s.has_euler) *q = quaternionFromEuler(s.euler_deg);
+  else return false;
+  return true;
+}
+
 Message outputConfiguration(const std::vector<std::pair<uint16_t, uint16_t>>& items) {
   Message m;
   m.mid = SET_OUTPUT_CONFIGURATION;

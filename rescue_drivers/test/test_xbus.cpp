@@ -156,3 +156,44 @@ TEST(Xbus, EncodedSamplesDecodeBack) {
   EXPECT_EQ(back.sample_time_fine, 123456789u);
   EXPECT_FALSE(back.has_euler);
 }
+
+TEST(Xbus, EulerAnglesAndQuaternionsByHand) {
+  // Yaw 90 deg about z: q = (cos 45, 0, 0, sin 45).
+  auto q = quaternionFromEuler({0.0, 0.0, 90.0});
+  EXPECT_NEAR(q[0], std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(q[3], std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(q[1], 0.0, 1e-12);
+  // Roll 30 deg: (cos 15, sin 15, 0, 0).
+  q = quaternionFromEuler({30.0, 0.0, 0.0});
+  EXPECT_NEAR(q[0], std::cos(15.0 * M_PI / 180.0), 1e-12);
+  EXPECT_NEAR(q[1], std::sin(15.0 * M_PI / 180.0), 1e-12);
+  // Round trip through a general attitude (pitch inside +-90 deg).
+  const std::array<double, 3> e{12.5, -33.0, 171.0};
+  const auto back = eulerFromQuaternion(quaternionFromEuler(e));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(back[i], e[i], 1e-9);
+}
+
+TEST(Xbus, LegacyMtDataEncodedByTheDeviceSideDecodesBack) {
+  Sample s;
+  s.quaternion = quaternionFromEuler({5.0, -3.0, 120.0});
+  s.acceleration = {0.1, -0.2, 9.81};
+  s.rate_of_turn = {0.01, 0.02, -0.5};
+  s.magnetic = {0.3, -0.7, -0.8};
+  s.counter = 4711;
+  for (uint32_t settings : {0x1u, 0x5u}) {  // quaternion or Euler, with the sample counter
+    const auto payload = encodeMtData(s, 0x0006, settings);
+    EXPECT_EQ(payload.size(), 36u + (settings == 0x5u ? 12u : 16u) + 2u);
+    Sample d;
+    std::string err;
+    ASSERT_TRUE(decodeMtData(payload, 0x0006, settings, &d, &err)) << err;
+    std::array<double, 4> q;
+    ASSERT_TRUE(orientation(d, &q));
+    EXPECT_EQ(d.has_euler, settings == 0x5u);
+    const auto e = eulerFromQuaternion(q);
+    EXPECT_NEAR(e[2], 120.0, 1e-4);
+    EXPECT_NEAR(e[0], 5.0, 1e-4);
+    EXPECT_NEAR(d.acceleration[2], 9.81, 1e-5);
+    EXPECT_NEAR(d.rate_of_turn[2], -0.5, 1e-6);
+    EXPECT_EQ(d.counter, 4711);
+  }
+}

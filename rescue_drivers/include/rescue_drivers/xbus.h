@@ -63,6 +63,17 @@ bool decodeMtData(const std::vector<uint8_t>& payload, uint16_t output_mode, uin
 
 // The device side (emulator): an MTData2 payload with the parts the sample has (float32, ENU).
 std::vector<uint8_t> encodeMtData2(const Sample& s);
+// The device side of the legacy MTData in the layout `output_mode` / `output_settings` select (orientation from the
+// sample's quaternion; matrix form not produced).
+std::vector<uint8_t> encodeMtData(const Sample& s, uint16_t output_mode, uint32_t output_settings);
+
+// Xsens Euler angles (roll, pitch, yaw in degrees; R = Rz(yaw) Ry(pitch) Rx(roll)) and quaternions (w, x, y, z).
+std::array<double, 4> quaternionFromEuler(const std::array<double, 3>& euler_deg);
+std::array<double, 3> eulerFromQuaternion(const std::array<double, 4>& q);
+// The sample's orientation as a quaternion, from its quaternion or its Euler angles; false if it has neither.
+bool orientation(const Sample& s, std::array<double, 4>* q);
+
+constexpr uint8_t SET_PERIOD = 0x04;  // legacy MTi/MTx: sampling period in 1/115200 s
 
 constexpr uint8_t SET_FILTER_PROFILE = 0x64;  // MTi-600 SetFilterProfile (legacy MTi/MTx: SetScenario, same MID)
 

@@ -1,6 +1,8 @@
-// Xsens MTi/MTx/MTi-600 driver (Xbus; rescue_drivers/xbus.h): GoToConfig, the MTData2 output configuration
-// (orientation quaternion, calibrated acceleration, rate of turn, magnetic field, packet counter, sample time at
-// ~rate), an optional filter profile (~filter_profile: the device's scenario id, e.g. one with magnetic-disturbance
+// Xsens MTi/MTx/MTi-600 driver (Xbus; rescue_drivers/xbus.h): GoToConfig, then for newer devices
+// (~message_format mtdata2) the MTData2 output configuration (orientation quaternion, calibrated acceleration, rate
+// of turn, magnetic field, packet counter, sample time at ~rate), or for the thesis's MTi/MTx (mtdata_quaternion,
+// mtdata_euler) the legacy output mode (calibrated data + orientation), settings (sample counter, orientation form)
+// and sampling period, an optional filter profile (~filter_profile: the device's scenario id, e.g. one with magnetic-disturbance
 // adaptation, AMD, indoors), GoToMeasurement; then MTData2 messages as sensor_msgs/Imu on "imu/data" (orientation
 // covariance from the datasheet: roll/pitch 0.5 deg, yaw 1 deg) and sensor_msgs/MagneticField on "imu/mag". Frames
 // with a bad checksum are dropped and counted; a device that stops sending or disappears is reopened with back-off.
@@ -41,6 +43,13 @@ class XsensNodelet : public nodelet::Nodelet {
     pnh.param("baud", baud_, baud_);
     pnh.param("rate", rate_, rate_);
     pnh.param("filter_profile", filter_profile_, filter_profile_);
+    pnh.param("message_format", format_, format_);
+    if (format_ != "mtdata2" && format_ != "mtdata_quaternion" && format_ != "mtdata_euler") {
+      NODELET_ERROR("xsens: ~message_format must be mtdata2, mtdata_quaternion or mtdata_euler, not '%s'; using mtdata2", format_.c_str());
+      format_ = "mtdata2";
+    }
+    legacy_ = format_ != "mtdata2";
+    legacy_settings_ = 0x1u | (format_ == "mtdata_euler" ? 0x4u : 0x0u);  // sample counter; orientation form
     pnh.param("data_timeout", data_timeout_, data_timeout_);
     int sync_window = 100;
     bool same_clock = false;
@@ -103,8 +112,19 @@ class XsensNodelet : public nodelet::Nodelet {
     m.mid = xbus::GO_TO_CONFIG;
     if (!request(m, 1.0)) return false;
     const uint16_t hz = static_cast<uint16_t>(std::clamp(rate_, 1, 400));
-    if (!request(xbus::outputConfiguration({{0x1020, 0xFFFF}, {0x1060, 0xFFFF}, {0x2010, hz}, {0x4020, hz}, {0x8020, hz}, {0xC020, hz}}), 1.0))
+    if (legacy_) {
+      xbus::Message mode, settings, period;
+      mode.mid = xbus::SET_OUTPUT_MODE;
+      mode.payload = {0x00, static_cast<uint8_t>(kLegacyMode)};  // calibrated data + orientation
+      settings.mid = xbus::SET_OUTPUT_SETTINGS;
+      settings.payload = {0, 0, 0, static_cast<uint8_t>(legacy_settings_)};
+      period.mid = xbus::SET_PERIOD;
+      const uint16_t ticks = static_cast<uint16_t>(115200 / std::clamp(rate_, 1, 512));
+      period.payload = {static_cast<uint8_t>(ticks >> 8), static_cast<uint8_t>(ticks & 0xFF)};
+      if (!request(mode, 1.0) || !request(settings, 1.0) || !request(period, 1.0)) return false;
+    } else if (!request(xbus::outputConfiguration({{0x1020, 0xFFFF}, {0x1060, 0xFFFF}, {0x2010, hz}, {0x4020, hz}, {0x8020, hz}, {0xC020, hz}}), 1.0)) {
       return false;
+    }
     if (filter_profile_ > 0) {
       xbus::Message f;
       f.mid = xbus::SET_FILTER_PROFILE;
@@ -165,7 +185,7 @@ class XsensNodelet : public nodelet::Nodelet {
       ++device_errors_;
       return;
     }
-    if (m.mid != xbus::MT_DATA2) return;
+    if (m.mid != (legacy_ ? xbus::MT_DATA : xbus::MT_DATA2)) return;
     if (stamp.isZero()) {  // simulated time not running yet: no stamp can be given (nor a sync sample taken)
       std::lock_guard<std::mutex> l(mutex_);
       ++no_clock_;
@@ -173,12 +193,16 @@ class XsensNodelet : public nodelet::Nodelet {
     }
     xbus::Sample s;
     std::string err;
-    if (!xbus::decodeMtData2(m.payload, &s, &err) || !s.has_quaternion) {
+    const bool decoded = legacy_ ? xbus::decodeMtData(m.payload, kLegacyMode, legacy_settings_, &s, &err)
+                                 : xbus::decodeMtData2(m.payload, &s, &err);
+    std::array<double, 4> q;
+    if (!decoded || !xbus::orientation(s, &q)) {
       std::lock_guard<std::mutex> l(mutex_);
       ++bad_samples_;
-      last_error_ = s.has_quaternion ? err : "sample without orientation";
+      last_error_ = decoded ? "sample without orientation" : err;
       return;
     }
+    s.quaternion = q;
     const double qn = std::sqrt(s.quaternion[0] * s.quaternion[0] + s.quaternion[1] * s.quaternion[1] +
                                 s.quaternion[2] * s.quaternion[2] + s.quaternion[3] * s.quaternion[3]);
     if (!std::isfinite(qn) || std::abs(qn - 1.0) > 0.01) {  // a checksum-valid frame with nonsense in it
@@ -242,7 +266,10 @@ class XsensNodelet : public nodelet::Nodelet {
     st.add("last error", last_error_);
   }
 
-  std::string port_ = "/dev/ttyUSB1", frame_, last_error_;
+  static constexpr uint16_t kLegacyMode = 0x0006;  // legacy output mode: calibrated data + orientation
+  std::string port_ = "/dev/ttyUSB1", frame_, last_error_, format_ = "mtdata2";
+  bool legacy_ = false;
+  uint32_t legacy_settings_ = 0x1;
   int baud_ = 115200, rate_ = 100, filter_profile_ = 0;
   double data_timeout_ = 0.5, sigma_rp_deg_ = 0.5, sigma_yaw_deg_ = 1.0;
   Backoff backoff_;

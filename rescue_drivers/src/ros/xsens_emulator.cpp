@@ -1,7 +1,8 @@
 // An Xsens MTi that is not there: a pseudo-terminal linked at ~link speaking Xbus (rescue_drivers/xbus.h). It
 // acknowledges GoToConfig, SetOutputConfiguration, SetFilterProfile and GoToMeasurement, and while measuring turns
 // each sensor_msgs/Imu it is fed on "imu_in" (e.g. rescue_sim's imu/data) into an MTData2 message (quaternion,
-// acceleration, rate of turn, a magnetic field from the heading, packet counter, sample time). Faults on "~fault"
+// acceleration, rate of turn, a magnetic field from the heading, packet counter, sample time). Configured like a
+// legacy MTi/MTx instead (SetOutputMode, SetOutputSettings, SetPeriod), it sends the legacy MTData in that layout. Faults on "~fault"
 // as the other emulators (rescue_drivers/emulated_faults.h).
 #include <cmath>
 #include <memory>
@@ -65,8 +66,8 @@ class XsensEmulator {
     s.counter = counter_++;
     s.sample_time_fine = static_cast<uint32_t>(static_cast<uint64_t>(std::llround(i->header.stamp.toSec() * 1e4)) & 0xFFFFFFFFu);
     xbus::Message m;
-    m.mid = xbus::MT_DATA2;
-    m.payload = xbus::encodeMtData2(s);
+    m.mid = legacy_ ? xbus::MT_DATA : xbus::MT_DATA2;
+    m.payload = legacy_ ? xbus::encodeMtData(s, legacy_mode_, legacy_settings_) : xbus::encodeMtData2(s);
     send(m, true);
   }
 
@@ -88,7 +89,11 @@ class XsensEmulator {
     while (parser_.next(&m)) {
       if (m.mid == xbus::GO_TO_CONFIG) measuring_ = false;
       else if (m.mid == xbus::GO_TO_MEASUREMENT) measuring_ = true;
-      else if (m.mid != xbus::SET_OUTPUT_CONFIGURATION && m.mid != xbus::SET_FILTER_PROFILE && m.mid != xbus::REQ_DID) {
+      else if (m.mid == xbus::SET_OUTPUT_CONFIGURATION) legacy_ = false;
+      else if (m.mid == xbus::SET_OUTPUT_MODE && m.payload.size() == 2) legacy_ = true, legacy_mode_ = static_cast<uint16_t>(m.payload[0] << 8 | m.payload[1]);
+      else if (m.mid == xbus::SET_OUTPUT_SETTINGS && m.payload.size() == 4)
+        legacy_ = true, legacy_settings_ = uint32_t(m.payload[0]) << 24 | uint32_t(m.payload[1]) << 16 | uint32_t(m.payload[2]) << 8 | m.payload[3];
+      else if (m.mid != xbus::SET_FILTER_PROFILE && m.mid != xbus::REQ_DID && m.mid != xbus::SET_PERIOD) {
         xbus::Message e;
         e.mid = xbus::ERROR;
         e.payload = {0x04};  // invalid message
@@ -104,7 +109,9 @@ class XsensEmulator {
   std::unique_ptr<PseudoTerminal> pty_;
   xbus::StreamParser parser_;
   EmulatedFaults faults_;
-  bool measuring_ = false;
+  bool measuring_ = false, legacy_ = false;
+  uint16_t legacy_mode_ = 0x0006;
+  uint32_t legacy_settings_ = 0x1;
   uint16_t counter_ = 0;
   ros::WallTime replug_at_;
   ros::Subscriber imu_sub_, fault_sub_;
