@@ -10,7 +10,7 @@
                        cannot be emulated without a kernel module), unless thermal_source names a recording.
      Included by zerg.launch and lurker.launch with drivers:=true. -->
 <launch>
-  <arg name="agent"/>
+  <arg name="agent" default="zerg1"/>
   <arg name="manager" default="manager"/>
   <arg name="robot" default="zerg"/>  <!-- zerg | lurker -->
   <arg name="emulate" default="false"/>

@@ -10,5 +10,5 @@ flipper_front_down: 0
 flipper_rear_up: 2
 flipper_rear_down: 1
 track_threshold: 0.3     # Lurker: a track relay runs when its mixed command passes this
-lurker: false            # also publish rescue_msgs/LurkerCommand on lurker_command
+lurker: false            # also publish rescue_msgs/LurkerCommand on lurker_cmd (what the MCU driver and the simulator take)
 joy_timeout: 0.5         # s without Joy while driving before one stop command

@@ -1,5 +1,5 @@
 // Teleoperation (rescue_drivers/joystick.h): sensor_msgs/Joy on "joy" to geometry_msgs/Twist on "cmd_vel" and, for
-// the Lurker (~lurker: true), rescue_msgs/LurkerCommand on "lurker_command" (track relays and flippers). Nothing is
+// the Lurker (~lurker: true), rescue_msgs/LurkerCommand on "lurker_cmd" (track relays and flippers). Nothing is
 // sent unless the dead-man button is held; on its release, and when no Joy has come for ~joy_timeout, one stop
 // command is sent and then nothing, so that autonomy can take over.
 #include <memory>
@@ -37,7 +37,7 @@ class TeleopNodelet : public nodelet::Nodelet {
     pnh.param("lurker", lurker_, lurker_);
     pnh.param("joy_timeout", joy_timeout_, joy_timeout_);
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
-    if (lurker_) lurker_pub_ = nh.advertise<rescue_msgs::LurkerCommand>("lurker_command", 10);
+    if (lurker_) lurker_pub_ = nh.advertise<rescue_msgs::LurkerCommand>("lurker_cmd", 10);
     joy_sub_ = nh.subscribe("joy", 10, &TeleopNodelet::onJoy, this);
     timer_ = nh.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) { watchdog(); });
   }

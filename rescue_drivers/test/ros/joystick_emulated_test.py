@@ -22,7 +22,7 @@ class JoystickEmulated(unittest.TestCase):
         lock = threading.Lock()
         cmds, lurker, joys = [], [], []
         rospy.Subscriber("/cmd_vel", Twist, lambda m: (lock.acquire(), cmds.append((time.time(), m)), lock.release()))
-        rospy.Subscriber("/lurker_command", LurkerCommand, lambda m: (lock.acquire(), lurker.append(m), lock.release()))
+        rospy.Subscriber("/lurker_cmd", LurkerCommand, lambda m: (lock.acquire(), lurker.append(m), lock.release()))
         rospy.Subscriber("/joy", Joy, lambda m: (lock.acquire(), joys.append((time.time(), m)), lock.release()))
         pad = rospy.Publisher("/emu/joy_in", Joy, queue_size=10)
         fault = rospy.Publisher("/emulator/fault", String, queue_size=10)
