@@ -12,6 +12,7 @@ PACKAGES=(
   libpcl-ros-dev libpcl-conversions-dev liboctomap-dev libsuitesparse-dev libeigen3-dev
   libcv-bridge-dev python3-cv-bridge libopencv-dev opencv-data
   libimage-transport-dev liblaser-geometry-dev libdiagnostic-updater-dev libcamera-calibration-parsers-dev
+  libboost-dev python3-opencv
   libactionlib-dev python3-actionlib
   libgeographiclib-dev python3-geographiclib libtinyxml2-dev libsqlite3-dev libyaml-cpp-dev
   libgtest-dev python3-rostest python3-rosbag python3-nav-msgs python3-visualization-msgs python3-diagnostic-msgs
