@@ -1,5 +1,6 @@
 // Hokuyo URG-04LX driver (SCIP 2.0 over serial or USB-ACM; rescue_drivers/scip2.h). Handshake (QT, SCIP2.0, VV, PP,
-// BM), then continuous MD scans published as sensor_msgs/LaserScan on "scan" with the device's own angles and limits
+// BM), then continuous MD scans (or, with ~scan_mode polled, a GD scan at ~poll_rate: e.g. one per position of a
+// tilting mount) published as sensor_msgs/LaserScan on "scan" with the device's own angles and limits
 // (from PP) and stamps from the sensor's clock synchronised with the host's. Every reply's checksums are checked: a
 // corrupt or truncated reply is dropped and counted, never published. A device that stops answering, or is
 // unplugged, is reopened with exponential back-off; the driver keeps running. Diagnostics: state, rate, drops,
@@ -39,6 +40,12 @@ class HokuyoNodelet : public nodelet::Nodelet {
     pnh.param("port", port_, port_);
     pnh.param("baud", baud_, baud_);
     pnh.param("cluster", cluster_, cluster_);
+    std::string mode = "continuous";
+    pnh.param("scan_mode", mode, mode);
+    pnh.param("poll_rate", poll_rate_, poll_rate_);
+    if (mode != "continuous" && mode != "polled") NODELET_ERROR("hokuyo: ~scan_mode must be continuous or polled, not '%s'; continuous", mode.c_str());
+    polled_ = mode == "polled";
+    if (!(poll_rate_ > 0)) poll_rate_ = 10.0;
     pnh.param("scan_timeout", scan_timeout_, scan_timeout_);
     double backoff_min = 0.5, backoff_max = 8.0;
     pnh.param("reconnect_min", backoff_min, backoff_min);
@@ -106,8 +113,10 @@ class HokuyoNodelet : public nodelet::Nodelet {
     if (!scip2::sensorParameters(r, &p)) return note("PP reply without the sensor's parameters");
     if (!request("BM\n", &r, 1.0)) return false;
     if (r.status != "00" && r.status != "02") return note("BM refused: status " + r.status);
-    if (!request(scip2::mdCommand(p.amin, p.amax, cluster_, 0, 0), &r, 1.0)) return false;
-    if (r.status != "00") return note("MD refused: status " + r.status);
+    if (!polled_) {
+      if (!request(scip2::mdCommand(p.amin, p.amax, cluster_, 0, 0), &r, 1.0)) return false;
+      if (r.status != "00") return note("MD refused: status " + r.status);
+    }
     std::lock_guard<std::mutex> l(mutex_);
     params_ = p;
     serial_number_ = vv.count("SERI") ? vv["SERI"] : "";
@@ -115,6 +124,7 @@ class HokuyoNodelet : public nodelet::Nodelet {
     sync_ = scip2::ClockSync(static_cast<size_t>(std::max(1, sync_window_)));
     sync_.setSameClock(same_clock_);
     connected_ = true;
+    gd_outstanding_ = false;
     ++connects_;
     return true;
   }
@@ -135,7 +145,31 @@ class HokuyoNodelet : public nodelet::Nodelet {
         }
       }
       std::string err;
-      const int n = serial_.read(buf, sizeof buf, 100, &err);
+      // Polled: one GD at a time (a URG answers each with its next scan; more would queue up and age), at most at
+      // poll_rate, and again after three scan periods without an answer (what came of it is dropped unfinished).
+      const auto now = std::chrono::steady_clock::now();
+      const auto gd_timeout = std::chrono::duration<double>(3.0 * 60.0 / std::max(1, params_.scan_rpm));
+      if (polled_ && gd_outstanding_ && now - gd_sent_ > gd_timeout) {
+        parser_.clear();
+        gd_outstanding_ = false;
+        std::lock_guard<std::mutex> l(mutex_);
+        ++gd_unanswered_;
+      }
+      if (polled_ && now >= next_poll_ && !gd_outstanding_) {
+        next_poll_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / poll_rate_));
+        gd_outstanding_ = true;
+        gd_sent_ = now;
+        scip2::SensorParameters p;
+        {
+          std::lock_guard<std::mutex> l(mutex_);
+          p = params_;
+        }
+        if (!serial_.write(scip2::gdCommand(p.amin, p.amax, cluster_), &err)) {
+          lost("write: " + err);
+          continue;
+        }
+      }
+      const int n = serial_.read(buf, sizeof buf, polled_ ? 10 : 100, &err);
       if (n < 0) {
         lost("device gone: " + err);
         continue;
@@ -143,7 +177,10 @@ class HokuyoNodelet : public nodelet::Nodelet {
       const double received = ros::Time::now().toSec();
       parser_.feed(buf, n);
       scip2::Response r;
+      const unsigned long rejected = parser_.stats().bad_checksum + parser_.stats().malformed;
       while (parser_.next(&r)) handle(r, received);
+      // A reply that arrived corrupt still answered the outstanding GD: poll again without waiting for the timeout.
+      if (polled_ && parser_.stats().bad_checksum + parser_.stats().malformed > rejected) gd_outstanding_ = false;
       {
         std::lock_guard<std::mutex> l(mutex_);
         parser_stats_ = parser_.stats();
@@ -165,13 +202,17 @@ class HokuyoNodelet : public nodelet::Nodelet {
   }
 
   void handle(const scip2::Response& r, double received) {
-    if (r.echo.compare(0, 2, "MD") != 0) return;
+    const std::string op = r.echo.substr(0, 2);
+    if (op != (polled_ ? "GD" : "MD")) return;
+    if (polled_) gd_outstanding_ = false;
+    // A scan comes with status 99 in an MD stream, 00 as the answer to GD.
+    const std::string ok_status = polled_ ? "00" : "99";
     scip2::ScanData s;
     std::string err;
-    if (r.status != "99" || !scip2::decodeScan(r, &s, &err)) {
+    if (r.status != ok_status || !scip2::decodeScan(r, &s, &err)) {
       std::lock_guard<std::mutex> l(mutex_);
       ++bad_scans_;
-      last_error_ = r.status != "99" ? "MD status " + r.status : err;
+      last_error_ = r.status != ok_status ? op + " status " + r.status : err;
       return;
     }
     scip2::SensorParameters p;
@@ -218,6 +259,7 @@ class HokuyoNodelet : public nodelet::Nodelet {
     st.add("firmware", firmware_);
     st.add("scans published", scans_);
     st.add("scans dropped: no ROS time yet", no_clock_);
+    if (polled_) st.add("GD requests unanswered", gd_unanswered_);
     st.add("replies dropped: bad checksum", parser_stats_.bad_checksum);
     st.add("replies dropped: malformed", parser_stats_.malformed);
     st.add("scans dropped: undecodable", bad_scans_);
@@ -230,6 +272,11 @@ class HokuyoNodelet : public nodelet::Nodelet {
   std::string port_ = "/dev/ttyACM0", frame_;
   int baud_ = 115200, cluster_ = 1, sync_window_ = 100;
   bool same_clock_ = false;  // the sensor's clock is ROS time (an emulator under rescue_sim)
+  bool polled_ = false;      // GD scans at poll_rate_ instead of the MD stream
+  double poll_rate_ = 10.0;  // Hz
+  std::chrono::steady_clock::time_point next_poll_, gd_sent_;
+  bool gd_outstanding_ = false;
+  unsigned long gd_unanswered_ = 0;
   unsigned long no_clock_ = 0;  // scans dropped before ROS time started (use_sim_time, no /clock yet)
   double scan_timeout_ = 1.0;
   Backoff backoff_;

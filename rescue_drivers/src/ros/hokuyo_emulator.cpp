@@ -49,6 +49,7 @@ class HokuyoEmulator {
     }
     if (unplug_for > 0) {
       pty_->unplug();
+      pending_gd_.clear();
       replug_at_ = ros::WallTime::now() + ros::WallDuration(unplug_for);
     }
     ROS_INFO("hokuyo_emulator: fault %s", m->data.c_str());
@@ -76,6 +77,10 @@ class HokuyoEmulator {
       if (std::isfinite(r) && r * 1000.0f >= params_.dmin && r * 1000.0f <= params_.dmax) mm[k] = static_cast<uint32_t>(std::lround(r * 1000.0f));
     }
     send(device_->scanReply(mm, static_cast<uint32_t>(static_cast<uint64_t>(s->header.stamp.toNSec() / 1000000ULL) & 0xFFFFFF)));
+    if (!pending_gd_.empty()) {
+      send(device_->handle(pending_gd_));
+      pending_gd_.clear();
+    }
   }
 
   void poll() {
@@ -95,13 +100,17 @@ class HokuyoEmulator {
     for (size_t e; (e = pending_.find('\n')) != std::string::npos;) {
       const std::string cmd = pending_.substr(0, e);
       pending_.erase(0, e + 1);
-      if (!silent()) pty_->write(device_->handle(cmd));
+      // A polled scan (GD/GS) is answered, as by a URG, with the next scan it measures (the next one fed), and
+      // meets the same faults as MD's replies.
+      if ((cmd.compare(0, 2, "GD") == 0 || cmd.compare(0, 2, "GS") == 0) && device_->laserOn()) pending_gd_ = cmd;
+      else if (!silent()) pty_->write(device_->handle(cmd));
     }
     if (pending_.size() > 4096) pending_.clear();
   }
 
   scip2::SensorParameters params_;
   std::unique_ptr<scip2::Device> device_;
+  std::string pending_gd_;  // a GD/GS command waiting for the next measured scan
   std::unique_ptr<PseudoTerminal> pty_;
   std::string pending_;
   EmulatedFaults faults_;
