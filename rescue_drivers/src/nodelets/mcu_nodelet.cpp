@@ -391,6 +391,7 @@ class McuNodelet : public nodelet::Nodelet {
     const auto& ps = parser_.stats();
     using S = diagnostic_msgs::DiagnosticStatus;
     if (!connected_) st.summary(S::ERROR, "not connected: " + last_error_);
+    else if (have_last_ && (last_.flags & mcu::ESTOP_PRESSED)) st.summary(S::ERROR, "e-stop pressed: motors held");
     else if (tripped_) st.summary(S::ERROR, "watchdog tripped: motors stopped");
     else if (!motors_enabled_) st.summary(S::WARN, "motors held");
     else if (battery_ < o_.battery_low) st.summary(S::WARN, "battery low");
