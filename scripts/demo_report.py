@@ -425,8 +425,9 @@ def main():
                  "gaps in the devices' sequence counters (a pseudo-terminal whose reader is late drops bytes, as a serial "
                  "line does); a watchdog trip means no drive command reached the MCU for 300 ms (in the demo: when the "
                  "loaded machine holds up the driver's process) and the MCU stopped the motors until the driver re-armed "
-                 "them; reconnections include the simulator's start "
-                 "and end.\n")
+                 "them; reconnections: a driver's data timeout is wall time (0.5 s; "
+                 "the Hokuyo's 1 s), so a simulator that stalls (before it starts, after it ends, and when the loaded "
+                 "machine holds it up) looks like a silent device, which the driver reopens.\n")
     L.append("## RFID-SLAM: trajectories corrected at the station\n")
     if rfid_rows:
         L.append("Every agent's RFID edges (displacement between consecutive tag reads, from its pose tracking) joined "
