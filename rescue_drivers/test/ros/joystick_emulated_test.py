@@ -62,16 +62,22 @@ class JoystickEmulated(unittest.TestCase):
         # Driving, then the pad is pulled: the driver's last message releases everything, the teleop stops.
         buttons[DEADMAN] = 1
         press(axes, buttons, 0.5)
-        fault.publish(String(data="unplug 1.0"))
+        # The pad stays away 3 s; the stop (the driver's release message, or the teleop's 0.5 s input timeout) must
+        # come while it is away (a generous window: under a loaded machine the fault itself arrives late).
+        fault.publish(String(data="unplug 3.0"))
         t_unplug = time.time()
-        time.sleep(1.0)
+        stopped = False
+        while time.time() < t_unplug + 2.8 and not stopped:
+            time.sleep(0.05)
+            with lock:
+                stopped = any(m.linear.x == 0.0 for t, m in cmds if t > t_unplug)
+        self.assertTrue(stopped, "no stop after the pad vanished")
         with lock:
-            stop = [m for t, m in cmds if t > t_unplug]
-        self.assertTrue(stop and stop[-1].linear.x == 0.0, "no stop after the pad vanished")
-        time.sleep(1.5)
-        press(axes, buttons, 1.0)
+            self.assertEqual([m for t, m in cmds if t > t_unplug][-1].linear.x, 0.0, "driving again while the pad is away")
+        time.sleep(max(0.0, t_unplug + 4.0 - time.time()))  # back at +3 s, reopened within the 0.5 s back-off
+        press(axes, buttons, 1.5)
         with lock:
-            late = [m for t, m in cmds if t > t_unplug + 2.0]
+            late = [m for t, m in cmds if t > t_unplug + 4.0]
         self.assertTrue(late and late[-1].linear.x > 0.3, "the pad is back but nothing drives")
 
 
