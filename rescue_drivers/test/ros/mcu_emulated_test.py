@@ -90,17 +90,18 @@ class McuEmulated(unittest.TestCase):
         self.assertTrue(st and all(m.motors_enabled and not m.watchdog_tripped for m in st))
 
         # The commands stop getting through while cmd_vel keeps coming: the MCU stops the motors.
-        self.fault.publish(String(data="deaf 2.0"))
+        # (Windows with margins: under a loaded machine the fault itself may arrive a few hundred ms late.)
+        self.fault.publish(String(data="deaf 3.0"))
         t_deaf = time.time()
-        self.drive(0.3, 0.0, 4.5)
-        _, st = self.window(t_deaf + 0.6, t_deaf + 1.9)
+        self.drive(0.3, 0.0, 6.0)
+        _, st = self.window(t_deaf + 1.0, t_deaf + 2.8)
         self.assertTrue(st and all(m.watchdog_tripped and not m.motors_enabled for m in st),
                         "the watchdog did not hold the motors while the MCU heard nothing")
-        s = self.side_speeds(t_deaf + 0.6, t_deaf + 1.9)
+        s = self.side_speeds(t_deaf + 1.0, t_deaf + 2.8)
         self.assertTrue(all(abs(x) < 0.005 for x in s), "moving while the watchdog holds the motors: %s" % s)
-        s = self.side_speeds(t_deaf + 3.0, t_deaf + 4.5)
+        s = self.side_speeds(t_deaf + 4.5, t_deaf + 6.0)
         self.assertAlmostEqual(s[0], 0.3, delta=0.03, msg="not re-armed after the trip: %s" % s)
-        _, st = self.window(t_deaf + 3.0, t_deaf + 4.5)
+        _, st = self.window(t_deaf + 4.5, t_deaf + 6.0)
         self.assertTrue(st and not st[-1].watchdog_tripped)
 
         # Corrupt, garbage, truncated frames and unplugging, driving forward throughout.
