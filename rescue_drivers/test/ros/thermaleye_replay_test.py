@@ -86,7 +86,10 @@ class ThermalEyeReplay(unittest.TestCase):
             self.assertLess(int(a[100, 8 * col + 4]), 60)
         stamps = [m.header.stamp for _, m in got]
         self.assertEqual(stamps, sorted(stamps))
-        self.assertEqual(len(info), len(got))
+        # One camera_info per image, same stamp (the two topics arrive separately: the last pair may be half in).
+        self.assertLessEqual(abs(len(info) - len(got)), 2)
+        image_stamps = set(stamps)
+        self.assertTrue(all(i.header.stamp in image_stamps for i in info), "a camera_info without its image")
         self.assertAlmostEqual(info[0].K[0], 171.561, places=3)
         self.assertAlmostEqual(info[0].K[4], 179.321, places=3)
         self.assertEqual(info[0].header.stamp, got[0][1].header.stamp)
