@@ -24,7 +24,7 @@
          process of its own: its service calls to the reader must never hold up the pose tracker. -->
     <node if="$(arg drfid)" pkg="nodelet" type="nodelet" name="drfid_agent" args="standalone rescue_slam/DrfidAgent" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/drfid_agent.yaml"/>
-      <rosparam if="$(eval agents_file != '')" command="load" file="$(arg agents_file)"/>
+      <param if="$(eval agents_file != '')" name="team_file" value="$(arg agents_file)"/>
     </node>
   </group>
 </launch>

@@ -10,13 +10,12 @@
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="rfid_slam_station" args="load rescue_slam/RfidSlamStation manager" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/rfid_slam_station.yaml"/>
-      <!-- Only `agents` is read from this file. -->
-      <rosparam command="load" file="$(arg agents_file)"/>
+      <param name="team_file" value="$(arg agents_file)"/>  <!-- only its `agents` list is read -->
     </node>
     <!-- The global occupancy grid from the robots' scans along the corrected trajectories. -->
     <node pkg="nodelet" type="nodelet" name="global_grid" args="load rescue_mapping/GlobalGrid manager" output="screen">
       <rosparam command="load" file="$(find rescue_mapping)/config/global_grid.yaml"/>
-      <rosparam command="load" file="$(arg agents_file)"/>
+      <param name="team_file" value="$(arg agents_file)"/>
       <param name="save_prefix" value="$(arg global_map_prefix)"/>
     </node>
   </group>

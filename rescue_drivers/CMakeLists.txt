@@ -4,7 +4,7 @@ project(rescue_drivers)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib sensor_msgs std_msgs geometry_msgs diagnostic_updater rescue_msgs tf2_ros rescue_slam
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib sensor_msgs std_msgs geometry_msgs diagnostic_updater rescue_msgs tf2_ros rescue_common
   image_transport cv_bridge camera_calibration_parsers)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 

@@ -13,7 +13,7 @@
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>diagnostic_updater</depend>
-  <depend>rescue_slam</depend>
+  <depend>rescue_common</depend>
   <depend>rescue_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>image_transport</depend>

@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs nav_msgs geometry_msgs sensor_msgs
-  visualization_msgs tf2 tf2_ros tf2_eigen tf2_geometry_msgs diagnostic_updater pcl_conversions rescue_slam)
+  visualization_msgs tf2 tf2_ros tf2_eigen tf2_geometry_msgs diagnostic_updater pcl_conversions rescue_common)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(octomap REQUIRED)
@@ -17,14 +17,16 @@ catkin_package(
   CATKIN_DEPENDS rescue_msgs nav_msgs geometry_msgs sensor_msgs
   DEPENDS EIGEN3)
 
-# ROS-free core: Eigen only. Nothing in src/ outside src/nodelets may include a ROS header.
+# ROS-free core: Eigen (and rescue_common_core for the parameter sets) only. Nothing in src/ outside src/nodelets may include a ROS header.
 add_library(rescue_mapping_core
   src/occupancy_grid.cpp
   src/elevation_map.cpp
   src/pose3d_tracker.cpp
-  src/global_elevation.cpp)
+  src/global_elevation.cpp
+  src/elevation_mapper.cpp
+  src/node_options.cpp)
 target_include_directories(rescue_mapping_core PUBLIC include)
-target_link_libraries(rescue_mapping_core PUBLIC Eigen3::Eigen)
+target_link_libraries(rescue_mapping_core PUBLIC Eigen3::Eigen rescue_common_core)
 
 # Map images (OpenCV), apart so that the core stays Eigen-only.
 add_library(rescue_mapping_images src/map_images.cpp)
@@ -57,6 +59,9 @@ install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_occupancy_grid test/test_occupancy_grid.cpp test/gtest_main.cpp)
   target_link_libraries(test_occupancy_grid rescue_mapping_core)
-  catkin_add_gtest(test_elevation_map test/test_elevation_map.cpp test/gtest_main.cpp)
+  catkin_add_gtest(test_elevation_map test/test_elevation_map.cpp test/test_elevation_mapper.cpp test/gtest_main.cpp)
   target_link_libraries(test_elevation_map rescue_mapping_core)
+  catkin_add_gtest(test_mapping_node_options test/test_node_options.cpp test/gtest_main.cpp)
+  target_link_libraries(test_mapping_node_options rescue_mapping_core)
+  target_compile_definitions(test_mapping_node_options PRIVATE RESCUE_MAPPING_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()

@@ -20,7 +20,7 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>pcl_conversions</depend>
-  <depend>rescue_slam</depend>
+  <depend>rescue_common</depend>
   <depend>eigen</depend>
   <depend>octomap</depend>
   <depend>libpcl-all-dev</depend>

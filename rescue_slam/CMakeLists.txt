@@ -4,7 +4,7 @@ project(rescue_slam)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs nav_msgs geometry_msgs sensor_msgs visualization_msgs tf2 tf2_ros diagnostic_updater)
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs rescue_common nav_msgs geometry_msgs sensor_msgs visualization_msgs tf2 tf2_ros tf2_geometry_msgs diagnostic_updater)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc video imgcodecs)
 # SuiteSparse 5.12 ships neither a CMake config nor pkg-config: find CHOLMOD directly.
@@ -13,8 +13,8 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES rescue_slam_core rescue_slam_vision
-  CATKIN_DEPENDS rescue_msgs nav_msgs geometry_msgs
+  LIBRARIES rescue_slam_core rescue_slam_vision rescue_slam_node_options
+  CATKIN_DEPENDS rescue_msgs rescue_common nav_msgs geometry_msgs
   DEPENDS EIGEN3 CHOLMOD)
 
 # ROS-free core: Eigen only. Nothing in src/ outside src/nodelets may include a ROS header.
@@ -28,15 +28,21 @@ add_library(rescue_slam_core
   src/scan_matcher.cpp
   src/slip_classifier.cpp
   src/rfid_slam_graph.cpp
-  src/drfid.cpp)
+  src/drfid.cpp
+  src/drfid_agent.cpp)
 target_include_directories(rescue_slam_core PUBLIC include ${CHOLMOD_INCLUDE_DIR})
 find_package(yaml-cpp REQUIRED)
-target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY} yaml-cpp)
+# rescue_common_core only (ROS-free): SE(2) helpers, the team file, parameter sets.
+target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY} yaml-cpp rescue_common_core)
 
 # Visual odometry (OpenCV KLT) in its own core library, so the rest of the core stays Eigen-only.
 add_library(rescue_slam_vision src/visual_odometry.cpp)
 target_include_directories(rescue_slam_vision PUBLIC include ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(rescue_slam_vision PUBLIC rescue_slam_core ${OpenCV_LIBS})
+
+# The nodelets' options and their parameter sets (the visual odometry's options bring OpenCV's types along).
+add_library(rescue_slam_node_options src/node_options.cpp)
+target_link_libraries(rescue_slam_node_options PUBLIC rescue_slam_core rescue_slam_vision)
 
 # Nodelets: thin glue between messages, parameters and the core.
 add_library(rescue_slam_nodelets
@@ -49,7 +55,7 @@ add_library(rescue_slam_nodelets
   src/nodelets/rfid_slam_station_nodelet.cpp
   src/nodelets/drfid_agent_nodelet.cpp)
 target_include_directories(rescue_slam_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(rescue_slam_nodelets rescue_slam_core rescue_slam_vision ${catkin_LIBRARIES})
+target_link_libraries(rescue_slam_nodelets rescue_slam_core rescue_slam_vision rescue_slam_node_options ${catkin_LIBRARIES})
 add_dependencies(rescue_slam_nodelets ${catkin_EXPORTED_TARGETS})
 
 # Optimises a g2o file (bench/posegraph_vs_gtsam runs it beside GTSAM).
@@ -71,7 +77,7 @@ target_link_libraries(slip_odometry_eval rescue_slam_core)
 add_executable(visual_odometry_eval src/tools/visual_odometry_eval.cpp)
 target_link_libraries(visual_odometry_eval rescue_slam_vision)
 
-install(TARGETS rescue_slam_core rescue_slam_vision visual_odometry_eval rescue_slam_nodelets optimize_g2o count_steps match_laser_log slip_odometry_eval
+install(TARGETS rescue_slam_core rescue_slam_vision rescue_slam_node_options visual_odometry_eval rescue_slam_nodelets optimize_g2o count_steps match_laser_log slip_odometry_eval
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -94,8 +100,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_visual_odometry rescue_slam_vision)
   catkin_add_gtest(test_rfid_slam_graph test/test_rfid_slam_graph.cpp test/gtest_main.cpp)
   target_link_libraries(test_rfid_slam_graph rescue_slam_core)
-  catkin_add_gtest(test_drfid test/test_drfid.cpp test/gtest_main.cpp)
+  catkin_add_gtest(test_drfid test/test_drfid.cpp test/test_drfid_agent.cpp test/gtest_main.cpp)
   target_link_libraries(test_drfid rescue_slam_core)
+  catkin_add_gtest(test_slam_node_options test/test_node_options.cpp test/gtest_main.cpp)
+  target_link_libraries(test_slam_node_options rescue_slam_node_options)
+  target_compile_definitions(test_slam_node_options PRIVATE RESCUE_SLAM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   catkin_add_gtest(test_step_detector test/test_step_detector.cpp)
   target_link_libraries(test_step_detector rescue_slam_core)
   catkin_add_gtest(test_wheel_odometry test/test_wheel_odometry.cpp)

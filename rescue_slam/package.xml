@@ -11,6 +11,8 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>rescue_msgs</depend>
+  <depend>rescue_common</depend>
+  <depend>tf2_geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>

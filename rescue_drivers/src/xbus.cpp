@@ -271,5 +271,43 @@ Message outputConfiguration(const std::vector<std::pair<uint16_t, uint16_t>>& it
   return m;
 }
 
+std::vector<Message> Device::handle(const Message& m) {
+  switch (m.mid) {
+    case GO_TO_CONFIG: measuring_ = false; break;
+    case GO_TO_MEASUREMENT: measuring_ = true; break;
+    case SET_OUTPUT_CONFIGURATION: legacy_ = false; break;
+    case SET_OUTPUT_MODE:
+      if (m.payload.size() == 2) legacy_ = true, legacy_mode_ = static_cast<uint16_t>(m.payload[0] << 8 | m.payload[1]);
+      break;
+    case SET_OUTPUT_SETTINGS:
+      if (m.payload.size() == 4)
+        legacy_ = true, legacy_settings_ = uint32_t(m.payload[0]) << 24 | uint32_t(m.payload[1]) << 16 |
+                                           uint32_t(m.payload[2]) << 8 | m.payload[3];
+      break;
+    case SET_FILTER_PROFILE:
+    case REQ_DID:
+    case SET_PERIOD: break;
+    default: {
+      Message e;
+      e.mid = ERROR;
+      e.payload = {0x04};  // invalid message
+      return {e};
+    }
+  }
+  Message ack;
+  ack.mid = static_cast<uint8_t>(m.mid + 1);
+  return {ack};
+}
+
+std::optional<Message> Device::measurement(Sample s) {
+  if (!measuring_) return std::nullopt;
+  s.counter = counter_++;
+  s.has_counter = true;
+  Message m;
+  m.mid = legacy_ ? MT_DATA : MT_DATA2;
+  m.payload = legacy_ ? encodeMtData(s, legacy_mode_, legacy_settings_) : encodeMtData2(s);
+  return m;
+}
+
 }  // namespace xbus
 }  // namespace rescue_drivers

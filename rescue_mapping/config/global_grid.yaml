@@ -9,4 +9,5 @@ max_range: 5.6            # m; readings beyond count as no return
 save_prefix: ""           # writes <prefix>.pgm, .yaml (map_server) and .png at each render
 map_frame: map
 path_namespace: /station  # corrected paths on <path_namespace>/<robot>/corrected_path
-# robots: [zerg1, zerg2, lurker1]   or an `agents` list (pedestrians are skipped)
+# robots: [zerg1, zerg2, lurker1]   the robots whose scans are mapped; unset: the robots of team_file
+# team_file: a team file (rescue_common/team.h; a rescue_sim scenario is one); station.launch sets it

@@ -11,8 +11,11 @@
 #include "rescue_mapping/elevation_map.h"
 #include "rescue_mapping/global_elevation.h"
 #include "rescue_mapping/pose3d_tracker.h"
+#include "ramp_world.h"
 
 using namespace rescue_mapping;
+using rescue_mapping_test::castToRamp;
+using rescue_mapping_test::ramp;
 
 namespace {
 ElevationMapOptions smallMap() {
@@ -123,23 +126,6 @@ TEST(ElevationMap, RecenterKeepsCells) {
   EXPECT_NEAR(m.origin().x(), 0.8, 1e-9);
   EXPECT_EQ(m.takeTouched().size(), 1u);  // the touched list moved with the map
 }
-
-namespace {
-// A ramp rising 0.3 m over x in [1, 3] m (flat 0 before, 0.3 after): true height.
-double ramp(double x) { return x < 1.0 ? 0.0 : x > 3.0 ? 0.3 : 0.15 * (x - 1.0); }
-
-// Range of a beam from p along unit direction u to the ramp surface (bisection on the height difference).
-double castToRamp(const Eigen::Vector3d& p, const Eigen::Vector3d& u, double max_range) {
-  double lo = 0.0, hi = max_range;
-  auto above = [&](double t) { const Eigen::Vector3d q = p + t * u; return q.z() - ramp(q.x()); };
-  if (above(hi) > 0.0) return std::numeric_limits<double>::infinity();
-  for (int k = 0; k < 60; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (above(mid) > 0.0 ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-}  // namespace
 
 TEST(ElevationMap, RampFromTheTiltedLaserWithinTwoCentimetres) {
   ElevationMapOptions o;

@@ -6,7 +6,9 @@ exchange_period: 2.0     # s between broadcasts of the agent's entries (sent onl
 exchange_topic: /drfid/exchange   # shared by all agents
 radio_links_topic: /sim/radio     # rescue_msgs/RadioLinks: who is connected to whom (the simulator's; a real
                                   # deployment remaps it to its mesh radio's link report)
-start_pose: [0.0, 0.0, 0.0]   # the agent's start in the map (x m, y m, yaw rad); the launch files set it
+start_pose: [0.0, 0.0, 0.0]   # the agent's start in the map (x m, y m, yaw rad) when no team file is given
+# team_file: a team file (a rescue_sim scenario is one) whose entry for this agent gives its start; the launch
+#   files set it from their agents_file argument
 north_aligned: true           # write edges in map axes (heading from start_pose and the agent's own odometry), so
                               # agents' edges join at shared tags; needed for the local correction
 map_frame: map                # frame of drfid/corrected_graph

@@ -1,14 +1,15 @@
 # Parameters of the RFID-SLAM station nodelet (rescue_slam/RfidSlamStation). Defaults equal RfidSlamGraphOptions
 # and the nodelet's own.
-# agents: [{name: zerg1, type: zerg, start: [x, y, theta]}, ...]   required: who is out there and where each entered
-#   (m, m, rad in the map frame); type pedestrian/human uses the human reader radius. A rescue_sim scenario's
-#   agents list has this form, so station.launch can load a scenario file directly.
+# team_file: required, set by station.launch: a YAML file whose `agents` list ({name, type, start: [x, y, yaw]})
+#   says who is out there and where each entered (m, m, rad in the map frame); type pedestrian uses the human
+#   reader radius. A rescue_sim scenario is such a file (rescue_common/team.h).
 detection_radius_robot: 0.20    # m, d_M of a robot's reader (thesis 4.3.5)
 detection_radius_human: 0.30    # m, d_M of a responder's reader
 loop_sigma_scale: 2.0           # loop edge position std = scale x d_M (thesis eq 4.46; SPEC A15)
 loop_sigma_theta_robot: 3.0     # rad, heading std of a loop edge: a tag has no heading, so uninformative
 loop_sigma_theta_human: 3.0     # rad  (SPEC A16's 10/15 deg pin the dead-reckoned heading error)
 linear_initialization: true     # each optimisation starts from the linear solution (thesis eq 4.24)
+incremental_max_new_edges: 5    # at most this many new edges with loops: warm start from the last solution
 map_frame: map
 odom_frame: odom                # the agents' odometry frames are <agent>/odom
 path_period: 2.0                # s between corrected-path updates when no edge arrives

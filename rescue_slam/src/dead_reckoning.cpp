@@ -4,12 +4,6 @@
 
 namespace rescue_slam {
 
-double wrapAngle(double angle) {
-  double a = std::fmod(angle + M_PI, 2.0 * M_PI);
-  if (a <= 0.0) a += 2.0 * M_PI;
-  return a - M_PI;
-}
-
 Eigen::Matrix2d motionCovariance(double d, double alpha, const MotionNoiseOptions& o) {
   Eigen::Matrix2d s = Eigen::Matrix2d::Zero();
   s(0, 0) = std::abs(d) * o.sigma_d * o.sigma_d;

@@ -6,9 +6,11 @@
 #include <Eigen/SparseCholesky>
 
 #include "rescue_slam/dead_reckoning.h"
-#include "rescue_slam/scan_matcher.h"
+#include "rescue_common/se2.h"
 
 namespace rescue_slam {
+
+using rescue_common::composePose;
 
 void RfidSlamGraph::addAgent(const std::string& agent, const Eigen::Vector3d& start, bool human) {
   if (agents_.count(agent)) return;

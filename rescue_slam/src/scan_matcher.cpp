@@ -6,7 +6,14 @@
 
 #include <Eigen/Dense>
 
+#include "rescue_common/se2.h"
+
 namespace rescue_slam {
+
+using rescue_common::composeJacobianA;
+using rescue_common::composeJacobianB;
+using rescue_common::composePose;
+using rescue_common::relativePose;
 
 const char* toString(ScanMatchStatus status) {
   switch (status) {
@@ -17,35 +24,6 @@ const char* toString(ScanMatchStatus status) {
     case ScanMatchStatus::POOR_MATCH: return "poor match";
   }
   return "?";
-}
-
-Eigen::Vector3d composePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const double c = std::cos(a.z()), s = std::sin(a.z());
-  return {a.x() + c * b.x() - s * b.y(), a.y() + s * b.x() + c * b.y(), wrapAngle(a.z() + b.z())};
-}
-
-Eigen::Vector3d relativePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const double c = std::cos(a.z()), s = std::sin(a.z());
-  const double dx = b.x() - a.x(), dy = b.y() - a.y();
-  return {c * dx + s * dy, -s * dx + c * dy, wrapAngle(b.z() - a.z())};
-}
-
-Eigen::Matrix3d composeJacobianA(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const double c = std::cos(a.z()), s = std::sin(a.z());
-  Eigen::Matrix3d j = Eigen::Matrix3d::Identity();
-  j(0, 2) = -s * b.x() - c * b.y();
-  j(1, 2) = c * b.x() - s * b.y();
-  return j;
-}
-
-Eigen::Matrix3d composeJacobianB(const Eigen::Vector3d& a) {
-  const double c = std::cos(a.z()), s = std::sin(a.z());
-  Eigen::Matrix3d j = Eigen::Matrix3d::Identity();
-  j(0, 0) = c;
-  j(0, 1) = -s;
-  j(1, 0) = s;
-  j(1, 1) = c;
-  return j;
 }
 
 // --- LikelihoodField --------------------------------------------------------------------------------------------

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rescue_common/se2.h"
 #include "rescue_slam/rfid_slam_graph.h"
-#include "rescue_slam/scan_matcher.h"
 
 using rescue_slam::RfidSlamGraph;
 
@@ -71,7 +71,7 @@ TEST(RfidSlamGraph, JointCorrectionBeatsEachAgentAlone) {
       Eigen::Vector3d truth = tags[k];
       // The agent's heading at the tag: towards the next corner, as if walking the square.
       truth.z() = std::atan2(truth.y() - prev.y(), truth.x() - prev.x());
-      Eigen::Vector3d d = rescue_slam::relativePose(prev, truth);
+      Eigen::Vector3d d = rescue_common::relativePose(prev, truth);
       const double len = d.head<2>().norm();
       Eigen::Matrix3d cov = Eigen::Vector3d(0.05 * 0.05 * len, 0.05 * 0.05 * len, 0.03 * 0.03).asDiagonal();
       Eigen::Vector3d meas = d;
@@ -124,7 +124,7 @@ TEST(RfidSlamGraph, IncrementalResolveMatchesFullSolve) {
       const int tag = agent == "a" ? oa[k] : ob[k];
       Eigen::Vector3d truth(tags[tag].x(), tags[tag].y(), 0.0);
       truth.z() = std::atan2(truth.y() - prev[agent].y(), truth.x() - prev[agent].x());
-      Eigen::Vector3d d = rescue_slam::relativePose(prev[agent], truth);
+      Eigen::Vector3d d = rescue_common::relativePose(prev[agent], truth);
       d.z() += (agent == "a" ? 0.04 : -0.04) + 0.01 * n(rng);
       d.head<2>() += 0.03 * Eigen::Vector2d(n(rng), n(rng));
       const double len = d.head<2>().norm();

@@ -77,20 +77,6 @@ TEST(LikelihoodField, GradientMatchesFiniteDifferences) {
   }
 }
 
-TEST(Se2, ComposeAndRelativeAreInverse) {
-  const Eigen::Vector3d a(1.0, -2.0, 0.7), b(0.4, 0.3, -2.9);
-  const Eigen::Vector3d c = rescue_slam::composePose(a, b);
-  EXPECT_TRUE(rescue_slam::relativePose(a, c).isApprox(b, 1e-12));
-  // Jacobian of compose w.r.t. a against finite differences.
-  const Eigen::Matrix3d ja = rescue_slam::composeJacobianA(a, b);
-  for (int k = 0; k < 3; ++k) {
-    Eigen::Vector3d d = Eigen::Vector3d::Zero();
-    d(k) = 1e-6;
-    const Eigen::Vector3d num = (rescue_slam::composePose(a + d, b) - rescue_slam::composePose(a - d, b)) / 2e-6;
-    EXPECT_TRUE(num.isApprox(ja.col(k), 1e-6)) << k;
-  }
-}
-
 TEST(ScanMatcher, RecoversTrueMotionFromBiasedOdometry) {
   // The robot drives 2 m along x and turns 20 degrees; odometry reports 10 % too far and 3 degrees too little
   // turn per step, so it ends about 0.2 m and 3 degrees off. The matcher must follow the truth.

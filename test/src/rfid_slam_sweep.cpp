@@ -24,9 +24,9 @@
 #include "rescue_sim/map.h"
 #include "rescue_sim/scenario.h"
 #include "rescue_sim/simulator.h"
+#include "rescue_common/se2.h"
 #include "rescue_slam/rfid_slam.h"
 #include "rescue_slam/rfid_slam_graph.h"
-#include "rescue_slam/scan_matcher.h"
 
 namespace {
 
@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
           const double scale = (level / 5.0) * n(rng), drift = (level / 2.0) * n(rng);
           size_t r = 0;
           for (size_t k = 1; k < a.pose.size(); ++k) {
-            const Eigen::Vector3d inc = rescue_slam::relativePose(a.pose[k - 1], a.pose[k]);
+            const Eigen::Vector3d inc = rescue_common::relativePose(a.pose[k - 1], a.pose[k]);
             const double d = inc.head<2>().norm() * (inc.x() < 0 ? -1.0 : 1.0);
             const double ad = std::abs(d);
             const double dm = d * (1.0 + scale) + (level / 5.0) * std::sqrt(ad) * n(rng);

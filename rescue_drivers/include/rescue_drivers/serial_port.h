@@ -6,7 +6,19 @@
 
 namespace rescue_drivers {
 
-class SerialPort {
+// A byte stream to a device, as a protocol session sees it (a serial port; in tests, anything).
+class ByteLink {
+ public:
+  virtual ~ByteLink() = default;
+  // Waits up to timeout_ms for bytes; returns the count read (0 on timeout), -1 if the device is gone.
+  virtual int read(char* buffer, int size, int timeout_ms, std::string* error) = 0;
+  // Writes everything; false if the device is gone.
+  virtual bool write(const std::string& data, std::string* error) = 0;
+  // Drops whatever is waiting in the input buffer.
+  virtual void flushInput() = 0;
+};
+
+class SerialPort : public ByteLink {
  public:
   SerialPort() = default;
   ~SerialPort() { close(); }
@@ -18,11 +30,11 @@ class SerialPort {
   void close();
   bool isOpen() const { return fd_ >= 0; }
   // Waits up to timeout_ms for bytes; returns the count read (0 on timeout), -1 if the device is gone (closed).
-  int read(char* buffer, int size, int timeout_ms, std::string* error);
+  int read(char* buffer, int size, int timeout_ms, std::string* error) override;
   // Writes everything; false (and closes) if the device is gone.
-  bool write(const std::string& data, std::string* error);
+  bool write(const std::string& data, std::string* error) override;
   // Drops whatever is waiting in the input buffer.
-  void flushInput();
+  void flushInput() override;
 
  private:
   int fd_ = -1;

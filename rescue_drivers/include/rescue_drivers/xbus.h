@@ -80,5 +80,24 @@ constexpr uint8_t SET_FILTER_PROFILE = 0x64;  // MTi-600 SetFilterProfile (legac
 // MTData2 output configuration for SetOutputConfiguration: (data id, rate Hz) pairs.
 Message outputConfiguration(const std::vector<std::pair<uint16_t, uint16_t>>& items);
 
+// The device side (emulator): acknowledges GoToConfig, SetOutputConfiguration, SetOutputMode, SetOutputSettings,
+// SetPeriod, SetFilterProfile, ReqDID and GoToMeasurement (an ERROR 0x04 for anything else), and while measuring
+// turns each sample into the MTData2 message, or the legacy MTData in the configured layout.
+class Device {
+ public:
+  // The replies to one message from the host.
+  std::vector<Message> handle(const Message& m);
+  bool measuring() const { return measuring_; }
+  bool legacy() const { return legacy_; }
+  // The measurement message of a sample (its counter is the device's own); nothing unless measuring.
+  std::optional<Message> measurement(Sample s);
+
+ private:
+  bool measuring_ = false, legacy_ = false;
+  uint16_t legacy_mode_ = 0x0006;
+  uint32_t legacy_settings_ = 0x1;
+  uint16_t counter_ = 0;
+};
+
 }  // namespace xbus
 }  // namespace rescue_drivers

@@ -23,7 +23,7 @@
 #include "rescue_drivers/backoff.h"
 #include "rescue_drivers/scip2.h"
 #include "rescue_drivers/serial_port.h"
-#include "rescue_slam/ros_frames.h"
+#include "rescue_common/ros_frames.h"
 
 namespace rescue_drivers {
 
@@ -55,7 +55,7 @@ class HokuyoNodelet : public nodelet::Nodelet {
     pnh.param("device_clock_is_ros_time", same_clock_, same_clock_);
     std::string frame = "laser";
     pnh.param("frame_id", frame, frame);
-    frame_ = rescue_slam::prefixedFrame(rescue_slam::tfPrefix(pnh, nh.getNamespace()), frame);
+    frame_ = rescue_common::prefixedFrame(rescue_common::tfPrefix(pnh, nh.getNamespace()), frame);
     pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 10);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID("hokuyo " + port_);

@@ -34,7 +34,7 @@
 #include "rescue_drivers/clock_sync.h"
 #include "rescue_drivers/mcu.h"
 #include "rescue_drivers/serial_port.h"
-#include "rescue_slam/ros_frames.h"
+#include "rescue_common/ros_frames.h"
 
 namespace rescue_drivers {
 
@@ -90,8 +90,8 @@ class McuNodelet : public nodelet::Nodelet {
       o.robot = "zerg";
     }
     if (!(o.command_rate > 0)) o.command_rate = 20.0;
-    agent_ = rescue_slam::tfPrefix(pnh, nh.getNamespace());
-    frame_ = rescue_slam::prefixedFrame(agent_, o.frame_id);
+    agent_ = rescue_common::tfPrefix(pnh, nh.getNamespace());
+    frame_ = rescue_common::prefixedFrame(agent_, o.frame_id);
     sync_ = ClockSync(static_cast<size_t>(std::max(1, o.time_sync_window)), 32, 1e-6);
     sync_.setSameClock(o.device_clock_is_ros_time);
     if (o.robot == "zerg") enc_pub_ = nh.advertise<rescue_msgs::WheelEncoders>("wheel_encoders", 100);

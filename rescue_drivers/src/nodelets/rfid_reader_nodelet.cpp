@@ -28,7 +28,7 @@
 #include "rescue_drivers/backoff.h"
 #include "rescue_drivers/iso15693.h"
 #include "rescue_drivers/serial_port.h"
-#include "rescue_slam/ros_frames.h"
+#include "rescue_common/ros_frames.h"
 
 namespace rescue_drivers {
 
@@ -59,9 +59,9 @@ class RfidReaderNodelet : public nodelet::Nodelet {
     std::string odom = "odom", base = "base_link";
     pnh.param("odom_frame", odom, odom);
     pnh.param("base_frame", base, base);
-    agent_ = rescue_slam::tfPrefix(pnh, nh.getNamespace());
-    odom_frame_ = rescue_slam::prefixedFrame(agent_, odom);
-    base_frame_ = rescue_slam::prefixedFrame(agent_, base);
+    agent_ = rescue_common::tfPrefix(pnh, nh.getNamespace());
+    odom_frame_ = rescue_common::prefixedFrame(agent_, odom);
+    base_frame_ = rescue_common::prefixedFrame(agent_, base);
     tf_buffer_.reset(new tf2_ros::Buffer);
     tf_listener_.reset(new tf2_ros::TransformListener(*tf_buffer_));
     det_pub_ = nh.advertise<rescue_msgs::RfidDetection>("rfid/detections", 50);

@@ -23,7 +23,7 @@
 
 #include "rescue_drivers/backoff.h"
 #include "rescue_drivers/thermal_camera.h"
-#include "rescue_slam/ros_frames.h"
+#include "rescue_common/ros_frames.h"
 
 namespace rescue_drivers {
 
@@ -80,7 +80,7 @@ class ThermalEyeNodelet : public nodelet::Nodelet {
     // OpenCV warns on every read past the last image of a sequence, i.e. at every loop; its warnings are
     // process-wide, so they are silenced only when such a replay is configured.
     if (source_.kind == thermal::Source::IMAGE_SEQUENCE) cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
-    frame_ = rescue_slam::prefixedFrame(rescue_slam::tfPrefix(pnh, nh.getNamespace()), o.frame_id);
+    frame_ = rescue_common::prefixedFrame(rescue_common::tfPrefix(pnh, nh.getNamespace()), o.frame_id);
     loadCameraInfo();
     ros::NodeHandle camera_nh(nh, "camera_thermal");
     it_.reset(new image_transport::ImageTransport(camera_nh));

@@ -25,7 +25,7 @@
 #include "rescue_drivers/clock_sync.h"
 #include "rescue_drivers/serial_port.h"
 #include "rescue_drivers/xbus.h"
-#include "rescue_slam/ros_frames.h"
+#include "rescue_common/ros_frames.h"
 
 namespace rescue_drivers {
 
@@ -65,7 +65,7 @@ class XsensNodelet : public nodelet::Nodelet {
     pnh.param("sigma_yaw_deg", sigma_yaw_deg_, sigma_yaw_deg_);
     std::string frame = "imu";
     pnh.param("frame_id", frame, frame);
-    frame_ = rescue_slam::prefixedFrame(rescue_slam::tfPrefix(pnh, nh.getNamespace()), frame);
+    frame_ = rescue_common::prefixedFrame(rescue_common::tfPrefix(pnh, nh.getNamespace()), frame);
     imu_pub_ = nh.advertise<sensor_msgs::Imu>("imu/data", 100);
     mag_pub_ = nh.advertise<sensor_msgs::MagneticField>("imu/mag", 100);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));

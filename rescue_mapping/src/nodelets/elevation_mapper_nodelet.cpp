@@ -28,6 +28,7 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2/LinearMath/Matrix3x3.h>
 #include <tf2/LinearMath/Quaternion.h>
+#include <tf2/utils.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -35,72 +36,33 @@
 #include <rescue_msgs/ElevationMap.h>
 #include <rescue_msgs/RfidEdge.h>
 
-#include "rescue_mapping/elevation_map.h"
-#include "rescue_mapping/global_elevation.h"
+#include "rescue_common/ros_conversions.h"
+#include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_parameters.h"
+#include "rescue_mapping/elevation_mapper.h"
 #include "rescue_mapping/map_images.h"
-#include "rescue_mapping/pose3d_tracker.h"
-#include "rescue_slam/ros_frames.h"
+#include "rescue_mapping/node_options.h"
 
 namespace rescue_mapping {
-
-namespace {
-double yawOf(const geometry_msgs::Quaternion& q) {
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-}
-}  // namespace
 
 class ElevationMapperNodelet : public nodelet::Nodelet {
  public:
   ~ElevationMapperNodelet() override {
     std::lock_guard<std::mutex> l(mutex_);
-    if (map_) writeImages();
+    if (mapper_.started()) writeImages();
   }
 
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    ElevationMapOptions& m = map_options_;
-    pnh.param("cell_size", m.cell_size, m.cell_size);
-    pnh.param("cells", m.cells, m.cells);
-    pnh.param("gate_c", m.gate_c, m.gate_c);
-    pnh.param("gate_with_observation_variance", m.gate_with_observation_variance, m.gate_with_observation_variance);
-    pnh.param("sigma_range", m.sigma_range, m.sigma_range);
-    double deg = m.sigma_tilt * 180.0 / M_PI;
-    pnh.param("sigma_tilt_deg", deg, deg);
-    m.sigma_tilt = deg * M_PI / 180.0;
-    pnh.param("variance_per_meter", m.variance_per_meter, m.variance_per_meter);
-    pnh.param("variance_per_radian", m.variance_per_radian, m.variance_per_radian);
-    pnh.param("range_min", m.range_min, m.range_min);
-    pnh.param("range_max", m.range_max, m.range_max);
-    Pose3DTrackerOptions& t = tracker_options_;
-    deg = t.sigma_pitch * 180.0 / M_PI;
-    pnh.param("sigma_pitch_deg", deg, deg);
-    t.sigma_pitch = deg * M_PI / 180.0;
-    deg = t.sigma_yaw * 180.0 / M_PI;
-    pnh.param("sigma_yaw_deg", deg, deg);
-    t.sigma_yaw = deg * M_PI / 180.0;
-    pnh.param("sigma_distance_per_meter", t.sigma_distance_per_meter, t.sigma_distance_per_meter);
-    pnh.param("correction_gate", t.correction_gate, t.correction_gate);
-    pnh.param("ground_max_spread", t.ground_max_spread, t.ground_max_spread);
-    pnh.param("height_correction", height_correction_, height_correction_);
-    pnh.param("recenter_margin", recenter_margin_, recenter_margin_);
-    pnh.param("publish_period", publish_period_, publish_period_);
-    pnh.param("global_period", global_period_, global_period_);
-    pnh.param("image_prefix", image_prefix_, image_prefix_);
-    pnh.param("image_period", image_period_, image_period_);
-    pnh.param("image_height_min", image_h_min_, image_h_min_);
-    pnh.param("image_height_max", image_h_max_, image_h_max_);
-    pnh.param("max_scan_age", max_scan_age_, max_scan_age_);
-    std::string odom_frame = "odom", base_frame = "base_link", map_frame = "/map", path_topic;
-    pnh.param("odom_frame", odom_frame, odom_frame);
-    pnh.param("base_frame", base_frame, base_frame);
-    pnh.param("map_frame", map_frame, map_frame);
-    prefix_ = rescue_slam::tfPrefix(pnh, nh.getNamespace());
-    odom_frame_ = rescue_slam::prefixedFrame(prefix_, odom_frame);
-    base_frame_ = rescue_slam::prefixedFrame(prefix_, base_frame);
-    map_frame_ = rescue_slam::prefixedFrame(prefix_, map_frame);
-    path_topic = "/station/" + prefix_ + "/corrected_path";
-    pnh.param("corrected_path_topic", path_topic, path_topic);
+    o_ = rescue_common::loadParameters(pnh, elevationMapperParameters());
+    mapper_ = ElevationMapper(o_.mapper);
+    prefix_ = rescue_common::tfPrefix(pnh, nh.getNamespace());
+    odom_frame_ = rescue_common::prefixedFrame(prefix_, o_.odom_frame);
+    base_frame_ = rescue_common::prefixedFrame(prefix_, o_.base_frame);
+    map_frame_ = rescue_common::prefixedFrame(prefix_, o_.map_frame);
+    const std::string path_topic =
+        o_.corrected_path_topic.empty() ? "/station/" + prefix_ + "/corrected_path" : o_.corrected_path_topic;
 
     tf_buffer_.reset(new tf2_ros::Buffer);
     tf_listener_.reset(new tf2_ros::TransformListener(*tf_buffer_));
@@ -118,48 +80,35 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(prefix_.empty() ? "elevation_mapper" : prefix_);
     diagnostics_->add("elevation map", this, &ElevationMapperNodelet::diagnose);
-    publish_timer_ = nh.createWallTimer(ros::WallDuration(publish_period_), [this](const ros::WallTimerEvent&) { publish(); });
+    publish_timer_ = nh.createWallTimer(ros::WallDuration(o_.publish_period), [this](const ros::WallTimerEvent&) { publish(); });
     diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
-    if (global_period_ > 0)
-      global_timer_ = nh.createWallTimer(ros::WallDuration(global_period_), [this](const ros::WallTimerEvent&) { mergeGlobal(); });
-    if (image_period_ > 0 && !image_prefix_.empty())
-      image_timer_ = nh.createWallTimer(ros::WallDuration(image_period_), [this](const ros::WallTimerEvent&) {
+    if (o_.global_period > 0)
+      global_timer_ = nh.createWallTimer(ros::WallDuration(o_.global_period), [this](const ros::WallTimerEvent&) { mergeGlobal(); });
+    if (o_.image_period > 0 && !o_.image_prefix.empty())
+      image_timer_ = nh.createWallTimer(ros::WallDuration(o_.image_period), [this](const ros::WallTimerEvent&) {
         std::lock_guard<std::mutex> l(mutex_);
-        if (map_) writeImages();
+        if (mapper_.started()) writeImages();
       });
   }
 
  private:
-  struct OdomSample {
-    double t;
-    Eigen::Vector3d pose;  // x, y, yaw in the odom frame
-  };
-
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mutex_);
-    const Eigen::Vector3d p(m->pose.pose.position.x, m->pose.pose.position.y, yawOf(m->pose.pose.orientation));
-    if (!p.allFinite()) {
-      ++bad_input_;
-      NODELET_WARN_THROTTLE(5.0, "elevation_mapper: non-finite odometry dropped");
-      return;
-    }
-    if (!odom_.empty() && m->header.stamp.toSec() < odom_.back().t) return;  // out of order
-    odom_.push_back({m->header.stamp.toSec(), p});
-    while (odom_.size() > 2 && odom_.back().t - odom_.front().t > 900.0) odom_.pop_front();
+    if (!mapper_.addOdometry(m->header.stamp.toSec(), rescue_common::planarPose(m->pose.pose)))
+      NODELET_WARN_THROTTLE(5.0, "elevation_mapper: non-finite or out-of-order odometry dropped");
   }
 
   void onImu(const sensor_msgs::Imu::ConstPtr& m) {
-    std::lock_guard<std::mutex> l(mutex_);
     tf2::Quaternion q(m->orientation.x, m->orientation.y, m->orientation.z, m->orientation.w);
+    std::lock_guard<std::mutex> l(mutex_);
     if (!std::isfinite(q.x()) || !std::isfinite(q.w()) || q.length2() < 0.5) {
-      ++bad_input_;
+      ++bad_imu_;
       NODELET_WARN_THROTTLE(5.0, "elevation_mapper: IMU orientation invalid, dropped");
       return;
     }
     double roll, pitch, yaw;
     tf2::Matrix3x3(q).getRPY(roll, pitch, yaw);
-    roll_ = roll, pitch_ = pitch;
-    have_imu_ = true;
+    mapper_.setAttitude(roll, pitch);
   }
 
   bool mount(const std::string& frame, Eigen::Isometry3d* out) {
@@ -183,87 +132,27 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
 
   void onScan(const sensor_msgs::LaserScan::ConstPtr& s) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (odom_.empty() || !have_imu_) {
-      ++waiting_;
-      return;
-    }
-    // The robot's pose at the scan: the last odometry sample; a scan far from it (odometry stalled) is skipped.
-    const OdomSample& o = odom_.back();
-    if (std::abs(s->header.stamp.toSec() - o.t) > max_scan_age_) {
-      ++stale_;
-      NODELET_WARN_THROTTLE(5.0, "elevation_mapper: odometry %.2f s away from the scan; skipped", s->header.stamp.toSec() - o.t);
-      return;
-    }
     Eigen::Isometry3d mnt;
     if (!mount(s->header.frame_id, &mnt)) return;
-    if (!std::isfinite(s->angle_min) || !std::isfinite(s->angle_increment)) {
-      ++bad_input_;
-      return;
-    }
-    if (!map_) {
-      map_.reset(new ElevationMap(map_options_, o.pose.head<2>()));
-      tracker_.reset(new Pose3DTracker(tracker_options_, Eigen::Vector3d(o.pose.x(), o.pose.y(), 0.0)));
-      last_pose_ = o.pose;
-      anchor_ = Anchor{o.t, o.pose, "start"};
-    }
-    const double delta = (o.pose.head<2>() - last_pose_.head<2>()).norm();
-    const double turn = std::remainder(o.pose.z() - last_pose_.z(), 2.0 * M_PI);
-    last_pose_ = o.pose;
-    // REP 103 pitch is nose down; the tracker's phi climbs.
-    tracker_->predict(delta, -pitch_, o.pose.z());
-    tracker_->setPlanarPosition(o.pose.x(), o.pose.y());
-    if (height_correction_) corrections_ += tracker_->correctFromMap(*map_);
-    map_->addMotion(delta, turn);
-    const Eigen::Vector3d q = tracker_->position();
-    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
-    base.translation() = q;
-    base.linear() = (Eigen::AngleAxisd(o.pose.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch_, Eigen::Vector3d::UnitY()) *
-                     Eigen::AngleAxisd(roll_, Eigen::Vector3d::UnitX())).toRotationMatrix();
-    if (map_->recenterIfNear(q.x(), q.y(), recenter_margin_)) ++recentered_;
-    std::vector<float> ranges(s->ranges.begin(), s->ranges.end());
-    for (float& r : ranges)
-      if (r < s->range_min || r > s->range_max) r = std::numeric_limits<float>::quiet_NaN();
-    const auto st = map_->insertScan(base * mnt, ranges, s->angle_min, s->angle_increment, tracker_->covariance()(2, 2));
-    ++scans_;
-    beams_rejected_ += st.rejected;
+    const double t = s->header.stamp.toSec();
+    const auto r = mapper_.addScan(t, mnt, s->ranges, s->angle_min, s->angle_increment, s->range_min, s->range_max);
+    if (r == ElevationMapper::ScanResult::STALE)
+      NODELET_WARN_THROTTLE(5.0, "elevation_mapper: odometry %.2f s away from the scan; skipped", t - mapper_.lastOdometryTime());
+    if (r != ElevationMapper::ScanResult::INSERTED) return;
     geometry_msgs::PoseWithCovarianceStamped p;
     p.header.stamp = s->header.stamp;
     p.header.frame_id = odom_frame_;
-    p.pose.pose = tf2::toMsg(base);
-    const Eigen::Matrix3d& c = tracker_->covariance();
+    p.pose.pose = tf2::toMsg(mapper_.basePose());
+    const Eigen::Matrix3d& c = mapper_.tracker().covariance();
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) p.pose.covariance[i * 6 + j] = c(i, j);
     pose_pub_.publish(p);
   }
 
-  struct Anchor {
-    double t;
-    Eigen::Vector3d pose;  // odom
-    std::string id;
-  };
-
   void onEdge(const rescue_msgs::RfidEdge::ConstPtr& e) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (!map_ || odom_.empty()) return;
-    // The cells mapped since the previous read hang on that read; this read starts the next patch.
-    Eigen::Vector3d at;
-    if (!odomAt(e->t_to.toSec(), &at)) {
-      ++bad_input_;
-      return;
-    }
-    patches_.push_back(cutPatch(*map_, map_->takeTouched(), anchor_.id, anchor_.pose));
-    anchor_times_[anchor_.id] = anchor_.t;
-    anchor_ = Anchor{e->t_to.toSec(), at, e->to_uid + "@" + std::to_string(e->t_to.toSec())};
-  }
-
-  bool odomAt(double t, Eigen::Vector3d* pose) const {
-    if (odom_.empty()) return false;
-    auto it = std::lower_bound(odom_.begin(), odom_.end(), t, [](const OdomSample& s, double v) { return s.t < v; });
-    if (it == odom_.end()) --it;
-    if (it != odom_.begin() && std::abs((it - 1)->t - t) < std::abs(it->t - t)) --it;
-    if (std::abs(it->t - t) > 1.0) return false;
-    *pose = it->pose;
-    return true;
+    if (!mapper_.started()) return;
+    mapper_.anchor(e->to_uid + "@" + std::to_string(e->t_to.toSec()), e->t_to.toSec());
   }
 
   void onPath(const nav_msgs::Path::ConstPtr& p) {
@@ -273,24 +162,18 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
 
   void mergeGlobal() {
     std::lock_guard<std::mutex> l(mutex_);
-    if (!map_ || !path_ || path_->poses.empty()) return;
-    // The patch being built so far counts too (cut without clearing it).
-    std::vector<ElevationPatch> patches = patches_;
-    patches.push_back(cutPatch(*map_, map_->touchedCells(), anchor_.id, anchor_.pose));
-    auto times = anchor_times_;
-    times[anchor_.id] = anchor_.t;
-    std::map<std::string, Eigen::Vector3d> corrected;
-    for (const auto& kv : times) {
-      const auto& poses = path_->poses;
-      auto it = std::lower_bound(poses.begin(), poses.end(), kv.second,
+    if (!mapper_.started() || !path_ || path_->poses.empty()) return;
+    const auto& poses = path_->poses;
+    auto corrected = [&poses](double t, Eigen::Vector3d* out) {
+      auto it = std::lower_bound(poses.begin(), poses.end(), t,
                                  [](const geometry_msgs::PoseStamped& s, double v) { return s.header.stamp.toSec() < v; });
       if (it == poses.end()) --it;
-      if (std::abs(it->header.stamp.toSec() - kv.second) > 2.0) continue;  // the path does not reach it yet
-      corrected[kv.first] = Eigen::Vector3d(it->pose.position.x, it->pose.position.y, yawOf(it->pose.orientation));
-    }
+      if (std::abs(it->header.stamp.toSec() - t) > 2.0) return false;  // the path does not reach it yet
+      *out = rescue_common::planarPose(it->pose);
+      return true;
+    };
     GlobalElevationStats st;
-    ElevationMapOptions o = map_options_;
-    global_.reset(new ElevationMap(mergePatches(patches, corrected, o, &st)));
+    global_.reset(new ElevationMap(mapper_.mergeGlobal(corrected, &st)));
     global_stats_ = st;
     global_pub_.publish(toMsg(*global_, false, map_frame_, path_->header.stamp));
     global_cloud_pub_.publish(toCloud(*global_, map_frame_, path_->header.stamp));
@@ -342,77 +225,65 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
 
   void publish() {
     std::lock_guard<std::mutex> l(mutex_);
-    if (!map_) return;
+    if (!mapper_.started()) return;
+    ElevationMap& map = mapper_.map();
     const auto t0 = ros::WallTime::now();
-    map_->updateSmoothing();
+    map.updateSmoothing();
     smoothing_ms_ = (ros::WallTime::now() - t0).toSec() * 1e3;
-    const ros::Time stamp = odom_.empty() ? ros::Time::now() : ros::Time(odom_.back().t);
-    if (map_pub_.getNumSubscribers()) map_pub_.publish(toMsg(*map_, false, odom_frame_, stamp));
-    if (smoothed_pub_.getNumSubscribers()) smoothed_pub_.publish(toMsg(*map_, true, odom_frame_, stamp));
-    if (cloud_pub_.getNumSubscribers()) cloud_pub_.publish(toCloud(*map_, odom_frame_, stamp));
+    const ros::Time stamp(mapper_.lastOdometryTime());
+    if (map_pub_.getNumSubscribers()) map_pub_.publish(toMsg(map, false, odom_frame_, stamp));
+    if (smoothed_pub_.getNumSubscribers()) smoothed_pub_.publish(toMsg(map, true, odom_frame_, stamp));
+    if (cloud_pub_.getNumSubscribers()) cloud_pub_.publish(toCloud(map, odom_frame_, stamp));
   }
 
   void writeImages() {
-    if (image_prefix_.empty()) return;
+    if (o_.image_prefix.empty()) return;
     std::string err;
-    ElevationMap m = *map_;
+    ElevationMap m = mapper_.map();
     m.updateSmoothing();
-    bool ok = writePng(image_prefix_ + "_height.png", heightImage(m, false, image_h_min_, image_h_max_), &err) &&
-              writePng(image_prefix_ + "_height_smoothed.png", heightImage(m, true, image_h_min_, image_h_max_), &err) &&
-              writePng(image_prefix_ + "_sigma.png", sigmaImage(m, 0.10), &err);
-    if (ok && global_) ok = writePng(image_prefix_ + "_global_height.png", heightImage(*global_, true, image_h_min_, image_h_max_), &err);
+    const std::string& prefix = o_.image_prefix;
+    const double lo = o_.image_height_min, hi = o_.image_height_max;
+    bool ok = writePng(prefix + "_height.png", heightImage(m, false, lo, hi), &err) &&
+              writePng(prefix + "_height_smoothed.png", heightImage(m, true, lo, hi), &err) &&
+              writePng(prefix + "_sigma.png", sigmaImage(m, 0.10), &err);
+    if (ok && global_) ok = writePng(prefix + "_global_height.png", heightImage(*global_, true, lo, hi), &err);
     if (!ok) NODELET_ERROR_THROTTLE(30.0, "elevation_mapper: %s", err.c_str());
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (!map_) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for odometry, IMU and scans");
-    else if (missing_tf_ > 0 && scans_ == 0) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no laser mount transform");
-    else if (bad_input_ > 0 || stale_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some input dropped");
+    const ElevationMapperStats& st = mapper_.stats();
+    if (!mapper_.started()) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for odometry, IMU and scans");
+    else if (missing_tf_ > 0 && st.scans == 0) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no laser mount transform");
+    else if (st.bad_input + bad_imu_ > 0 || st.stale > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some input dropped");
     else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "mapping");
-    s.add("scans integrated", scans_);
-    s.add("beams rejected (NaN, out of range)", beams_rejected_);
-    s.add("scans without odometry/IMU yet", waiting_);
-    s.add("scans skipped: odometry too old", stale_);
+    s.add("scans integrated", st.scans);
+    s.add("beams rejected (NaN, out of range)", st.beams_rejected);
+    s.add("scans without odometry/IMU yet", st.waiting);
+    s.add("scans skipped: odometry too old", st.stale);
     s.add("scans skipped: no mount transform", missing_tf_);
-    s.add("bad odometry/IMU messages", bad_input_);
-    s.add("height corrections from the map", corrections_);
-    s.add("map recentred", recentered_);
+    s.add("bad odometry/IMU messages", st.bad_input + bad_imu_);
+    s.add("height corrections from the map", st.corrections);
+    s.add("map recentred", st.recentered);
     s.add("incremental smoothing (ms)", smoothing_ms_);
-    s.add("patches", patches_.size());
+    s.add("patches", mapper_.patches());
+    s.add("RFID reads not placed (no odometry then)", st.anchors_unplaced);
     s.add("global map: patches placed", global_stats_.placed);
     s.add("global map: patches without corrected anchor", global_stats_.missing_anchor);
-    if (tracker_) {
-      s.add("height (m)", tracker_->position().z());
-      s.add("height sigma (m)", std::sqrt(tracker_->covariance()(2, 2)));
+    if (mapper_.started()) {
+      s.add("height (m)", mapper_.tracker().position().z());
+      s.add("height sigma (m)", std::sqrt(mapper_.tracker().covariance()(2, 2)));
     }
   }
 
-  ElevationMapOptions map_options_;
-  Pose3DTrackerOptions tracker_options_;
-  bool height_correction_ = true;
-  double recenter_margin_ = 4.5;      // m
-  double publish_period_ = 1.0;       // s
-  double global_period_ = 5.0;        // s
-  double image_period_ = 0.0;         // s
-  double max_scan_age_ = 0.5;         // s
-  double image_h_min_ = -0.05, image_h_max_ = 0.40;
-  std::string image_prefix_;
+  ElevationMapperNodeOptions o_;
+  ElevationMapper mapper_;
   std::string prefix_, odom_frame_, base_frame_, map_frame_;
-  std::unique_ptr<ElevationMap> map_, global_;
-  std::unique_ptr<Pose3DTracker> tracker_;
-  std::deque<OdomSample> odom_;
-  Eigen::Vector3d last_pose_ = Eigen::Vector3d::Zero();
-  double roll_ = 0.0, pitch_ = 0.0;
-  bool have_imu_ = false;
+  std::unique_ptr<ElevationMap> global_;
   std::map<std::string, Eigen::Isometry3d> mounts_;
-  Anchor anchor_{0.0, Eigen::Vector3d::Zero(), "start"};
-  std::vector<ElevationPatch> patches_;
-  std::map<std::string, double> anchor_times_;
   nav_msgs::Path::ConstPtr path_;
   GlobalElevationStats global_stats_;
-  unsigned long scans_ = 0, beams_rejected_ = 0, waiting_ = 0, stale_ = 0, missing_tf_ = 0, bad_input_ = 0,
-                corrections_ = 0, recentered_ = 0;
+  unsigned long missing_tf_ = 0, bad_imu_ = 0;
   double smoothing_ms_ = 0.0;
   std::mutex mutex_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;

@@ -16,34 +16,25 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
-#include <tf2_geometry_msgs/tf2_geometry_msgs.h>  // tf2::fromMsg(geometry_msgs::Quaternion, tf2::Quaternion)
-#include <tf2/LinearMath/Matrix3x3.h>
-#include <tf2/LinearMath/Quaternion.h>
+#include <tf2/utils.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
-#include <xmlrpcpp/XmlRpcValue.h>
 
+#include "rescue_common/ros_parameters.h"
+#include "rescue_common/se2.h"
+#include "rescue_common/team.h"
 #include "rescue_mapping/map_images.h"
+#include "rescue_mapping/node_options.h"
 #include "rescue_mapping/occupancy_grid.h"
 
 namespace rescue_mapping {
 
 namespace {
 Eigen::Vector3d pose2d(const geometry_msgs::Transform& t) {
-  tf2::Quaternion q;
-  tf2::fromMsg(t.rotation, q);
-  double r, p, y;
-  tf2::Matrix3x3(q).getRPY(r, p, y);
-  return Eigen::Vector3d(t.translation.x, t.translation.y, y);
+  return Eigen::Vector3d(t.translation.x, t.translation.y, tf2::getYaw(t.rotation));
 }
-Eigen::Vector3d compose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const double c = std::cos(a.z()), s = std::sin(a.z());
-  return Eigen::Vector3d(a.x() + c * b.x() - s * b.y(), a.y() + s * b.x() + c * b.y(), std::remainder(a.z() + b.z(), 2 * M_PI));
-}
-Eigen::Vector3d inverse(const Eigen::Vector3d& a) {
-  const double c = std::cos(a.z()), s = std::sin(a.z());
-  return Eigen::Vector3d(-c * a.x() - s * a.y(), s * a.x() - c * a.y(), -a.z());
-}
+using rescue_common::composePose;
+using rescue_common::inversePose;
 }  // namespace
 
 class GlobalGridNodelet : public nodelet::Nodelet {
@@ -51,26 +42,23 @@ class GlobalGridNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    pnh.param("resolution", options_.resolution, 0.05);
-    pnh.param("p_occupied", options_.p_occupied, options_.p_occupied);
-    pnh.param("p_free", options_.p_free, options_.p_free);
-    pnh.param("render_period", render_period_, render_period_);
-    pnh.param("keyframe_distance", keyframe_distance_, keyframe_distance_);
-    pnh.param("keyframe_angle", keyframe_angle_, keyframe_angle_);
-    pnh.param("max_range", max_range_, max_range_);
-    pnh.param("save_prefix", save_prefix_, save_prefix_);
-    pnh.param("map_frame", map_frame_, map_frame_);
-    std::string path_ns = "/station";
-    pnh.param("path_namespace", path_ns, path_ns);
-    // robots: the agents with a planar laser, e.g. [zerg1, zerg2, lurker1]; or an `agents` list as the station's.
-    std::vector<std::string> robots;
-    pnh.param("robots", robots, robots);
-    XmlRpc::XmlRpcValue team;
-    if (robots.empty() && pnh.getParam("agents", team) && team.getType() == XmlRpc::XmlRpcValue::TypeArray)
-      for (int i = 0; i < team.size(); ++i)
-        if (team[i].hasMember("name") && (!team[i].hasMember("type") || static_cast<std::string>(team[i]["type"]) != "pedestrian"))
-          robots.push_back(static_cast<std::string>(team[i]["name"]));
-    if (robots.empty()) NODELET_ERROR("global_grid: no robots (~robots or ~agents); nothing to map");
+    const GlobalGridNodeOptions o = rescue_common::loadParameters(pnh, globalGridParameters());
+    options_.resolution = o.resolution;
+    options_.p_occupied = o.p_occupied;
+    options_.p_free = o.p_free;
+    render_period_ = o.render_period;
+    keyframe_distance_ = o.keyframe_distance;
+    keyframe_angle_ = o.keyframe_angle;
+    max_range_ = o.max_range;
+    save_prefix_ = o.save_prefix;
+    map_frame_ = o.map_frame;
+    const std::string& path_ns = o.path_namespace;
+    // The robots with a planar laser: ~robots, or the robots of the team file (responders carry no laser).
+    std::vector<std::string> robots = o.robots;
+    if (robots.empty() && !o.team_file.empty())
+      for (const rescue_common::TeamMember& m : rescue_common::loadTeamFile(o.team_file))
+        if (m.isRobot()) robots.push_back(m.name);
+    if (robots.empty()) throw std::runtime_error("global_grid: no robots to map (~robots, or ~team_file with robots in it)");
     tf_buffer_.reset(new tf2_ros::Buffer(ros::Duration(60.0)));
     tf_listener_.reset(new tf2_ros::TransformListener(*tf_buffer_));
     for (const auto& r : robots) {
@@ -137,7 +125,7 @@ class GlobalGridNodelet : public nodelet::Nodelet {
         }
         auto& kf = kv.second.keyframes;
         if (!kf.empty()) {
-          const Eigen::Vector3d d = compose(inverse(kf.back().odom_base), k.odom_base);
+          const Eigen::Vector3d d = composePose(inversePose(kf.back().odom_base), k.odom_base);
           if (d.head<2>().norm() < keyframe_distance_ && std::abs(d.z()) < keyframe_angle_) continue;
         }
         k.ranges.assign(s->ranges.begin(), s->ranges.end());
@@ -173,7 +161,7 @@ class GlobalGridNodelet : public nodelet::Nodelet {
       for (const auto& k : kv.second.keyframes) {
         Eigen::Vector3d corrected;
         if (!poseAt(*kv.second.path, k.t, &corrected)) continue;
-        const Eigen::Vector3d laser = compose(corrected, compose(inverse(k.odom_base), k.odom_laser));
+        const Eigen::Vector3d laser = composePose(corrected, composePose(inversePose(k.odom_base), k.odom_laser));
         placed.emplace_back(laser, &k);
         lo = lo.cwiseMin(laser.head<2>() - Eigen::Vector2d::Constant(k.range_max));
         hi = hi.cwiseMax(laser.head<2>() + Eigen::Vector2d::Constant(k.range_max));

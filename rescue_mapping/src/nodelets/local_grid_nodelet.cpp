@@ -13,14 +13,14 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
-#include <tf2_geometry_msgs/tf2_geometry_msgs.h>  // tf2::fromMsg(geometry_msgs::Quaternion, tf2::Quaternion)
-#include <tf2/LinearMath/Matrix3x3.h>
-#include <tf2/LinearMath/Quaternion.h>
+#include <tf2/utils.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_parameters.h"
+#include "rescue_mapping/node_options.h"
 #include "rescue_mapping/occupancy_grid.h"
-#include "rescue_slam/ros_frames.h"
 
 namespace rescue_mapping {
 
@@ -29,21 +29,16 @@ class LocalGridNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    const LocalGridNodeOptions n = rescue_common::loadParameters(pnh, localGridParameters());
     OccupancyGridOptions& o = options_;
-    double size = o.width * o.resolution;
-    pnh.param("resolution", o.resolution, o.resolution);
-    pnh.param("size", size, size);
-    o.width = o.height = std::max(3, static_cast<int>(std::lround(size / o.resolution)));
-    pnh.param("p_occupied", o.p_occupied, o.p_occupied);
-    pnh.param("p_free", o.p_free, o.p_free);
-    pnh.param("log_odds_clamp", o.log_odds_clamp, o.log_odds_clamp);
-    pnh.param("inflation_sigma", inflation_sigma_, inflation_sigma_);
-    pnh.param("publish_period", publish_period_, publish_period_);
-    pnh.param("max_tf_wait", max_wait_, max_wait_);
-    std::string odom_frame = "odom";
-    pnh.param("odom_frame", odom_frame, odom_frame);
-    prefix_ = rescue_slam::tfPrefix(pnh, nh.getNamespace());
-    odom_frame_ = rescue_slam::prefixedFrame(prefix_, odom_frame);
+    o = n.grid;
+    o.width = o.height = std::max(3, static_cast<int>(std::lround(n.size / o.resolution)));
+    inflation_sigma_ = n.inflation_sigma;
+    publish_period_ = n.publish_period;
+    max_wait_ = n.max_tf_wait;
+    const std::string& odom_frame = n.odom_frame;
+    prefix_ = rescue_common::tfPrefix(pnh, nh.getNamespace());
+    odom_frame_ = rescue_common::prefixedFrame(prefix_, odom_frame);
     tf_buffer_.reset(new tf2_ros::Buffer);
     tf_listener_.reset(new tf2_ros::TransformListener(*tf_buffer_));
     grid_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("local_grid", 2);
@@ -99,11 +94,7 @@ class LocalGridNodelet : public nodelet::Nodelet {
   }
 
   void insert(const sensor_msgs::LaserScan::ConstPtr& s, const geometry_msgs::TransformStamped& t) {
-    tf2::Quaternion q;
-    tf2::fromMsg(t.transform.rotation, q);
-    double roll, pitch, yaw;
-    tf2::Matrix3x3(q).getRPY(roll, pitch, yaw);
-    const Eigen::Vector3d pose(t.transform.translation.x, t.transform.translation.y, yaw);
+    const Eigen::Vector3d pose(t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation));
     const std::vector<float> ranges(s->ranges.begin(), s->ranges.end());
     std::lock_guard<std::mutex> l(mutex_);
     if (!pose.allFinite() || !std::isfinite(s->angle_min) || !std::isfinite(s->angle_increment)) {

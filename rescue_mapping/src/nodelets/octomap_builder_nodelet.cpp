@@ -26,7 +26,9 @@
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include "rescue_slam/ros_frames.h"
+#include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_parameters.h"
+#include "rescue_mapping/node_options.h"
 
 namespace rescue_mapping {
 
@@ -40,16 +42,16 @@ class OctomapBuilderNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    pnh.param("resolution", resolution_, resolution_);
-    pnh.param("max_range", max_range_, max_range_);
-    pnh.param("sweep_scans", sweep_scans_, sweep_scans_);
-    pnh.param("marker_period", marker_period_, marker_period_);
-    pnh.param("save_period", save_period_, save_period_);
-    pnh.param("bt_path", bt_path_, bt_path_);
-    std::string base_frame = "base_link";
-    pnh.param("base_frame", base_frame, base_frame);
-    prefix_ = rescue_slam::tfPrefix(pnh, nh.getNamespace());
-    base_frame_ = rescue_slam::prefixedFrame(prefix_, base_frame);
+    const OctomapBuilderNodeOptions o = rescue_common::loadParameters(pnh, octomapBuilderParameters());
+    resolution_ = o.resolution;
+    max_range_ = o.max_range;
+    sweep_scans_ = o.sweep_scans;
+    marker_period_ = o.marker_period;
+    save_period_ = o.save_period;
+    bt_path_ = o.bt_path;
+    const std::string& base_frame = o.base_frame;
+    prefix_ = rescue_common::tfPrefix(pnh, nh.getNamespace());
+    base_frame_ = rescue_common::prefixedFrame(prefix_, base_frame);
     tree_.reset(new octomap::OcTree(resolution_));
     tf_buffer_.reset(new tf2_ros::Buffer);
     tf_listener_.reset(new tf2_ros::TransformListener(*tf_buffer_));

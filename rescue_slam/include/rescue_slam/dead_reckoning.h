@@ -4,16 +4,17 @@
 
 #include <Eigen/Core>
 
+#include "rescue_common/se2.h"
+
 namespace rescue_slam {
+
+using rescue_common::wrapAngle;  // (-pi, pi]
 
 struct Pose2D {
   double x = 0.0;      // m
   double y = 0.0;      // m
   double theta = 0.0;  // rad, in (-pi, pi]
 };
-
-// Wraps an angle to (-pi, pi].
-double wrapAngle(double angle);
 
 // Noise model of one increment u = (d, alpha), eq 3.5 with |alpha| [SPEC A5]:
 //   Sigma_u = diag(|d| sigma_d^2, |alpha| sigma_alpha^2 + sigma_alpha_floor^2).

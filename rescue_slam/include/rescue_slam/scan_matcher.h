@@ -87,13 +87,6 @@ struct ScanMatchResult {
   bool wide_search = false;                    // the match came from the wide heading search
 };
 
-// SE(2) helpers on (x, y, theta) vectors.
-Eigen::Vector3d composePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b);  // a (+) b
-Eigen::Vector3d relativePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b);  // a^-1 (+) b
-// Jacobians of a (+) b with respect to a and b.
-Eigen::Matrix3d composeJacobianA(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
-Eigen::Matrix3d composeJacobianB(const Eigen::Vector3d& a);
-
 // A likelihood field: exp(-d^2 / (2 sigma^2)) of the distance d to the nearest map point, truncated at 3 sigma.
 class LikelihoodField {
  public:

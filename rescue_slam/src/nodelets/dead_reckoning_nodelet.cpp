@@ -14,30 +14,23 @@
 
 #include <rescue_msgs/Displacement2D.h>
 
+#include "rescue_common/ros_conversions.h"
+#include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_parameters.h"
 #include "rescue_slam/dead_reckoning.h"
-#include "rescue_slam/ros_conversions.h"
-#include "rescue_slam/ros_frames.h"
+#include "rescue_slam/node_options.h"
 
 namespace rescue_slam {
 
-struct DeadReckoningNodeOptions {
-  MotionNoiseOptions noise;
-  std::string odom_frame = "odom";       // frame of the published pose; prefixed with the agent's tf_prefix
-  std::string base_frame = "base_link";  // frame of the agent body; prefixed with the agent's tf_prefix
-  bool publish_tf = true;                // broadcast odom -> base_link
-};
+using rescue_common::prefixedFrame;
+using rescue_common::tfPrefix;
 
 class DeadReckoningNodelet : public nodelet::Nodelet {
  public:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    pnh.param("sigma_d", options_.noise.sigma_d, options_.noise.sigma_d);
-    pnh.param("sigma_alpha", options_.noise.sigma_alpha, options_.noise.sigma_alpha);
-    pnh.param("sigma_alpha_floor", options_.noise.sigma_alpha_floor, options_.noise.sigma_alpha_floor);
-    pnh.param("odom_frame", options_.odom_frame, options_.odom_frame);
-    pnh.param("base_frame", options_.base_frame, options_.base_frame);
-    pnh.param("publish_tf", options_.publish_tf, options_.publish_tf);
+    options_ = rescue_common::loadParameters(pnh, deadReckoningParameters());
     const std::string prefix = tfPrefix(pnh, nh.getNamespace());
     odom_frame_ = prefixedFrame(prefix, options_.odom_frame);
     base_frame_ = prefixedFrame(prefix, options_.base_frame);
@@ -89,9 +82,11 @@ class DeadReckoningNodelet : public nodelet::Nodelet {
   }
 
   void publish(const ros::Time& stamp) {
-    const nav_msgs::OdometryPtr odom = toOdometry(stamp, odom_frame_, base_frame_, filter_.pose(), filter_.covariance());
+    const Pose2D& p = filter_.pose();
+    const nav_msgs::OdometryPtr odom = rescue_common::toOdometry(stamp, odom_frame_, base_frame_,
+                                                                 Eigen::Vector3d(p.x, p.y, p.theta), filter_.covariance());
     odom_pub_.publish(odom);
-    if (options_.publish_tf) tf_.sendTransform(toTransform(*odom));
+    if (options_.publish_tf) tf_.sendTransform(rescue_common::toTransform(*odom));
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {

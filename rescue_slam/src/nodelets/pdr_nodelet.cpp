@@ -13,31 +13,24 @@
 
 #include <rescue_msgs/Displacement2D.h>
 
+#include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_parameters.h"
+#include "rescue_slam/node_options.h"
 #include "rescue_slam/pedestrian_dead_reckoning.h"
-#include "rescue_slam/ros_frames.h"
 
 namespace rescue_slam {
+
+using rescue_common::prefixedFrame;
+using rescue_common::tfPrefix;
 
 class PdrNodelet : public nodelet::Nodelet {
  public:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    PdrOptions o;
-    double sigma_theta_deg = o.sigma_theta * 180.0 / M_PI;
-    pnh.param("step_length", o.step_length, o.step_length);
-    pnh.param("sigma_d2_per_m", o.sigma_d2_per_m, o.sigma_d2_per_m);
-    pnh.param("sigma_theta_deg", sigma_theta_deg, sigma_theta_deg);
-    o.sigma_theta = sigma_theta_deg * M_PI / 180.0;
-    pnh.param("sample_rate", o.steps.sample_rate, o.steps.sample_rate);
-    pnh.param("cutoff", o.steps.cutoff, o.steps.cutoff);
-    pnh.param("min_step_interval", o.steps.min_step_interval, o.steps.min_step_interval);
-    pnh.param("threshold_factor", o.steps.threshold_factor, o.steps.threshold_factor);
-    pnh.param("min_peak", o.steps.min_peak, o.steps.min_peak);
-    pnh.param("window", o.steps.window, o.steps.window);
-    pnh.param("standing_variance", o.steps.standing_variance, o.steps.standing_variance);
-    pnh.param("imu_timeout", imu_timeout_, imu_timeout_);
-    pdr_.reset(new PedestrianDeadReckoning(o));
+    const PdrNodeOptions options = rescue_common::loadParameters(pnh, pdrParameters());
+    imu_timeout_ = options.imu_timeout;
+    pdr_.reset(new PedestrianDeadReckoning(options.pdr));
     const std::string prefix = tfPrefix(pnh, nh.getNamespace());
     agent_ = prefix;
     base_frame_ = prefixedFrame(prefix, "base_link");

@@ -15,22 +15,23 @@
 #include <rescue_msgs/RfidEdge.h>
 
 #include "rescue_slam/dead_reckoning.h"
+#include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_parameters.h"
+#include "rescue_slam/node_options.h"
 #include "rescue_slam/rfid_slam.h"
-#include "rescue_slam/ros_frames.h"
 
 namespace rescue_slam {
+
+using rescue_common::tfPrefix;
 
 class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
  public:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    RfidEdgeEstimatorOptions o;
-    pnh.param("rearm_distance", o.rearm_distance, o.rearm_distance);
-    pnh.param("sigma_d", noise_.sigma_d, noise_.sigma_d);
-    pnh.param("sigma_alpha", noise_.sigma_alpha, noise_.sigma_alpha);
-    pnh.param("sigma_alpha_floor", noise_.sigma_alpha_floor, noise_.sigma_alpha_floor);
-    estimator_.reset(new RfidEdgeEstimator(o));
+    const RfidEdgeEstimatorNodeOptions o = rescue_common::loadParameters(pnh, rfidEdgeEstimatorParameters());
+    noise_ = o.noise;
+    estimator_.reset(new RfidEdgeEstimator(o.estimator));
     agent_ = tfPrefix(pnh, nh.getNamespace());
     pub_ = nh.advertise<rescue_msgs::RfidEdge>("rfid/edges", 50, true);
     disp_sub_ = nh.subscribe("displacement", 1000, &RfidEdgeEstimatorNodelet::onDisplacement, this);

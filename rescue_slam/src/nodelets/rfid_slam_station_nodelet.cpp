@@ -20,73 +20,48 @@
 #include <tf2/utils.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
-#include <xmlrpcpp/XmlRpcException.h>
-#include <xmlrpcpp/XmlRpcValue.h>
 
 #include <rescue_msgs/RfidEdge.h>
 #include <rescue_msgs/RfidGraph.h>
 
+#include "rescue_common/ros_conversions.h"
+#include "rescue_common/ros_parameters.h"
+#include "rescue_common/se2.h"
+#include "rescue_common/team.h"
+#include "rescue_slam/node_options.h"
 #include "rescue_slam/rfid_slam.h"
 #include "rescue_slam/rfid_slam_graph.h"
-#include "rescue_slam/scan_matcher.h"
 
 namespace rescue_slam {
 
-namespace {
-geometry_msgs::Quaternion yawQuaternion(double yaw) {
-  tf2::Quaternion q;
-  q.setRPY(0, 0, yaw);
-  geometry_msgs::Quaternion m;
-  m.x = q.x(), m.y = q.y(), m.z = q.z(), m.w = q.w();
-  return m;
-}
-double number(const XmlRpc::XmlRpcValue& v) {
-  return v.getType() == XmlRpc::XmlRpcValue::TypeInt ? static_cast<double>(static_cast<int>(v)) : static_cast<double>(v);
-}
-}  // namespace
+using rescue_common::composePose;
+using rescue_common::relativePose;
+using rescue_common::yawQuaternion;
 
 class RfidSlamStationNodelet : public nodelet::Nodelet {
  public:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    RfidSlamGraphOptions o;
-    pnh.param("detection_radius_robot", o.detection_radius_robot, o.detection_radius_robot);
-    pnh.param("detection_radius_human", o.detection_radius_human, o.detection_radius_human);
-    pnh.param("loop_sigma_scale", o.loop_sigma_scale, o.loop_sigma_scale);
-    pnh.param("loop_sigma_theta_robot", o.loop_sigma_theta_robot, o.loop_sigma_theta_robot);
-    pnh.param("loop_sigma_theta_human", o.loop_sigma_theta_human, o.loop_sigma_theta_human);
-    pnh.param("linear_initialization", o.linear_initialization, o.linear_initialization);
-    pnh.param("map_frame", map_frame_, map_frame_);
-    pnh.param("odom_frame", odom_frame_, odom_frame_);
-    pnh.param("path_period", path_period_, path_period_);
-    pnh.param("tf_rate", tf_rate_, tf_rate_);
-    graph_.reset(new RfidSlamGraph(o));
-    // agents: [{name, type, start: [x, y, theta]}, ...] -- the agents list of a rescue_sim scenario loads as is.
-    XmlRpc::XmlRpcValue agents;
-    if (!pnh.getParam("agents", agents) || agents.getType() != XmlRpc::XmlRpcValue::TypeArray || agents.size() == 0) {
-      NODELET_ERROR("rfid_slam_station: parameter ~agents (list of {name, type, start: [x, y, theta]}) is missing");
-      return;
-    }
-    for (int i = 0; i < agents.size(); ++i) {
-      try {
-        XmlRpc::XmlRpcValue& a = agents[i];
-        const std::string name = a["name"];
-        const std::string type = a.hasMember("type") ? std::string(a["type"]) : "zerg";
-        XmlRpc::XmlRpcValue& s = a["start"];
-        const Eigen::Vector3d start(number(s[0]), number(s[1]), s.size() > 2 ? number(s[2]) : 0.0);
-        const bool human = type == "pedestrian" || type == "human";
-        graph_->addAgent(name, start, human);
-        Track& t = tracks_[name];
-        t.start = start;
-        t.path_pub = nh.advertise<nav_msgs::Path>(name + "/corrected_path", 2, true);
-        subs_.push_back(nh.subscribe<rescue_msgs::RfidEdge>(
-            "/" + name + "/rfid/edges", 100, [this](const rescue_msgs::RfidEdge::ConstPtr& m) { onEdge(m); }));
-        subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
-            "/" + name + "/odom", 200, [this, name](const nav_msgs::Odometry::ConstPtr& m) { onOdom(name, m); }));
-      } catch (const XmlRpc::XmlRpcException& e) {
-        NODELET_ERROR("rfid_slam_station: agent %d of ~agents is malformed (%s); skipped", i, e.getMessage().c_str());
-      }
+    const RfidSlamStationNodeOptions o = rescue_common::loadParameters(pnh, rfidSlamStationParameters());
+    map_frame_ = o.map_frame;
+    odom_frame_ = o.odom_frame;
+    path_period_ = o.path_period;
+    tf_rate_ = o.tf_rate;
+    graph_.reset(new RfidSlamGraph(o.graph));
+    // The team: who is out and where each entered (a rescue_sim scenario file is one). Without it the station
+    // cannot anchor anyone's graph: refuse to start.
+    if (o.team_file.empty()) throw std::runtime_error("rfid_slam_station: ~team_file (the agents and their entry poses) is required");
+    for (const rescue_common::TeamMember& a : rescue_common::loadTeamFile(o.team_file)) {
+      const std::string name = a.name;
+      graph_->addAgent(name, a.start, !a.isRobot());
+      Track& t = tracks_[name];
+      t.start = a.start;
+      t.path_pub = nh.advertise<nav_msgs::Path>(name + "/corrected_path", 2, true);
+      subs_.push_back(nh.subscribe<rescue_msgs::RfidEdge>(
+          "/" + name + "/rfid/edges", 100, [this](const rescue_msgs::RfidEdge::ConstPtr& m) { onEdge(m); }));
+      subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
+          "/" + name + "/odom", 200, [this, name](const nav_msgs::Odometry::ConstPtr& m) { onOdom(name, m); }));
     }
     graph_pub_ = nh.advertise<rescue_msgs::RfidGraph>("rfid_graph", 2, true);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("rfid_graph_markers", 2, true);

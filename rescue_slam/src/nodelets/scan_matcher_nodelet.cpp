@@ -21,51 +21,30 @@
 
 #include <rescue_msgs/Displacement2D.h>
 
+#include "rescue_common/ros_conversions.h"
+#include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_parameters.h"
 #include "rescue_slam/dead_reckoning.h"
-#include "rescue_slam/ros_conversions.h"
-#include "rescue_slam/ros_frames.h"
+#include "rescue_slam/node_options.h"
 #include "rescue_slam/scan_matcher.h"
 
 namespace rescue_slam {
+
+using rescue_common::prefixedFrame;
+using rescue_common::tfPrefix;
 
 class ScanMatcherNodelet : public nodelet::Nodelet {
  public:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    ScanMatcherOptions& o = options_;
-    pnh.param("local_map_scans", o.local_map_scans, o.local_map_scans);
-    pnh.param("keyframe_distance", o.keyframe_distance, o.keyframe_distance);
-    pnh.param("keyframe_angle", o.keyframe_angle, o.keyframe_angle);
-    pnh.param("revisit_radius", o.revisit_radius, o.revisit_radius);
-    pnh.param("revisit_keyframes", o.revisit_keyframes, o.revisit_keyframes);
-    pnh.param("archive_spacing", o.archive_spacing, o.archive_spacing);
-    pnh.param("cell_size", o.cell_size, o.cell_size);
-    pnh.param("hit_sigma", o.hit_sigma, o.hit_sigma);
-    pnh.param("coarse_cell_size", o.coarse_cell_size, o.coarse_cell_size);
-    pnh.param("coarse_hit_sigma", o.coarse_hit_sigma, o.coarse_hit_sigma);
-    pnh.param("max_usable_range", o.max_usable_range, o.max_usable_range);
-    pnh.param("point_spacing", o.point_spacing, o.point_spacing);
-    pnh.param("join_distance", o.join_distance, o.join_distance);
-    pnh.param("search_xy", o.search_xy, o.search_xy);
-    pnh.param("search_theta", o.search_theta, o.search_theta);
-    pnh.param("search_step_theta", o.search_step_theta, o.search_step_theta);
-    pnh.param("search_theta_per_turn", o.search_theta_per_turn, o.search_theta_per_turn);
-    pnh.param("max_far_fraction", o.max_far_fraction, o.max_far_fraction);
-    pnh.param("min_points", o.min_points, o.min_points);
-    pnh.param("min_score", o.min_score, o.min_score);
-    pnh.param("match_sigma_xy_floor", o.match_sigma_xy_floor, o.match_sigma_xy_floor);
-    pnh.param("match_sigma_theta_floor", o.match_sigma_theta_floor, o.match_sigma_theta_floor);
-    pnh.param("match_covariance_scale", o.match_covariance_scale, o.match_covariance_scale);
-    pnh.param("sigma_d", noise_.sigma_d, noise_.sigma_d);
-    pnh.param("sigma_alpha", noise_.sigma_alpha, noise_.sigma_alpha);
-    pnh.param("sigma_alpha_floor", noise_.sigma_alpha_floor, noise_.sigma_alpha_floor);
-    pnh.param("publish_tf", publish_tf_, publish_tf_);
-    std::string odom_frame = "odom", base_frame = "base_link";
-    pnh.param("odom_frame", odom_frame, odom_frame);
-    pnh.param("base_frame", base_frame, base_frame);
-    pnh.param("laser_tf_timeout", laser_tf_timeout_, laser_tf_timeout_);
-    pnh.param("max_odometry_wait", max_odometry_wait_, max_odometry_wait_);
+    const ScanMatcherNodeOptions o = rescue_common::loadParameters(pnh, scanMatcherParameters());
+    options_ = o.matcher;
+    noise_ = o.noise;
+    publish_tf_ = o.publish_tf;
+    laser_tf_timeout_ = o.laser_tf_timeout;
+    max_odometry_wait_ = o.max_odometry_wait;
+    const std::string &odom_frame = o.odom_frame, &base_frame = o.base_frame;
     prefix_ = tfPrefix(pnh, nh.getNamespace());
     odom_frame_ = prefixedFrame(prefix_, odom_frame);
     base_frame_ = prefixedFrame(prefix_, base_frame);
@@ -113,9 +92,7 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     try {
       const auto t = tf_buffer_->lookupTransform(base_frame_, scan.header.frame_id, ros::Time(0),
                                                  ros::Duration(laser_tf_timeout_));
-      tf2::Quaternion q(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w);
-      double roll, pitch, yaw;
-      tf2::Matrix3x3(q).getRPY(roll, pitch, yaw);
+      const double yaw = tf2::getYaw(t.transform.rotation);
       options_.laser_pose = Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y, yaw);
       matcher_.reset(new ScanMatcher(options_));
       have_laser_pose_ = true;
@@ -187,9 +164,10 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
   }
 
   void publish(const ros::Time& stamp, const ScanMatchResult& r) {
-    const nav_msgs::OdometryPtr odom = toOdometry(stamp, odom_frame_, base_frame_, r.pose, r.covariance);
+    const nav_msgs::OdometryPtr odom =
+        rescue_common::toOdometry(stamp, odom_frame_, base_frame_, Eigen::Vector3d(r.pose.x, r.pose.y, r.pose.theta), r.covariance);
     odom_pub_.publish(odom);
-    if (publish_tf_) tf_.sendTransform(toTransform(*odom));
+    if (publish_tf_) tf_.sendTransform(rescue_common::toTransform(*odom));
     // The fused increment in the (d, alpha) form of Displacement2D: the chord length with the sign of the forward
     // component, and the turn. The lateral part of one scan period's correction (millimetres) is folded into d.
     rescue_msgs::Displacement2DPtr inc(new rescue_msgs::Displacement2D);

@@ -17,35 +17,27 @@
 #include <rescue_msgs/Displacement2D.h>
 #include <rescue_msgs/VisualOdometry.h>
 
-#include "rescue_slam/ros_frames.h"
+#include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_parameters.h"
+#include "rescue_slam/node_options.h"
 #include "rescue_slam/visual_odometry.h"
 
 namespace rescue_slam {
+
+using rescue_common::prefixedFrame;
+using rescue_common::tfPrefix;
 
 class VisualOdometryNodelet : public nodelet::Nodelet {
  public:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    VisualOdometryOptions o;
-    pnh.param("max_features", o.max_features, o.max_features);
-    pnh.param("min_features", o.min_features, o.min_features);
-    pnh.param("feature_quality", o.feature_quality, o.feature_quality);
-    pnh.param("feature_min_distance", o.feature_min_distance, o.feature_min_distance);
-    pnh.param("lk_window", o.lk_window, o.lk_window);
-    pnh.param("lk_levels", o.lk_levels, o.lk_levels);
-    pnh.param("max_track_frames", o.max_track_frames, o.max_track_frames);
-    pnh.param("rotation_filter", o.rotation_filter, o.rotation_filter);
-    pnh.param("rotation_samples", o.rotation.samples, o.rotation.samples);
-    pnh.param("rotation_min_centres", o.rotation.min_centres, o.rotation.min_centres);
-    pnh.param("sigma_d", o.sigma_d, o.sigma_d);
-    pnh.param("sigma_alpha", o.noise.sigma_alpha, o.noise.sigma_alpha);
-    pnh.param("sigma_alpha_floor", o.noise.sigma_alpha_floor, o.noise.sigma_alpha_floor);
-    pnh.param("translational_speed", speed_, speed_);
-    pnh.param("imu_timeout", imu_timeout_, imu_timeout_);
+    const VisualOdometryNodeOptions options = rescue_common::loadParameters(pnh, visualOdometryParameters());
+    const VisualOdometryOptions& o = options.vo;
+    speed_ = options.translational_speed;
+    imu_timeout_ = options.imu_timeout;
     options_ = o;
-    std::string model;
-    pnh.param("model", model, model);
+    const std::string& model = options.model;
     agent_ = tfPrefix(pnh, nh.getNamespace());
     base_frame_ = prefixedFrame(agent_, "base_link");
     try {

@@ -14,34 +14,27 @@
 #include <rescue_msgs/SlipState.h>
 #include <rescue_msgs/WheelEncoders.h>
 
-#include "rescue_slam/ros_frames.h"
+#include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_parameters.h"
+#include "rescue_slam/node_options.h"
 #include "rescue_slam/wheel_odometry.h"
 
 namespace rescue_slam {
+
+using rescue_common::prefixedFrame;
+using rescue_common::tfPrefix;
 
 class WheelOdometryNodelet : public nodelet::Nodelet {
  public:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    WheelOdometryOptions o;
-    pnh.param("wheel_base", o.wheel_base, o.wheel_base);
-    pnh.param("imu_timeout", o.imu_timeout, o.imu_timeout);
-    pnh.param("max_wheel_speed", o.max_wheel_speed, o.max_wheel_speed);
-    pnh.param("wheel_rotation_variance_factor", o.wheel_rotation_variance_factor, o.wheel_rotation_variance_factor);
-    pnh.param("sigma_d", o.noise.sigma_d, o.noise.sigma_d);
-    pnh.param("sigma_alpha", o.noise.sigma_alpha, o.noise.sigma_alpha);
-    pnh.param("sigma_alpha_floor", o.noise.sigma_alpha_floor, o.noise.sigma_alpha_floor);
-    pnh.param("sigma_d_slip", o.sigma_d_slip, o.sigma_d_slip);
-    odometry_.reset(new WheelOdometry(o));
+    const WheelOdometryNodeOptions options = rescue_common::loadParameters(pnh, wheelOdometryParameters());
+    odometry_.reset(new WheelOdometry(options.odometry));
     // Slip-sensitive when a model is given (zerg.launch passes config/slip_tree.yaml); a broken model is an error
     // the user must see, and the odometry then runs without slip detection rather than not at all.
-    std::string model;
-    pnh.param("slip_model", model, model);
-    SlipClassifierOptions so;
-    pnh.param("slip_speed_window", so.speed_window, so.speed_window);
-    pnh.param("slip_vote_window", so.vote_window, so.vote_window);
-    pnh.param("slip_vote_needed", so.vote_needed, so.vote_needed);
+    const std::string& model = options.slip_model;
+    const SlipClassifierOptions& so = options.slip;
     if (!model.empty()) {
       try {
         odometry_->setSlipClassifier(std::make_shared<SlipClassifier>(DecisionTree::loadYaml(model), so));

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "rescue_common/se2.h"
 #include "rescue_slam/scan_matcher.h"
 
 namespace {
@@ -118,7 +119,7 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   for (size_t i = 0; i < scans.size(); ++i) {
     Eigen::Vector3d inc = Eigen::Vector3d::Zero();
-    if (i > 0) inc = rescue_slam::relativePose(scans[i - 1].odom, scans[i].odom);
+    if (i > 0) inc = rescue_common::relativePose(scans[i - 1].odom, scans[i].odom);
     const double d = inc.head<2>().norm();
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     cov(0, 0) = cov(1, 1) = sigma_d * sigma_d * d + 1e-8;

@@ -1,33 +1,42 @@
-// Conversions between the core's planar poses and ROS messages, shared by the nodelets (needs ROS).
+// Conversions between the cores' planar poses and ROS messages, shared by the nodelets. ROS side.
 #pragma once
 
 #include <string>
 
 #include <Eigen/Core>
+#include <geometry_msgs/Pose.h>
+#include <geometry_msgs/Quaternion.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <tf2/LinearMath/Quaternion.h>
+#include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
-#include "rescue_slam/dead_reckoning.h"
+namespace rescue_common {
 
-namespace rescue_slam {
+// The quaternion of a rotation about z by yaw (rad).
+inline geometry_msgs::Quaternion yawQuaternion(double yaw) {
+  tf2::Quaternion q;
+  q.setRPY(0.0, 0.0, yaw);
+  return tf2::toMsg(q);
+}
 
-// nav_msgs/Odometry of a planar pose with its 3x3 covariance (x, y, yaw) placed in the 6x6 pose covariance; the
+// (x, y, yaw) of a pose; yaw by tf2::getYaw.
+inline Eigen::Vector3d planarPose(const geometry_msgs::Pose& p) {
+  return Eigen::Vector3d(p.position.x, p.position.y, tf2::getYaw(p.orientation));
+}
+
+// nav_msgs/Odometry of a planar pose (x, y, yaw) with its 3x3 covariance placed in the 6x6 pose covariance; the
 // unobserved z, roll and pitch get a large variance.
 inline nav_msgs::OdometryPtr toOdometry(const ros::Time& stamp, const std::string& frame, const std::string& child,
-                                        const Pose2D& p, const Eigen::Matrix3d& c) {
-  tf2::Quaternion q;
-  q.setRPY(0.0, 0.0, p.theta);
+                                        const Eigen::Vector3d& pose, const Eigen::Matrix3d& c) {
   nav_msgs::OdometryPtr odom(new nav_msgs::Odometry);
   odom->header.stamp = stamp;
   odom->header.frame_id = frame;
   odom->child_frame_id = child;
-  odom->pose.pose.position.x = p.x;
-  odom->pose.pose.position.y = p.y;
-  odom->pose.pose.orientation.x = q.x();
-  odom->pose.pose.orientation.y = q.y();
-  odom->pose.pose.orientation.z = q.z();
-  odom->pose.pose.orientation.w = q.w();
+  odom->pose.pose.position.x = pose.x();
+  odom->pose.pose.position.y = pose.y();
+  odom->pose.pose.orientation = yawQuaternion(pose.z());
   const int idx[3] = {0, 1, 5};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) odom->pose.covariance[idx[i] * 6 + idx[j]] = c(i, j);
@@ -47,4 +56,4 @@ inline geometry_msgs::TransformStamped toTransform(const nav_msgs::Odometry& odo
   return t;
 }
 
-}  // namespace rescue_slam
+}  // namespace rescue_common

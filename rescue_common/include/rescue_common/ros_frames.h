@@ -1,12 +1,12 @@
 // Frame naming of the stack (doc/frames.md): each agent's frames live under its namespace, "<agent>/odom",
-// "<agent>/base_link"; the shared "map" frame has no prefix. Used by the nodelets only (needs roscpp).
+// "<agent>/base_link"; the shared "map" frame has no prefix. ROS side (needs roscpp).
 #pragma once
 
 #include <string>
 
 #include <ros/node_handle.h>
 
-namespace rescue_slam {
+namespace rescue_common {
 
 // The agent's tf prefix: the private parameter ~tf_prefix if set, else the node's namespace without slashes
 // ("/zerg1" -> "zerg1", "/" -> "").
@@ -27,4 +27,4 @@ inline std::string prefixedFrame(const std::string& prefix, const std::string& f
   return prefix + "/" + frame;
 }
 
-}  // namespace rescue_slam
+}  // namespace rescue_common

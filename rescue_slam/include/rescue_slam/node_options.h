@@ -1,0 +1,92 @@
+// The options of every rescue_slam nodelet: the core's options struct plus the node's own fields, and the
+// parameter set that declares each key once (name, field, range, unit). The nodelets load them with
+// rescue_common::loadParameters; test_node_options checks that each config/*.yaml equals these defaults.
+// ROS-free.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rescue_common/parameters.h"
+#include "rescue_slam/dead_reckoning.h"
+#include "rescue_slam/pedestrian_dead_reckoning.h"
+#include "rescue_slam/rfid_slam.h"
+#include "rescue_slam/rfid_slam_graph.h"
+#include "rescue_slam/scan_matcher.h"
+#include "rescue_slam/slip_classifier.h"
+#include "rescue_slam/visual_odometry.h"
+#include "rescue_slam/wheel_odometry.h"
+
+namespace rescue_slam {
+
+struct DeadReckoningNodeOptions {
+  MotionNoiseOptions noise;
+  std::string odom_frame = "odom";       // frame of the published pose; prefixed with the agent's tf_prefix
+  std::string base_frame = "base_link";  // frame of the agent body; prefixed with the agent's tf_prefix
+  bool publish_tf = true;                // broadcast odom -> base_link
+};
+rescue_common::ParameterSet<DeadReckoningNodeOptions> deadReckoningParameters();
+
+struct WheelOdometryNodeOptions {
+  WheelOdometryOptions odometry;
+  SlipClassifierOptions slip;
+  std::string slip_model;  // path of the slip decision tree (YAML); empty: no slip detection
+};
+rescue_common::ParameterSet<WheelOdometryNodeOptions> wheelOdometryParameters();
+
+struct PdrNodeOptions {
+  PdrOptions pdr;
+  double imu_timeout = 0.5;  // s of IMU silence reported as a gap
+};
+rescue_common::ParameterSet<PdrNodeOptions> pdrParameters();
+
+struct ScanMatcherNodeOptions {
+  ScanMatcherOptions matcher;
+  MotionNoiseOptions noise;              // of displacements that arrive without a covariance
+  std::string odom_frame = "odom";       // prefixed with the agent's namespace
+  std::string base_frame = "base_link";  // prefixed with the agent's namespace
+  bool publish_tf = true;                // broadcast odom -> base_link
+  double laser_tf_timeout = 0.5;         // s to wait for base_link -> laser before skipping a scan
+  double max_odometry_wait = 1.0;        // s a scan waits for odometry up to its stamp (wheel odometry lags the laser)
+};
+rescue_common::ParameterSet<ScanMatcherNodeOptions> scanMatcherParameters();
+
+struct VisualOdometryNodeOptions {
+  VisualOdometryOptions vo;
+  double translational_speed = 0.25;  // m/s, v_T: the Lurker's speed on its relays (eq 3.16)
+  double imu_timeout = 0.2;           // s: an older IMU yaw is not used
+  std::string model;                  // path of the tile-coding motion classifier (required)
+};
+rescue_common::ParameterSet<VisualOdometryNodeOptions> visualOdometryParameters();
+
+struct RfidEdgeEstimatorNodeOptions {
+  RfidEdgeEstimatorOptions estimator;
+  MotionNoiseOptions noise;  // of increments that arrive without a covariance
+};
+rescue_common::ParameterSet<RfidEdgeEstimatorNodeOptions> rfidEdgeEstimatorParameters();
+
+struct RfidSlamStationNodeOptions {
+  RfidSlamGraphOptions graph;
+  std::string team_file;            // the agents and their entry poses (rescue_common/team.h; required)
+  std::string map_frame = "map";
+  std::string odom_frame = "odom";  // the agents' odometry frames are <agent>/odom
+  double path_period = 2.0;         // s between corrected-path updates when no edge arrives
+  double tf_rate = 10.0;            // Hz of map -> <agent>/odom
+};
+rescue_common::ParameterSet<RfidSlamStationNodeOptions> rfidSlamStationParameters();
+
+struct DrfidAgentNodeOptions {
+  int tag_memory_bytes = 256;   // user memory per tag (2048 bit, thesis)
+  double give_up_after = 3.0;   // s after its read before an edge whose tag could not be written is given up
+  bool radio_exchange = true;   // exchange entries with agents in radio range
+  double exchange_period = 2.0; // s between broadcasts of the agent's entries (only when it learned something)
+  std::string exchange_topic = "/drfid/exchange";
+  std::string radio_links_topic = "/sim/radio";
+  std::vector<double> start_pose{0.0, 0.0, 0.0};  // the agent's start in the map (m, m, rad) without a team file
+  std::string team_file;        // a team file whose entry for this agent gives its start (overrides start_pose)
+  bool north_aligned = true;    // write edges in map axes, so that agents' edges join at shared tags
+  std::string map_frame = "map";
+};
+rescue_common::ParameterSet<DrfidAgentNodeOptions> drfidAgentParameters();
+
+}  // namespace rescue_slam
