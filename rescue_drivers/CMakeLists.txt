@@ -10,14 +10,20 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES rescue_drivers_core rescue_drivers_thermal
+  LIBRARIES rescue_drivers_core rescue_drivers_thermal rescue_drivers_node_options
   CATKIN_DEPENDS sensor_msgs)
 
 # ROS-free protocol libraries (device and host side). Nothing in src/ outside src/nodelets and src/ros may include
 # a ROS header.
-add_library(rescue_drivers_core src/scip2.cpp src/iso15693.cpp src/xbus.cpp src/joystick.cpp src/serial_port.cpp src/mcu.cpp src/clock_sync.cpp)
+add_library(rescue_drivers_core src/scip2.cpp src/iso15693.cpp src/xbus.cpp src/joystick.cpp src/serial_port.cpp src/mcu.cpp src/clock_sync.cpp
+  src/serial_device.cpp src/scip2_host.cpp src/xbus_host.cpp src/iso15693_host.cpp src/mcu_host.cpp)
 target_include_directories(rescue_drivers_core PUBLIC include)
+target_link_libraries(rescue_drivers_core PUBLIC pthread)
 target_compile_options(rescue_drivers_core PRIVATE -fPIC)
+# The nodelets' options and their parameter sets (ROS-free, rescue_common_core).
+add_library(rescue_drivers_node_options src/node_options.cpp)
+target_link_libraries(rescue_drivers_node_options PUBLIC rescue_drivers_core rescue_common_core)
+target_compile_options(rescue_drivers_node_options PRIVATE -fPIC)
 # The ThermalEye's frames (OpenCV only).
 add_library(rescue_drivers_thermal src/thermal_camera.cpp)
 target_include_directories(rescue_drivers_thermal PUBLIC include ${OpenCV_INCLUDE_DIRS})
@@ -29,7 +35,7 @@ add_library(rescue_drivers_nodelets src/nodelets/hokuyo_nodelet.cpp src/nodelets
   src/nodelets/joy_nodelet.cpp src/nodelets/teleop_nodelet.cpp src/nodelets/mcu_nodelet.cpp
   src/nodelets/thermaleye_nodelet.cpp)
 target_include_directories(rescue_drivers_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(rescue_drivers_nodelets rescue_drivers_core rescue_drivers_thermal ${catkin_LIBRARIES})
+target_link_libraries(rescue_drivers_nodelets rescue_drivers_core rescue_drivers_thermal rescue_drivers_node_options ${catkin_LIBRARIES})
 add_dependencies(rescue_drivers_nodelets ${catkin_EXPORTED_TARGETS})
 
 # Device emulators: a pseudo-terminal that speaks the device's protocol, fed by rescue_sim's topics.
@@ -58,7 +64,7 @@ target_include_directories(mcu_emulator PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(mcu_emulator rescue_drivers_core ${catkin_LIBRARIES} util)
 add_dependencies(mcu_emulator ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS rescue_drivers_core rescue_drivers_thermal rescue_drivers_nodelets hokuyo_emulator rfid_emulator xsens_emulator joystick_emulator mcu_emulator
+install(TARGETS rescue_drivers_core rescue_drivers_thermal rescue_drivers_node_options rescue_drivers_nodelets hokuyo_emulator rfid_emulator xsens_emulator joystick_emulator mcu_emulator
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -80,6 +86,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_joystick rescue_drivers_core)
   catkin_add_gtest(test_mcu test/test_mcu.cpp test/gtest_main.cpp)
   target_link_libraries(test_mcu rescue_drivers_core)
+  catkin_add_gtest(test_sessions test/test_sessions.cpp test/gtest_main.cpp)
+  target_link_libraries(test_sessions rescue_drivers_core util)
+  catkin_add_gtest(test_drivers_node_options test/test_node_options.cpp test/gtest_main.cpp)
+  target_link_libraries(test_drivers_node_options rescue_drivers_node_options)
+  target_compile_definitions(test_drivers_node_options PRIVATE RESCUE_DRIVERS_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   catkin_add_gtest(test_thermal_camera test/test_thermal_camera.cpp test/gtest_main.cpp)
   target_link_libraries(test_thermal_camera rescue_drivers_thermal)
   find_package(rostest REQUIRED)

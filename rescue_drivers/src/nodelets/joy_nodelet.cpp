@@ -18,8 +18,10 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Joy.h>
 
+#include "rescue_common/ros_parameters.h"
 #include "rescue_drivers/backoff.h"
 #include "rescue_drivers/joystick.h"
+#include "rescue_drivers/node_options.h"
 
 namespace rescue_drivers {
 
@@ -34,13 +36,11 @@ class JoyNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    pnh.param("device", device_, device_);
-    pnh.param("autorepeat_rate", autorepeat_rate_, autorepeat_rate_);
-    double backoff_min = 0.5, backoff_max = 4.0;
-    pnh.param("reconnect_min", backoff_min, backoff_min);
-    pnh.param("reconnect_max", backoff_max, backoff_max);
-    backoff_.set(backoff_min, backoff_max);
-    pnh.param("frame_id", frame_, frame_);
+    const JoyNodeOptions o = rescue_common::loadParameters(pnh, joyParameters());
+    device_ = o.device;
+    autorepeat_rate_ = o.autorepeat_rate;
+    backoff_.set(o.reconnect_min, o.reconnect_max);
+    frame_ = o.frame_id;
     pub_ = nh.advertise<sensor_msgs::Joy>("joy", 20);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID("joypad " + device_);

@@ -13,7 +13,9 @@
 
 #include <rescue_msgs/LurkerCommand.h>
 
+#include "rescue_common/ros_parameters.h"
 #include "rescue_drivers/joystick.h"
+#include "rescue_drivers/node_options.h"
 
 namespace rescue_drivers {
 
@@ -22,20 +24,10 @@ class TeleopNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    joystick::TeleopOptions& o = options_;
-    pnh.param("deadman_button", o.deadman_button, o.deadman_button);
-    pnh.param("axis_linear", o.axis_linear, o.axis_linear);
-    pnh.param("axis_angular", o.axis_angular, o.axis_angular);
-    pnh.param("scale_linear", o.scale_linear, o.scale_linear);
-    pnh.param("scale_angular", o.scale_angular, o.scale_angular);
-    pnh.param("deadzone", o.deadzone, o.deadzone);
-    pnh.param("flipper_front_up", o.flipper_front_up, o.flipper_front_up);
-    pnh.param("flipper_front_down", o.flipper_front_down, o.flipper_front_down);
-    pnh.param("flipper_rear_up", o.flipper_rear_up, o.flipper_rear_up);
-    pnh.param("flipper_rear_down", o.flipper_rear_down, o.flipper_rear_down);
-    pnh.param("track_threshold", o.track_threshold, o.track_threshold);
-    pnh.param("lurker", lurker_, lurker_);
-    pnh.param("joy_timeout", joy_timeout_, joy_timeout_);
+    const TeleopNodeOptions o = rescue_common::loadParameters(pnh, teleopParameters());
+    options_ = o.teleop;
+    lurker_ = o.lurker;
+    joy_timeout_ = o.joy_timeout;
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
     if (lurker_) lurker_pub_ = nh.advertise<rescue_msgs::LurkerCommand>("lurker_cmd", 10);
     joy_sub_ = nh.subscribe("joy", 10, &TeleopNodelet::onJoy, this);

@@ -24,6 +24,8 @@
 #include "rescue_drivers/backoff.h"
 #include "rescue_drivers/thermal_camera.h"
 #include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_parameters.h"
+#include "rescue_drivers/node_options.h"
 
 namespace rescue_drivers {
 
@@ -51,27 +53,25 @@ class ThermalEyeNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    const ThermalEyeNodeOptions n = rescue_common::loadParameters(pnh, thermalEyeParameters());
     ThermalEyeOptions& o = o_;
-    pnh.param("source", o.source, o.source);
-    pnh.param("calibration_file", o.calibration_file, o.calibration_file);
-    pnh.param("camera_name", o.camera_name, o.camera_name);
-    pnh.param("frame_id", o.frame_id, o.frame_id);
-    pnh.param("grab_width", o.capture.grab_width, o.capture.grab_width);
-    pnh.param("grab_height", o.capture.grab_height, o.capture.grab_height);
-    pnh.param("fps", o.capture.fps, o.capture.fps);
-    pnh.param("width", o.image.width, o.image.width);
-    pnh.param("height", o.image.height, o.image.height);
-    pnh.param("min_spread", o.image.min_spread, o.image.min_spread);
-    pnh.param("replay_rate", o.replay_rate, o.replay_rate);
-    pnh.param("loop", o.loop, o.loop);
-    pnh.param("latency", o.latency, o.latency);
-    pnh.param("frame_timeout", o.frame_timeout, o.frame_timeout);
-    pnh.param("hfov_deg", o.hfov_deg, o.hfov_deg);
-    pnh.param("vfov_deg", o.vfov_deg, o.vfov_deg);
-    double backoff_min = 0.5, backoff_max = 8.0;
-    pnh.param("reconnect_min", backoff_min, backoff_min);
-    pnh.param("reconnect_max", backoff_max, backoff_max);
-    backoff_.set(backoff_min, backoff_max);
+    o.source = n.source;
+    o.calibration_file = n.calibration_file;
+    o.camera_name = n.camera_name;
+    o.frame_id = n.frame_id;
+    o.capture.grab_width = n.grab_width;
+    o.capture.grab_height = n.grab_height;
+    o.capture.fps = n.fps;
+    o.image.width = n.width;
+    o.image.height = n.height;
+    o.image.min_spread = n.min_spread;
+    o.replay_rate = n.replay_rate;
+    o.loop = n.loop;
+    o.latency = n.latency;
+    o.frame_timeout = n.frame_timeout;
+    o.hfov_deg = n.hfov_deg;
+    o.vfov_deg = n.vfov_deg;
+    backoff_.set(n.reconnect_min, n.reconnect_max);
     if (o.image.width < 2 || o.image.height < 2) {
       NODELET_ERROR("thermaleye: ~width x ~height %d x %d is not an image size; using 160 x 120", o.image.width, o.image.height);
       o.image.width = 160, o.image.height = 120;

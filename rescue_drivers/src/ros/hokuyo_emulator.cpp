@@ -73,8 +73,10 @@ class HokuyoEmulator {
       const long j = angles_ok ? std::lround((angle - s->angle_min) / s->angle_increment) : k;
       if (j < 0 || j >= static_cast<long>(s->ranges.size())) continue;
       const float r = s->ranges[j];
-      // No return (inf), NaN or beyond reach: the URG's error code 0 ("no object in range").
-      if (std::isfinite(r) && r * 1000.0f >= params_.dmin && r * 1000.0f <= params_.dmax) mm[k] = static_cast<uint32_t>(std::lround(r * 1000.0f));
+      // No return (inf) or beyond reach: the URG's error code 0 ("no object in range"); a failed reading (NaN, REP
+      // 117: glass, a black surface) its code 1 ("reflected light has low intensity").
+      if (std::isnan(r)) mm[k] = 1;
+      else if (std::isfinite(r) && r * 1000.0f >= params_.dmin && r * 1000.0f <= params_.dmax) mm[k] = static_cast<uint32_t>(std::lround(r * 1000.0f));
     }
     send(device_->scanReply(mm, static_cast<uint32_t>(static_cast<uint64_t>(s->header.stamp.toNSec() / 1000000ULL) & 0xFFFFFF)));
     if (!pending_gd_.empty()) {

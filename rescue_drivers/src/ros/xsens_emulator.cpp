@@ -1,14 +1,16 @@
-// An Xsens MTi that is not there: a pseudo-terminal linked at ~link speaking Xbus (rescue_drivers/xbus.h). It
-// acknowledges GoToConfig, SetOutputConfiguration, SetFilterProfile and GoToMeasurement, and while measuring turns
-// each sensor_msgs/Imu it is fed on "imu_in" (e.g. rescue_sim's imu/data) into an MTData2 message (quaternion,
-// acceleration, rate of turn, a magnetic field from the heading, packet counter, sample time). Configured like a
-// legacy MTi/MTx instead (SetOutputMode, SetOutputSettings, SetPeriod), it sends the legacy MTData in that layout. Faults on "~fault"
+// An Xsens MTi that is not there: a pseudo-terminal linked at ~link speaking Xbus (device side xbus::Device of
+// rescue_drivers/xbus.h). While measuring it turns each sensor_msgs/Imu it is fed on "imu_in" (e.g. rescue_sim's
+// imu/data) into an MTData2 message (quaternion, acceleration, rate of turn, a magnetic field from the heading,
+// packet counter, sample time); configured like a legacy MTi/MTx instead (SetOutputMode, SetOutputSettings,
+// SetPeriod), it sends the legacy MTData in that layout. Faults on "~fault"
 // as the other emulators (rescue_drivers/emulated_faults.h).
 #include <cmath>
 #include <memory>
 
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
+#include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <std_msgs/String.h>
 
 #include "rescue_drivers/emulated_faults.h"
@@ -40,7 +42,7 @@ class XsensEmulator {
     }
     if (unplug_for > 0) {
       pty_->unplug();
-      measuring_ = false;
+      device_ = xbus::Device();  // powered off
       replug_at_ = ros::WallTime::now() + ros::WallDuration(unplug_for);
     }
     ROS_INFO("xsens_emulator: fault %s", m->data.c_str());
@@ -54,21 +56,15 @@ class XsensEmulator {
   }
 
   void onImu(const sensor_msgs::Imu::ConstPtr& i) {
-    if (!measuring_) return;
     xbus::Sample s;
-    s.has_quaternion = s.has_acceleration = s.has_rate_of_turn = s.has_magnetic = s.has_counter = s.has_sample_time = true;
+    s.has_quaternion = s.has_acceleration = s.has_rate_of_turn = s.has_magnetic = s.has_sample_time = true;
     s.quaternion = {i->orientation.w, i->orientation.x, i->orientation.y, i->orientation.z};
     s.acceleration = {i->linear_acceleration.x, i->linear_acceleration.y, i->linear_acceleration.z};
     s.rate_of_turn = {i->angular_velocity.x, i->angular_velocity.y, i->angular_velocity.z};
-    const double yaw = std::atan2(2 * (s.quaternion[0] * s.quaternion[3] + s.quaternion[1] * s.quaternion[2]),
-                                  1 - 2 * (s.quaternion[2] * s.quaternion[2] + s.quaternion[3] * s.quaternion[3]));
+    const double yaw = tf2::getYaw(i->orientation);
     s.magnetic = {std::cos(yaw), -std::sin(yaw), -0.8};  // north in the sensor frame, dipping down
-    s.counter = counter_++;
     s.sample_time_fine = static_cast<uint32_t>(static_cast<uint64_t>(std::llround(i->header.stamp.toSec() * 1e4)) & 0xFFFFFFFFu);
-    xbus::Message m;
-    m.mid = legacy_ ? xbus::MT_DATA : xbus::MT_DATA2;
-    m.payload = legacy_ ? xbus::encodeMtData(s, legacy_mode_, legacy_settings_) : xbus::encodeMtData2(s);
-    send(m, true);
+    if (auto m = device_.measurement(s)) send(*m, true);
   }
 
   void poll() {
@@ -86,33 +82,14 @@ class XsensEmulator {
     if (n <= 0) return;
     parser_.feed(reinterpret_cast<const uint8_t*>(buf), n);
     xbus::Message m;
-    while (parser_.next(&m)) {
-      if (m.mid == xbus::GO_TO_CONFIG) measuring_ = false;
-      else if (m.mid == xbus::GO_TO_MEASUREMENT) measuring_ = true;
-      else if (m.mid == xbus::SET_OUTPUT_CONFIGURATION) legacy_ = false;
-      else if (m.mid == xbus::SET_OUTPUT_MODE && m.payload.size() == 2) legacy_ = true, legacy_mode_ = static_cast<uint16_t>(m.payload[0] << 8 | m.payload[1]);
-      else if (m.mid == xbus::SET_OUTPUT_SETTINGS && m.payload.size() == 4)
-        legacy_ = true, legacy_settings_ = uint32_t(m.payload[0]) << 24 | uint32_t(m.payload[1]) << 16 | uint32_t(m.payload[2]) << 8 | m.payload[3];
-      else if (m.mid != xbus::SET_FILTER_PROFILE && m.mid != xbus::REQ_DID && m.mid != xbus::SET_PERIOD) {
-        xbus::Message e;
-        e.mid = xbus::ERROR;
-        e.payload = {0x04};  // invalid message
-        send(e, false);
-        continue;
-      }
-      xbus::Message ack;
-      ack.mid = static_cast<uint8_t>(m.mid + 1);
-      send(ack, false);
-    }
+    while (parser_.next(&m))
+      for (const xbus::Message& r : device_.handle(m)) send(r, false);
   }
 
   std::unique_ptr<PseudoTerminal> pty_;
   xbus::StreamParser parser_;
   EmulatedFaults faults_;
-  bool measuring_ = false, legacy_ = false;
-  uint16_t legacy_mode_ = 0x0006;
-  uint32_t legacy_settings_ = 0x1;
-  uint16_t counter_ = 0;
+  xbus::Device device_;
   ros::WallTime replug_at_;
   ros::Subscriber imu_sub_, fault_sub_;
   ros::WallTimer timer_;
