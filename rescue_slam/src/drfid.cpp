@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <boost/crc.hpp>
+
 #include <Eigen/Dense>
 
 #include "rescue_slam/pose_graph.h"
@@ -37,59 +39,14 @@ int drfidCapacity(int memory_bytes) {
 }
 
 uint16_t crc16Ccitt(const uint8_t* data, size_t n) {
-  uint16_t crc = 0xFFFF;
-  for (size_t i = 0; i < n; ++i) {
-    crc ^= static_cast<uint16_t>(data[i]) << 8;
-    for (int b = 0; b < 8; ++b) crc = (crc & 0x8000) ? static_cast<uint16_t>((crc << 1) ^ 0x1021) : static_cast<uint16_t>(crc << 1);
-  }
-  return crc;
+  boost::crc_ccitt_type crc;  // CRC-16/CCITT-FALSE: poly 0x1021, init 0xFFFF, no reflection, no final xor
+  crc.process_bytes(data, n);
+  return crc.checksum();
 }
 
-// IEEE 754 binary16, round to nearest; enough for covariances (3 significant digits).
-uint16_t floatToHalf(float f) {
-  uint32_t x;
-  std::memcpy(&x, &f, 4);
-  const uint16_t sign = static_cast<uint16_t>((x >> 16) & 0x8000);
-  const int exp = static_cast<int>((x >> 23) & 0xFF) - 127 + 15;
-  uint32_t mant = x & 0x7FFFFF;
-  if (((x >> 23) & 0xFF) == 0xFF) return sign | 0x7C00 | (mant ? 0x200 : 0);  // inf / NaN
-  if (exp >= 31) return sign | 0x7C00;                                       // overflow -> inf
-  if (exp <= 0) {                                                            // subnormal or zero
-    if (exp < -10) return sign;
-    mant |= 0x800000;
-    const int shift = 14 - exp;
-    uint16_t h = static_cast<uint16_t>(mant >> shift);
-    if ((mant >> (shift - 1)) & 1) ++h;
-    return sign | h;
-  }
-  uint16_t h = static_cast<uint16_t>(sign | (exp << 10) | (mant >> 13));
-  if (mant & 0x1000) ++h;  // round
-  return h;
-}
-
-float halfToFloat(uint16_t h) {
-  const uint32_t sign = static_cast<uint32_t>(h & 0x8000) << 16;
-  int exp = (h >> 10) & 0x1F;
-  uint32_t mant = h & 0x3FF;
-  uint32_t x;
-  if (exp == 0) {
-    if (mant == 0) {
-      x = sign;
-    } else {
-      exp = 1;
-      while (!(mant & 0x400)) mant <<= 1, --exp;
-      mant &= 0x3FF;
-      x = sign | static_cast<uint32_t>(exp - 15 + 127) << 23 | mant << 13;
-    }
-  } else if (exp == 31) {
-    x = sign | 0x7F800000 | mant << 13;
-  } else {
-    x = sign | static_cast<uint32_t>(exp - 15 + 127) << 23 | mant << 13;
-  }
-  float f;
-  std::memcpy(&f, &x, 4);
-  return f;
-}
+// IEEE 754 binary16 through Eigen::half (round to nearest even): enough for covariances (3 significant digits).
+uint16_t floatToHalf(float f) { return Eigen::numext::bit_cast<uint16_t>(Eigen::half(f)); }
+float halfToFloat(uint16_t h) { return static_cast<float>(Eigen::numext::bit_cast<Eigen::half>(h)); }
 
 namespace {
 void put16(std::vector<uint8_t>& b, size_t at, uint16_t v) { b[at] = v & 0xFF, b[at + 1] = v >> 8; }

@@ -41,6 +41,35 @@ TEST(Drfid, HalfFloatAndCrcVectors) {
   EXPECT_FALSE(drfidIsStart(drfidKey("E007000100000001")));
 }
 
+TEST(Drfid, ImagesWrittenByTheFirstEncoderStillDecode) {
+  // 100 bytes written by the hand-written CRC and half-float code of the first release (a tag in the field keeps
+  // them): three entries, the second propagated, counter 5.
+  const std::vector<uint8_t> old = {
+      0x52, 0x44, 0x01, 0x03, 0x05, 0x00, 0x9B, 0x0A, 0xB1, 0x31, 0x05, 0x00, 0x00, 0x00, 0xF8, 0xF0, 0xA1, 0xA2, 0xF4,
+      0xE7, 0x9B, 0x0A, 0xB1, 0x31, 0x00, 0xCE, 0xFF, 0x06, 0xFF, 0x48, 0xF4, 0x4C, 0x22, 0x14, 0x0D, 0x8E, 0x8A, 0xD6,
+      0x29, 0x47, 0x03, 0x0A, 0x20, 0x7B, 0x73, 0xB0, 0x51, 0x9B, 0x0A, 0xB1, 0x31, 0x01, 0x49, 0x00, 0x4C, 0xFF, 0x1A,
+      0xF9, 0xB5, 0x25, 0x14, 0x0D, 0x8E, 0x8A, 0xD6, 0x29, 0x47, 0x03, 0x0A, 0x20, 0x0E, 0x75, 0xB0, 0x52, 0x9B, 0x0A,
+      0xB1, 0x31, 0x02, 0xC4, 0x00, 0x92, 0xFF, 0xEC, 0xFD, 0x22, 0x28, 0x14, 0x0D, 0x8E, 0x8A, 0xD6, 0x29, 0x47, 0x03,
+      0x0A, 0x20, 0x00, 0x00, 0x00};
+  std::string err;
+  const auto img = decodeDrfid(old, drfidKey("E0070000000000A1"), &err);
+  ASSERT_TRUE(img) << err;
+  EXPECT_EQ(img->counter, 5);
+  ASSERT_EQ(img->entries.size(), 3u);
+  EXPECT_EQ(img->managed, (std::vector<bool>{true, false, true}));
+  EXPECT_EQ(img->entries[0].from, drfidKey("start/zerg1"));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(img->entries[i].d.x(), 1.23 * i - 0.5, 0.005);
+    EXPECT_NEAR(img->entries[i].d.y(), -2.5 + 0.7 * i, 0.005);
+    EXPECT_NEAR(img->entries[i].d.z(), 0.1234 * i - 0.3, 5e-5);
+    EXPECT_NEAR(img->entries[i].covariance(0, 0), 0.0123 + 0.01 * i, 2e-5);
+    EXPECT_NEAR(img->entries[i].covariance(1, 1), 0.0456, 2e-5);
+    EXPECT_NEAR(img->entries[i].covariance(0, 2), -0.0002, 1e-6);
+  }
+  // Written again by today's code: the same bytes (the values chosen round the same either way).
+  EXPECT_EQ(encodeDrfid(*img, 100), old);
+}
+
 TEST(Drfid, RoundTripWithinQuantisation) {
   DrfidTagImage img;
   img.tag = 0xA001;
