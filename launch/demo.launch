@@ -11,6 +11,8 @@
   <!-- The robots' sensors through their real drivers (rescue_drivers) and device emulators fed by the simulator
        (serial protocols on pseudo-terminals), instead of straight from the simulator. -->
   <arg name="emulated_drivers" default="false"/>
+  <!-- The simulator waits for the stack (pacing): the same scenario gives the same report, loaded machine or not. -->
+  <arg name="pace" default="true"/>
 
   <include file="$(find rescue_launch)/sim.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -20,6 +22,8 @@
     <arg name="truth_odom_agents" value="[]"/>
     <arg name="publish_start_transforms" value="false"/>  <!-- the station publishes map -> <agent>/odom -->
     <arg name="device_agents" value="$(eval '[zerg1, zerg2, lurker1]' if emulated_drivers else '[]')"/>
+    <arg name="pace" value="$(arg pace)"/>
+    <arg name="wait_for" value="[/zerg1/scan_matcher, /zerg2/scan_matcher, /lurker1/visual_odometry, /lurker1/elevation_mapper, /responder1/pdr, /responder2/pdr, /zerg1/rfid_edge_estimator, /zerg2/rfid_edge_estimator, /lurker1/rfid_edge_estimator, /responder1/rfid_edge_estimator, /responder2/rfid_edge_estimator, /zerg1/drfid_agent, /zerg2/drfid_agent, /lurker1/drfid_agent, /responder1/drfid_agent, /responder2/drfid_agent]"/>
   </include>
 
   <!-- RFID-SLAM at the command post: the team and its entry poses are the scenario's agents list. -->

@@ -19,6 +19,9 @@
     <node pkg="nodelet" type="nodelet" name="rfid_edge_estimator" args="load rescue_slam/RfidEdgeEstimator $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/rfid_edge_estimator.yaml"/>
       <param name="rearm_distance" value="0.6"/>  <!-- 2 d_M, human -->
+      <!-- With DRFID the edge must reach the agent while the tag is under the reader; the next step (0.5 s, 0.7 m
+           on) comes too late, so reads are not held for it. -->
+      <param if="$(arg drfid)" name="max_read_wait" value="0.0"/>
     </node>
     <!-- DRFID-SLAM: the graph shared through the tags' memory (needs the reader's rfid/read and rfid/write). In a
          process of its own: its service calls to the reader must never hold up the pose tracker. -->

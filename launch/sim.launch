@@ -12,6 +12,11 @@
   <!-- Agents whose devices are emulated (rescue_drivers): their device topics, cmd_vel, lurker_cmd and tag services
        move under /<agent>/device/, between the simulator and the emulators; e.g. "[zerg1]". -->
   <arg name="device_agents" default="[]"/>
+  <!-- Paced by its consumers (rescue_sim's ~pace): never more than a lead ahead of the nodes that report on
+       /sim/pace, so that a loaded machine slows the run down instead of changing its results; wait_for names the
+       nodes to hear from before the first step. -->
+  <arg name="pace" default="false"/>
+  <arg name="wait_for" default="[]"/>
   <param name="use_sim_time" value="true"/>
   <group ns="sim">
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="$(arg shutdown_when_finished)"/>
@@ -24,6 +29,8 @@
       <param name="publish_start_transforms" value="$(arg publish_start_transforms)"/>
       <rosparam param="truth_odom_agents" subst_value="true">$(arg truth_odom_agents)</rosparam>
       <rosparam param="device_agents" subst_value="true">$(arg device_agents)</rosparam>
+      <param name="pace" value="$(arg pace)"/>
+      <rosparam param="wait_for" subst_value="true">$(arg wait_for)</rosparam>
     </node>
   </group>
 </launch>

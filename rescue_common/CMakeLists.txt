@@ -4,14 +4,14 @@ project(rescue_common)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp geometry_msgs nav_msgs tf2 tf2_geometry_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp geometry_msgs nav_msgs tf2 tf2_geometry_msgs rescue_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES rescue_common_core rescue_common_ros
-  CATKIN_DEPENDS roscpp geometry_msgs nav_msgs tf2 tf2_geometry_msgs
+  CATKIN_DEPENDS roscpp geometry_msgs nav_msgs tf2 tf2_geometry_msgs rescue_msgs
   DEPENDS EIGEN3)
 
 # ROS-free: SE(2) helpers (header only), the team file, typed parameter sets. Eigen and yaml-cpp only.
@@ -22,6 +22,7 @@ target_compile_options(rescue_common_core PRIVATE -fPIC)
 
 # ROS side: loading a node's private parameters through its parameter set; frames and conversions are headers.
 add_library(rescue_common_ros src/ros_parameters.cpp)
+add_dependencies(rescue_common_ros ${catkin_EXPORTED_TARGETS})
 target_include_directories(rescue_common_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(rescue_common_ros PUBLIC rescue_common_core ${catkin_LIBRARIES})
 

@@ -13,6 +13,7 @@
   <depend>nav_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_geometry_msgs</depend>
+  <depend>rescue_msgs</depend>
   <depend>yaml-cpp</depend>
   <build_depend>eigen</build_depend>
 </package>

@@ -4,7 +4,7 @@ project(rescue_sim)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rosbag rescue_msgs sensor_msgs nav_msgs geometry_msgs tf2_geometry_msgs
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rosbag rescue_msgs rescue_common sensor_msgs nav_msgs geometry_msgs tf2_geometry_msgs
   visualization_msgs rosgraph_msgs tf2 tf2_ros tf2_msgs std_srvs diagnostic_updater)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
@@ -15,9 +15,9 @@ catkin_package(
   CATKIN_DEPENDS rescue_msgs sensor_msgs nav_msgs geometry_msgs visualization_msgs)
 
 # ROS-free core: the world, agents, sensors. OpenCV reads map images and gives the distance transform; yaml-cpp reads scenarios.
-add_library(rescue_sim_core src/map.cpp src/scenario.cpp src/planner.cpp src/simulator.cpp src/render.cpp)
+add_library(rescue_sim_core src/map.cpp src/scenario.cpp src/planner.cpp src/simulator.cpp src/render.cpp src/node_options.cpp)
 target_include_directories(rescue_sim_core PUBLIC include)
-target_link_libraries(rescue_sim_core PUBLIC ${OpenCV_LIBS} yaml-cpp)
+target_link_libraries(rescue_sim_core PUBLIC ${OpenCV_LIBS} yaml-cpp rescue_common_core)
 
 # ROS bridge: core outputs -> messages, shared by the nodelet and the bag recorder.
 add_library(rescue_sim_ros src/ros/ros_bridge.cpp)

@@ -13,6 +13,7 @@
   <depend>pluginlib</depend>
   <depend>rosbag</depend>
   <depend>rescue_msgs</depend>
+  <depend>rescue_common</depend>
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>geometry_msgs</depend>

@@ -12,7 +12,8 @@ EMULATED_DRIVERS=${EMULATED_DRIVERS:-true}
 SCENARIO=${SCENARIO:-$REPO_ROOT/rescue_sim/scenarios/demo.yaml}
 RVIZ=${RVIZ:-false}
 # Only the demo's own products: out/ also holds the benches' and the fuzzers' results.
-rm -rf "$OUT/logs" "$OUT/maps" "$OUT/demo.bag" "$OUT"/demo.bag.active "$OUT/report.md" "$OUT/map_trajectories.png" "$OUT/odometry_error.png"
+rm -rf "$OUT/logs" "$OUT/maps" "$OUT/demo.bag" "$OUT"/demo.bag.active "$OUT/report.md" "$OUT/map_trajectories.png" "$OUT/odometry_error.png" \
+  "$OUT/params.yaml" "$OUT/trajectories"
 mkdir -p "$OUT/logs" "$OUT/maps"
 # A private master on a free port, so that the demo never meets another ROS system on this machine.
 PORT=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
@@ -23,6 +24,12 @@ roslaunch -p "$PORT" rescue_launch demo.launch scenario:="$SCENARIO" bag:="$OUT/
   emulated_drivers:="$EMULATED_DRIVERS" \
   > "$OUT/logs/roslaunch.log" 2>&1 &
 LAUNCH=$!
+# The parameters the stack runs with, for the report: roslaunch sets them all before it starts the first node.
+(for _ in $(seq 600); do
+   if rosnode list 2>/dev/null | grep -q '^/sim/'; then rosparam dump "$OUT/params.yaml" / && exit 0; fi
+   kill -0 $LAUNCH 2>/dev/null || exit 0
+   sleep 0.2
+ done) &
 tail -n +1 -f "$OUT/logs/roslaunch.log" --pid=$LAUNCH 2>/dev/null \
   | grep --line-buffered -E 'rescue_sim: |ERROR|FATAL' \
   | sed -u -E 's/\x1b\[[0-9;]*m//g; s/^\[ *([A-Z]+)\] \[[^]]*\]: /\1 /; s/^INFO //'
@@ -39,5 +46,5 @@ if [ -f "$LOG" ]; then
   zcat "$LOG" | "$WS/devel/lib/rescue_mapping/render_laser_log" - --out "$OUT/maps/intel_corrected" --max-range 10 \
     > "$OUT/maps/intel_corrected.json" || echo "demo: rendering $LOG failed" >&2
 fi
-/usr/bin/python3 "$REPO_ROOT/scripts/demo_report.py" --bag "$OUT/demo.bag" --scenario "$SCENARIO" --out "$OUT"
+"$REPORT_PYTHON" "$REPO_ROOT/scripts/demo_report.py" --bag "$OUT/demo.bag" --scenario "$SCENARIO" --out "$OUT"
 echo "demo: done. Open out/report.md"

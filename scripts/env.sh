@@ -10,3 +10,5 @@ source_workspace() {
   # shellcheck disable=SC1091
   source "$WS/devel/setup.bash"
 }
+# The report's Python: Debian's, plus what only PyPI has (evo, simplekml) in .venv (made by scripts/setup.sh).
+REPORT_PYTHON="$REPO_ROOT/.venv/bin/python"

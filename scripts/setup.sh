@@ -9,18 +9,34 @@ PACKAGES=(
   build-essential cmake ros-base-dev rosbash tf2-tools
   librviz-dev rviz qtbase5-dev
   libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev
-  libpcl-ros-dev libpcl-conversions-dev liboctomap-dev libsuitesparse-dev libeigen3-dev
-  libcv-bridge-dev python3-cv-bridge libopencv-dev opencv-data
-  libimage-transport-dev liblaser-geometry-dev libdiagnostic-updater-dev libcamera-calibration-parsers-dev
+  libpcl-conversions-dev liboctomap-dev libsuitesparse-dev libeigen3-dev
+  libcv-bridge-dev libopencv-dev
+  libimage-transport-dev libdiagnostic-updater-dev libcamera-calibration-parsers-dev
   libboost-dev python3-opencv
   libactionlib-dev python3-actionlib
-  libgeographiclib-dev python3-geographiclib libtinyxml2-dev libsqlite3-dev libyaml-cpp-dev
+  python3-geographiclib libyaml-cpp-dev
   libgtest-dev python3-rostest python3-rosbag python3-nav-msgs python3-visualization-msgs python3-diagnostic-msgs
   python3-std-srvs python3-nodelet python3-tf2-ros python3-pytest python3-nose
   python3-yaml python3-numpy python3-matplotlib python3-venv python3-sklearn
+  python3-scipy python3-pandas python3-seaborn python3-natsort python3-numexpr python3-argcomplete python3-colorama
+  python3-pygments python3-packaging python3-pil python3-gpxpy python3-lxml
+  python3-flake8 clang-format
   xvfb xauth x11-apps imagemagick
   clang libclang-rt-14-dev
 )
+
+venv() {
+  # What only PyPI has, in .venv beside Debian's packages (--system-site-packages): evo computes the report's
+  # trajectory errors, simplekml writes its KML. Pinned; the benches add their peers to the same venv.
+  local root py
+  root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+  py="$root/.venv/bin/python"
+  [ -x "$py" ] || /usr/bin/python3 -m venv --system-site-packages "$root/.venv"
+  if ! "$py" -c "import evo, simplekml" 2>/dev/null; then
+    echo "setup: installing evo and simplekml into .venv (PyPI)"
+    "$root/.venv/bin/pip" install -q evo==1.38.1 simplekml==1.3.6
+  fi
+}
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -29,11 +45,15 @@ for p in "${PACKAGES[@]}"; do
     missing+=("$p")
   fi
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
+if [ ${#missing[@]} -eq 0 ]; then
+  venv
+  exit 0
+fi
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 echo "setup: installing ${#missing[@]} missing Debian packages: ${missing[*]}"
 $SUDO apt-get update -q
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+venv
 echo "setup: done"

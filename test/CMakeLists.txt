@@ -71,6 +71,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(tests/elevation_replay.test ARGS bag:=${RAMP_BAG} DEPENDENCIES rescue_test_ramp_bag rescue_mapping_nodelets)
 
   # The bag generator itself: its ground truth must close the circle it claims.
+  # The demo report's parts (scripts/rescue_report), with the venv's Python that has evo and simplekml.
+  get_filename_component(TEST_DIR_REAL "${PROJECT_SOURCE_DIR}" REALPATH)  # catkin_ws/src/rescue_test -> test/
+  get_filename_component(REPO_ROOT "${TEST_DIR_REAL}" DIRECTORY)
+  catkin_run_tests_target("pytest" rescue_report "pytest-rescue_report.xml"
+    COMMAND "env HOME=${CMAKE_CURRENT_BINARY_DIR} ${REPO_ROOT}/.venv/bin/python -m pytest -q -p no:cacheprovider --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-rescue_report.xml ${REPO_ROOT}/scripts/tests/test_rescue_report.py")
   catkin_run_tests_target("pytest" bag_generator "pytest-bag_generator.xml"
     COMMAND "${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-bag_generator.xml ${PROJECT_SOURCE_DIR}/tests/test_bag_generator.py")
 endif()

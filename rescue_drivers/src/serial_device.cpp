@@ -39,6 +39,18 @@ void SerialDeviceRunner::lost(const std::string& why) {
   ++status_.disconnects;
 }
 
+bool SerialDeviceRunner::silent() {
+  if (!o_.silence_on_host_clock)
+    return DeviceSession::Clock::now() - session_.lastData() > std::chrono::duration<double>(session_.dataTimeout());
+  const double now = now_();
+  const auto last = session_.lastData();
+  if (last != seen_last_data_ || host_last_data_ <= 0.0) {
+    seen_last_data_ = last;
+    host_last_data_ = now;
+  }
+  return now > 0.0 && now - host_last_data_ > session_.dataTimeout();
+}
+
 void SerialDeviceRunner::run() {
   char buf[8192];
   bool connected = false;
@@ -54,6 +66,8 @@ void SerialDeviceRunner::run() {
           ++status_.connects;
         }
         log_(Level::INFO, "connected on " + o_.port);
+        seen_last_data_ = session_.lastData();
+        host_last_data_ = now_();
         continue;
       }
       port_.close();
@@ -84,7 +98,7 @@ void SerialDeviceRunner::run() {
       continue;
     }
     if (n > 0) session_.onBytes(buf, n, now_());
-    if (DeviceSession::Clock::now() - session_.lastData() > std::chrono::duration<double>(session_.dataTimeout())) {
+    if (silent()) {
       char why[64];
       std::snprintf(why, sizeof why, "no data for %.1f s", session_.dataTimeout());
       lost(why);

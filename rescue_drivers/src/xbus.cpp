@@ -245,6 +245,8 @@ std::array<double, 4> quaternionFromEuler(const std::array<double, 3>& e) {
   return {cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy};
 }
 
+// The Xsens convention (roll, pitch, yaw about x, y, z; pitch within +-90 deg). Not Eigen's eulerAngles(2, 1, 0),
+// whose first angle lies in [0, pi] and so is not the device's yaw range.
 std::array<double, 3> eulerFromQuaternion(const std::array<double, 4>& q) {
   const double w = q[0], x = q[1], y = q[2], z = q[3];
   const double k = 180.0 / M_PI;

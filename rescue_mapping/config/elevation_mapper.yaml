@@ -18,7 +18,8 @@ ground_max_spread: 0.03          # m: no correction on an edge (3x3 cells spanni
 recenter_margin: 4.5             # m from the border at which the map rolls
 publish_period: 1.0              # s between elevation_map / elevation_cloud messages (with incremental smoothing)
 global_period: 5.0               # s between merges of the global map (0: never)
-max_scan_age: 0.5                # s: a scan further than this from the last odometry is skipped
+max_scan_age: 0.5                # s: a scan further than this from the nearest odometry is skipped
+max_wait: 1.0                    # s: a scan waits at most this long for the odometry and attitude of its time
 odom_frame: odom                 # prefixed with the agent's namespace
 base_frame: base_link
 map_frame: /map

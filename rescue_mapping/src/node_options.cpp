@@ -36,6 +36,7 @@ rescue_common::ParameterSet<ElevationMapperNodeOptions> elevationMapperParameter
   p.add("publish_period", &O::publish_period).positive().unit("s");
   p.add("global_period", &O::global_period).min(0.0).unit("s");
   p.add<double>("max_scan_age", [](O& o) -> double& { return o.mapper.max_scan_age; }).positive().unit("s");
+  p.add<double>("max_wait", [](O& o) -> double& { return o.mapper.max_wait; }).min(0.0).unit("s");
   p.add("odom_frame", &O::odom_frame);
   p.add("base_frame", &O::base_frame);
   p.add("map_frame", &O::map_frame);

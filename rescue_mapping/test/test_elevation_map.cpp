@@ -154,24 +154,32 @@ TEST(ElevationMap, RampFromTheTiltedLaserWithinTwoCentimetres) {
     const auto s = m.insertScan(sensor, ranges, amin, inc);
     EXPECT_EQ(s.beams, 683);
   }
-  // RMS over the ramp's cells (x in [1.2, 2.8], |y| < 0.8): the estimate is the surface within 2 cm.
-  double sum = 0.0;
-  int n = 0, inside2 = 0;
+  // Over the ramp's cells (x in [1.2, 2.8], |y| < 0.8): the estimate is the surface within 2 cm.
+  double sum = 0.0, bias = 0.0;
+  int n = 0, mean_inside2 = 0;
   for (int j = 0; j < m.cells(); ++j)
     for (int i = 0; i < m.cells(); ++i) {
       const Eigen::Vector2d c = m.cellCenter(i, j);
-      if (c.x() < 1.2 || c.x() > 2.8 || std::abs(c.y()) > 0.8 || !m.cell(i, j).known()) continue;
-      const double e = m.cell(i, j).height - ramp(c.x());
+      const ElevationCell& cell = m.cell(i, j);
+      if (c.x() < 1.2 || c.x() > 2.8 || std::abs(c.y()) > 0.8 || !cell.known()) continue;
+      const double e = cell.height - ramp(c.x());
       sum += e * e;
-      inside2 += std::abs(e) <= 2.0 * std::sqrt(m.inflatedVariance(i, j));
+      bias += e;
+      mean_inside2 += std::abs(cell.mean_height - ramp(c.x())) <= 2.0 * std::sqrt(cell.mean_variance);
       ++n;
     }
   ASSERT_GT(n, 300);
   const double rms = std::sqrt(sum / n);
   EXPECT_LT(rms, 0.02) << "RMS " << rms << " over " << n << " cells";
-  // The cell covers 5 cm of a 15 % slope (7.5 mm of height) besides the sensor noise: most cells, not all, are
-  // inside 2 sigma.
-  EXPECT_GT(static_cast<double>(inside2) / n, 0.5) << inside2 << " of " << n;
+  // Calibration where the model's assumptions hold (exact poses, independent range noise): the mean surface of
+  // every observation has its errors inside 2 sigma as often as a Gaussian would (95 %), neither much less
+  // (overconfident) nor all (too cautious). Measured: 94 %.
+  EXPECT_GT(static_cast<double>(mean_inside2) / n, 0.90) << mean_inside2 << " of " << n;
+  EXPECT_LT(static_cast<double>(mean_inside2) / n, 0.99) << mean_inside2 << " of " << n;
+  // The published height keeps the higher of disagreeing readings (eq 5.12, the maximum rule): biased upwards by
+  // design, by a fraction of the observation noise (measured +7 mm), never downwards.
+  EXPECT_GT(bias / n, 0.0);
+  EXPECT_LT(bias / n, 0.015);
 }
 
 TEST(ElevationMap, BadScansChangeNothing) {

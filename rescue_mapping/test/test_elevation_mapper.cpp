@@ -50,24 +50,46 @@ ElevationMapperOptions options() {
 
 }  // namespace
 
-TEST(ElevationMapper, WaitsForOdometryAndAttitudeAndRefusesBadInput) {
+TEST(ElevationMapper, ScansWaitForTheOdometryAndAttitudeOfTheirTime) {
   ElevationMapper m(options());
   const std::vector<float> r(683, 1.0f);
-  EXPECT_EQ(m.addScan(1.0, mount(), r, -2.0944, 4.18879 / 682, 0.02, 4.0), ElevationMapper::ScanResult::WAITING);
+  const double amin = -2.0944, inc = 4.18879 / 682;
+  EXPECT_EQ(m.addScan(1.0, mount(), r, amin, inc, 0.02, 4.0), ElevationMapper::ScanResult::WAITING);
   EXPECT_TRUE(m.addOdometry(1.0, Eigen::Vector3d(0, 0, 0)));
-  EXPECT_EQ(m.addScan(1.0, mount(), r, -2.0944, 4.18879 / 682, 0.02, 4.0), ElevationMapper::ScanResult::WAITING);
-  EXPECT_FALSE(m.setAttitude(std::nan(""), 0.0));
-  EXPECT_TRUE(m.setAttitude(0.0, 0.0));
+  EXPECT_EQ(m.addScan(1.0, mount(), r, amin, inc, 0.02, 4.0), ElevationMapper::ScanResult::WAITING);
+  EXPECT_FALSE(m.addAttitude(1.0, std::nan(""), 0.0));
+  EXPECT_TRUE(m.addAttitude(1.0, 0.0, 0.0));
   EXPECT_FALSE(m.addOdometry(2.0, Eigen::Vector3d(std::nan(""), 0, 0)));
   EXPECT_FALSE(m.addOdometry(0.5, Eigen::Vector3d(0, 0, 0))) << "older than the last sample";
-  EXPECT_EQ(m.addScan(1.6, mount(), r, -2.0944, 4.18879 / 682, 0.02, 4.0), ElevationMapper::ScanResult::STALE);
-  EXPECT_EQ(m.addScan(1.0, mount(), r, std::nan(""), 0.1, 0.02, 4.0), ElevationMapper::ScanResult::BAD);
-  EXPECT_FALSE(m.started());
-  EXPECT_EQ(m.addScan(1.1, mount(), r, -2.0944, 4.18879 / 682, 0.02, 4.0), ElevationMapper::ScanResult::INSERTED);
+  // A scan after the newest odometry waits for it; the odometry arriving later (at 1.2 s, the robot 0.2 m on)
+  // places it at the pose of its own time, interpolated: 0.1 m.
+  EXPECT_EQ(m.addScan(1.1, mount(), r, amin, inc, 0.02, 4.0), ElevationMapper::ScanResult::QUEUED);
+  EXPECT_EQ(m.addScan(1.05, mount(), r, amin, inc, 0.02, 4.0), ElevationMapper::ScanResult::BAD) << "not newer";
+  EXPECT_EQ(m.stats().out_of_order, 1u);
+  EXPECT_EQ(m.addScan(1.2, mount(), r, std::nan(""), 0.1, 0.02, 4.0), ElevationMapper::ScanResult::BAD);
+  EXPECT_TRUE(m.takeProcessed().empty());
+  EXPECT_EQ(m.queued(), 1u);
+  EXPECT_TRUE(m.addOdometry(1.2, Eigen::Vector3d(0.2, 0, 0)));
+  EXPECT_EQ(m.queued(), 1u) << "the attitude has not reached it yet";
+  EXPECT_TRUE(m.addAttitude(1.2, 0.0, 0.0));
+  auto done = m.takeProcessed();
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_EQ(done[0].result, ElevationMapper::ScanResult::INSERTED);
+  EXPECT_DOUBLE_EQ(done[0].t, 1.1);
+  EXPECT_NEAR(done[0].base.translation().x(), 0.1, 1e-9);
   EXPECT_TRUE(m.started());
+  // Odometry that stops: a scan waits max_wait, then goes without it (skipped when none is within max_scan_age).
+  EXPECT_TRUE(m.addAttitude(5.0, 0.0, 0.0));
+  EXPECT_EQ(m.addScan(3.0, mount(), r, amin, inc, 0.02, 4.0), ElevationMapper::ScanResult::QUEUED);
+  EXPECT_EQ(m.addScan(4.1, mount(), r, amin, inc, 0.02, 4.0), ElevationMapper::ScanResult::QUEUED);
+  done = m.takeProcessed();
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_EQ(done[0].result, ElevationMapper::ScanResult::STALE);
   EXPECT_EQ(m.stats().waiting, 2u);
   EXPECT_EQ(m.stats().stale, 1u);
-  EXPECT_EQ(m.stats().bad_input, 3u);  // NaN attitude, NaN odometry, NaN scan angle
+  EXPECT_EQ(m.stats().bad_input, 3u);  // NaN attitude, NaN odometry, a NaN scan angle
+  EXPECT_EQ(m.addScan(2.0, mount(), r, amin, inc, 0.02, 4.0), ElevationMapper::ScanResult::BAD) << "older than one taken";
+  EXPECT_EQ(m.stats().out_of_order, 2u);
 }
 
 TEST(ElevationMapper, DrivesOverARampAndMapsIt) {
@@ -80,7 +102,7 @@ TEST(ElevationMapper, DrivesOverARampAndMapsIt) {
     const double x = s;
     const double slope = (ramp(x + 0.01) - ramp(x - 0.01)) / 0.02;
     ASSERT_TRUE(m.addOdometry(t, Eigen::Vector3d(x, 0.0, 0.0)));
-    ASSERT_TRUE(m.setAttitude(0.0, -std::atan(slope)));
+    ASSERT_TRUE(m.addAttitude(t, 0.0, -std::atan(slope)));
     ASSERT_EQ(m.addScan(t, mount(), scanAt(x, &rng), -2.0944, 4.18879 / 682, 0.02, 4.0),
               ElevationMapper::ScanResult::INSERTED);
   }
@@ -111,7 +133,7 @@ TEST(ElevationMapper, PatchesFollowTheCorrectedTrajectory) {
   for (double x = -1.0; x < 3.6; x += 0.05, t += 0.2) {
     const double slope = (ramp(x + 0.01) - ramp(x - 0.01)) / 0.02;
     m.addOdometry(t, Eigen::Vector3d(x, 0.0, 0.0));
-    m.setAttitude(0.0, -std::atan(slope));
+    m.addAttitude(t, 0.0, -std::atan(slope));
     m.addScan(t, mount(), scanAt(x, &rng), -2.0944, 4.18879 / 682, 0.02, 4.0);
     if (std::abs(x - 0.0) < 0.026) ASSERT_TRUE(m.anchor("T1", t));  // a tag read at x = 0
   }

@@ -13,3 +13,13 @@ seed: -1                         # >= 0 overrides the scenario's seed
 duration: -1.0                   # > 0 overrides the scenario's duration (s)
 truth_odom_agents: []            # agents whose <agent>/odom -> base_link tf comes from ground truth (those without a
                                  # pose tracker yet), so that their sensors can be placed; estimates never use it
+device_agents: []                # agents whose devices are emulated (rescue_drivers): their device topics, cmd_vel,
+                                 # lurker_cmd and tag services move under /<agent>/device/
+# Pacing by the consumers (the demo turns it on): the nodes that report on /sim/pace (rescue_common/ros_pace.h) -
+# the pose trackers, the elevation mapper, the RFID edge estimators and DRFID agents - keep the simulator from
+# running more than a lead ahead of their inputs, so that a loaded machine changes the speed, not the results.
+pace: false
+pace_max_lead: 0.3               # sim s a consumer may lag behind what was sent to it (unless it asks for less)
+pace_timeout: 2.0                # wall s a consumer may hold the simulator; then not waited for until it moves on
+first_wait: 10.0                 # wall s at most before the first step, waiting for the nodes in wait_for
+wait_for: []                     # node names (as they report on /sim/pace) to hear from before the first step

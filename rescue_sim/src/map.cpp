@@ -50,8 +50,6 @@ OccupancyMap OccupancyMap::loadYaml(const std::string& yaml_path) {
   return m;
 }
 
-int OccupancyMap::cellX(double x) const { return static_cast<int>(std::floor((x - origin_x_) / resolution_)); }
-int OccupancyMap::cellY(double y) const { return static_cast<int>(std::floor((y - origin_y_) / resolution_)); }
 
 double OccupancyMap::raycast(double x, double y, double theta, double max_range) const {
   const double dx = std::cos(theta), dy = std::sin(theta);
@@ -97,7 +95,8 @@ int OccupancyMap::wallsBetween(double x0, double y0, double x1, double y1) const
 }
 
 double OccupancyMap::freeArea() const {
-  const size_t n = std::count(cells_.begin(), cells_.end(), FREE);
+  size_t n = std::count(cells_.begin(), cells_.end(), FREE);
+  if (unknown_is_free_) n += std::count(cells_.begin(), cells_.end(), UNKNOWN);
   return n * resolution_ * resolution_;
 }
 
@@ -113,6 +112,11 @@ uint32_t mix(uint32_t a, uint32_t b, uint32_t c) {
   return static_cast<uint32_t>(h ^ (h >> 32));
 }
 }  // namespace
+
+void HeightField::add(const HeightPrimitive& p) {
+  primitives_.push_back(p);
+  max_height_ = std::max(max_height_, p.type == HeightPrimitive::STEP_FIELD ? p.max_height : p.rise);
+}
 
 double HeightField::height(double x, double y) const {
   double best = 0.0;

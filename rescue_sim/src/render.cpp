@@ -2,6 +2,7 @@
 // upright elliptical sprites. Simple, but it has what the detectors look for: skin colour, face features, heat,
 // motion between frames, and textured walls that give features to track.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "rescue_sim/simulator.h"
@@ -150,17 +151,64 @@ static double lattice(int i, int j) {
   h = (h ^ (h >> 13)) * 1274126177u;
   return ((h ^ (h >> 16)) & 0xffff) / 65535.0;
 }
-static double valueNoise(double x, double y) {
-  const double fx = std::floor(x), fy = std::floor(y);
-  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
-  const double u = x - fx, v = y - fy;
-  const double a = lattice(i, j), b = lattice(i + 1, j), c = lattice(i, j + 1), d = lattice(i + 1, j + 1);
-  return (a * (1 - u) + b * u) * (1 - v) + (c * (1 - u) + d * u) * v;
+// One octave of value noise that keeps the corners of the lattice cell it was last asked about: neighbouring
+// pixels mostly fall into the same cell, and the four hashes are then not computed again (the values are the same).
+// std::floor without SSE4.1 is a library call; this is the same value for |x| < 2^52.
+static inline double fastFloor(double x) {
+  const double t = static_cast<double>(static_cast<int64_t>(x));
+  return t > x ? t - 1.0 : t;
 }
-static uint8_t rubble(double x, double y) {  // texture of floor and walls, 30..230
-  const double n = 0.45 * valueNoise(x / 0.04, y / 0.04) + 0.3 * valueNoise(x / 0.15 + 17.0, y / 0.15 - 5.0) +
-                   0.25 * valueNoise(x / 0.012 - 3.0, y / 0.012 + 11.0);
-  return static_cast<uint8_t>(30.0 + 200.0 * std::min(1.0, std::max(0.0, 1.6 * (n - 0.5) + 0.5)));
+struct NoiseOctave {
+  int i = 0, j = 0;
+  bool valid = false;
+  double a = 0, b = 0, c = 0, d = 0;
+  double at(double x, double y) {
+    const double fx = fastFloor(x), fy = fastFloor(y);
+    const int ci = static_cast<int>(fx), cj = static_cast<int>(fy);
+    if (!valid || ci != i || cj != j) {
+      i = ci, j = cj, valid = true;
+      a = lattice(ci, cj), b = lattice(ci + 1, cj), c = lattice(ci, cj + 1), d = lattice(ci + 1, cj + 1);
+    }
+    const double u = x - fx, v = y - fy;
+    return (a * (1 - u) + b * u) * (1 - v) + (c * (1 - u) + d * u) * v;
+  }
+};
+// Texture of floor and walls, 30..230.
+struct Rubble {
+  NoiseOctave o1, o2, o3;
+  uint8_t at(double x, double y) {
+    const double n = 0.45 * o1.at(x / 0.04, y / 0.04) + 0.3 * o2.at(x / 0.15 + 17.0, y / 0.15 - 5.0) +
+                     0.25 * o3.at(x / 0.012 - 3.0, y / 0.012 + 11.0);
+    return static_cast<uint8_t>(30.0 + 200.0 * std::min(1.0, std::max(0.0, 1.6 * (n - 0.5) + 0.5)));
+  }
+};
+
+// The side camera's wall distances are cast per azimuth bin of 0.1 degree.
+constexpr int kAzimuthBins = 3600;
+
+// The bin k of the horizontal direction (x, y), k * 2 pi / bins <= its azimuth < (k + 1) * 2 pi / bins: the bin whose
+// lower edge lies at or before the direction and whose upper edge after it (two cross products; the sign pattern
+// holds for no other bin). Searched from the previous pixel's bin outwards, since neighbouring pixels look in
+// neighbouring directions; atan2 only where that fails (the first pixel of a row).
+static int azimuthBin(double x, double y, int hint) {
+  static const std::vector<std::pair<double, double>> edges = [] {
+    std::vector<std::pair<double, double>> e(kAzimuthBins + 1);
+    for (int k = 0; k <= kAzimuthBins; ++k) e[k] = {std::cos(k * 2.0 * M_PI / kAzimuthBins), std::sin(k * 2.0 * M_PI / kAzimuthBins)};
+    return e;
+  }();
+  auto inBin = [&](int k) {
+    const auto& lo = edges[k];
+    const auto& hi = edges[k + 1];
+    return lo.first * y - lo.second * x >= 0.0 && hi.first * y - hi.second * x < 0.0;
+  };
+  for (int step = 0; step <= 8; ++step) {
+    const int up = (hint + step) % kAzimuthBins, down = ((hint - step) % kAzimuthBins + kAzimuthBins) % kAzimuthBins;
+    if (inBin(up)) return up;
+    if (inBin(down)) return down;
+  }
+  double a = std::atan2(y, x);
+  a -= 2.0 * M_PI * std::floor(a / (2.0 * M_PI));
+  return std::min(kAzimuthBins - 1, static_cast<int>(a / (2.0 * M_PI) * kAzimuthBins));
 }
 
 ImageOut Simulator::renderSide(size_t agent) const {
@@ -188,30 +236,39 @@ ImageOut Simulator::renderSide(size_t agent) const {
   toMap(0.0, 0.0, c.side_mount_height, mount);
   const double h = std::max(0.05, mount[2]);  // camera height above the floor plane
   const double camx = p.x + mount[0], camy = p.y + mount[1];
-  // Wall distances per azimuth, cached at 0.1 degree: the ray casts dominate otherwise.
-  std::vector<double> wall_cache(3600, -1.0);
-  auto wallRange = [&](double az) {
-    const double a = az - 2.0 * M_PI * std::floor(az / (2.0 * M_PI));
-    const int k = std::min(3599, static_cast<int>(a / (2.0 * M_PI) * 3600.0));
-    if (wall_cache[k] < 0.0) wall_cache[k] = map_.raycast(camx, camy, (k + 0.5) * 2.0 * M_PI / 3600.0, c.max_range);
+  // Wall distances per azimuth bin, cached: the ray casts dominate otherwise.
+  std::vector<double> wall_cache(kAzimuthBins, -1.0);
+  auto wallRange = [&](int k) {
+    if (wall_cache[k] < 0.0) wall_cache[k] = map_.raycast(camx, camy, (k + 0.5) * 2.0 * M_PI / kAzimuthBins, c.max_range);
     return wall_cache[k];
   };
+  int bin = 0;  // azimuth bin of the previous pixel: the next one lies in it or next to it
+  Rubble floor, wall;  // separate caches: floor and wall points lie in different places
+  // Ray directions d = (fwd + xc right) + yc down: the bracket per column, the last term per row.
+  std::vector<std::array<double, 3>> column(img.width);
+  for (int u = 0; u < img.width; ++u) {
+    const double xc = (u + 0.5 - cx) / f;
+    for (int k = 0; k < 3; ++k) column[u][k] = fwd[k] + xc * right[k];
+  }
   for (int v = 0; v < img.height; ++v) {
     const double yc = (v + 0.5 - cy) / f;
+    const double row[3] = {yc * down[0], yc * down[1], yc * down[2]};
     for (int u = 0; u < img.width; ++u) {
-      const double xc = (u + 0.5 - cx) / f;
-      const double d[3] = {fwd[0] + xc * right[0] + yc * down[0], fwd[1] + xc * right[1] + yc * down[1],
-                           fwd[2] + xc * right[2] + yc * down[2]};
-      const double nh = std::hypot(d[0], d[1]);
+      const double d[3] = {column[u][0] + row[0], column[u][1] + row[1], column[u][2] + row[2]};
+      const double nh = std::sqrt(d[0] * d[0] + d[1] * d[1]);
       const double t_floor = d[2] < 0.0 ? h / -d[2] : 1e9;
-      const double t_wall = nh > 1e-9 ? wallRange(std::atan2(d[1], d[0])) / nh : 1e9;
+      double t_wall = 1e9;
+      if (nh > 1e-9) {
+        bin = azimuthBin(d[0], d[1], bin);
+        t_wall = wallRange(bin) / nh;
+      }
       uint8_t g = 200;  // ceiling / sky
       if (t_floor < t_wall) {
-        g = rubble(camx + t_floor * d[0], camy + t_floor * d[1]);
+        g = floor.at(camx + t_floor * d[0], camy + t_floor * d[1]);
       } else if (t_wall < 1e8) {
         const double z = h + t_wall * d[2];
         const double hx = camx + t_wall * d[0], hy = camy + t_wall * d[1];
-        if (z <= c.wall_height) g = static_cast<uint8_t>(0.8 * rubble(hx + hy + 101.0, z));
+        if (z <= c.wall_height) g = static_cast<uint8_t>(0.8 * wall.at(hx + hy + 101.0, z));
       }
       img.data[static_cast<size_t>(v) * img.width + u] = g;
     }

@@ -1,62 +1,150 @@
 #include "rescue_sim/scenario.h"
 
+#include <cmath>
+#include <limits>
+#include <set>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
 
+#include "rescue_common/parameters.h"
+#include "rescue_common/team.h"
+
 namespace rescue_sim {
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string dirOf(const std::string& path) {
   const size_t slash = path.find_last_of('/');
   return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
 }
 
-struct Ctx {
+// Reads one scenario file; every error names the file, the line, the key and the reason.
+struct Reader {
   std::string file;
+
+  std::string at(const YAML::Node& n) const {
+    const YAML::Mark m = n.Mark();
+    return m.line >= 0 ? file + ":" + std::to_string(m.line + 1) : file;
+  }
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& where, const std::string& what) const {
+    throw std::runtime_error("scenario " + at(n) + ": " + where + ": " + what);
+  }
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
     throw std::runtime_error("scenario " + file + ": " + where + ": " + what);
   }
+
+  // A map whose keys are all known: a misspelt key would otherwise be ignored silently.
+  void keys(const YAML::Node& n, const std::string& where, const std::vector<std::string>& allowed) const {
+    if (!n.IsMap()) fail(n, where, "must be a map");
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
+      const std::string near = rescue_common::nearestName(k, allowed);
+      fail(kv.first, where.empty() ? k : where + "." + k, "unknown key" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+    }
+  }
+
+  template <typename T>
+  void get(const YAML::Node& n, const char* key, T* out, const std::string& where) const {
+    const YAML::Node v = n[key];
+    if (!v) return;
+    try {
+      *out = v.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(v, name(where, key), "cannot be read as " + std::string(typeName<T>()));
+    }
+  }
+  // A number, finite and within [lo, hi] (strictly above lo when open).
+  void number(const YAML::Node& n, const char* key, double* out, const std::string& where, double lo = -kInf,
+              double hi = kInf, bool open = false) const {
+    const YAML::Node v = n[key];
+    if (!v) return;
+    double x;
+    try {
+      x = v.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(v, name(where, key), "is not a number");
+    }
+    if (!std::isfinite(x)) fail(v, name(where, key), "must be a finite number");
+    if (open ? !(x > lo) : !(x >= lo)) fail(v, name(where, key), "must be " + std::string(open ? "> " : ">= ") + str(lo));
+    if (!(x <= hi)) fail(v, name(where, key), "must be <= " + str(hi));
+    *out = x;
+  }
+  void integer(const YAML::Node& n, const char* key, int* out, const std::string& where, int lo, int hi) const {
+    const YAML::Node v = n[key];
+    if (!v) return;
+    int x;
+    try {
+      x = v.as<int>();
+    } catch (const YAML::Exception&) {
+      fail(v, name(where, key), "is not an integer");
+    }
+    if (x < lo || x > hi) fail(v, name(where, key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    *out = x;
+  }
+  // A list of `size` finite numbers (any size if size < 0).
+  std::vector<double> numbers(const YAML::Node& v, const std::string& where, int size) const {
+    if (!v.IsSequence()) fail(v, where, "must be a list of numbers");
+    std::vector<double> out;
+    for (const YAML::Node& e : v) {
+      double x;
+      try {
+        x = e.as<double>();
+      } catch (const YAML::Exception&) {
+        fail(e, where, "holds something that is not a number");
+      }
+      if (!std::isfinite(x)) fail(e, where, "holds a value that is not a finite number");
+      out.push_back(x);
+    }
+    if (size >= 0 && static_cast<int>(out.size()) != size) fail(v, where, "must hold " + std::to_string(size) + " numbers");
+    return out;
+  }
+  const YAML::Node& sequence(const YAML::Node& v, const std::string& where) const {
+    if (v && !v.IsSequence()) fail(v, where, "must be a list");
+    return v;
+  }
+
+  static std::string name(const std::string& where, const char* key) { return where.empty() ? key : where + "." + key; }
+  static std::string str(double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", x);
+    return b;
+  }
+  template <typename T>
+  static const char* typeName() {
+    if (std::is_same<T, bool>::value) return "true or false";
+    if (std::is_same<T, std::string>::value) return "a string";
+    return "an integer";
+  }
 };
 
-template <typename T>
-void get(const YAML::Node& n, const char* key, T* out, const Ctx& c, const std::string& where) {
-  if (!n[key]) return;
-  try {
-    *out = n[key].as<T>();
-  } catch (const std::exception& e) {
-    c.fail(where + "." + key, e.what());
-  }
+Rect rect(const YAML::Node& n, const Reader& r, const std::string& where) {
+  if (!n["x"] || !n["y"]) r.fail(n, where, "needs x: [x0, x1] and y: [y0, y1]");
+  const auto x = r.numbers(n["x"], where + ".x", 2), y = r.numbers(n["y"], where + ".y", 2);
+  if (x[1] <= x[0] || y[1] <= y[0]) r.fail(n, where, "x and y must be [min, max] with min < max");
+  Rect out;
+  out.x0 = x[0], out.x1 = x[1], out.y0 = y[0], out.y1 = y[1];
+  return out;
 }
 
-Rect rect(const YAML::Node& n, const Ctx& c, const std::string& where) {
-  if (!n["x"] || !n["y"]) c.fail(where, "needs x: [x0, x1] and y: [y0, y1]");
-  Rect r;
-  try {
-    const auto x = n["x"].as<std::vector<double>>();
-    const auto y = n["y"].as<std::vector<double>>();
-    if (x.size() != 2 || y.size() != 2 || x[1] <= x[0] || y[1] <= y[0]) c.fail(where, "x and y must be [min, max] with min < max");
-    r.x0 = x[0]; r.x1 = x[1]; r.y0 = y[0]; r.y1 = y[1];
-  } catch (const YAML::Exception& e) {
-    c.fail(where, e.what());
-  }
-  return r;
-}
-
-LaserSpec laser(const YAML::Node& n, LaserSpec l, const Ctx& c, const std::string& w) {
-  get(n, "name", &l.name, c, w);
-  get(n, "range_max", &l.range_max, c, w);
-  get(n, "range_min", &l.range_min, c, w);
-  get(n, "fov", &l.fov, c, w);
-  get(n, "beams", &l.beams, c, w);
-  get(n, "rate", &l.rate, c, w);
-  get(n, "range_sigma", &l.range_sigma, c, w);
-  get(n, "dropout_probability", &l.dropout_probability, c, w);
-  get(n, "x", &l.x, c, w);
-  get(n, "y", &l.y, c, w);
-  get(n, "z", &l.z, c, w);
-  get(n, "pitch", &l.pitch, c, w);
-  if (l.beams < 2 || !(l.range_max > l.range_min) || !(l.rate > 0)) c.fail(w, "needs beams >= 2, range_max > range_min, rate > 0");
+LaserSpec laser(const YAML::Node& n, LaserSpec l, const Reader& r, const std::string& w) {
+  r.keys(n, w, {"model", "name", "range_max", "range_min", "fov", "beams", "rate", "range_sigma", "dropout_probability",
+                "x", "y", "z", "pitch"});
+  r.get(n, "name", &l.name, w);
+  r.number(n, "range_min", &l.range_min, w, 0.0);
+  r.number(n, "range_max", &l.range_max, w, l.range_min, kInf, true);
+  r.number(n, "fov", &l.fov, w, 0.0, 2.0 * M_PI, true);
+  r.integer(n, "beams", &l.beams, w, 2, 100000);
+  r.number(n, "rate", &l.rate, w, 0.0, kInf, true);
+  r.number(n, "range_sigma", &l.range_sigma, w, 0.0);
+  r.number(n, "dropout_probability", &l.dropout_probability, w, 0.0, 1.0);
+  r.number(n, "x", &l.x, w);
+  r.number(n, "y", &l.y, w);
+  r.number(n, "z", &l.z, w);
+  r.number(n, "pitch", &l.pitch, w, -M_PI / 2, M_PI / 2);
+  if (!(l.range_max > l.range_min)) r.fail(n, w, "range_max must be > range_min");
   return l;
 }
 
@@ -71,7 +159,86 @@ LaserSpec sickS300() {
   return l;
 }
 
+AgentSpec agent(const YAML::Node& a, const Reader& r, const std::string& w) {
+  r.keys(a, w, {"name", "type", "start", "route", "loop_route", "speed", "turn_rate", "max_acceleration", "tags",
+                "tag_drop_distance", "step_length", "step_frequency", "step_impact", "lasers", "radius",
+                "planning_clearance", "corner_tolerance", "waypoint_tolerance", "heading_gain", "slowdown_angle",
+                "slide_step", "stuck_give_up", "escape_distance", "relay_deadband", "relay_spin_angle",
+                "relay_pivot_angle", "flipper_rate", "flipper_limit"});
+  // Name, type and start by the team-file rules (rescue_common/team.h): the station reads the same file.
+  rescue_common::TeamMember m;
+  try {
+    m = rescue_common::teamMemberFromYaml(a, "scenario " + r.at(a) + ": " + w);
+  } catch (const rescue_common::TeamFileError& e) {
+    throw std::runtime_error(e.what());
+  }
+  AgentSpec as = defaultsFor(m.type == rescue_common::TeamMember::LURKER       ? AgentSpec::LURKER
+                             : m.type == rescue_common::TeamMember::PEDESTRIAN ? AgentSpec::PEDESTRIAN
+                                                                               : AgentSpec::ZERG);
+  as.name = m.name;
+  as.x = m.start.x(), as.y = m.start.y(), as.theta = m.start.z();
+  int k = 0;
+  for (const YAML::Node& p : r.sequence(a["route"], w + ".route")) {
+    const auto xy = r.numbers(p, w + ".route[" + std::to_string(k++) + "]", 2);
+    as.route.emplace_back(xy[0], xy[1]);
+  }
+  r.get(a, "loop_route", &as.loop_route, w);
+  r.number(a, "step_length", &as.step_length, w, 0.0, 3.0, true);
+  r.number(a, "step_frequency", &as.step_frequency, w, 0.0, 5.0, true);
+  r.number(a, "step_impact", &as.step_impact, w, 0.0);
+  if (as.type == AgentSpec::PEDESTRIAN) as.speed = as.step_length * as.step_frequency;
+  r.number(a, "speed", &as.speed, w, 0.0, 10.0, true);
+  r.number(a, "turn_rate", &as.turn_rate, w, 0.0, 20.0, true);
+  r.number(a, "max_acceleration", &as.max_acceleration, w, 0.0, 100.0, true);
+  r.integer(a, "tags", &as.tags_in_releaser, w, 0, 10000);
+  r.number(a, "tag_drop_distance", &as.tag_drop_distance, w, 0.0);
+  r.number(a, "radius", &as.radius, w, 0.0, 5.0, true);
+  r.number(a, "planning_clearance", &as.planning_clearance, w, 0.0, 5.0, true);
+  r.number(a, "corner_tolerance", &as.corner_tolerance, w, 0.0, 2.0, true);
+  r.number(a, "waypoint_tolerance", &as.waypoint_tolerance, w, 0.0, 1.0, true);
+  r.number(a, "heading_gain", &as.heading_gain, w, 0.0, 100.0, true);
+  r.number(a, "slowdown_angle", &as.slowdown_angle, w, 0.0, M_PI, true);
+  r.number(a, "slide_step", &as.slide_step, w, 0.0, M_PI / 2);
+  r.number(a, "stuck_give_up", &as.stuck_give_up, w, 0.0, kInf, true);
+  r.number(a, "escape_distance", &as.escape_distance, w, 0.0, 5.0, true);
+  r.number(a, "relay_deadband", &as.relay_deadband, w, 0.0, 1.0);
+  r.number(a, "relay_spin_angle", &as.relay_spin_angle, w, 0.0, M_PI);
+  r.number(a, "relay_pivot_angle", &as.relay_pivot_angle, w, 0.0, M_PI);
+  r.number(a, "flipper_rate", &as.flipper_rate, w, 0.0, 10.0);
+  r.number(a, "flipper_limit", &as.flipper_limit, w, 0.0, M_PI);
+  if (const YAML::Node l = a["lasers"]) {
+    r.sequence(l, w + ".lasers");
+    as.lasers.clear();
+    int li = 0;
+    for (const YAML::Node& ln : l) {
+      const std::string lw = w + ".lasers[" + std::to_string(li++) + "]";
+      std::string model = "hokuyo";
+      r.get(ln, "model", &model, lw);
+      LaserSpec base;
+      if (model == "sick_s300") base = sickS300();
+      else if (model == "hokuyo_tilted") base = defaultLasers(AgentSpec::LURKER)[1];
+      else if (model != "hokuyo") r.fail(ln, lw + ".model", "'" + model + "' is not hokuyo, hokuyo_tilted or sick_s300");
+      as.lasers.push_back(laser(ln, base, r, lw));
+    }
+  }
+  return as;
+}
+
 }  // namespace
+
+AgentSpec defaultsFor(AgentSpec::Type type) {
+  AgentSpec a;
+  a.type = type;
+  a.lasers = defaultLasers(type);
+  if (type == AgentSpec::PEDESTRIAN) {
+    a.speed = a.step_length * a.step_frequency;
+    a.turn_rate = 2.0;
+    a.max_acceleration = 1.5;
+    a.radius = 0.15;
+    a.planning_clearance = 0.3;
+  }
+  return a;
+}
 
 std::vector<LaserSpec> defaultLasers(AgentSpec::Type type) {
   std::vector<LaserSpec> v;
@@ -89,223 +256,200 @@ std::vector<LaserSpec> defaultLasers(AgentSpec::Type type) {
 }
 
 Scenario loadScenario(const std::string& yaml_path) {
-  Ctx c{yaml_path};
+  Reader r{yaml_path};
   YAML::Node y;
   try {
     y = YAML::LoadFile(yaml_path);
-  } catch (const std::exception& e) {
-    c.fail("file", e.what());
+  } catch (const YAML::BadFile&) {
+    r.fail("file", "cannot be read");
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error("scenario " + yaml_path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  if (!y.IsMap()) r.fail("file", "a scenario is a map of keys (name, map, agents, ...)");
+  r.keys(y, "", {"name", "map", "unknown_is_free", "seed", "duration", "start_time", "tag_memory_bytes", "tag_block_size",
+                 "geo_origin", "station", "heights", "slippery", "magnetic", "radio", "tags", "victims", "fakes",
+                 "agents", "noise", "rates", "camera"});
   Scenario s;
-  get(y, "name", &s.name, c, "");
-  if (!y["map"]) c.fail("map", "missing (path of a map_server YAML, relative to the scenario)");
-  s.map_yaml = y["map"].as<std::string>();
+  r.get(y, "name", &s.name, "");
+  if (!y["map"]) r.fail("map", "missing (path of a map_server YAML, relative to the scenario)");
+  r.get(y, "map", &s.map_yaml, "");
   if (!s.map_yaml.empty() && s.map_yaml[0] != '/') s.map_yaml = dirOf(yaml_path) + "/" + s.map_yaml;
-  get(y, "seed", &s.seed, c, "");
-  get(y, "duration", &s.duration, c, "");
-  get(y, "start_time", &s.start_time, c, "");
-  get(y, "tag_memory_bytes", &s.tag_memory_bytes, c, "");
-  get(y, "tag_block_size", &s.tag_block_size, c, "");
-  if (!(s.duration > 0)) c.fail("duration", "must be > 0");
-  if (y["station"] && !y["station"].IsSequence()) c.fail("station", "must be [x, y]");
-  if (s.tag_block_size <= 0 || s.tag_memory_bytes <= 0 || s.tag_memory_bytes % s.tag_block_size)
-    c.fail("tag_memory_bytes", "must be a positive multiple of tag_block_size");
+  r.get(y, "unknown_is_free", &s.unknown_is_free, "");
+  r.get(y, "seed", &s.seed, "");
+  r.number(y, "duration", &s.duration, "", 0.0, kInf, true);
+  r.number(y, "start_time", &s.start_time, "", 0.0, 4e9, true);
+  r.integer(y, "tag_memory_bytes", &s.tag_memory_bytes, "", 1, 65536);
+  r.integer(y, "tag_block_size", &s.tag_block_size, "", 1, 256);
+  if (s.tag_memory_bytes % s.tag_block_size) r.fail(y, "tag_memory_bytes", "must be a multiple of tag_block_size");
   if (const YAML::Node g = y["geo_origin"]) {
-    get(g, "latitude", &s.geo_origin.latitude, c, "geo_origin");
-    get(g, "longitude", &s.geo_origin.longitude, c, "geo_origin");
-    get(g, "altitude", &s.geo_origin.altitude, c, "geo_origin");
+    r.keys(g, "geo_origin", {"latitude", "longitude", "altitude"});
+    r.number(g, "latitude", &s.geo_origin.latitude, "geo_origin", -90.0, 90.0);
+    r.number(g, "longitude", &s.geo_origin.longitude, "geo_origin", -180.0, 180.0);
+    r.number(g, "altitude", &s.geo_origin.altitude, "geo_origin");
   }
   if (const YAML::Node st = y["station"]) {
-    const auto p = st.as<std::vector<double>>();
-    if (p.size() != 2) c.fail("station", "must be [x, y]");
+    const auto p = r.numbers(st, "station", 2);
     s.station_x = p[0];
     s.station_y = p[1];
     s.has_station = true;
   }
   int k = 0;
-  for (const YAML::Node& h : y["heights"]) {
+  for (const YAML::Node& h : r.sequence(y["heights"], "heights")) {
     const std::string w = "heights[" + std::to_string(k++) + "]";
+    r.keys(h, w, {"type", "x", "y", "axis", "rise", "step_height", "block_size", "max_height", "seed"});
     HeightPrimitive p;
-    const Rect r = rect(h, c, w);
-    p.x0 = r.x0; p.x1 = r.x1; p.y0 = r.y0; p.y1 = r.y1;
+    const Rect rc = rect(h, r, w);
+    p.x0 = rc.x0; p.x1 = rc.x1; p.y0 = rc.y0; p.y1 = rc.y1;
     std::string type = "ramp", axis = "x";
-    get(h, "type", &type, c, w);
-    get(h, "axis", &axis, c, w);
+    r.get(h, "type", &type, w);
+    r.get(h, "axis", &axis, w);
     if (type == "ramp") p.type = HeightPrimitive::RAMP;
     else if (type == "stairs") p.type = HeightPrimitive::STAIRS;
     else if (type == "step_field") p.type = HeightPrimitive::STEP_FIELD;
     else if (type == "box") p.type = HeightPrimitive::BOX;
-    else c.fail(w + ".type", "'" + type + "' is not ramp, stairs, step_field or box");
-    if (axis != "x" && axis != "y" && axis != "-x" && axis != "-y") c.fail(w + ".axis", "must be x, y, -x or -y");
+    else r.fail(h["type"], w + ".type", "'" + type + "' is not ramp, stairs, step_field or box");
+    if (axis != "x" && axis != "y" && axis != "-x" && axis != "-y") r.fail(h["axis"], w + ".axis", "must be x, y, -x or -y");
     p.descending = axis[0] == '-';
     p.axis = axis.back() == 'x' ? 0 : 1;
-    get(h, "rise", &p.rise, c, w);
-    get(h, "step_height", &p.step_height, c, w);
-    get(h, "block_size", &p.block_size, c, w);
-    get(h, "max_height", &p.max_height, c, w);
-    get(h, "seed", &p.seed, c, w);
+    r.number(h, "rise", &p.rise, w, 0.0, 10.0);
+    r.number(h, "step_height", &p.step_height, w, 0.0, 1.0, true);
+    r.number(h, "block_size", &p.block_size, w, 0.0, 10.0, true);
+    r.number(h, "max_height", &p.max_height, w, 0.0, 10.0);
+    r.get(h, "seed", &p.seed, w);
     s.heights.push_back(p);
   }
   k = 0;
-  for (const YAML::Node& z : y["slippery"]) {
+  for (const YAML::Node& z : r.sequence(y["slippery"], "slippery")) {
     const std::string w = "slippery[" + std::to_string(k++) + "]";
+    r.keys(z, w, {"x", "y", "slip_ratio_sigma"});
     SlipperyZone sz;
-    sz.area = rect(z, c, w);
-    get(z, "slip_ratio_sigma", &sz.slip_ratio_sigma, c, w);
+    sz.area = rect(z, r, w);
+    r.number(z, "slip_ratio_sigma", &sz.slip_ratio_sigma, w, 0.0, 10.0);
     s.slippery.push_back(sz);
   }
   k = 0;
-  for (const YAML::Node& z : y["magnetic"]) {
+  for (const YAML::Node& z : r.sequence(y["magnetic"], "magnetic")) {
     const std::string w = "magnetic[" + std::to_string(k++) + "]";
+    r.keys(z, w, {"x", "y", "heading_bias"});
     MagneticZone mz;
-    mz.area = rect(z, c, w);
-    get(z, "heading_bias", &mz.heading_bias, c, w);
+    mz.area = rect(z, r, w);
+    r.number(z, "heading_bias", &mz.heading_bias, w, -M_PI, M_PI);
     s.magnetic.push_back(mz);
   }
-  if (const YAML::Node r = y["radio"]) {
-    get(r, "tx_power_dbm", &s.radio.tx_power_dbm, c, "radio");
-    get(r, "path_loss_at_1m_db", &s.radio.path_loss_at_1m_db, c, "radio");
-    get(r, "path_loss_exponent", &s.radio.path_loss_exponent, c, "radio");
-    get(r, "wall_attenuation_db", &s.radio.wall_attenuation_db, c, "radio");
-    get(r, "sensitivity_dbm", &s.radio.sensitivity_dbm, c, "radio");
-    get(r, "max_range", &s.radio.max_range, c, "radio");
+  if (const YAML::Node n = y["radio"]) {
+    r.keys(n, "radio", {"tx_power_dbm", "path_loss_at_1m_db", "path_loss_exponent", "wall_attenuation_db",
+                        "sensitivity_dbm", "max_range"});
+    r.number(n, "tx_power_dbm", &s.radio.tx_power_dbm, "radio");
+    r.number(n, "path_loss_at_1m_db", &s.radio.path_loss_at_1m_db, "radio", 0.0);
+    r.number(n, "path_loss_exponent", &s.radio.path_loss_exponent, "radio", 0.0, 10.0, true);
+    r.number(n, "wall_attenuation_db", &s.radio.wall_attenuation_db, "radio", 0.0);
+    r.number(n, "sensitivity_dbm", &s.radio.sensitivity_dbm, "radio");
+    r.number(n, "max_range", &s.radio.max_range, "radio", 0.0, kInf, true);
   }
   if (const YAML::Node n = y["noise"]) {
-    get(n, "wheel_sigma_d", &s.noise.wheel_sigma_d, c, "noise");
-    get(n, "slip_correlation_time", &s.noise.slip_correlation_time, c, "noise");
-    get(n, "ticks_per_meter", &s.noise.ticks_per_meter, c, "noise");
-    get(n, "wheel_base", &s.noise.wheel_base, c, "noise");
-    get(n, "imu_yaw_sigma", &s.noise.imu_yaw_sigma, c, "noise");
-    get(n, "imu_tilt_sigma", &s.noise.imu_tilt_sigma, c, "noise");
-    get(n, "imu_gyro_sigma", &s.noise.imu_gyro_sigma, c, "noise");
-    get(n, "imu_accel_sigma", &s.noise.imu_accel_sigma, c, "noise");
-    get(n, "compass_sigma", &s.noise.compass_sigma, c, "noise");
+    r.keys(n, "noise", {"wheel_sigma_d", "slip_correlation_time", "ticks_per_meter", "wheel_base", "imu_yaw_sigma",
+                        "imu_tilt_sigma", "imu_gyro_sigma", "imu_accel_sigma", "compass_sigma"});
+    r.number(n, "wheel_sigma_d", &s.noise.wheel_sigma_d, "noise", 0.0);
+    r.number(n, "slip_correlation_time", &s.noise.slip_correlation_time, "noise", 0.0, kInf, true);
+    r.number(n, "ticks_per_meter", &s.noise.ticks_per_meter, "noise", 0.0, 1e7, true);
+    r.number(n, "wheel_base", &s.noise.wheel_base, "noise", 0.0, 10.0, true);
+    r.number(n, "imu_yaw_sigma", &s.noise.imu_yaw_sigma, "noise", 0.0);
+    r.number(n, "imu_tilt_sigma", &s.noise.imu_tilt_sigma, "noise", 0.0);
+    r.number(n, "imu_gyro_sigma", &s.noise.imu_gyro_sigma, "noise", 0.0);
+    r.number(n, "imu_accel_sigma", &s.noise.imu_accel_sigma, "noise", 0.0);
+    r.number(n, "compass_sigma", &s.noise.compass_sigma, "noise", 0.0);
   }
-  if (const YAML::Node r = y["rates"]) {
-    get(r, "step", &s.rates.step, c, "rates");
-    get(r, "imu", &s.rates.imu, c, "rates");
-    get(r, "encoders", &s.rates.encoders, c, "rates");
-    get(r, "rfid", &s.rates.rfid, c, "rates");
-    get(r, "ground_truth", &s.rates.ground_truth, c, "rates");
-    get(r, "camera", &s.rates.camera, c, "rates");
-    get(r, "side_camera", &s.rates.side_camera, c, "rates");
-    get(r, "radio", &s.rates.radio, c, "rates");
-    get(r, "clock", &s.rates.clock, c, "rates");
-    if (!(s.rates.step > 0)) c.fail("rates.step", "must be > 0");
+  if (const YAML::Node n = y["rates"]) {
+    r.keys(n, "rates", {"step", "imu", "encoders", "rfid", "ground_truth", "camera", "side_camera", "radio", "clock"});
+    r.number(n, "step", &s.rates.step, "rates", 0.0, 1.0, true);
+    // 0 switches an output off.
+    r.number(n, "imu", &s.rates.imu, "rates", 0.0, 10000.0);
+    r.number(n, "encoders", &s.rates.encoders, "rates", 0.0, 10000.0);
+    r.number(n, "rfid", &s.rates.rfid, "rates", 0.0, 10000.0);
+    r.number(n, "ground_truth", &s.rates.ground_truth, "rates", 0.0, 10000.0);
+    r.number(n, "camera", &s.rates.camera, "rates", 0.0, 1000.0);
+    r.number(n, "side_camera", &s.rates.side_camera, "rates", 0.0, 1000.0);
+    r.number(n, "radio", &s.rates.radio, "rates", 0.0, 1000.0);
+    r.number(n, "clock", &s.rates.clock, "rates", 0.0, 10000.0);
   }
-  if (const YAML::Node r = y["camera"]) {
-    get(r, "enabled", &s.camera.enabled, c, "camera");
-    get(r, "color_width", &s.camera.color_width, c, "camera");
-    get(r, "color_height", &s.camera.color_height, c, "camera");
-    get(r, "thermal_width", &s.camera.thermal_width, c, "camera");
-    get(r, "thermal_height", &s.camera.thermal_height, c, "camera");
-    get(r, "fov", &s.camera.fov, c, "camera");
-    get(r, "height", &s.camera.height, c, "camera");
-    get(r, "wall_height", &s.camera.wall_height, c, "camera");
-    get(r, "side_enabled", &s.camera.side_enabled, c, "camera");
-    get(r, "side_width", &s.camera.side_width, c, "camera");
-    get(r, "side_height", &s.camera.side_height, c, "camera");
-    get(r, "side_fov", &s.camera.side_fov, c, "camera");
-    get(r, "side_mount_height", &s.camera.side_mount_height, c, "camera");
-    get(r, "side_pitch", &s.camera.side_pitch, c, "camera");
-    get(r, "max_range", &s.camera.max_range, c, "camera");
+  if (const YAML::Node n = y["camera"]) {
+    r.keys(n, "camera", {"enabled", "color_width", "color_height", "thermal_width", "thermal_height", "fov", "height",
+                         "wall_height", "max_range", "side_enabled", "side_width", "side_height", "side_fov",
+                         "side_mount_height", "side_pitch"});
+    r.get(n, "enabled", &s.camera.enabled, "camera");
+    r.integer(n, "color_width", &s.camera.color_width, "camera", 1, 10000);
+    r.integer(n, "color_height", &s.camera.color_height, "camera", 1, 10000);
+    r.integer(n, "thermal_width", &s.camera.thermal_width, "camera", 1, 10000);
+    r.integer(n, "thermal_height", &s.camera.thermal_height, "camera", 1, 10000);
+    r.number(n, "fov", &s.camera.fov, "camera", 0.0, M_PI, true);
+    r.number(n, "height", &s.camera.height, "camera", 0.0, 10.0);
+    r.number(n, "wall_height", &s.camera.wall_height, "camera", 0.0, 100.0, true);
+    r.number(n, "max_range", &s.camera.max_range, "camera", 0.0, kInf, true);
+    r.get(n, "side_enabled", &s.camera.side_enabled, "camera");
+    r.integer(n, "side_width", &s.camera.side_width, "camera", 1, 10000);
+    r.integer(n, "side_height", &s.camera.side_height, "camera", 1, 10000);
+    r.number(n, "side_fov", &s.camera.side_fov, "camera", 0.0, M_PI, true);
+    r.number(n, "side_mount_height", &s.camera.side_mount_height, "camera", 0.0, 10.0);
+    r.number(n, "side_pitch", &s.camera.side_pitch, "camera", -M_PI / 2, M_PI / 2);
   }
   k = 0;
-  for (const YAML::Node& t : y["tags"]) {
+  std::set<std::string> uids;
+  for (const YAML::Node& t : r.sequence(y["tags"], "tags")) {
     const std::string w = "tags[" + std::to_string(k++) + "]";
+    r.keys(t, w, {"uid", "x", "y"});
     TagSpec ts;
-    get(t, "uid", &ts.uid, c, w);
-    get(t, "x", &ts.x, c, w);
-    get(t, "y", &ts.y, c, w);
-    if (ts.uid.empty()) c.fail(w, "needs a uid");
+    r.get(t, "uid", &ts.uid, w);
+    if (ts.uid.size() != 16 || ts.uid.find_first_not_of("0123456789ABCDEF") != std::string::npos)
+      r.fail(t, w + ".uid", "needs 16 upper-case hex digits (an ISO 15693 UID)");
+    if (!uids.insert(ts.uid).second) r.fail(t, w + ".uid", ts.uid + " is listed twice");
+    if (!t["x"] || !t["y"]) r.fail(t, w, "needs x and y");
+    r.number(t, "x", &ts.x, w);
+    r.number(t, "y", &ts.y, w);
     s.tags.push_back(ts);
   }
   k = 0;
-  for (const YAML::Node& v : y["victims"]) {
+  for (const YAML::Node& v : r.sequence(y["victims"], "victims")) {
     const std::string w = "victims[" + std::to_string(k) + "]";
+    r.keys(v, w, {"id", "x", "y", "temperature", "skin", "face", "motion", "sound"});
     VictimSpec vs;
     vs.id = static_cast<uint32_t>(k++ + 1);
-    get(v, "id", &vs.id, c, w);
-    get(v, "x", &vs.x, c, w);
-    get(v, "y", &vs.y, c, w);
-    get(v, "temperature", &vs.temperature, c, w);
-    get(v, "skin", &vs.skin, c, w);
-    get(v, "face", &vs.face, c, w);
-    get(v, "motion", &vs.motion, c, w);
-    get(v, "sound", &vs.sound, c, w);
+    r.get(v, "id", &vs.id, w);
+    if (!v["x"] || !v["y"]) r.fail(v, w, "needs x and y");
+    r.number(v, "x", &vs.x, w);
+    r.number(v, "y", &vs.y, w);
+    r.number(v, "temperature", &vs.temperature, w, -50.0, 100.0);
+    r.get(v, "skin", &vs.skin, w);
+    r.get(v, "face", &vs.face, w);
+    r.get(v, "motion", &vs.motion, w);
+    r.get(v, "sound", &vs.sound, w);
     s.victims.push_back(vs);
   }
   k = 0;
-  for (const YAML::Node& f : y["fakes"]) {
+  for (const YAML::Node& f : r.sequence(y["fakes"], "fakes")) {
     const std::string w = "fakes[" + std::to_string(k++) + "]";
+    r.keys(f, w, {"type", "x", "y", "temperature"});
     FakeSpec fs;
     std::string type = "heat";
-    get(f, "type", &type, c, w);
+    r.get(f, "type", &type, w);
     if (type == "heat") fs.type = FakeSpec::HEAT;
     else if (type == "face") fs.type = FakeSpec::FACE;
     else if (type == "motion") fs.type = FakeSpec::MOTION;
-    else c.fail(w + ".type", "'" + type + "' is not heat, face or motion");
-    get(f, "x", &fs.x, c, w);
-    get(f, "y", &fs.y, c, w);
-    get(f, "temperature", &fs.temperature, c, w);
+    else r.fail(f["type"], w + ".type", "'" + type + "' is not heat, face or motion");
+    if (!f["x"] || !f["y"]) r.fail(f, w, "needs x and y");
+    r.number(f, "x", &fs.x, w);
+    r.number(f, "y", &fs.y, w);
+    r.number(f, "temperature", &fs.temperature, w, -50.0, 1000.0);
     s.fakes.push_back(fs);
   }
   k = 0;
-  for (const YAML::Node& a : y["agents"]) {
+  std::set<std::string> names;
+  for (const YAML::Node& a : r.sequence(y["agents"], "agents")) {
     const std::string w = "agents[" + std::to_string(k++) + "]";
-    AgentSpec as;
-    get(a, "name", &as.name, c, w);
-    if (as.name.empty() || as.name.find('/') != std::string::npos) c.fail(w + ".name", "needs a name without '/'");
-    std::string type = "zerg";
-    get(a, "type", &type, c, w);
-    if (type == "zerg") as.type = AgentSpec::ZERG;
-    else if (type == "lurker") as.type = AgentSpec::LURKER;
-    else if (type == "pedestrian") as.type = AgentSpec::PEDESTRIAN;
-    else c.fail(w + ".type", "'" + type + "' is not zerg, lurker or pedestrian");
-    if (as.type == AgentSpec::PEDESTRIAN) {
-      as.speed = as.step_length * as.step_frequency;
-      as.turn_rate = 2.0;
-      as.max_acceleration = 1.5;
-    }
-    if (a["start"]) {
-      const auto st = a["start"].as<std::vector<double>>();
-      if (st.size() != 3) c.fail(w + ".start", "must be [x, y, theta]");
-      as.x = st[0]; as.y = st[1]; as.theta = st[2];
-    }
-    for (const YAML::Node& p : a["route"]) {
-      const auto xy = p.as<std::vector<double>>();
-      if (xy.size() != 2) c.fail(w + ".route", "waypoints are [x, y]");
-      as.route.emplace_back(xy[0], xy[1]);
-    }
-    get(a, "loop_route", &as.loop_route, c, w);
-    get(a, "speed", &as.speed, c, w);
-    get(a, "turn_rate", &as.turn_rate, c, w);
-    get(a, "max_acceleration", &as.max_acceleration, c, w);
-    if (!(as.max_acceleration > 0)) c.fail(w + ".max_acceleration", "must be > 0");
-    get(a, "tags", &as.tags_in_releaser, c, w);
-    get(a, "tag_drop_distance", &as.tag_drop_distance, c, w);
-    get(a, "step_length", &as.step_length, c, w);
-    get(a, "step_frequency", &as.step_frequency, c, w);
-    get(a, "step_impact", &as.step_impact, c, w);
-    if (as.type == AgentSpec::PEDESTRIAN && !a["speed"]) as.speed = as.step_length * as.step_frequency;
-    as.lasers = defaultLasers(as.type);
-    if (const YAML::Node l = a["lasers"]) {
-      as.lasers.clear();
-      int li = 0;
-      for (const YAML::Node& ln : l) {
-        const std::string lw = w + ".lasers[" + std::to_string(li++) + "]";
-        std::string model = "hokuyo";
-        get(ln, "model", &model, c, lw);
-        LaserSpec base;
-        if (model == "sick_s300") base = sickS300();
-        else if (model == "hokuyo_tilted") base = defaultLasers(AgentSpec::LURKER)[1];
-        else if (model != "hokuyo") c.fail(lw + ".model", "'" + model + "' is not hokuyo, hokuyo_tilted or sick_s300");
-        as.lasers.push_back(laser(ln, base, c, lw));
-      }
-    }
+    AgentSpec as = agent(a, r, w);
+    if (!names.insert(as.name).second) r.fail(a, w + ".name", as.name + " is listed twice");
     s.agents.push_back(as);
   }
-  if (s.agents.empty()) c.fail("agents", "the scenario has no agent");
+  if (s.agents.empty()) r.fail("agents", "the scenario has no agent");
   return s;
 }
 

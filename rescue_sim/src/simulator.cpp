@@ -96,12 +96,12 @@ struct Simulator::AgentState {
 };
 
 Simulator::Simulator(const Scenario& scenario, const OccupancyMap& map) : scenario_(scenario), map_(map) {
+  map_.setUnknownIsFree(scenario_.unknown_is_free);
   for (const HeightPrimitive& p : scenario_.heights) heights_.add(p);
-  // Plan with more clearance than the collision radius (robots 0.2 m, walkers 0.15 m), so that tracking errors do
-  // not scrape the walls.
-  robot_planner_.reset(new PathPlanner(map_, 0.35));
+  // One planner per planning clearance (the inflated grid is computed once for each): robots and walkers by default.
+  for (const AgentSpec& a : scenario_.agents)
+    if (!planners_.count(a.planning_clearance)) planners_[a.planning_clearance].reset(new PathPlanner(map_, a.planning_clearance));
   clearance_ = clearanceField(map_);
-  walker_planner_.reset(new PathPlanner(map_, 0.3));
   for (const TagSpec& t : scenario_.tags) {
     Tag tag;
     tag.uid = t.uid;
@@ -130,6 +130,8 @@ Simulator::Simulator(const Scenario& scenario, const OccupancyMap& map) : scenar
 }
 
 Simulator::~Simulator() = default;
+
+const PathPlanner& Simulator::plannerFor(const AgentState& a) const { return *planners_.at(a.spec.planning_clearance); }
 
 double Simulator::clearance(double x, double y) const {
   const int i = map_.cellX(x), j = map_.cellY(y);
@@ -173,7 +175,7 @@ void Simulator::commandLurker(size_t i, int left, int right, int front, int rear
 
 bool Simulator::commandGoal(size_t i, double x, double y) {
   AgentState& a = *agents_.at(i);
-  const PathPlanner& planner = a.spec.type == AgentSpec::PEDESTRIAN ? *walker_planner_ : *robot_planner_;
+  const PathPlanner& planner = plannerFor(a);
   auto p = planner.plan(a.truth.pose.x, a.truth.pose.y, x, y);
   if (p.empty()) return false;
   a.path = p;
@@ -186,8 +188,7 @@ void Simulator::settleOnTerrain(AgentState& a) const {
   Pose3D& p = a.truth.pose;
   p.z = heights_.height(p.x, p.y);
   double gx, gy;
-  const double probe = a.spec.type == AgentSpec::PEDESTRIAN ? 0.15 : 0.2;
-  heights_.gradient(p.x, p.y, probe, &gx, &gy);
+  heights_.gradient(p.x, p.y, a.spec.radius, &gx, &gy);  // the slope under the footprint
   if (a.spec.type == AgentSpec::PEDESTRIAN) {
     p.pitch = p.roll = 0.0;  // a walker keeps the torso upright
     return;
@@ -198,177 +199,191 @@ void Simulator::settleOnTerrain(AgentState& a) const {
   p.roll = std::atan(left);
 }
 
-void Simulator::moveAgent(AgentState& a, double dt) {
+// What the agent wants to do this step: a commanded twist, or the next move along its route.
+Simulator::Motion Simulator::desiredMotion(AgentState& a, double dt) {
+  Motion m;
+  m.commanded = a.cmd_until >= elapsed();
+  if (m.commanded) {
+    m.v = a.cmd_v;
+    m.omega = a.cmd_omega;
+    return m;
+  }
   Pose3D& p = a.truth.pose;
-  double v = 0.0, omega = 0.0, heading_error = 0.0;
-  const bool commanded = a.cmd_until >= elapsed();
-  if (commanded) {
-    v = a.cmd_v;
-    omega = a.cmd_omega;
+  const AgentSpec& spec = a.spec;
+  // Next target: planned path first, then the scenario route (planned segment by segment).
+  while (a.path.empty() && !a.route_done) {
+    if (a.route_next >= spec.route.size()) {
+      if (spec.loop_route && !spec.route.empty()) a.route_next = 0;
+      else { a.route_done = true; break; }
+    }
+    const auto& w = spec.route[a.route_next++];
+    a.segment_goal = w;
+    a.path = plannerFor(a).plan(p.x, p.y, w.first, w.second);
+    if (a.path.empty()) std::fprintf(stderr, "rescue_sim: %s cannot reach waypoint (%.2f, %.2f); skipped\n",
+                                     spec.name.c_str(), w.first, w.second);
+  }
+  if (a.path.empty()) return m;
+  const auto& t = a.path.front();
+  const double dx = t.first - p.x, dy = t.second - p.y, dist = std::hypot(dx, dy);
+  // Corners of a planned path are passed loosely, a scenario waypoint (the last of a segment) closely.
+  if (dist < (a.path.size() > 1 ? spec.corner_tolerance : spec.waypoint_tolerance)) {
+    a.path.erase(a.path.begin());
+    return m;
+  }
+  const double err = wrap(std::atan2(dy, dx) - p.yaw);
+  m.heading_error = err;
+  m.omega = std::max(-spec.turn_rate, std::min(spec.turn_rate, spec.heading_gain * err));
+  // Slow down in proportion to the heading error and turn on the spot when far off, so that corners are taken
+  // inside the planner's clearance.
+  m.v = spec.speed * std::max(0.0, 1.0 - std::abs(err) / spec.slowdown_angle);
+  m.v = std::min(m.v, dist / dt);
+  // Brake in time for a waypoint that must be reached exactly (the last of a segment).
+  if (a.path.size() == 1) m.v = std::min(m.v, std::sqrt(2.0 * spec.max_acceleration * dist));
+  return m;
+}
+
+// The Lurker's relays: each track fully forward, stopped or backward; the motion they give.
+void Simulator::driveRelays(AgentState& a, Motion* m) const {
+  const AgentSpec& spec = a.spec;
+  const double half_base = 0.5 * scenario_.noise.wheel_base;
+  auto quantise = [&](double side_speed) -> int8_t {
+    const double deadband = spec.relay_deadband * spec.speed;
+    return side_speed > deadband ? 1 : side_speed < -deadband ? -1 : 0;
+  };
+  if (a.tracks_until >= elapsed()) {
+    a.left_track = a.cmd_left;
+    a.right_track = a.cmd_right;
+  } else if (m->commanded) {
+    a.left_track = quantise(m->v - m->omega * half_base);
+    a.right_track = quantise(m->v + m->omega * half_base);
+  } else if (m->v == 0.0 && m->omega == 0.0) {
+    a.left_track = a.right_track = 0;
+  } else if (std::abs(m->heading_error) > spec.relay_spin_angle) {  // relays cannot steer gently: spin when far off,
+    a.left_track = m->heading_error > 0 ? -1 : 1;
+    a.right_track = -a.left_track;
+  } else if (std::abs(m->heading_error) > spec.relay_pivot_angle) {  // pivot around the stopped inner track when a
+    a.left_track = m->heading_error > 0 ? 0 : 1;                     // little off,
+    a.right_track = m->heading_error > 0 ? 1 : 0;
+  } else {                                                           // and drive straight when on course
+    a.left_track = a.right_track = m->v < 0 ? -1 : 1;
+  }
+  if (a.left_track != a.right_track && a.left_track != 0 && a.right_track != 0) {
+    m->v = 0.0;
+  } else if (a.left_track != a.right_track) {
+    // One side stopped: pivot around it at half speed.
+    m->v = 0.5 * spec.speed * (a.left_track + a.right_track);
   } else {
-    // Next target: planned path first, then the scenario route (planned segment by segment).
-    while (a.path.empty() && !a.route_done) {
-      if (a.route_next >= a.spec.route.size()) {
-        if (a.spec.loop_route && !a.spec.route.empty()) a.route_next = 0;
-        else { a.route_done = true; break; }
-      }
-      const auto& w = a.spec.route[a.route_next++];
-      a.segment_goal = w;
-      a.path = (a.spec.type == AgentSpec::PEDESTRIAN ? walker_planner_ : robot_planner_)->plan(p.x, p.y, w.first, w.second);
-      if (a.path.empty()) std::fprintf(stderr, "rescue_sim: %s cannot reach waypoint (%.2f, %.2f); skipped\n",
-                                       a.spec.name.c_str(), w.first, w.second);
-    }
-    if (!a.path.empty()) {
-      const auto& t = a.path.front();
-      const double dx = t.first - p.x, dy = t.second - p.y, dist = std::hypot(dx, dy);
-      // Corners of a planned path are passed loosely; a scenario waypoint (the last of a segment) is reached within
-      // 4 cm, so that tags placed on waypoints pass under every agent's antenna.
-      if (dist < (a.path.size() > 1 ? 0.15 : 0.04)) {
-        a.path.erase(a.path.begin());
-      } else {
-        const double err = wrap(std::atan2(dy, dx) - p.yaw);
-        heading_error = err;
-        omega = std::max(-a.spec.turn_rate, std::min(a.spec.turn_rate, 2.0 * err));
-        // Slow down in proportion to the heading error and turn on the spot when far off, so that corners are
-        // taken inside the planner's clearance.
-        v = a.spec.speed * std::max(0.0, 1.0 - std::abs(err) / 0.6);
-        v = std::min(v, dist / dt);
-        // Brake in time for a waypoint that must be reached exactly (the last of a segment).
-        if (a.path.size() == 1) v = std::min(v, std::sqrt(2.0 * a.spec.max_acceleration * dist));
-      }
+    m->v = spec.speed * a.left_track;
+  }
+  m->omega = spec.speed * (a.right_track - a.left_track) / (2.0 * half_base);
+}
+
+void Simulator::moveFlippers(AgentState& a, double dt) const {
+  const double step = a.spec.flipper_rate * dt, lim = a.spec.flipper_limit;
+  a.front_flipper = std::max(-lim, std::min(lim, a.front_flipper + step * a.front_flipper_cmd));
+  a.rear_flipper = std::max(-lim, std::min(lim, a.rear_flipper + step * a.rear_flipper_cmd));
+}
+
+// Moves the agent unless its footprint would go deeper into an obstacle: an agent touching a wall may still move
+// away from it, and one that grazes an obstacle slides past it (up to two slide steps off its heading), as a real
+// robot would. Returns false if it could not move.
+bool Simulator::stepPosition(AgentState& a, double v, double dt) const {
+  Pose3D& p = a.truth.pose;
+  if (v == 0.0) return true;
+  const double here = clearance(p.x, p.y);
+  const double k = a.spec.slide_step;
+  for (double slide : {0.0, k, -k, 2.0 * k, -2.0 * k}) {
+    const double step = v * std::cos(slide) * dt;  // only the forward share of the speed
+    const double qx = p.x + step * std::cos(p.yaw + slide), qy = p.y + step * std::sin(p.yaw + slide);
+    const double there = clearance(qx, qy);
+    if (there >= a.spec.radius || there >= here) {
+      p.x = qx;
+      p.y = qy;
+      return true;
     }
   }
-  if (a.spec.type == AgentSpec::LURKER) {
-    // Relay-driven tracks: each side is fully forward, stopped or backward.
-    const double half_base = 0.5 * scenario_.noise.wheel_base;
-    auto quantise = [&](double side_speed) -> int8_t {
-      return side_speed > 0.05 * a.spec.speed ? 1 : side_speed < -0.05 * a.spec.speed ? -1 : 0;
-    };
-    if (a.tracks_until >= elapsed()) {
-      a.left_track = a.cmd_left;
-      a.right_track = a.cmd_right;
-    } else if (commanded) {
-      a.left_track = quantise(v - omega * half_base);
-      a.right_track = quantise(v + omega * half_base);
-    } else if (v == 0.0 && omega == 0.0) {
-      a.left_track = a.right_track = 0;
-    } else if (std::abs(heading_error) > 0.3) {  // relays cannot steer gently: spin on the spot when far off,
-      a.left_track = heading_error > 0 ? -1 : 1;
-      a.right_track = -a.left_track;
-    } else if (std::abs(heading_error) > 0.03) {  // pivot around the stopped inner track when a little off,
-      a.left_track = heading_error > 0 ? 0 : 1;
-      a.right_track = heading_error > 0 ? 1 : 0;
-    } else {                                       // and drive straight when on course
-      a.left_track = a.right_track = v < 0 ? -1 : 1;
-    }
-    if (a.left_track != a.right_track && a.left_track != 0 && a.right_track != 0) {
-      v = 0.0;
-    } else if (a.left_track != a.right_track) {
-      // One side stopped: pivot around it at half speed.
-      v = 0.5 * a.spec.speed * (a.left_track + a.right_track);
-    } else {
-      v = a.spec.speed * a.left_track;
-    }
-    omega = a.spec.speed * (a.right_track - a.left_track) / (2.0 * half_base);
+  return false;
+}
+
+// Wedged against clutter: back out towards the most open direction, then plan again from there to the segment's
+// goal; give the waypoint up after stuck_give_up seconds.
+void Simulator::recoverFromStuck(AgentState& a) {
+  const Pose3D& p = a.truth.pose;
+  if (a.blocked_since < 0) a.blocked_since = elapsed();
+  if (a.path.empty()) return;
+  if (elapsed() - a.blocked_since > a.spec.stuck_give_up) {
+    std::fprintf(stderr, "rescue_sim: %s is stuck at (%.2f, %.2f); skipping waypoint (%.2f, %.2f)\n", a.spec.name.c_str(),
+                 p.x, p.y, a.segment_goal.first, a.segment_goal.second);
+    a.path.clear();
+    a.blocked_since = -1.0;
+    return;
   }
+  const double r = a.spec.escape_distance;
+  double best_range = -1.0, ex = p.x, ey = p.y;
+  for (int k = 0; k < 16; ++k) {
+    const double ang = k * M_PI / 8;
+    const double qx = p.x + r * std::cos(ang), qy = p.y + r * std::sin(ang);
+    const double c = clearance(qx, qy);
+    if (c > best_range && map_.raycast(p.x, p.y, ang, r) >= r) {
+      best_range = c;
+      ex = qx;
+      ey = qy;
+    }
+  }
+  auto replanned = plannerFor(a).plan(ex, ey, a.segment_goal.first, a.segment_goal.second);
+  if (!replanned.empty()) {
+    a.path = replanned;
+    if (best_range > 0.0) a.path.insert(a.path.begin(), {ex, ey});
+  }
+}
+
+// Zerg wheels: measured wheel travel = true side travel x (1 + slip) + encoder noise.
+void Simulator::turnWheels(AgentState& a, double v, double omega, double dt) {
+  const Pose3D& p = a.truth.pose;
+  const SlipperyZone* zone = nullptr;
+  for (const SlipperyZone& z : scenario_.slippery)
+    if (z.area.contains(p.x, p.y)) zone = &z;
+  const double tau = scenario_.noise.slip_correlation_time;
+  const double phi = std::exp(-dt / tau);
+  a.slipping = zone != nullptr && std::abs(v) + std::abs(omega) > 1e-6;
+  const double half_base = 0.5 * scenario_.noise.wheel_base;
+  const double side[4] = {v - omega * half_base, v + omega * half_base, v - omega * half_base, v + omega * half_base};
+  for (int w = 0; w < 4; ++w) {
+    // First-order Gauss-Markov process with stationary std sigma inside the zone, decaying to 0 outside.
+    const double sigma = zone ? zone->slip_ratio_sigma : 0.0;
+    a.slip_state[w] = phi * a.slip_state[w] + sigma * std::sqrt(1.0 - phi * phi) * gauss(a.rng_wheels);
+    const double slip = a.slipping ? std::abs(a.slip_state[w]) : 0.0;
+    const double travel = side[w] * dt;
+    // Variance sigma_d^2 per metre of travel (thesis 3.3), per wheel.
+    const double noise = scenario_.noise.wheel_sigma_d * std::sqrt(std::abs(travel)) * gauss(a.rng_wheels);
+    a.wheel_distance[w] += travel * (1.0 + slip) + noise;
+  }
+}
+
+void Simulator::moveAgent(AgentState& a, double dt) {
+  Motion m = desiredMotion(a, dt);
+  if (a.spec.type == AgentSpec::LURKER) driveRelays(a, &m);
   // Bodies have inertia: the forward speed changes by at most max_acceleration per second (no IMU spikes from
   // instantaneous starts and stops).
   const double dv = a.spec.max_acceleration * dt;
-  v = std::max(a.truth.v - dv, std::min(a.truth.v + dv, v));
-  if (a.spec.type == AgentSpec::LURKER) {
-    // Flippers swing at 0.5 rad/s between -90 and +90 degrees.
-    const double rate = 0.5 * dt, lim = 0.5 * M_PI;
-    a.front_flipper = std::max(-lim, std::min(lim, a.front_flipper + rate * a.front_flipper_cmd));
-    a.rear_flipper = std::max(-lim, std::min(lim, a.rear_flipper + rate * a.rear_flipper_cmd));
-  }
-  // Move, unless the footprint would go deeper into an obstacle: an agent touching a wall may still move away from
-  // it, and one that grazes an obstacle slides past it (up to 60 degrees off its heading), as a real robot would.
-  const double radius = a.spec.type == AgentSpec::PEDESTRIAN ? 0.15 : 0.2;
-  double nx = p.x, ny = p.y;
-  bool blocked = false;
-  if (v != 0.0) {
-    const double here = clearance(p.x, p.y);
-    blocked = true;
-    for (double slide : {0.0, 0.5, -0.5, 1.0, -1.0}) {
-      const double step = v * std::cos(slide) * dt;  // only the forward share of the speed
-      const double qx = p.x + step * std::cos(p.yaw + slide), qy = p.y + step * std::sin(p.yaw + slide);
-      const double there = clearance(qx, qy);
-      if (there >= radius || there >= here) {
-        nx = qx;
-        ny = qy;
-        blocked = false;
-        break;
-      }
-    }
-  }
-  if (blocked && v != 0.0) {
+  double v = std::max(a.truth.v - dv, std::min(a.truth.v + dv, m.v));
+  if (a.spec.type == AgentSpec::LURKER) moveFlippers(a, dt);
+  if (!stepPosition(a, v, dt)) {
     v = 0.0;
-    // Wedged against clutter: back out towards the most open direction, then plan again from there to the
-    // segment's goal; give the waypoint up after 10 s.
-    if (a.blocked_since < 0) a.blocked_since = elapsed();
-    if (!commanded && !a.path.empty()) {
-      const PathPlanner& planner = a.spec.type == AgentSpec::PEDESTRIAN ? *walker_planner_ : *robot_planner_;
-      if (elapsed() - a.blocked_since > 10.0) {
-        std::fprintf(stderr, "rescue_sim: %s is stuck at (%.2f, %.2f); skipping waypoint (%.2f, %.2f)\n", a.spec.name.c_str(),
-                     p.x, p.y, a.segment_goal.first, a.segment_goal.second);
-        a.path.clear();
-        a.blocked_since = -1.0;
-      } else {
-        // Escape point: 0.3 m away in the direction with the most clearance.
-        double best_range = -1.0, ex = p.x, ey = p.y;
-        for (int k = 0; k < 16; ++k) {
-          const double ang = k * M_PI / 8;
-          const double qx = p.x + 0.3 * std::cos(ang), qy = p.y + 0.3 * std::sin(ang);
-          const double c = clearance(qx, qy);
-          if (c > best_range && map_.raycast(p.x, p.y, ang, 0.3) >= 0.3) {
-            best_range = c;
-            ex = qx;
-            ey = qy;
-          }
-        }
-        const bool step = best_range > 0.0;
-        auto replanned = planner.plan(ex, ey, a.segment_goal.first, a.segment_goal.second);
-        if (!replanned.empty()) {
-          a.path = replanned;
-          if (step) a.path.insert(a.path.begin(), {ex, ey});
-        }
-      }
-    }
-  } else {
-    if (v != 0.0) a.blocked_since = -1.0;
-    p.x = nx;
-    p.y = ny;
+    if (!m.commanded) recoverFromStuck(a);
+    else if (a.blocked_since < 0) a.blocked_since = elapsed();
+  } else if (v != 0.0) {
+    a.blocked_since = -1.0;
   }
+  Pose3D& p = a.truth.pose;
   a.accel = (v - a.truth.v) / dt;
-  p.yaw = wrap(p.yaw + omega * dt);
+  p.yaw = wrap(p.yaw + m.omega * dt);
   a.truth.v = v;
-  a.truth.omega = omega;
+  a.truth.omega = m.omega;
   a.truth.distance += std::abs(v) * dt;
   settleOnTerrain(a);
-
-  // Zerg wheels: measured wheel travel = true side travel x (1 + slip) + encoder noise.
-  if (a.spec.type == AgentSpec::ZERG) {
-    const SlipperyZone* zone = nullptr;
-    for (const SlipperyZone& z : scenario_.slippery)
-      if (z.area.contains(p.x, p.y)) zone = &z;
-    const double tau = scenario_.noise.slip_correlation_time;
-    const double phi = std::exp(-dt / tau);
-    a.slipping = zone != nullptr && std::abs(v) + std::abs(omega) > 1e-6;
-    const double half_base = 0.5 * scenario_.noise.wheel_base;
-    const double side[4] = {v - omega * half_base, v + omega * half_base, v - omega * half_base, v + omega * half_base};
-    for (int w = 0; w < 4; ++w) {
-      // First-order Gauss-Markov process with stationary std sigma inside the zone, decaying to 0 outside.
-      const double sigma = zone ? zone->slip_ratio_sigma : 0.0;
-      a.slip_state[w] = phi * a.slip_state[w] + sigma * std::sqrt(1.0 - phi * phi) * gauss(a.rng_wheels);
-      const double slip = a.slipping ? std::abs(a.slip_state[w]) : 0.0;
-      const double travel = side[w] * dt;
-      // Variance sigma_d^2 per metre of travel (thesis 3.3), per wheel.
-      const double noise = scenario_.noise.wheel_sigma_d * std::sqrt(std::abs(travel)) * gauss(a.rng_wheels);
-      a.wheel_distance[w] += travel * (1.0 + slip) + noise;
-    }
-  }
+  if (a.spec.type == AgentSpec::ZERG) turnWheels(a, v, m.omega, dt);
   if (a.spec.type == AgentSpec::PEDESTRIAN && a.spec.step_length > 0) a.gait_phase += std::abs(v) * dt / a.spec.step_length;
-
   // Automatic tag drops along the route.
   if (a.spec.tag_drop_distance > 0 && a.tags_left > 0 &&
       (a.tags_dropped == 0 || a.truth.distance - a.distance_at_last_drop >= a.spec.tag_drop_distance) &&
@@ -466,9 +481,10 @@ double Simulator::castBeam3D(const Pose3D& s, double beam, double pitch_down, do
   double d[3];
   rotate(s, local, d);
   const double step = 0.5 * map_.resolution();
+  const double top = heights_.maxHeight();
   auto hit = [&](double t) {
     const double x = s.x + t * d[0], y = s.y + t * d[1], z = s.z + t * d[2];
-    return map_.solid(x, y) || z <= heights_.height(x, y);
+    return map_.solid(x, y) || (z <= top && z <= heights_.height(x, y));
   };
   if (hit(0.0)) return 0.0;
   double prev = 0.0;
@@ -501,7 +517,10 @@ void Simulator::emitLaser(AgentState& a, const LaserSpec& spec, SimSink& sink) {
                             : castBeam3D(s, beam, spec.pitch, spec.range_max);
     const double noise = spec.range_sigma * gauss(a.rng_laser);
     const bool dropout = uniform(a.rng_laser) < spec.dropout_probability;
-    if (dropout || r >= spec.range_max) out.ranges[k] = std::numeric_limits<float>::infinity();
+    // REP 117: a beam that failed (glass, a black surface) is NaN, one with nothing within range +inf. A failed beam
+    // says nothing about the space along it; +inf would let mappers clear free space through the wall it hit.
+    if (dropout) out.ranges[k] = std::numeric_limits<float>::quiet_NaN();
+    else if (r >= spec.range_max) out.ranges[k] = std::numeric_limits<float>::infinity();
     else out.ranges[k] = static_cast<float>(std::max(spec.range_min, r + noise));
   }
   sink.laser(out);

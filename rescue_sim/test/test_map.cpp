@@ -152,3 +152,27 @@ TEST(PlanPath, GoesThroughTheDoorAndFailsWhenWalledIn) {
   for (int j = 0; j < m.height(); ++j) m.setCell(100, j, OccupancyMap::OCCUPIED);  // close the door
   EXPECT_TRUE(rescue_sim::planPath(m, 0.3, 2.0, 1.0, 8.0, 1.0).empty());
 }
+
+TEST(OccupancyMap, UnknownCellsAreSolidUnlessTheScenarioSaysOtherwise) {
+  // The Willow Garage laser map: the interior of the block between the two long corridors (x 20..34 m, y 7..16 m)
+  // was never seen, so it is unknown. From the upper corridor (y = 17.3) rays cast south must stop at its edge, well
+  // before the lower corridor 11 m away; with the scenario's unknown_is_free they would pass (the bug of treating a
+  // laser map's unknown as open space: lasers, cameras and radio through solid blocks).
+  OccupancyMap m = OccupancyMap::loadYaml(std::string(RESCUE_SIM_DIR) + "/maps/willow.yaml");
+  int rays = 0;
+  for (double x = 21.0; x <= 33.0; x += 1.0) {
+    ASSERT_FALSE(m.solid(x, 17.3)) << "the corridor at x = " << x;
+    const double r = m.raycast(x, 17.3, -M_PI / 2, 11.0);
+    EXPECT_LT(r, 2.0) << "a ray into the block at x = " << x << " went " << r << " m";
+    const double ex = x, ey = 17.3 - r - 0.01;
+    EXPECT_NE(m.cell(m.cellX(ex), m.cellY(ey)), OccupancyMap::FREE) << "the ray stopped in free space";
+    ++rays;
+  }
+  EXPECT_EQ(rays, 13);
+  EXPECT_GT(m.wallsBetween(27.0, 17.3, 27.0, 6.2), 0);  // radio: the block is a wall
+  const double solid_area = m.freeArea();
+  m.setUnknownIsFree(true);
+  EXPECT_GT(m.raycast(27.0, 17.3, -M_PI / 2, 11.0), 5.0);  // nothing stops it inside the unknown now
+  EXPECT_GT(m.freeArea(), 2.0 * solid_area);
+  EXPECT_TRUE(m.solid(-1.0, 5.0)) << "outside the map stays solid";
+}

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rescue_common/team.h"
+#include "rescue_sim/node_options.h"
 #include "rescue_sim/simulator.h"
 
 namespace {
@@ -77,8 +79,45 @@ TEST(ShippedScenarios, MalformedScenariosFailWithAReason) {
   expectFailure("agents: []\n", "map");
   expectFailure("map: m.yaml\nagents: []\n", "no agent");
   expectFailure("map: m.yaml\nagents: [{name: a, type: tank}]\n", "tank");
-  expectFailure("map: m.yaml\nduration: -3\nagents: [{name: a}]\n", "duration");
+  expectFailure("map: m.yaml\nduration: -3\nagents: [{name: a}]\n", "bad_scenario.yaml:2: duration: must be > 0");
   expectFailure("map: m.yaml\nheights: [{type: ramp, x: [2, 1], y: [0, 1]}]\nagents: [{name: a}]\n", "heights[0]");
-  expectFailure("map: m.yaml\nagents: [{name: a, start: [1, 2]}]\n", "start");
+  expectFailure("map: m.yaml\nagents: [{name: a, start: [1]}]\n", "start must be [x, y] or [x, y, yaw]");
   expectFailure("map: [\n", "scenario");
+  // What a user gets wrong: each is refused with the line and the reason, never run with a silent default.
+  expectFailure("map: m.yaml\nagents:\n  - {name: a, speed: -0.3}\n", "bad_scenario.yaml:3: agents[0].speed: must be > 0");
+  expectFailure("map: m.yaml\nvictims:\n  - {x: .nan, y: 2}\nagents: [{name: a}]\n",
+                "bad_scenario.yaml:3: victims[0].x: must be a finite number");
+  expectFailure("map: m.yaml\nvictims:\n  - {x: 1}\nagents: [{name: a}]\n", "victims[0]: needs x and y");
+  expectFailure("map: m.yaml\nagents:\n  - {name: a, sped: 0.3}\n", "agents[0].sped: unknown key (did you mean 'speed'?)");
+  expectFailure("map: m.yaml\nduraton: 30\nagents: [{name: a}]\n", "bad_scenario.yaml:2: duraton: unknown key (did you mean 'duration'?)");
+  expectFailure("map: m.yaml\nagents:\n  - {name: a, route: [[1, 2], [3]]}\n", "agents[0].route[1]: must hold 2 numbers");
+  expectFailure("map: m.yaml\nagents: [{name: a}, {name: a}]\n", "a is listed twice");
+  expectFailure("map: m.yaml\ntags: [{uid: E007, x: 1, y: 1}]\nagents: [{name: a}]\n", "16 upper-case hex digits");
+  expectFailure("map: m.yaml\nrates: {step: 0}\nagents: [{name: a}]\n", "rates.step: must be > 0");
+  expectFailure("map: m.yaml\nagents:\n  - name: a\n    lasers: [{beams: 1}]\n", "agents[0].lasers[0].beams: must be in [2");
+  expectFailure("map: m.yaml\nradio: {max_range: .inf}\nagents: [{name: a}]\n", "radio.max_range: must be a finite number");
+}
+
+TEST(ShippedScenarios, AgentsReadAsTheTeamFileReadsThem) {
+  // The station and the DRFID agents read a scenario through rescue_common's team parser: same names, types, starts.
+  for (const std::string& f : shippedScenarios()) {
+    SCOPED_TRACE(f);
+    const rescue_sim::Scenario sc = rescue_sim::loadScenario(f);
+    const auto team = rescue_common::loadTeamFile(f);
+    ASSERT_EQ(team.size(), sc.agents.size());
+    for (size_t i = 0; i < team.size(); ++i) {
+      EXPECT_EQ(team[i].name, sc.agents[i].name);
+      EXPECT_EQ(team[i].isRobot(), sc.agents[i].type != rescue_sim::AgentSpec::PEDESTRIAN);
+      EXPECT_DOUBLE_EQ(team[i].start.x(), sc.agents[i].x);
+      EXPECT_DOUBLE_EQ(team[i].start.z(), sc.agents[i].theta);
+    }
+  }
+}
+
+TEST(NodeOptions, ShippedConfigEqualsTheDefaults) {
+  const auto diff = rescue_common::compareWithDefaults(std::string(RESCUE_SIM_DIR) + "/config/simulator.yaml",
+                                                       rescue_sim::simulatorParameters());
+  std::string all;
+  for (const auto& d : diff) all += "\n  " + d;
+  EXPECT_TRUE(diff.empty()) << all;
 }

@@ -18,12 +18,9 @@ namespace {
 
 
 AgentSpec agent(const char* name, AgentSpec::Type type, double x, double y, double theta) {
-  AgentSpec a;
+  AgentSpec a = defaultsFor(type);
   a.name = name;
-  a.type = type;
   a.x = x; a.y = y; a.theta = theta;
-  a.lasers = defaultLasers(type);
-  if (type == AgentSpec::PEDESTRIAN) { a.speed = a.step_length * a.step_frequency; a.turn_rate = 2.0; a.max_acceleration = 1.5; }
   return a;
 }
 
@@ -101,7 +98,7 @@ TEST(Laser, RangesMatchTheRoomGeometry) {
   EXPECT_NEAR(scan.ranges[341], 7.95 - lx, 0.05);  // straight ahead: the wall at x = 7.95
 }
 
-TEST(Laser, OutOfRangeAndDropoutsAreInfinite) {
+TEST(Laser, OutOfRangeIsInfiniteAndDropoutsAreNaN) {
   Scenario s = base(1.0);
   AgentSpec a = agent("zerg1", AgentSpec::ZERG, 2.0, 2.5, 0.0);
   a.lasers[0].dropout_probability = 0.1;
@@ -109,12 +106,21 @@ TEST(Laser, OutOfRangeAndDropoutsAreInfinite) {
   Simulator sim(s, room(20.0, 5.0));
   Recorder r;
   run(sim, r);
-  size_t inf = 0, total = 0;
+  size_t inf = 0, nan = 0, total = 0, inf_ahead = 0, ahead = 0;
   for (const auto& sc : r.scans)
-    for (float v : sc.ranges) { inf += std::isinf(v); ++total; }
-  // Straight ahead the wall is 17.85 m away (> 4 m): a sector is always out of range; plus ~10 % dropouts.
-  EXPECT_GT(static_cast<double>(inf) / total, 0.15);
-  EXPECT_LT(static_cast<double>(inf) / total, 0.6);
+    for (size_t k = 0; k < sc.ranges.size(); ++k) {
+      const float v = sc.ranges[k];
+      inf += std::isinf(v);
+      nan += std::isnan(v);
+      ++total;
+      // Straight ahead (+-2 degrees) the wall is 17.85 m away, beyond the 4 m range: no return, or a failed beam.
+      if (std::abs(static_cast<double>(k) - 341.0) <= 5.0) ++ahead, inf_ahead += std::isinf(v) || std::isnan(v);
+    }
+  EXPECT_EQ(inf_ahead, ahead);
+  // REP 117: the 10 % failed beams are NaN (REP 117's erroneous reading), never +inf (which would clear space).
+  EXPECT_NEAR(static_cast<double>(nan) / total, 0.1, 0.02);
+  EXPECT_GT(static_cast<double>(inf) / total, 0.05);
+  EXPECT_LT(static_cast<double>(inf) / total, 0.5);
 }
 
 TEST(Laser, TiltedBeamHitsFlatGroundAtItsGeometricRange) {

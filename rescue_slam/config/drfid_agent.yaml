@@ -11,4 +11,6 @@ start_pose: [0.0, 0.0, 0.0]   # the agent's start in the map (x m, y m, yaw rad)
 #   files set it from their agents_file argument
 north_aligned: true           # write edges in map axes (heading from start_pose and the agent's own odometry), so
                               # agents' edges join at shared tags; needed for the local correction
+tag_memory: true              # read and write the tags' memory; false: own edges go straight into the graph
+                              # and only the radio shares them (the radio test; tags that must not be written)
 map_frame: map                # frame of drfid/corrected_graph

@@ -9,6 +9,8 @@ loop_sigma_scale: 2.0           # loop edge position std = scale x d_M (thesis e
 loop_sigma_theta_robot: 3.0     # rad, heading std of a loop edge: a tag has no heading, so uninformative
 loop_sigma_theta_human: 3.0     # rad  (SPEC A16's 10/15 deg pin the dead-reckoned heading error)
 linear_initialization: true     # each optimisation starts from the linear solution (thesis eq 4.24)
+optimizer: lm                   # lm: Levenberg-Marquardt (Gauss-Newton steps until one fails to decrease chi2,
+                                # then damped), gn: plain Gauss-Newton
 incremental_max_new_edges: 5    # at most this many new edges with loops: warm start from the last solution
 map_frame: map
 odom_frame: odom                # the agents' odometry frames are <agent>/odom

@@ -80,7 +80,7 @@ def main():
             leaf = t.children_left[i] == -1
             cls = int(np.argmax(t.value[i][0]))
             f.write("  - [%d, %.6f, %d, %d, %d]\n" % (-1 if leaf else t.feature[i], 0.0 if leaf else t.threshold[i],
-                                                     t.children_left[i], t.children_right[i], cls))
+                                                      t.children_left[i], t.children_right[i], cls))
     print("train_slip_classifier: %d samples, depth %d, %d leaves, training accuracy %.3f -> %s" % (
         len(y), tree.get_depth(), tree.get_n_leaves(), tree.score(x, y), a.out))
     return 0

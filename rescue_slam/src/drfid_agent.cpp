@@ -108,6 +108,23 @@ bool DrfidAgent::afterWrite(const Visit& v, bool ok) {
   return true;
 }
 
+bool DrfidAgent::commitWithoutTag(const std::string& uid) {
+  auto p = pending_.find(uid);
+  if (p == pending_.end() || underway_.count(uid)) return false;
+  const DrfidOwnEdge& e = p->second;
+  Eigen::Vector3d d = e.d;
+  Eigen::Matrix3d cov = e.covariance;
+  auto from = own_pose_.find(drfidKey(e.from_uid));
+  if (o_.north_aligned && from != own_pose_.end()) northAlign(from->second.z(), e.d, e.covariance, &d, &cov);
+  // The same merge as a visit, against a tag that knows nothing: only the own entry is added.
+  DrfidTagImage blank;
+  blank.tag = drfidKey(uid);
+  drfidVisit(&blank, drfidKey(e.from_uid), d, cov, &graph_, drfidCapacity(o_.tag_memory_bytes));
+  pending_.erase(p);
+  correct(drfidKey(uid));
+  return true;
+}
+
 void DrfidAgent::abandon(const Visit& v) {
   auto u = underway_.find(v.uid);
   if (u == underway_.end() || u->second.token != v.token) return;

@@ -121,6 +121,7 @@ rescue_common::ParameterSet<RfidEdgeEstimatorNodeOptions> rfidEdgeEstimatorParam
   using O = RfidEdgeEstimatorNodeOptions;
   rescue_common::ParameterSet<O> p("rfid_edge_estimator");
   p.add("rearm_distance", &O::estimator, &RfidEdgeEstimatorOptions::rearm_distance).min(0.0).unit("m");
+  p.add("max_read_wait", &O::estimator, &RfidEdgeEstimatorOptions::max_read_wait).min(0.0).unit("s");
   addNoise(p, &O::noise);
   return p;
 }
@@ -136,6 +137,7 @@ rescue_common::ParameterSet<RfidSlamStationNodeOptions> rfidSlamStationParameter
   p.add("loop_sigma_theta_human", &O::graph, &G::loop_sigma_theta_human).positive().unit("rad");
   p.add("linear_initialization", &O::graph, &G::linear_initialization);
   p.add("incremental_max_new_edges", &O::graph, &G::incremental_max_new_edges).min(0).unit("edges");
+  p.add("optimizer", &O::optimizer).oneOf({"lm", "gn"});
   p.add("team_file", &O::team_file).optional();
   p.add("map_frame", &O::map_frame);
   p.add("odom_frame", &O::odom_frame);
@@ -157,6 +159,7 @@ rescue_common::ParameterSet<DrfidAgentNodeOptions> drfidAgentParameters() {
   p.add("start_pose", &O::start_pose).size(3).unit("m, m, rad");
   p.add("team_file", &O::team_file).optional();
   p.add("north_aligned", &O::north_aligned);
+  p.add("tag_memory", &O::tag_memory);
   p.add("map_frame", &O::map_frame);
   return p;
 }

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include <Eigen/Cholesky>
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 
@@ -15,43 +16,116 @@
 
 namespace rescue_slam {
 
+namespace {
+
+bool positiveDefinite(const Eigen::Matrix3d& m) {
+  return m.isApprox(m.transpose()) && Eigen::LLT<Eigen::Matrix3d>(m).info() == Eigen::Success;
+}
+
+}  // namespace
+
 PoseGraph2D readG2o(std::istream& in) {
   PoseGraph2D g;
   std::string line;
   int n = 0;
-  std::vector<std::pair<int, PoseGraphEdge>> pending;  // edges with their line numbers, checked at the end
+  auto fail = [&n](const std::string& why) { throw std::runtime_error("g2o line " + std::to_string(n) + ": " + why); };
+  std::vector<std::pair<int, PoseGraphEdge>> pending;  // edges and FIX ids with their line numbers, checked at the end
+  std::vector<std::pair<int, int>> fixed;
   while (std::getline(in, line)) {
     ++n;
+    for (unsigned char c : line)
+      if (c == 0 || (c < 0x20 && c != '\t' && c != '\r' && c != '\v' && c != '\f'))
+        fail("binary data: this is not a g2o text file");
     std::istringstream s(line);
     std::string tag;
     if (!(s >> tag) || tag[0] == '#') continue;
+    for (unsigned char c : tag)
+      if (c < 0x21 || c > 0x7e) fail("binary data: this is not a g2o text file");
     if (tag == "VERTEX_SE2") {
       int id;
       double x, y, t;
-      if (!(s >> id >> x >> y >> t) || !std::isfinite(x + y + t))
-        throw std::runtime_error("g2o line " + std::to_string(n) + ": malformed VERTEX_SE2");
-      g.vertices[id] = Eigen::Vector3d(x, y, t);
+      if (!(s >> id >> x >> y >> t)) fail("malformed VERTEX_SE2 (want: id x y theta)");
+      if (!std::isfinite(x + y + t)) fail("non-finite VERTEX_SE2 " + std::to_string(id));
+      if (!g.vertices.emplace(id, Eigen::Vector3d(x, y, t)).second) fail("vertex " + std::to_string(id) + " given twice");
     } else if (tag == "EDGE_SE2") {
       PoseGraphEdge e;
       double m[3], i[6];
       if (!(s >> e.from >> e.to >> m[0] >> m[1] >> m[2] >> i[0] >> i[1] >> i[2] >> i[3] >> i[4] >> i[5]))
-        throw std::runtime_error("g2o line " + std::to_string(n) + ": malformed EDGE_SE2");
+        fail("malformed EDGE_SE2 (want: i j dx dy dtheta I11 I12 I13 I22 I23 I33)");
       e.measurement = Eigen::Vector3d(m[0], m[1], m[2]);
       e.information << i[0], i[1], i[2], i[1], i[3], i[4], i[2], i[4], i[5];
-      if (!e.measurement.allFinite() || !e.information.allFinite())
-        throw std::runtime_error("g2o line " + std::to_string(n) + ": non-finite EDGE_SE2");
+      const std::string name = "EDGE_SE2 " + std::to_string(e.from) + " " + std::to_string(e.to);
+      if (!e.measurement.allFinite() || !e.information.allFinite()) fail("non-finite " + name);
+      if (e.from == e.to) fail(name + " joins a vertex to itself");
+      if (!positiveDefinite(e.information)) fail(name + ": the information matrix is not positive definite");
       pending.emplace_back(n, e);
     } else if (tag == "FIX") {
       int id;
-      while (s >> id) g.fixed.push_back(id);
+      while (s >> id) fixed.emplace_back(n, id);
+      if (!s.eof()) fail("malformed FIX (want: ids)");
+    } else {
+      fail("unsupported record " + tag.substr(0, 40) + " (read: VERTEX_SE2, EDGE_SE2, FIX)");
     }
   }
   for (const auto& p : pending) {
-    if (!g.vertices.count(p.second.from) || !g.vertices.count(p.second.to))
-      throw std::runtime_error("g2o line " + std::to_string(p.first) + ": edge names an unknown vertex");
+    n = p.first;
+    if (!g.vertices.count(p.second.from) || !g.vertices.count(p.second.to)) fail("edge names an unknown vertex");
     g.edges.push_back(p.second);
   }
+  for (const auto& f : fixed) {
+    n = f.first;
+    if (!g.vertices.count(f.second)) fail("FIX names an unknown vertex " + std::to_string(f.second));
+    g.fixed.push_back(f.second);
+  }
+  if (g.vertices.empty()) throw std::runtime_error("no VERTEX_SE2 in " + std::to_string(n) + " lines: not a 2D g2o pose graph");
   return g;
+}
+
+std::vector<std::string> poseGraphProblems(const PoseGraph2D& g) {
+  std::vector<std::string> out;
+  if (g.vertices.empty()) return {"the graph has no vertices"};
+  for (int f : g.fixed)
+    if (!g.vertices.count(f)) out.push_back("fixed vertex " + std::to_string(f) + " does not exist");
+  std::unordered_map<int, std::vector<int>> adjacent;
+  for (size_t k = 0; k < g.edges.size(); ++k) {
+    const PoseGraphEdge& e = g.edges[k];
+    if (!g.vertices.count(e.from) || !g.vertices.count(e.to)) {
+      out.push_back("edge " + std::to_string(k) + " names an unknown vertex");
+      continue;
+    }
+    if (!e.measurement.allFinite() || !positiveDefinite(e.information)) {
+      out.push_back("edge " + std::to_string(e.from) + " -> " + std::to_string(e.to) +
+                    ": the information matrix is not positive definite or the measurement is not finite");
+      continue;
+    }
+    adjacent[e.from].push_back(e.to);
+    adjacent[e.to].push_back(e.from);
+  }
+  // Every vertex must be tied to the gauge by edges: a part without one floats (its system is singular).
+  std::vector<int> queue;
+  for (int f : g.fixed)
+    if (g.vertices.count(f)) queue.push_back(f);
+  if (queue.empty()) queue.push_back(g.vertices.begin()->first);
+  std::unordered_map<int, bool> seen;
+  for (int q : queue) seen[q] = true;
+  for (size_t q = 0; q < queue.size(); ++q)
+    for (int v : adjacent[queue[q]])
+      if (!seen[v]) {
+        seen[v] = true;
+        queue.push_back(v);
+      }
+  std::vector<int> floating;
+  for (const auto& v : g.vertices)
+    if (!seen[v.first]) floating.push_back(v.first);
+  if (!floating.empty()) {
+    std::string list;
+    for (size_t k = 0; k < floating.size() && k < 5; ++k) list += (k ? ", " : "") + std::to_string(floating[k]);
+    if (floating.size() > 5) list += ", ...";
+    out.push_back(std::to_string(floating.size()) + " vertices (" + list + ") are not connected by edges to " +
+                  (g.fixed.empty() ? "vertex " + std::to_string(g.vertices.begin()->first) + " (the gauge)" : "a fixed vertex") +
+                  ": their poses are undetermined");
+  }
+  return out;
 }
 
 PoseGraph2D readG2oFile(const std::string& path) {
@@ -261,8 +335,10 @@ PoseGraphOptimizer::PoseGraphOptimizer(const PoseGraphOptimizerOptions& options,
 PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
   PoseGraphOptimizerResult res;
   PoseGraph2D& g = *graph;
-  if (g.vertices.empty()) {
-    res.message = "empty graph";
+  const std::vector<std::string> problems = poseGraphProblems(g);
+  if (!problems.empty()) {
+    for (const auto& p : problems) res.error += (res.error.empty() ? "" : "; ") + p;
+    res.message = "not optimised";
     return res;
   }
   // Index the free vertices; fixed ones (the gauge) are left out of the system.
@@ -345,7 +421,7 @@ PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
   res.initial_chi2 = total_chi2();
   // The linear start is used even where its chi2 is higher than the guess's: its orientations are consistent with
   // the measurements, which is what keeps the iteration out of the local minima of a poor guess (MITb, INTEL).
-  if (options_.linear_initialization && !linearInitialization(&g)) res.message = "linear initialisation failed; ";
+  if (options_.linear_initialization && !linearInitialization(&g)) res.message = "linear initialisation singular; ";
   double current = total_chi2();
   const bool lm = options_.method == PoseGraphOptimizerOptions::LEVENBERG_MARQUARDT;
   double lambda = -1.0, nu = 2.0;
@@ -363,11 +439,11 @@ PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
     ++res.iterations;
     const bool ok = solver_->solve(damped, b, &dx);
     if (!ok) {
-      if (!lm) { res.message += "normal equations not positive definite; "; break; }
+      if (!lm) { res.error = "the normal equations are not positive definite"; break; }
       if (lambda == 0.0) lambda = options_.damping_on_rejection * lambda_scale;
       lambda *= nu;
       nu *= 2.0;
-      if (++rejected > options_.max_rejected_steps) { res.message += "too many failed factorisations; "; break; }
+      if (++rejected > options_.max_rejected_steps) { res.error = "the normal equations stayed singular under damping"; break; }
       continue;
     }
     for (size_t k = 0; k < state.size(); ++k) {

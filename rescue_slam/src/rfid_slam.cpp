@@ -41,6 +41,66 @@ std::optional<RfidEdgeEstimate> RfidEdgeEstimator::detection(const std::string& 
   return e;
 }
 
+void TimeAlignedEdgeEstimator::take(const std::string& uid, double t, std::vector<RfidEdgeEstimate>* out) {
+  if (auto e = estimator_.detection(uid, t)) out->push_back(*e);
+}
+
+std::vector<RfidEdgeEstimate> TimeAlignedEdgeEstimator::detection(const std::string& uid, double t) {
+  std::vector<RfidEdgeEstimate> out;
+  if (max_wait_ <= 0.0) {  // alignment off: at the pose of the last increment, as it arrives
+    take(uid, t, &out);
+    return out;
+  }
+  if (t <= t_last_) {
+    ++late_;
+    take(uid, t, &out);
+    return out;
+  }
+  auto at = std::upper_bound(waiting_.begin(), waiting_.end(), t,
+                             [](double v, const std::pair<double, std::string>& w) { return v < w.first; });
+  waiting_.insert(at, {t, uid});
+  return out;
+}
+
+std::vector<RfidEdgeEstimate> TimeAlignedEdgeEstimator::increment(double t, double d, double alpha,
+                                                                  const Eigen::Matrix2d& cov, bool absolute) {
+  std::vector<RfidEdgeEstimate> out;
+  const double t0 = t_last_;
+  const bool interval = std::isfinite(t0) && t > t0;
+  double done = 0.0;  // fraction of the increment already applied
+  auto apply = [&](double upto) {
+    const double part = upto - done;
+    if (part <= 0.0) return;
+    if (absolute) {
+      const double h = std::isfinite(heading_last_) ? wrapAngle(heading_last_ + upto * wrapAngle(alpha - heading_last_)) : alpha;
+      estimator_.absoluteHeadingStep(part * d, h, part * cov);
+    } else {
+      estimator_.increment(part * d, part * alpha, part * cov);
+    }
+    done = upto;
+  };
+  while (!waiting_.empty() && waiting_.front().first <= t) {
+    // Without a known start of this increment (the first one), its reads come before all of it.
+    const double w = interval ? std::clamp((waiting_.front().first - t0) / (t - t0), 0.0, 1.0) : 0.0;
+    apply(w);
+    take(waiting_.front().second, waiting_.front().first, &out);
+    waiting_.pop_front();
+  }
+  apply(1.0);
+  t_last_ = std::max(t_last_, t);
+  heading_last_ = absolute ? alpha : std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+std::vector<RfidEdgeEstimate> TimeAlignedEdgeEstimator::flush(double now) {
+  std::vector<RfidEdgeEstimate> out;
+  while (!waiting_.empty() && waiting_.front().first + max_wait_ < now) {
+    take(waiting_.front().second, waiting_.front().first, &out);
+    waiting_.pop_front();
+  }
+  return out;
+}
+
 std::vector<Eigen::Vector3d> interpolateTrajectory(const std::vector<Eigen::Vector3d>& x,
                                                    const std::vector<TrajectoryAnchor>& anchors_in,
                                                    InterpolationWeight weight) {

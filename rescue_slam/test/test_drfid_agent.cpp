@@ -186,3 +186,22 @@ TEST(DrfidAgent, RadioEntriesJoinByKeyOnce) {
   EXPECT_EQ(b.receive({bad}, {}), 0u);
   EXPECT_EQ(DrfidAgent::keyOf(b.uidOf(drfidKey("start/zerg1"))), drfidKey("start/zerg1"));
 }
+
+TEST(DrfidAgent, WithoutTagMemoryTheEdgeGoesStraightIntoTheGraph) {
+  DrfidAgentOptions o = options("zerg1", 0.0, 0.0, M_PI / 2);
+  o.tag_memory = false;
+  DrfidAgent a(o);
+  EXPECT_FALSE(a.commitWithoutTag(kA1)) << "no edge of A1 waits yet";
+  ASSERT_TRUE(a.addEdge(edge("start/zerg1", kA1, 10.0, 2.0)));
+  ASSERT_TRUE(a.commitWithoutTag(kA1));
+  ASSERT_EQ(a.graph().entries().size(), 1u);
+  const DrfidEntry& e = a.graph().entries()[0];
+  EXPECT_EQ(e.from, drfidKey("start/zerg1"));
+  EXPECT_EQ(e.to, drfidKey(kA1));
+  EXPECT_NEAR(e.d.y(), 2.0, 0.01) << "north-aligned as on a tag";
+  EXPECT_FALSE(a.pending(kA1));
+  EXPECT_EQ(a.stats().writes, 0u) << "nothing was written";
+  ASSERT_TRUE(a.corrected().count(drfidKey(kA1)));
+  EXPECT_NEAR(a.corrected().at(drfidKey(kA1)).y(), 2.0, 0.01);
+  EXPECT_FALSE(a.commitWithoutTag(kA1)) << "committed once";
+}

@@ -1,5 +1,8 @@
 // Pose graph: g2o I/O, the edge error and its Jacobians, and the optimiser on graphs with known answers.
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <sstream>
 
@@ -94,6 +97,100 @@ TEST(G2o, RoundTripAndErrors) {
     EXPECT_NE(std::string(e.what()).find("line 1"), std::string::npos);
   }
 }
+
+namespace {
+
+// The message readG2o throws for `text`, or "" if it reads.
+std::string readError(const std::string& text) {
+  std::stringstream s(text);
+  try {
+    readG2o(s);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+::testing::AssertionResult mentions(const std::string& message, const std::string& a, const std::string& b) {
+  if (message.find(a) != std::string::npos && message.find(b) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "\"" << message << "\" should name \"" << a << "\" and \"" << b << "\"";
+}
+
+const char kTwo[] = "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n";
+
+}  // namespace
+
+TEST(G2o, BadFilesAreRefusedWithTheLineAndTheReason) {
+  EXPECT_EQ(readError(std::string(kTwo) + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"), "") << "a good file";
+  // An information matrix with a negative eigenvalue (I11 = -1), one that is only semi-definite (I33 = 0).
+  EXPECT_TRUE(mentions(readError(std::string(kTwo) + "EDGE_SE2 0 1 1 0 0 -1 0 0 1 0 1\n"), "line 3", "not positive definite"));
+  EXPECT_TRUE(mentions(readError(std::string(kTwo) + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 0\n"), "line 3", "not positive definite"));
+  EXPECT_TRUE(mentions(readError(std::string(kTwo) + "EDGE_SE2 1 1 1 0 0 1 0 0 1 0 1\n"), "line 3", "to itself"));
+  EXPECT_TRUE(mentions(readError(std::string(kTwo) + "VERTEX_SE2 1 5 5 0\n"), "line 3", "given twice"));
+  EXPECT_TRUE(mentions(readError(std::string(kTwo) + "FIX 7\n"), "line 3", "unknown vertex 7"));
+  EXPECT_TRUE(mentions(readError(std::string(kTwo) + "VERTEX_XY 2 1 1\n"), "line 3", "unsupported record VERTEX_XY"));
+  EXPECT_TRUE(mentions(readError("VERTEX_SE2 0 nan 0 0\n"), "line 1", "VERTEX_SE2"));
+  // A binary file (gzip's magic and a NUL), and a text file that is no pose graph.
+  EXPECT_TRUE(mentions(readError(std::string("\x1f\x8b\x08\0\0\0\0\0", 8) + "\n"), "line 1", "binary"));
+  EXPECT_TRUE(mentions(readError("# only a comment\n\n"), "no VERTEX_SE2", "not a 2D g2o pose graph"));
+}
+
+TEST(Optimizer, AVertexWithoutEdgesIsAnErrorAndNothingMoves) {
+  PoseGraph2D g = square(0.1, 3);
+  g.vertices[99] = Eigen::Vector3d(5.0, 5.0, 0.0);  // read from the file, but no edge names it
+  const PoseGraph2D before = g;
+  const auto problems = poseGraphProblems(g);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_TRUE(mentions(problems[0], "1 vertices (99)", "undetermined"));
+  const auto r = PoseGraphOptimizer().optimize(&g);
+  EXPECT_TRUE(mentions(r.error, "99", "not connected"));
+  EXPECT_FALSE(r.converged);
+  for (const auto& v : before.vertices) EXPECT_EQ(g.vertices.at(v.first), v.second);
+  // Two chains, each anchored by a fixed vertex, are fine; one without an anchor is not.
+  PoseGraph2D two = square(0.0, 4);
+  two.vertices[100] = Eigen::Vector3d(9, 0, 0);
+  two.vertices[101] = Eigen::Vector3d(10, 0, 0);
+  PoseGraphEdge e;
+  e.from = 100;
+  e.to = 101;
+  e.measurement = Eigen::Vector3d(1, 0, 0);
+  two.edges.push_back(e);
+  EXPECT_EQ(poseGraphProblems(two).size(), 1u);
+  two.fixed = {0, 100};
+  EXPECT_TRUE(poseGraphProblems(two).empty());
+  EXPECT_TRUE(PoseGraphOptimizer().optimize(&two).error.empty());
+  // A matrix that is not positive definite set in code (not read from a file) is caught too.
+  two.edges.back().information(2, 2) = -1.0;
+  EXPECT_TRUE(mentions(PoseGraphOptimizer().optimize(&two).error, "100 -> 101", "not positive definite"));
+}
+
+#ifdef OPTIMIZE_G2O_TOOL
+// The command-line tool: exit 1 with the file, the line and the reason; 0 and a result for a good graph.
+TEST(OptimizeG2oTool, ExitsNonZeroWithTheReasonOnBadInput) {
+  const std::string dir = ::testing::TempDir();
+  auto run = [&](const std::string& name, const std::string& text, std::string* err) {
+    const std::string in = dir + name, log = dir + name + ".err";
+    {
+      std::ofstream f(in, std::ios::binary);
+      f << text;
+    }
+    const int status = std::system((std::string(OPTIMIZE_G2O_TOOL) + " " + in + " --output " + in + ".out > /dev/null 2> " + log).c_str());
+    std::ifstream l(log);
+    err->assign(std::istreambuf_iterator<char>(l), std::istreambuf_iterator<char>());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  std::string err;
+  EXPECT_EQ(run("good.g2o", std::string(kTwo) + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n", &err), 0) << err;
+  EXPECT_EQ(run("not_pd.g2o", std::string(kTwo) + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 -2\n", &err), 1);
+  EXPECT_TRUE(mentions(err, "not_pd.g2o: g2o line 3", "not positive definite"));
+  EXPECT_EQ(run("loose.g2o", std::string(kTwo) + "VERTEX_SE2 2 3 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n", &err), 1);
+  EXPECT_TRUE(mentions(err, "loose.g2o", "1 vertices (2) are not connected"));
+  EXPECT_EQ(run("binary.g2o", std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16), &err), 1);
+  EXPECT_TRUE(mentions(err, "binary.g2o: g2o line", "binary data"));
+  EXPECT_EQ(run("empty.g2o", "", &err), 1);
+  EXPECT_TRUE(mentions(err, "empty.g2o", "no VERTEX_SE2"));
+}
+#endif
 
 TEST(Optimizer, RecoversAConsistentSquareLoop) {
   for (auto method : {PoseGraphOptimizerOptions::GAUSS_NEWTON, PoseGraphOptimizerOptions::LEVENBERG_MARQUARDT}) {

@@ -46,6 +46,71 @@ TEST(RfidEdgeEstimator, NoSelfEdgeWhileStandingOnATagButALoopBackCounts) {
   EXPECT_NEAR(loop->displacement.head<2>().norm(), 0.1, 1e-9);  // back where it started (plus the 10 cm)
 }
 
+TEST(TimeAlignedEdgeEstimator, AReadEndsItsEdgeAtItsTimeWithinAnIncrement) {
+  TimeAlignedEdgeEstimator e;
+  const Eigen::Matrix2d cov = Eigen::Vector2d(4e-4, 1e-6).asDiagonal();
+  e.start("A", 0.0);
+  EXPECT_TRUE(e.increment(0.0, 0.0, 0.0, Eigen::Matrix2d::Zero()).empty());  // the stream starts at t = 0
+  EXPECT_TRUE(e.increment(1.0, 1.0, 0.0, cov).empty());  // 1 m in [0, 1] s
+  // A read at 1.25 s arrives before the increment that covers it (keyframes lag the reads).
+  EXPECT_TRUE(e.detection("B", 1.25).empty());
+  EXPECT_EQ(e.waiting(), 1u);
+  const auto edges = e.increment(2.0, 1.0, 0.0, cov);  // 1 m in [1, 2] s: B was read a quarter of the way
+  ASSERT_EQ(edges.size(), 1u);
+  EXPECT_EQ(edges[0].to_uid, "B");
+  EXPECT_NEAR(edges[0].displacement.x(), 1.25, 1e-12);
+  EXPECT_DOUBLE_EQ(edges[0].t_to, 1.25);
+  // Variance in proportion: one and a quarter increments' worth.
+  EXPECT_NEAR(edges[0].covariance(0, 0), 1.25 * 4e-4, 1e-12);
+  // The rest of that increment belongs to the next edge.
+  const auto next = e.detection("C", 2.0);  // at the end of the last increment: taken at once
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_NEAR(next[0].displacement.x(), 0.75, 1e-12);
+  EXPECT_EQ(e.lateReads(), 1u);
+}
+
+TEST(TimeAlignedEdgeEstimator, TwoReadsInOneIncrementAndATurnSplitInProportion) {
+  TimeAlignedEdgeEstimator e;
+  const Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-6;
+  e.start("A", 0.0);
+  e.increment(0.0, 0.0, 0.0, cov);
+  e.detection("C", 0.8);  // out of order on arrival: kept by time
+  e.detection("B", 0.4);
+  const auto edges = e.increment(1.0, 0.0, M_PI / 2, cov);  // a turn on the spot over [0, 1] s
+  ASSERT_EQ(edges.size(), 2u);
+  EXPECT_EQ(edges[0].to_uid, "B");
+  EXPECT_NEAR(edges[0].displacement.z(), 0.4 * M_PI / 2, 1e-12);
+  EXPECT_EQ(edges[1].to_uid, "C");
+  EXPECT_NEAR(edges[1].displacement.z(), 0.4 * M_PI / 2, 1e-12);
+}
+
+TEST(TimeAlignedEdgeEstimator, AbsoluteHeadingsAreInterpolated) {
+  TimeAlignedEdgeEstimator e;
+  const Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-6;
+  e.start("A", 0.0);
+  e.increment(0.0, 0.0, 0.2, cov, true);       // standing, heading 0.2 rad
+  e.detection("B", 0.5);
+  const auto edges = e.increment(1.0, 0.0, 0.6, cov, true);  // turned to 0.6 rad over [0, 1] s
+  ASSERT_EQ(edges.size(), 1u);
+  EXPECT_NEAR(edges[0].displacement.z(), 0.2, 1e-9);  // half of the 0.4 rad turn, relative to the heading at A
+}
+
+TEST(TimeAlignedEdgeEstimator, AReadOfAStandingAgentGoesOutAfterTheWait) {
+  RfidEdgeEstimatorOptions o;
+  o.max_read_wait = 1.0;
+  TimeAlignedEdgeEstimator e(o);
+  const Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-6;
+  e.start("A", 0.0);
+  e.increment(0.0, 0.0, 0.0, cov);
+  e.increment(1.0, 0.6, 0.0, cov);
+  e.detection("B", 1.5);
+  EXPECT_TRUE(e.flush(2.0).empty()) << "half a second: still waiting";
+  const auto edges = e.flush(2.6);
+  ASSERT_EQ(edges.size(), 1u);
+  EXPECT_NEAR(edges[0].displacement.x(), 0.6, 1e-12);
+  EXPECT_EQ(e.waiting(), 0u);
+}
+
 TEST(InterpolateTrajectory, ShiftsByTheNearerAnchorsOffset) {
   // A straight trajectory along x from 0 to 10 m; the tags at 0 and 10 m were corrected by (0, 0) and (0, -1).
   std::vector<Eigen::Vector3d> x;

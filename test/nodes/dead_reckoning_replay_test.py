@@ -47,7 +47,9 @@ class DeadReckoningReplayTest(unittest.TestCase):
             self.assertLess(worst, 1e-6, "worst position error %.3g m" % worst)
             # Uncertainty grows along the drive: the position variance after two laps exceeds that after one.
             mid, end = odom[stamps[len(stamps) // 2 - 1]], odom[stamps[-1]]
-            var = lambda m: m.pose.covariance[0] + m.pose.covariance[7]
+
+            def var(m):
+                return m.pose.covariance[0] + m.pose.covariance[7]
             self.assertGreater(var(end), var(mid))
             self.assertGreater(var(mid), 0.0)
         # The test ran in the bag's time, not wall time.

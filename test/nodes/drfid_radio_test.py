@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""rostest node: with the radio exchange on, the Zerg's DRFID graph must hold every entry the responder's held a few
-seconds earlier (and the other way round), each only once."""
+"""rostest node: with the radio exchange on and tag memory off, the Zerg's DRFID graph must hold every entry the
+responder's held a few seconds earlier (and the other way round), each only once, and each must hold entries of the
+other's own chain (from the other's start): only the radio can have carried them."""
 import threading
 import time
 import unittest
@@ -30,18 +31,21 @@ class DrfidRadio(unittest.TestCase):
             time.sleep(0.5)
         time.sleep(5.0)  # two exchange periods after the last tag
         end = time.time()
+
+        def norm(ks):  # placeholders ("*XXXXXXXX") name tags by key
+            return {(key(f), key(t), c) for f, t, c in ks}
         with lock:
             for a, b in (("zerg1", "responder1"), ("responder1", "zerg1")):
                 self.assertTrue(history[a] and history[b], "no DRFID graph from %s or %s" % (a, b))
-                older = [h for h in history[b] if h[0] < end - 4.5]
-                if not older:
-                    continue
-                known_then = older[-1][1]
                 now = history[a][-1][1]
-                # Placeholders ("*XXXXXXXX") name a tag or start by its key: compare on the keys.
-                norm = lambda ks: {(key(f), key(t), c) for f, t, c in ks}
+                self.assertEqual(len(now), history[a][-1][2], "%s holds an entry twice" % a)
+                # Some entry of b's chain starts at b's start: a cannot have measured it.
+                self.assertTrue(any(f == key("start/" + b) for f, _, _ in norm(now)),
+                                "%s holds no entry of %s's chain: %s" % (a, b, sorted(norm(now))))
+                older = [h for h in history[b] if h[0] < end - 4.5 and h[1]]
+                self.assertTrue(older, "%s published no entries 4.5 s before the end" % b)
+                known_then = older[-1][1]
                 self.assertTrue(norm(known_then) <= norm(now), "%s misses %s" % (a, sorted(norm(known_then) - norm(now))))
-                self.assertEqual(len(history[a][-1][1]), history[a][-1][2], "%s holds an entry twice" % a)
 
 
 if __name__ == "__main__":

@@ -101,6 +101,8 @@ class DriversEmulated(unittest.TestCase):
                 b = src.ranges[j] if 0 <= j < len(src.ranges) else float("inf")
                 if src.range_min <= b <= src.range_max and math.isfinite(b):
                     self.assertAlmostEqual(a, b, delta=0.0011, msg="beam %d differs from the fed scan" % k)
+                elif math.isnan(b):  # a failed beam (REP 117) stays one through the URG's error code
+                    self.assertTrue(math.isnan(a), "beam %d: the fed scan's failed beam came out as %r" % (k, a))
                 else:
                     self.assertTrue(math.isinf(a), "beam %d: a return where the fed scan has none" % k)
         self.assertLess(worst_stamp, 0.0015, "a scan's stamp is %.3f s off the simulator's" % worst_stamp)
@@ -163,9 +165,10 @@ class DriversEmulated(unittest.TestCase):
         ex = end.pose.pose.position.x - (tt.pose.pose.position.x - START[0])
         ey = end.pose.pose.position.y - (tt.pose.pose.position.y - START[1])
         self.assertLess(math.hypot(ex, ey), 0.3, "odometry ends %.2f m from the truth" % math.hypot(ex, ey))
-        print("drivers_emulated: %d scans (worst stamp %.1f ms), %d encoder readings (worst stamp %.1f ms), %d IMU samples (worst %.2f ms), %d tags read, "
-              "odometry ends %.3f m from the truth" % (len(g["/zerg1/scan"]), 1e3 * worst_stamp, len(g["/zerg1/wheel_encoders"]),
-                                                      1e3 * worst, len(g["/zerg1/imu/data"]), 1e3 * worst_imu, len(first_read), math.hypot(ex, ey)))
+        print("drivers_emulated: %d scans (worst stamp %.1f ms), %d encoder readings (worst stamp %.1f ms), %d IMU samples "
+              "(worst %.2f ms), %d tags read, odometry ends %.3f m from the truth" % (
+                  len(g["/zerg1/scan"]), 1e3 * worst_stamp, len(g["/zerg1/wheel_encoders"]), 1e3 * worst,
+                  len(g["/zerg1/imu/data"]), 1e3 * worst_imu, len(first_read), math.hypot(ex, ey)))
 
         # DRFID through the tags, read and written over the reader's protocol.
         self.assertIn("zerg1", gr, "the Zerg's DRFID agent published no graph")

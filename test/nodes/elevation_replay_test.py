@@ -137,7 +137,7 @@ class ElevationReplay(unittest.TestCase):
         self.assertGreater(int(diag.get("scans skipped: no mount transform", "0")), 0, diag)
         self.assertGreater(int(diag.get("bad odometry/IMU messages", "0")), 0, diag)
         self.assertGreater(int(diag.get("beams rejected (NaN, out of range)", "0")), 400, diag)
-        self.assertGreater(int(diag.get("scans skipped: odometry too old", "0")), 0, diag)
+        self.assertGreater(int(diag.get("scans skipped: out of order", "0")), 0, diag)  # the late scan
 
 
 if __name__ == "__main__":

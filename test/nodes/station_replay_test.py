@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """rostest node: after a replayed run, the station's graph must hold both agents' chains joined by loop edges, and
-its corrected trajectories must follow ground truth, the responder's better than its own dead reckoning."""
+its corrected trajectories must follow ground truth: no agent's worse than its own odometry by more than
+~max_worsening (m), and the responder's better than its dead reckoning by at least ~min_improvement_responder1 (m)."""
 import bisect
 import math
 import threading
@@ -85,8 +86,11 @@ class StationReplay(unittest.TestCase):
             rospy.loginfo("%s: odometry RMS %.3f m, corrected RMS %.3f m (%d samples)", a, before, after, n)
             self.assertGreaterEqual(n, 8)  # the responder's odometry comes per step (about 2 Hz)
             self.assertLess(after, rospy.get_param("~max_corrected_rms_" + a), a)
+            self.assertLessEqual(after, before + rospy.get_param("~max_worsening"),
+                                 "RFID-SLAM made %s worse: %.3f m against its odometry's %.3f m" % (a, after, before))
             if a == "responder1":
-                self.assertLess(after, before, "the correction must help the responder's PDR")
+                self.assertLess(after, before - rospy.get_param("~min_improvement_responder1"),
+                                "the correction must help the responder's PDR: %.3f m against %.3f m" % (after, before))
 
 
 if __name__ == "__main__":

@@ -31,6 +31,11 @@ inline Eigen::Vector3d relativePose(const Eigen::Vector3d& a, const Eigen::Vecto
 // a^-1.
 inline Eigen::Vector3d inversePose(const Eigen::Vector3d& a) { return relativePose(a, Eigen::Vector3d::Zero()); }
 
+// The pose a fraction w (0..1) of the way from a to b: positions linear, heading along the shorter arc.
+inline Eigen::Vector3d interpolatePose(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double w) {
+  return {a.x() + w * (b.x() - a.x()), a.y() + w * (b.y() - a.y()), wrapAngle(a.z() + w * wrapAngle(b.z() - a.z()))};
+}
+
 // Jacobians of a (+) b with respect to a and to b.
 inline Eigen::Matrix3d composeJacobianA(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const double c = std::cos(a.z()), s = std::sin(a.z());

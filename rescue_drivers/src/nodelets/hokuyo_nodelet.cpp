@@ -36,6 +36,8 @@ class HokuyoNodelet : public SerialDriverNodelet {
                      [this](diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) { diagnose(st, dev); });
     freq_.reset(new diagnostic_updater::FrequencyStatus(diagnostic_updater::FrequencyStatusParam(&min_freq_, &max_freq_, 0.1, 5)));
     diagnostics().add(*freq_);
+    // An emulated sensor counts simulated time: it is not silent while that stands still (a paced simulator).
+    o.serial.silence_on_host_clock = o.scip.device_clock_is_ros_time;
     startDevice("hokuyo", o.serial, *session_);
   }
 

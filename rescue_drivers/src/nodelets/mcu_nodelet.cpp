@@ -48,6 +48,7 @@ class McuNodelet : public SerialDriverNodelet {
     release_srv_ = nh.advertiseService("deploy_tag", &McuNodelet::onRelease, this);
     setupDiagnostics(nh, pnh, "mcu " + o_.serial.port, "mcu",
                      [this](diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) { diagnose(st, dev); });
+    o_.serial.silence_on_host_clock = o_.mcu.device_clock_is_ros_time;  // an emulated MCU: silence in sim time
     startDevice("mcu", o_.serial, *session_);
   }
 
@@ -131,6 +132,7 @@ class McuNodelet : public SerialDriverNodelet {
     st.add("frames dropped: undecodable", s.undecodable);
     st.add("commands refused by the MCU", s.device_errors);
     st.add("commands ignored (non-finite)", s.bad_commands);
+    st.add("watchdog (ms)", s.ident.watchdog_ms);  // the MCU's own, from its handshake
     st.add("watchdog trips", s.trips);
     st.add("re-arm attempts", s.rearms);
     st.add("last device error", s.last_error);

@@ -33,6 +33,7 @@ class XsensNodelet : public SerialDriverNodelet {
     session_.reset(new xbus::HostSession(o_.xbus, [this](const xbus::Sample& s, double stamp) { publish(s, stamp); }));
     setupDiagnostics(nh, pnh, "xsens " + o_.serial.port, "device",
                      [this](diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) { diagnose(st, dev); });
+    o_.serial.silence_on_host_clock = o_.xbus.device_clock_is_ros_time;  // an emulated device: silence in sim time
     startDevice("xsens", o_.serial, *session_);
   }
 

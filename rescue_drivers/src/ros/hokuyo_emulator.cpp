@@ -13,6 +13,7 @@
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/String.h>
 
+#include "rescue_common/ros_pace.h"
 #include "rescue_drivers/emulated_faults.h"
 #include "rescue_drivers/scip2.h"
 #include "rescue_drivers/serial_port.h"
@@ -36,6 +37,8 @@ class HokuyoEmulator {
     if (!pty_->plug(&err)) ROS_FATAL("hokuyo_emulator: %s", err.c_str());
     ROS_INFO("hokuyo_emulator: URG-04LX on %s", link.c_str());
     scan_sub_ = nh.subscribe("scan_in", 10, &HokuyoEmulator::onScan, this);
+    // Under a pacing simulator the device keeps up with it: a late emulator would look like a silent sensor.
+    pace_.init(nh, ros::this_node::getName(), scan_sub_, 0.1);
     fault_sub_ = pnh.subscribe("fault", 10, &HokuyoEmulator::onFault, this);
     timer_ = nh.createWallTimer(ros::WallDuration(0.005), [this](const ros::WallTimerEvent&) { poll(); });
   }
@@ -79,6 +82,7 @@ class HokuyoEmulator {
       else if (std::isfinite(r) && r * 1000.0f >= params_.dmin && r * 1000.0f <= params_.dmax) mm[k] = static_cast<uint32_t>(std::lround(r * 1000.0f));
     }
     send(device_->scanReply(mm, static_cast<uint32_t>(static_cast<uint64_t>(s->header.stamp.toNSec() / 1000000ULL) & 0xFFFFFF)));
+    pace_.processed(s->header.stamp);
     if (!pending_gd_.empty()) {
       send(device_->handle(pending_gd_));
       pending_gd_.clear();
@@ -119,6 +123,7 @@ class HokuyoEmulator {
   ros::WallTime replug_at_;
   ros::Subscriber scan_sub_, fault_sub_;
   ros::WallTimer timer_;
+  rescue_common::PaceReporter pace_;
 };
 
 int main(int argc, char** argv) {

@@ -20,6 +20,7 @@
 #include <rescue_msgs/McuState.h>
 #include <rescue_msgs/WheelEncoders.h>
 
+#include "rescue_common/ros_pace.h"
 #include "rescue_drivers/emulated_faults.h"
 #include "rescue_drivers/mcu.h"
 #include "rescue_drivers/serial_port.h"
@@ -51,6 +52,8 @@ class McuEmulator {
         enc_sub_ = nh.subscribe("wheel_encoders_in", 100, &McuEmulator::onEncoders, this);
         state_sub_ = nh.subscribe("mcu_state_in", 50, &McuEmulator::onState, this);
       }
+      // Its sensor frames follow the simulator's: under a pacing simulator it keeps up, as a real MCU would.
+      pace_.init(nh, ros::this_node::getName(), lurker_ ? state_sub_ : enc_sub_, 0.1);
       cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel_out", 10);
       if (lurker_) lurker_pub_ = nh.advertise<rescue_msgs::LurkerCommand>("lurker_cmd_out", 10);
       release_client_ = nh.serviceClient<rescue_msgs::DeployTag>("deploy_tag_out");
@@ -137,6 +140,7 @@ class McuEmulator {
     for (int w = 0; w < 4; ++w) fed_ticks_[w] = m->ticks[w];
     checkWatchdog();
     if (pty_->plugged()) sensorFrame(static_cast<uint32_t>(static_cast<uint64_t>(m->header.stamp.toSec() * 1e6) & 0xFFFFFFFFu));
+    pace_.processed(m->header.stamp);
   }
 
   void onState(const rescue_msgs::McuState::ConstPtr& m) {
@@ -146,6 +150,7 @@ class McuEmulator {
     front_ = m->front_flipper_angle, rear_ = m->rear_flipper_angle;
     checkWatchdog();
     if (pty_->plugged()) sensorFrame(static_cast<uint32_t>(static_cast<uint64_t>(m->header.stamp.toSec() * 1e6) & 0xFFFFFFFFu));
+    pace_.processed(m->header.stamp);
   }
 
   void checkWatchdog() {
@@ -246,6 +251,7 @@ class McuEmulator {
   ros::Publisher cmd_pub_, lurker_pub_;
   ros::ServiceClient release_client_;
   ros::WallTimer timer_, frame_timer_;
+  rescue_common::PaceReporter pace_;
 };
 
 int main(int argc, char** argv) {

@@ -13,6 +13,7 @@
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <std_msgs/String.h>
 
+#include "rescue_common/ros_pace.h"
 #include "rescue_drivers/emulated_faults.h"
 #include "rescue_drivers/serial_port.h"
 #include "rescue_drivers/xbus.h"
@@ -29,6 +30,7 @@ class XsensEmulator {
     if (!pty_->plug(&err)) ROS_FATAL("xsens_emulator: %s", err.c_str());
     ROS_INFO("xsens_emulator: MTi on %s", link.c_str());
     imu_sub_ = nh.subscribe("imu_in", 50, &XsensEmulator::onImu, this);
+    pace_.init(nh, ros::this_node::getName(), imu_sub_, 0.1);  // keeps up with a pacing simulator
     fault_sub_ = pnh.subscribe("fault", 10, &XsensEmulator::onFault, this);
     timer_ = nh.createWallTimer(ros::WallDuration(0.002), [this](const ros::WallTimerEvent&) { poll(); });
   }
@@ -65,6 +67,7 @@ class XsensEmulator {
     s.magnetic = {std::cos(yaw), -std::sin(yaw), -0.8};  // north in the sensor frame, dipping down
     s.sample_time_fine = static_cast<uint32_t>(static_cast<uint64_t>(std::llround(i->header.stamp.toSec() * 1e4)) & 0xFFFFFFFFu);
     if (auto m = device_.measurement(s)) send(*m, true);
+    pace_.processed(i->header.stamp);
   }
 
   void poll() {
@@ -93,6 +96,7 @@ class XsensEmulator {
   ros::WallTime replug_at_;
   ros::Subscriber imu_sub_, fault_sub_;
   ros::WallTimer timer_;
+  rescue_common::PaceReporter pace_;
 };
 
 int main(int argc, char** argv) {

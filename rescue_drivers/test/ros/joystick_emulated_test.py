@@ -48,9 +48,9 @@ class JoystickEmulated(unittest.TestCase):
         with lock:
             self.assertTrue(cmds, "no cmd_vel with the dead man held")
             c = cmds[-1][1]
-            l = lurker[-1]
+            tracks = lurker[-1]
         self.assertAlmostEqual(c.linear.x, 0.5 * (0.8 - 0.1) / 0.9, delta=0.01)
-        self.assertEqual((l.left_track, l.right_track), (1, 1))
+        self.assertEqual((tracks.left_track, tracks.right_track), (1, 1))
         buttons[DEADMAN] = 0
         press(axes, buttons, 0.5)
         with lock:

@@ -38,6 +38,7 @@
 
 #include "rescue_common/ros_conversions.h"
 #include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_pace.h"
 #include "rescue_common/ros_parameters.h"
 #include "rescue_mapping/elevation_mapper.h"
 #include "rescue_mapping/map_images.h"
@@ -75,6 +76,7 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
     odom_sub_ = nh.subscribe("odom", 100, &ElevationMapperNodelet::onOdom, this);
     imu_sub_ = nh.subscribe("imu/data", 200, &ElevationMapperNodelet::onImu, this);
     scan_sub_ = nh.subscribe("scan_tilt", 20, &ElevationMapperNodelet::onScan, this);
+    pace_.init(nh, getName(), scan_sub_);
     edge_sub_ = nh.subscribe("rfid/edges", 20, &ElevationMapperNodelet::onEdge, this);
     path_sub_ = nh.subscribe(path_topic, 2, &ElevationMapperNodelet::onPath, this);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
@@ -96,6 +98,7 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> l(mutex_);
     if (!mapper_.addOdometry(m->header.stamp.toSec(), rescue_common::planarPose(m->pose.pose)))
       NODELET_WARN_THROTTLE(5.0, "elevation_mapper: non-finite or out-of-order odometry dropped");
+    publishPoses();
   }
 
   void onImu(const sensor_msgs::Imu::ConstPtr& m) {
@@ -108,7 +111,8 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
     }
     double roll, pitch, yaw;
     tf2::Matrix3x3(q).getRPY(roll, pitch, yaw);
-    mapper_.setAttitude(roll, pitch);
+    mapper_.addAttitude(m->header.stamp.toSec(), roll, pitch);
+    publishPoses();
   }
 
   bool mount(const std::string& frame, Eigen::Isometry3d* out) {
@@ -131,22 +135,34 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
   }
 
   void onScan(const sensor_msgs::LaserScan::ConstPtr& s) {
+    handleScan(s);
+    pace_.processed(s->header.stamp);
+  }
+
+  void handleScan(const sensor_msgs::LaserScan::ConstPtr& s) {
     std::lock_guard<std::mutex> l(mutex_);
     Eigen::Isometry3d mnt;
     if (!mount(s->header.frame_id, &mnt)) return;
     const double t = s->header.stamp.toSec();
-    const auto r = mapper_.addScan(t, mnt, s->ranges, s->angle_min, s->angle_increment, s->range_min, s->range_max);
-    if (r == ElevationMapper::ScanResult::STALE)
-      NODELET_WARN_THROTTLE(5.0, "elevation_mapper: odometry %.2f s away from the scan; skipped", t - mapper_.lastOdometryTime());
-    if (r != ElevationMapper::ScanResult::INSERTED) return;
-    geometry_msgs::PoseWithCovarianceStamped p;
-    p.header.stamp = s->header.stamp;
-    p.header.frame_id = odom_frame_;
-    p.pose.pose = tf2::toMsg(mapper_.basePose());
-    const Eigen::Matrix3d& c = mapper_.tracker().covariance();
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) p.pose.covariance[i * 6 + j] = c(i, j);
-    pose_pub_.publish(p);
+    mapper_.addScan(t, mnt, s->ranges, s->angle_min, s->angle_increment, s->range_min, s->range_max);
+    publishPoses();
+  }
+
+  // The 3D pose of every scan inserted since the last call (scans wait for odometry and attitude of their time).
+  void publishPoses() {
+    for (const ElevationMapper::ProcessedScan& r : mapper_.takeProcessed()) {
+      if (r.result == ElevationMapper::ScanResult::STALE) {
+        NODELET_WARN_THROTTLE(5.0, "elevation_mapper: no odometry within %.2f s of a scan; skipped", o_.mapper.max_scan_age);
+        continue;
+      }
+      geometry_msgs::PoseWithCovarianceStamped p;
+      p.header.stamp = ros::Time(r.t);
+      p.header.frame_id = odom_frame_;
+      p.pose.pose = tf2::toMsg(r.base);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) p.pose.covariance[i * 6 + j] = r.covariance(i, j);
+      pose_pub_.publish(p);
+    }
   }
 
   void onEdge(const rescue_msgs::RfidEdge::ConstPtr& e) {
@@ -255,12 +271,14 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
     const ElevationMapperStats& st = mapper_.stats();
     if (!mapper_.started()) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for odometry, IMU and scans");
     else if (missing_tf_ > 0 && st.scans == 0) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no laser mount transform");
-    else if (st.bad_input + bad_imu_ > 0 || st.stale > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some input dropped");
+    else if (st.bad_input + bad_imu_ > 0 || st.stale + st.out_of_order > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some input dropped");
     else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "mapping");
     s.add("scans integrated", st.scans);
     s.add("beams rejected (NaN, out of range)", st.beams_rejected);
     s.add("scans without odometry/IMU yet", st.waiting);
-    s.add("scans skipped: odometry too old", st.stale);
+    s.add("scans skipped: no odometry near them", st.stale);
+    s.add("scans skipped: out of order", st.out_of_order);
+    s.add("scans waiting for odometry and attitude", mapper_.queued());
     s.add("scans skipped: no mount transform", missing_tf_);
     s.add("bad odometry/IMU messages", st.bad_input + bad_imu_);
     s.add("height corrections from the map", st.corrections);
@@ -292,6 +310,7 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
   ros::Subscriber odom_sub_, imu_sub_, scan_sub_, edge_sub_, path_sub_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   ros::WallTimer publish_timer_, diag_timer_, global_timer_, image_timer_;
+  rescue_common::PaceReporter pace_;
 };
 
 }  // namespace rescue_mapping

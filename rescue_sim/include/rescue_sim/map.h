@@ -2,6 +2,7 @@
 // fields on top of it. ROS-free.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -29,24 +30,33 @@ class OccupancyMap {
   bool inside(int i, int j) const { return i >= 0 && j >= 0 && i < width_ && j < height_; }
   Cell cell(int i, int j) const { return inside(i, j) ? cells_[j * width_ + i] : UNKNOWN; }
   void setCell(int i, int j, Cell c) { if (inside(i, j)) cells_[j * width_ + i] = c; }
-  int cellX(double x) const;
-  int cellY(double y) const;
-  // Solid means a laser beam stops there: occupied, unknown or outside the map (the world is closed).
-  bool solid(double x, double y) const { return cell(cellX(x), cellY(y)) != FREE; }
-  bool solidCell(int i, int j) const { return cell(i, j) != FREE; }
+  int cellX(double x) const { return static_cast<int>(std::floor((x - origin_x_) / resolution_)); }
+  int cellY(double y) const { return static_cast<int>(std::floor((y - origin_y_) / resolution_)); }
+  // Solid means a laser beam, a camera's view and a radio signal stop there: occupied, outside the map (the world
+  // is closed), and unknown, unless the map's unknown is known to be open (setUnknownIsFree). A laser map's unknown
+  // is mostly the inside of walls and blocks nobody could see into: treated as free, rays would cross them.
+  bool solid(double x, double y) const { return solidCell(cellX(x), cellY(y)); }
+  bool solidCell(int i, int j) const {
+    if (!inside(i, j)) return true;
+    const Cell c = cells_[j * width_ + i];
+    return c == OCCUPIED || (c == UNKNOWN && !unknown_is_free_);
+  }
+  void setUnknownIsFree(bool free) { unknown_is_free_ = free; }
+  bool unknownIsFree() const { return unknown_is_free_; }
 
   // Distance (m) from (x, y) along heading theta to the first solid cell, by exact grid traversal
   // (Amanatides & Woo); max_range if nothing is hit within it. A start inside a solid cell returns 0.
   double raycast(double x, double y, double theta, double max_range) const;
   // Number of solid cell runs crossed on the straight segment between two points (walls between them).
   int wallsBetween(double x0, double y0, double x1, double y1) const;
-  // Free area, m^2.
+  // Area a robot could reach, m^2: the free cells (and the unknown ones if they count as free).
   double freeArea() const;
 
  private:
   int width_ = 0, height_ = 0;
   double resolution_ = 0.05, origin_x_ = 0.0, origin_y_ = 0.0;
   std::vector<Cell> cells_;
+  bool unknown_is_free_ = false;
 };
 
 // Ground height (m) above the map plane from a list of primitives; where primitives overlap the highest wins.
@@ -64,14 +74,17 @@ struct HeightPrimitive {
 
 class HeightField {
  public:
-  void add(const HeightPrimitive& p) { primitives_.push_back(p); }
+  void add(const HeightPrimitive& p);
   const std::vector<HeightPrimitive>& primitives() const { return primitives_; }
   double height(double x, double y) const;
+  // No point of the field lies higher (m): above it, a beam cannot hit the ground.
+  double maxHeight() const { return max_height_; }
   // Central-difference gradient (dh/dx, dh/dy) over +-h metres.
   void gradient(double x, double y, double h, double* dx, double* dy) const;
 
  private:
   std::vector<HeightPrimitive> primitives_;
+  double max_height_ = 0.0;
 };
 
 }  // namespace rescue_sim

@@ -2,6 +2,7 @@
 // Loaded from YAML (scenarios/*.yaml; format in doc/scenario_format.md). ROS-free.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -85,7 +86,27 @@ struct AgentSpec {
   double step_length = 0.7;            // m
   double step_frequency = 1.8;         // Hz
   double step_impact = 4.0;            // m/s^2, peak of the vertical acceleration impulse at heel strike
+  // How the agent follows its route (Simulator::moveAgent). Walkers get their own defaults (defaultsFor).
+  double radius = 0.2;                 // m, collision footprint (walkers 0.15)
+  double planning_clearance = 0.35;    // m kept from walls by its planned paths (walkers 0.3): more than the
+                                       // radius, so that tracking errors do not scrape the walls
+  double corner_tolerance = 0.15;      // m: a corner of a planned path counts as passed this close
+  double waypoint_tolerance = 0.04;    // m: a scenario waypoint (the end of a segment) is reached this close, so
+                                       // that tags placed on waypoints pass under every agent's antenna
+  double heading_gain = 2.0;           // 1/s: commanded turn rate per rad of heading error (capped at turn_rate)
+  double slowdown_angle = 0.6;         // rad of heading error at which the speed drops to 0 (turn on the spot)
+  double slide_step = 0.5;             // rad: grazing an obstacle, the agent slides up to 2 steps off its heading
+  double stuck_give_up = 10.0;         // s wedged before the waypoint is given up
+  double escape_distance = 0.3;        // m backed out towards the most open direction when wedged
+  // Lurker: relays drive each track fully forward, stopped or backward.
+  double relay_deadband = 0.05;        // fraction of the speed below which a side's command means stop
+  double relay_spin_angle = 0.3;       // rad of heading error above which it spins on the spot
+  double relay_pivot_angle = 0.03;     // rad above which it pivots around the stopped inner track
+  double flipper_rate = 0.5;           // rad/s of the flipper motors
+  double flipper_limit = M_PI / 2;     // rad, either way
 };
+// An agent of `type` with its type's defaults (sensors, speed, footprint).
+AgentSpec defaultsFor(AgentSpec::Type type);
 
 struct NoiseOptions {
   double wheel_sigma_d = 0.00816;      // m/sqrt(m): encoder distance noise without slip (thesis 3.3)
@@ -137,6 +158,7 @@ struct GeoOrigin {
 struct Scenario {
   std::string name;
   std::string map_yaml;        // absolute path after loading
+  bool unknown_is_free = false;  // the map's unknown cells are open ground (default: solid, as a laser map's are)
   uint64_t seed = 1;
   double duration = 60.0;      // s of sim time
   double start_time = 1767225600.0;  // s since the Unix epoch at sim start (2026-01-01T00:00:00Z); ROS time 0 is invalid

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -190,7 +191,21 @@ class Simulator {
 
  private:
   struct AgentState;
+  // One physics step of an agent, in named parts: what it wants (a command or its route), how relays and inertia
+  // let it move, whether clutter lets it, recovery when wedged, and what its wheels measure meanwhile.
+  struct Motion {
+    double v = 0.0, omega = 0.0;   // m/s, rad/s
+    double heading_error = 0.0;    // rad to the next waypoint
+    bool commanded = false;        // from an external velocity command, not the route
+  };
   void moveAgent(AgentState& a, double dt);
+  Motion desiredMotion(AgentState& a, double dt);
+  void driveRelays(AgentState& a, Motion* m) const;
+  void moveFlippers(AgentState& a, double dt) const;
+  bool stepPosition(AgentState& a, double v, double dt) const;
+  void recoverFromStuck(AgentState& a);
+  void turnWheels(AgentState& a, double v, double omega, double dt);
+  const PathPlanner& plannerFor(const AgentState& a) const;
   void emitLaser(AgentState& a, const LaserSpec& spec, SimSink& sink);
   void emitImu(AgentState& a, SimSink& sink);
   void emitWheels(AgentState& a, SimSink& sink);
@@ -207,7 +222,7 @@ class Simulator {
   std::vector<Tag> tags_;
   std::vector<std::unique_ptr<AgentState>> agents_;
   std::vector<size_t> pending_drops_;
-  std::unique_ptr<PathPlanner> robot_planner_, walker_planner_;
+  std::map<double, std::unique_ptr<PathPlanner>> planners_;  // by planning clearance
   std::vector<float> clearance_;  // agents whose releaser fires at the end of this step
   int64_t steps_ = 0;
 };

@@ -19,54 +19,65 @@
 
 #include <rescue_msgs/DeployTag.h>
 #include <rescue_msgs/LurkerCommand.h>
+#include <rescue_msgs/PaceReport.h>
 #include <rescue_msgs/ReadTag.h>
 #include <rescue_msgs/WriteTag.h>
 
+#include "rescue_common/ros_parameters.h"
+#include "rescue_sim/node_options.h"
 #include "rescue_sim/ros_bridge.h"
 
 namespace rescue_sim {
 
-struct SimulatorNodeOptions {
-  std::string scenario;                 // path of the scenario YAML (required)
-  double realtime_factor = 0.0;         // sim seconds per wall second; 0 = as fast as possible
-  bool publish_images = true;           // colour and thermal camera images
-  bool publish_side_images = true;      // the Lurker's side camera (its visual odometry needs it)
-  bool publish_truth_tf = true;         // tf map -> sim/<agent> (ground truth)
-  bool publish_start_transforms = true; // static map -> <agent>/odom at the start pose (known-start assumption)
-  bool shutdown_when_finished = false;  // end the process when the scenario's duration is reached
-  double start_delay = 1.0;             // wall s to wait after advertising, so that subscribers can connect
-  double markers_period = 1.0;          // sim s between /sim/markers messages
-  int seed = -1;                        // override the scenario's seed if >= 0
-  double duration = -1.0;               // override the scenario's duration (s) if > 0
-  std::vector<std::string> truth_odom_agents;  // agents whose odom -> base_link comes from ground truth (no tracker yet)
-  std::vector<std::string> device_agents;      // agents whose devices are emulated: their device topics, cmd_vel,
-                                               // lurker_cmd and tag services under /<agent>/device/
-};
-
+// Publishes the bridge's messages and remembers the stamp of the last message sent on each topic (for pacing).
 class PublisherWriter {
  public:
   explicit PublisherWriter(ros::NodeHandle nh) : nh_(nh) {}
   template <class M>
   void advertise(const std::string& topic, bool latch = false) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (!pubs_.count(topic)) pubs_[topic] = nh_.advertise<M>(topic, 200, latch);
+    if (!pubs_.count(topic)) pubs_[topic].pub = nh_.advertise<M>(topic, 200, latch);
   }
   template <class M>
-  void write(const std::string& topic, const M& msg, const ros::Time&) {
+  void write(const std::string& topic, const M& msg, const ros::Time& stamp) {
     ros::Publisher* p;
     {
       std::lock_guard<std::mutex> l(mutex_);
       auto it = pubs_.find(topic);
-      if (it == pubs_.end()) it = pubs_.emplace(topic, nh_.advertise<M>(topic, 200)).first;
-      p = &it->second;
+      if (it == pubs_.end()) {
+        it = pubs_.emplace(topic, Topic()).first;
+        it->second.pub = nh_.advertise<M>(topic, 200);
+      }
+      it->second.last_sent = stamp.toSec();
+      if (it->second.first_sent <= 0.0) it->second.first_sent = it->second.last_sent;
+      p = &it->second.pub;
     }
     p->publish(msg);
   }
+  bool has(const std::string& topic) const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return pubs_.count(topic) != 0;
+  }
+  uint32_t subscribers(const std::string& topic) const {
+    std::lock_guard<std::mutex> l(mutex_);
+    auto it = pubs_.find(topic);
+    return it == pubs_.end() ? 0 : it->second.pub.getNumSubscribers();
+  }
+  // s (ROS time) of the first and the last message on the topic; 0 if none yet.
+  std::pair<double, double> sent(const std::string& topic) const {
+    std::lock_guard<std::mutex> l(mutex_);
+    auto it = pubs_.find(topic);
+    return it == pubs_.end() ? std::make_pair(0.0, 0.0) : std::make_pair(it->second.first_sent, it->second.last_sent);
+  }
 
  private:
+  struct Topic {
+    ros::Publisher pub;
+    double first_sent = 0.0, last_sent = 0.0;
+  };
   ros::NodeHandle nh_;
-  std::mutex mutex_;
-  std::map<std::string, ros::Publisher> pubs_;
+  mutable std::mutex mutex_;
+  std::map<std::string, Topic> pubs_;
 };
 
 class SimulatorNodelet : public nodelet::Nodelet {
@@ -79,24 +90,9 @@ class SimulatorNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     ros::NodeHandle nh = getNodeHandle();
+    options_ = rescue_common::loadParameters(pnh, simulatorParameters());
     SimulatorNodeOptions& o = options_;
-    pnh.param("scenario", o.scenario, o.scenario);
-    pnh.param("realtime_factor", o.realtime_factor, o.realtime_factor);
-    pnh.param("publish_images", o.publish_images, o.publish_images);
-    pnh.param("publish_side_images", o.publish_side_images, o.publish_side_images);
-    pnh.param("publish_truth_tf", o.publish_truth_tf, o.publish_truth_tf);
-    pnh.param("publish_start_transforms", o.publish_start_transforms, o.publish_start_transforms);
-    pnh.param("shutdown_when_finished", o.shutdown_when_finished, o.shutdown_when_finished);
-    pnh.param("start_delay", o.start_delay, o.start_delay);
-    pnh.param("markers_period", o.markers_period, o.markers_period);
-    pnh.param("seed", o.seed, o.seed);
-    pnh.param("duration", o.duration, o.duration);
-    pnh.param("truth_odom_agents", o.truth_odom_agents, o.truth_odom_agents);
-    pnh.param("device_agents", o.device_agents, o.device_agents);
-    if (o.scenario.empty()) {
-      NODELET_FATAL("rescue_sim: parameter ~scenario (path of a scenario YAML) is required");
-      return;
-    }
+    if (o.scenario.empty()) throw std::runtime_error("rescue_sim: parameter ~scenario (path of a scenario YAML) is required");
     try {
       Scenario sc = loadScenario(o.scenario);
       if (o.seed >= 0) sc.seed = static_cast<uint64_t>(o.seed);
@@ -105,7 +101,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
       sim_.reset(new Simulator(sc, *map_));
     } catch (const std::exception& e) {
       NODELET_FATAL("rescue_sim: %s", e.what());
-      return;
+      throw;  // the nodelet does not load: roslaunch shows the reason
     }
     writer_.reset(new PublisherWriter(nh));
     sink_.reset(new BridgeSink<PublisherWriter>(*writer_, *sim_, o.publish_images, o.publish_truth_tf,
@@ -193,13 +189,15 @@ class SimulatorNodelet : public nodelet::Nodelet {
             return true;
           }));
     }
+    if (o.pace) pace_sub_ = nh.subscribe("/sim/pace", 1000, &SimulatorNodelet::onPace, this);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID("rescue_sim");
     diagnostics_->add("simulator", this, &SimulatorNodelet::diagnose);
     diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
-    NODELET_INFO("rescue_sim: scenario '%s', %zu agents, %.0f s, %s", sim_->scenario().name.c_str(), sim_->agentCount(),
+    NODELET_INFO("rescue_sim: scenario '%s', %zu agents, %.0f s, %s%s", sim_->scenario().name.c_str(), sim_->agentCount(),
                  sim_->scenario().duration,
-                 o.realtime_factor > 0 ? ("x" + std::to_string(o.realtime_factor) + " real time").c_str() : "as fast as possible");
+                 o.realtime_factor > 0 ? ("at most x" + std::to_string(o.realtime_factor) + " real time").c_str() : "as fast as possible",
+                 o.pace ? ", paced by its consumers" : "");
     running_ = true;
     thread_ = std::thread(&SimulatorNodelet::loop, this);
   }
@@ -235,6 +233,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     const auto start_wait = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.start_delay);
     while (running_ && ros::ok() && std::chrono::steady_clock::now() < start_wait)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    waitForConsumers();
     const auto wall0 = std::chrono::steady_clock::now();
     const double sim0 = sim_->elapsed();
     double next_markers = 0.0;
@@ -261,6 +260,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
       }
       // Let waiting callbacks in before the next step (a few ms at most: the simulation must go on).
       for (int k = 0; k < 50 && callers_waiting_.load() > 0; ++k) std::this_thread::sleep_for(std::chrono::microseconds(100));
+      if (options_.pace) paceWait();
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       if (wall > 0) achieved_factor_ = (sim_elapsed_ - sim0) / wall;
       if (options_.realtime_factor > 0) {
@@ -277,14 +277,158 @@ class SimulatorNodelet : public nodelet::Nodelet {
     }
   }
 
+  // A consumer's progress (rescue_common/ros_pace.h).
+  struct Consumer {
+    std::string sim_topic;  // what the simulator sends that this input follows; empty: not paced (only registered)
+    double reported = 0.0;  // s, ROS time of the newest input processed (0: nothing yet)
+    bool active = false;    // waited for: connected before the first step, or since it processed a message
+    double max_lead = -1.0;
+    std::chrono::steady_clock::time_point caught_up;  // when it last was within its lead
+    double stalled_at = -1.0;  // >= 0: held the simulator too long at this stamp; not waited for until it moves on
+  };
+
+  // The simulator's own topic an input follows: the same name, or an emulated device's stream whose driver keeps
+  // the device's stamps (scans, IMU, encoders: /<agent>/scan is /<agent>/device/scan's). Not the RFID reader's
+  // detections: the driver stamps its own inventories.
+  std::string simTopicOf(const std::string& topic) const {
+    if (writer_->has(topic)) return topic;
+    const size_t slash = topic.find('/', 1);
+    if (slash == std::string::npos) return "";
+    const std::string rest = topic.substr(slash + 1);
+    if (rest != "scan" && rest != "scan_tilt" && rest != "imu/data" && rest != "wheel_encoders") return "";
+    const std::string device = topic.substr(0, slash) + "/device/" + rest;
+    return writer_->has(device) ? device : "";
+  }
+
+  void onPace(const rescue_msgs::PaceReport::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(pace_mutex_);
+    auto key = std::make_pair(m->node, m->topic);
+    auto it = consumers_.find(key);
+    if (it == consumers_.end()) {
+      Consumer c;
+      c.sim_topic = simTopicOf(m->topic);
+      c.caught_up = std::chrono::steady_clock::now();
+      it = consumers_.emplace(key, c).first;
+      NODELET_INFO("rescue_sim: %s paces the simulator on %s%s", m->node.c_str(), m->topic.c_str(),
+                   c.sim_topic.empty() ? " (not a stream of the simulator's: registered only)" : "");
+    }
+    it->second.max_lead = m->max_lead;
+    it->second.reported = std::max(it->second.reported, m->header.stamp.toSec());
+    if (it->second.reported > 0.0) it->second.active = true;
+    if (it->second.stalled_at >= 0.0 && it->second.reported > it->second.stalled_at) {
+      it->second.stalled_at = -1.0;  // moving again: waited for again
+      it->second.caught_up = std::chrono::steady_clock::now();
+    }
+  }
+
+  // Before the first step: every node named in ~wait_for has reported (is up), and every stream a consumer reported
+  // on has its subscribers connected; or first_wait passed. A stream's first messages would be lost otherwise.
+  void waitForConsumers() {
+    if (!options_.pace || options_.wait_for.empty()) return;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.first_wait);
+    std::vector<std::string> missing;
+    while (running_ && ros::ok()) {
+      missing.clear();
+      {
+        std::lock_guard<std::mutex> l(pace_mutex_);
+        for (const auto& n : options_.wait_for) {
+          bool seen = false;
+          for (const auto& kv : consumers_) seen |= kv.first.first == n;
+          if (!seen) missing.push_back(n);
+        }
+        for (const auto& kv : consumers_)
+          if (!kv.second.sim_topic.empty() && writer_->subscribers(kv.second.sim_topic) == 0)
+            missing.push_back("a subscriber of " + kv.second.sim_topic);
+      }
+      if (missing.empty() || std::chrono::steady_clock::now() > until) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    // Connected now (a publisher counts a subscriber once its connection is up; half a second more for the others
+    // of the same topic): from the first step on, every registered consumer is waited for.
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    {
+      std::lock_guard<std::mutex> l(pace_mutex_);
+      for (auto& kv : consumers_) kv.second.active = !kv.second.sim_topic.empty();
+    }
+    if (!missing.empty()) {
+      std::string list;
+      for (const auto& n : missing) list += (list.empty() ? "" : ", ") + n;
+      NODELET_WARN("rescue_sim: starting without %s (no pace report within %.0f s)", list.c_str(), options_.first_wait);
+    }
+  }
+
+  // After a step: wait while a consumer lags further behind what it was sent than its lead. A consumer that holds
+  // the simulator for pace_timeout wall seconds (gone, or stuck) is no longer waited for.
+  void paceWait() {
+    const auto t0 = std::chrono::steady_clock::now();
+    bool waited = false;
+    while (running_ && ros::ok()) {
+      bool lagging = false;
+      const auto now = std::chrono::steady_clock::now();
+      {
+        std::lock_guard<std::mutex> l(pace_mutex_);
+        for (auto& kv : consumers_) {
+          Consumer& c = kv.second;
+          // Not before its first message (a stream's first messages can be lost while its subscriber connects),
+          // nor while it is stalled.
+          if (c.sim_topic.empty() || !c.active || c.stalled_at >= 0.0) {
+            c.caught_up = now;
+            continue;
+          }
+          const auto sent = writer_->sent(c.sim_topic);
+          const double lead = c.max_lead < 0.0 ? options_.pace_max_lead : c.max_lead;
+          // Nothing processed yet: behind by all that was sent.
+          const double done = c.reported > 0.0 ? c.reported : sent.first - 1e-6;
+          if (sent.second <= 0.0 || sent.second - done <= lead + 1e-9) {
+            c.caught_up = now;
+            continue;
+          }
+          if (now - c.caught_up > std::chrono::duration<double>(options_.pace_timeout)) {
+            c.stalled_at = c.reported;
+            ++pace_dropped_;
+            NODELET_WARN("rescue_sim: %s has not processed %s past %.2f s (sent %.2f s) for %.1f s; not waiting for it "
+                         "until it moves on", kv.first.first.c_str(), kv.first.second.c_str(),
+                         c.reported - sim_->scenario().start_time, sent.second - sim_->scenario().start_time,
+                         options_.pace_timeout);
+            continue;
+          }
+          lagging = true;
+        }
+      }
+      if (!lagging) break;
+      waited = true;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    if (waited) {
+      ++pace_waits_;
+      pace_wait_s_ = pace_wait_s_.load() + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  }
+
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     s.summary(diagnostic_msgs::DiagnosticStatus::OK, finished_ ? "finished" : "running");
     s.add("sim time (s)", sim_elapsed_.load());
     s.add("real-time factor", achieved_factor_.load());
     s.add("agents", sim_->agentCount());
+    if (options_.pace) {
+      std::lock_guard<std::mutex> l(pace_mutex_);
+      size_t paced = 0;
+      for (const auto& kv : consumers_) paced += kv.second.stalled_at < 0.0 && !kv.second.sim_topic.empty();
+      s.add("paced consumers", paced);
+      s.add("stalls (a consumer not waited for until it moved on)", pace_dropped_);
+      s.add("steps that waited for a consumer", pace_waits_.load());
+      s.add("wall time waiting for consumers (s)", pace_wait_s_.load());
+      if (pace_dropped_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "a consumer stopped keeping up");
+    }
   }
 
   SimulatorNodeOptions options_;
+  std::mutex pace_mutex_;
+  std::map<std::pair<std::string, std::string>, Consumer> consumers_;  // (node, input topic)
+  unsigned long pace_dropped_ = 0;
+  std::atomic<unsigned long> pace_waits_{0};
+  std::atomic<double> pace_wait_s_{0.0};
+  ros::Subscriber pace_sub_;
   std::unique_ptr<OccupancyMap> map_;
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<PublisherWriter> writer_;

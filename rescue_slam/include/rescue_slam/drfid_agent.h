@@ -28,6 +28,8 @@ struct DrfidAgentOptions {
   int tag_memory_bytes = 256;         // user memory per tag
   double give_up_after = 3.0;         // s after the tag was reached before a write that keeps failing is given up
   bool north_aligned = true;          // write edges in map axes (needed to join agents' edges and to correct)
+  bool tag_memory = true;             // read and write the tags' memory; false: own edges go straight into the
+                                      // graph and only the radio shares them (to test or to spare the tags)
 };
 
 // An edge of the agent's own estimator: from its previous tag (or start) to the tag just reached.
@@ -71,6 +73,9 @@ class DrfidAgent {
   // The write's outcome. True if committed: the edge is done, the tag's entries joined the agent's graph, and the
   // local correction ran. False: the tag still holds its old image; the edge stays pending.
   bool afterWrite(const Visit& visit, bool ok);
+  // Without tag memory (options().tag_memory false): the pending edge of uid goes into the graph as this agent's
+  // managed entry, nothing read or written. True if there was one.
+  bool commitWithoutTag(const std::string& uid);
   // Abandons a visit whose I/O could not even be attempted (no reader): the edge is dropped.
   void abandon(const Visit& visit);
 

@@ -67,6 +67,7 @@ rescue_common::ParameterSet<RfidEdgeEstimatorNodeOptions> rfidEdgeEstimatorParam
 
 struct RfidSlamStationNodeOptions {
   RfidSlamGraphOptions graph;
+  std::string optimizer = "lm";     // lm: Levenberg-Marquardt (Gauss-Newton steps until one fails), gn: Gauss-Newton
   std::string team_file;            // the agents and their entry poses (rescue_common/team.h; required)
   std::string map_frame = "map";
   std::string odom_frame = "odom";  // the agents' odometry frames are <agent>/odom
@@ -85,6 +86,7 @@ struct DrfidAgentNodeOptions {
   std::vector<double> start_pose{0.0, 0.0, 0.0};  // the agent's start in the map (m, m, rad) without a team file
   std::string team_file;        // a team file whose entry for this agent gives its start (overrides start_pose)
   bool north_aligned = true;    // write edges in map axes, so that agents' edges join at shared tags
+  bool tag_memory = true;       // read and write the tags' memory (false: the radio alone shares entries)
   std::string map_frame = "map";
 };
 rescue_common::ParameterSet<DrfidAgentNodeOptions> drfidAgentParameters();

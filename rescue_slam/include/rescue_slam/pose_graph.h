@@ -28,11 +28,18 @@ struct PoseGraph2D {
 };
 
 // g2o text format: VERTEX_SE2 id x y theta, EDGE_SE2 i j dx dy dtheta I11 I12 I13 I22 I23 I33, FIX id.
-// Comment lines (#) and other tags are skipped. Throws std::runtime_error with the line number on malformed lines
-// and on edges that name unknown vertices.
+// Comment lines (#) and blank lines are skipped. Throws std::runtime_error naming the line and the reason for: binary
+// data, a record type other than these three, a malformed or non-finite record, a vertex id given twice, an edge
+// from a vertex to itself, an information matrix that is not symmetric positive definite, an edge or FIX naming an
+// unknown vertex, and a file without vertices.
 PoseGraph2D readG2o(std::istream& in);
 PoseGraph2D readG2oFile(const std::string& path);
 void writeG2o(const PoseGraph2D& graph, std::ostream& out);
+
+// What keeps the graph from having one optimum, one sentence each (empty: none): vertices not connected through
+// edges to a fixed vertex (or, with none fixed, to the smallest id), whose poses are then undetermined; fixed ids
+// that name no vertex; edges that name unknown vertices; information matrices that are not positive definite.
+std::vector<std::string> poseGraphProblems(const PoseGraph2D& graph);
 
 // g2o's error of one edge: t2v(Z^-1 (Xi^-1 Xj)), with the angle wrapped.
 Eigen::Vector3d edgeError(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, const Eigen::Vector3d& z);
@@ -76,6 +83,7 @@ struct PoseGraphOptimizerResult {
   int accepted_steps = 0;
   bool converged = false;
   std::string message;
+  std::string error;           // non-empty: the graph was not optimised (poseGraphProblems, a singular system)
 };
 
 // Replaces the vertex estimates by the two-step linear solution: first the orientations, from the weighted linear

@@ -25,6 +25,7 @@
 #include <rescue_msgs/WriteTag.h>
 
 #include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_pace.h"
 #include "rescue_common/ros_parameters.h"
 #include "rescue_common/team.h"
 #include "rescue_slam/drfid_agent.h"
@@ -43,6 +44,7 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     ao.tag_memory_bytes = o_.tag_memory_bytes;
     ao.give_up_after = o_.give_up_after;
     ao.north_aligned = o_.north_aligned;
+    ao.tag_memory = o_.tag_memory;
     ao.start = Eigen::Vector3d(o_.start_pose[0], o_.start_pose[1], o_.start_pose[2]);
     // Or the agent's entry of a team file (a rescue_sim scenario is one).
     if (!o_.team_file.empty()) {
@@ -59,6 +61,7 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     image_pub_ = nh.advertise<rescue_msgs::DrfidTagImage>("drfid/tag_image", 10);
     sub_ = nh.subscribe("rfid/edges", 50, &DrfidAgentNodelet::onEdge, this);
     det_sub_ = nh.subscribe("rfid/detections", 50, &DrfidAgentNodelet::onDetection, this);
+    pace_.init(nh, getName(), det_sub_, 0.0);  // lock-step: a tag is read and written before the agent moves on
     if (o_.radio_exchange) {
       exchange_pub_ = nh.advertise<rescue_msgs::RfidGraph>(o_.exchange_topic, 10);
       exchange_sub_ = nh.subscribe(o_.exchange_topic, 20, &DrfidAgentNodelet::onExchange, this);
@@ -100,11 +103,25 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     }
     for (const auto& g : given_up) NODELET_WARN("drfid: gave up writing tag %s (out of reach since the read)", g.c_str());
     if (go) attempt(d->uid);
+    pace_.processed(d->header.stamp);
   }
 
   // One visit: read, merge, write. The service calls wait for the reader, so no lock is held across them; a second
   // caller for the same tag meanwhile finds the visit under way and returns.
   void attempt(const std::string& uid) {
+    if (!o_.tag_memory) {
+      rescue_msgs::RfidGraphPtr graph, corrected;
+      {
+        std::lock_guard<std::mutex> l(mutex_);
+        if (!agent_->commitWithoutTag(uid)) return;
+        const ros::Time stamp = ros::Time::now();
+        graph = graphMsg(stamp);
+        corrected = correctedMsg(stamp);
+      }
+      graph_pub_.publish(graph);
+      if (corrected) corrected_pub_.publish(corrected);
+      return;
+    }
     std::optional<DrfidAgent::Visit> visit;
     {
       std::lock_guard<std::mutex> l(mutex_);
@@ -291,6 +308,7 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
   ros::ServiceClient read_, write_;
   ros::WallTimer exchange_timer_, timer_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  rescue_common::PaceReporter pace_;
 };
 
 }  // namespace rescue_slam

@@ -14,6 +14,7 @@
 #include <rescue_msgs/Displacement2D.h>
 
 #include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_pace.h"
 #include "rescue_common/ros_parameters.h"
 #include "rescue_slam/node_options.h"
 #include "rescue_slam/pedestrian_dead_reckoning.h"
@@ -36,6 +37,7 @@ class PdrNodelet : public nodelet::Nodelet {
     base_frame_ = prefixedFrame(prefix, "base_link");
     pub_ = nh.advertise<rescue_msgs::Displacement2D>("displacement", 50);
     sub_ = nh.subscribe("imu/data", 500, &PdrNodelet::onImu, this);
+    pace_.init(nh, getName(), sub_);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(prefix.empty() ? "pdr" : prefix);
     diagnostics_->add("pedestrian dead reckoning", this, &PdrNodelet::diagnose);
@@ -44,6 +46,11 @@ class PdrNodelet : public nodelet::Nodelet {
 
  private:
   void onImu(const sensor_msgs::Imu::ConstPtr& m) {
+    handleImu(m);
+    pace_.processed(m->header.stamp);
+  }
+
+  void handleImu(const sensor_msgs::Imu::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mutex_);
     const double t = m->header.stamp.toSec();
     const auto& a = m->linear_acceleration;
@@ -92,6 +99,7 @@ class PdrNodelet : public nodelet::Nodelet {
 
   std::unique_ptr<PedestrianDeadReckoning> pdr_;
   std::string agent_, base_frame_;
+  rescue_common::PaceReporter pace_;
   double imu_timeout_ = 0.5;  // s without IMU data that counts as a gap
   std::mutex mutex_;
   double last_t_ = 0.0;

@@ -16,6 +16,7 @@
 
 #include "rescue_slam/dead_reckoning.h"
 #include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_pace.h"
 #include "rescue_common/ros_parameters.h"
 #include "rescue_slam/node_options.h"
 #include "rescue_slam/rfid_slam.h"
@@ -31,15 +32,21 @@ class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     const RfidEdgeEstimatorNodeOptions o = rescue_common::loadParameters(pnh, rfidEdgeEstimatorParameters());
     noise_ = o.noise;
-    estimator_.reset(new RfidEdgeEstimator(o.estimator));
+    estimator_.reset(new TimeAlignedEdgeEstimator(o.estimator));
     agent_ = tfPrefix(pnh, nh.getNamespace());
     pub_ = nh.advertise<rescue_msgs::RfidEdge>("rfid/edges", 50, true);
     disp_sub_ = nh.subscribe("displacement", 1000, &RfidEdgeEstimatorNodelet::onDisplacement, this);
     det_sub_ = nh.subscribe("rfid/detections", 100, &RfidEdgeEstimatorNodelet::onDetection, this);
+    pace_.init(nh, getName(), det_sub_, 0.0);  // lock-step: each read's edge goes out before the simulator moves on
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(agent_.empty() ? "rfid_edge_estimator" : agent_);
     diagnostics_->add("rfid edge estimator", this, &RfidEdgeEstimatorNodelet::diagnose);
     timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    // Reads of an agent that stands (no increment to place them in) go out after max_read_wait.
+    flush_timer_ = nh.createTimer(ros::Duration(0.25), [this](const ros::TimerEvent&) {
+      std::lock_guard<std::mutex> l(mutex_);
+      publish(estimator_->flush(ros::Time::now().toSec()));
+    });
   }
 
  private:
@@ -52,50 +59,60 @@ class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
     start(m->header.stamp.toSec());
     Eigen::Matrix2d cov = Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(m->covariance.data());
     if (!cov.allFinite() || cov.cwiseAbs().sum() == 0.0) cov = motionCovariance(m->d, m->absolute_heading ? 0.0 : m->alpha, noise_);
-    if (m->absolute_heading) estimator_->absoluteHeadingStep(m->d, m->alpha, cov);
-    else estimator_->increment(m->d, m->alpha, cov);
+    publish(estimator_->increment(m->header.stamp.toSec(), m->d, m->alpha, cov, m->absolute_heading));
   }
 
   void onDetection(const rescue_msgs::RfidDetection::ConstPtr& m) {
+    handleDetection(m);
+    pace_.processed(m->header.stamp);
+  }
+
+  void handleDetection(const rescue_msgs::RfidDetection::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mutex_);
     if (m->uid.empty()) return;
     // A tag read before the first increment (one dropped at the start) still joins the chain, at the start pose.
     start(m->header.stamp.toSec());
     ++detections_;
-    const auto e = estimator_->detection(m->uid, m->header.stamp.toSec());
-    if (!e) return;
-    rescue_msgs::RfidEdgePtr out(new rescue_msgs::RfidEdge);
-    out->agent = agent_;
-    out->from_uid = e->from_uid;
-    out->to_uid = e->to_uid;
-    out->displacement.x = e->displacement.x();
-    out->displacement.y = e->displacement.y();
-    out->displacement.theta = e->displacement.z();
-    for (int i = 0; i < 9; ++i) out->covariance[i] = e->covariance(i / 3, i % 3);
-    out->t_from = ros::Time(e->t_from);
-    out->t_to = ros::Time(e->t_to);
-    out->kind = rescue_msgs::RfidEdge::ODOMETRY;
-    pub_.publish(out);
-    ++edges_;
+    publish(estimator_->detection(m->uid, m->header.stamp.toSec()));
+  }
+
+  void publish(const std::vector<RfidEdgeEstimate>& edges) {
+    for (const RfidEdgeEstimate& e : edges) {
+      rescue_msgs::RfidEdgePtr out(new rescue_msgs::RfidEdge);
+      out->agent = agent_;
+      out->from_uid = e.from_uid;
+      out->to_uid = e.to_uid;
+      out->displacement.x = e.displacement.x();
+      out->displacement.y = e.displacement.y();
+      out->displacement.theta = e.displacement.z();
+      for (int i = 0; i < 9; ++i) out->covariance[i] = e.covariance(i / 3, i % 3);
+      out->t_from = ros::Time(e.t_from);
+      out->t_to = ros::Time(e.t_to);
+      out->kind = rescue_msgs::RfidEdge::ODOMETRY;
+      pub_.publish(out);
+      ++edges_;
+    }
   }
 
   // The start pose is the first node of the agent's chain.
   void start(double t) {
     if (started_) return;
-    estimator_->detection("start/" + agent_, t);
+    estimator_->start("start/" + agent_, t);
     started_ = true;
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
     if (!started_) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no pose-tracking increments yet");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "integrating since " + estimator_->currentTag());
+    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "integrating since " + estimator_->estimator().currentTag());
     s.add("edges published", edges_);
     s.add("tag reads", detections_);
+    s.add("reads waiting for their increment", estimator_->waiting());
+    s.add("reads taken late (older than the last increment)", estimator_->lateReads());
     s.add("dropped increments", dropped_);
   }
 
-  std::unique_ptr<RfidEdgeEstimator> estimator_;
+  std::unique_ptr<TimeAlignedEdgeEstimator> estimator_;
   MotionNoiseOptions noise_;
   std::string agent_;
   bool started_ = false;
@@ -103,8 +120,10 @@ class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
   unsigned long edges_ = 0, detections_ = 0, dropped_ = 0;
   ros::Publisher pub_;
   ros::Subscriber disp_sub_, det_sub_;
+  rescue_common::PaceReporter pace_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   ros::WallTimer timer_;
+  ros::Timer flush_timer_;
 };
 
 }  // namespace rescue_slam

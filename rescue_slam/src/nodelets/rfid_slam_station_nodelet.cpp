@@ -36,6 +36,8 @@ namespace rescue_slam {
 
 using rescue_common::composePose;
 using rescue_common::relativePose;
+using rescue_common::interpolatePose;
+using rescue_common::inversePose;
 using rescue_common::yawQuaternion;
 
 class RfidSlamStationNodelet : public nodelet::Nodelet {
@@ -49,6 +51,8 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     path_period_ = o.path_period;
     tf_rate_ = o.tf_rate;
     graph_.reset(new RfidSlamGraph(o.graph));
+    optimizer_.method = o.optimizer == "gn" ? PoseGraphOptimizerOptions::GAUSS_NEWTON
+                                            : PoseGraphOptimizerOptions::LEVENBERG_MARQUARDT;
     // The team: who is out and where each entered (a rescue_sim scenario file is one). Without it the station
     // cannot anchor anyone's graph: refuse to start.
     if (o.team_file.empty()) throw std::runtime_error("rfid_slam_station: ~team_file (the agents and their entry poses) is required");
@@ -119,8 +123,9 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     tracks_[m->agent].anchors.emplace_back(m->t_to.toSec(), v);
     ++edges_;
     const ros::WallTime t0 = ros::WallTime::now();
-    const auto r = graph_->optimize();
+    const auto r = graph_->optimize(optimizer_);
     last_solve_s_ = (ros::WallTime::now() - t0).toSec();
+    if (!r.error.empty()) NODELET_ERROR_THROTTLE(5.0, "rfid_slam_station: graph not optimised: %s", r.error.c_str());
     last_chi2_ = r.final_chi2;
     updateCorrections();
     publishGraph(m->t_to);
@@ -128,14 +133,18 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     publishPathsLocked();
   }
 
-  // Odometry pose of an agent at time t (nearest sample), false if there is none within 0.5 s.
-  bool odomAt(const Track& tr, double t, size_t* index) const {
+  // Odometry pose of an agent at time t, interpolated between its kept samples (kept every 5 cm or 0.1 s, so the
+  // nearest one can be a few cm from the pose at a read), and the index of the nearest sample; false if no sample
+  // lies within 0.5 s.
+  bool odomAt(const Track& tr, double t, Eigen::Vector3d* pose, size_t* index) const {
     if (tr.t.empty()) return false;
     const size_t k = std::lower_bound(tr.t.begin(), tr.t.end(), t) - tr.t.begin();
     size_t best = std::min(k, tr.t.size() - 1);
     if (k > 0 && (k == tr.t.size() || std::abs(tr.t[k - 1] - t) < std::abs(tr.t[best] - t))) best = k - 1;
     if (std::abs(tr.t[best] - t) > 0.5) return false;
     *index = best;
+    if (k == 0 || k == tr.t.size()) *pose = tr.odom[best];
+    else *pose = interpolatePose(tr.odom[k - 1], tr.odom[k], (t - tr.t[k - 1]) / (tr.t[k] - tr.t[k - 1]));
     return true;
   }
 
@@ -144,11 +153,10 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
       Track& tr = kv.second;
       if (tr.anchors.empty()) continue;
       size_t k;
-      if (!odomAt(tr, tr.anchors.back().first, &k)) continue;
+      Eigen::Vector3d at_read;
+      if (!odomAt(tr, tr.anchors.back().first, &at_read, &k)) continue;
       // map -> odom: the corrected pose of the last read, composed with the inverse of the odometry pose at it.
-      const Eigen::Vector3d r = graph_->pose(tr.anchors.back().second);
-      const Eigen::Vector3d inv = relativePose(tr.odom[k], Eigen::Vector3d::Zero());
-      tr.map_to_odom = composePose(r, inv);
+      tr.map_to_odom = composePose(graph_->pose(tr.anchors.back().second), inversePose(at_read));
       tr.have_correction = true;
     }
   }
@@ -186,7 +194,10 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
       std::vector<TrajectoryAnchor> anchors;
       for (const auto& a : tr.anchors) {
         size_t k;
-        if (odomAt(tr, a.first, &k)) anchors.push_back(TrajectoryAnchor{k, graph_->pose(a.second)});
+        Eigen::Vector3d at_read;
+        // The corrected pose at the read, carried by odometry to the nearest kept sample.
+        if (odomAt(tr, a.first, &at_read, &k))
+          anchors.push_back(TrajectoryAnchor{k, composePose(graph_->pose(a.second), relativePose(at_read, tr.odom[k]))});
       }
       const auto y = interpolateTrajectory(x, anchors, InterpolationWeight::ARC_LENGTH);
       nav_msgs::PathPtr path(new nav_msgs::Path);
@@ -286,6 +297,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
   }
 
   std::unique_ptr<RfidSlamGraph> graph_;
+  PoseGraphOptimizerOptions optimizer_;
   std::map<std::string, Track> tracks_;
   std::string map_frame_ = "map", odom_frame_ = "odom";
   double path_period_ = 2.0;  // s between corrected-path updates without new edges

@@ -23,6 +23,7 @@
 
 #include "rescue_common/ros_conversions.h"
 #include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_pace.h"
 #include "rescue_common/ros_parameters.h"
 #include "rescue_slam/dead_reckoning.h"
 #include "rescue_slam/node_options.h"
@@ -55,6 +56,7 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     inc_pub_ = nh.advertise<rescue_msgs::Displacement2D>("scan_matcher/displacement", 50);
     disp_sub_ = nh.subscribe("displacement", 1000, &ScanMatcherNodelet::onDisplacement, this);
     scan_sub_ = nh.subscribe("scan", 20, &ScanMatcherNodelet::onScan, this);
+    pace_.init(nh, getName(), scan_sub_);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(prefix_.empty() ? "scan_matcher" : prefix_);
     diagnostics_->add("scan matcher", this, &ScanMatcherNodelet::diagnose);
@@ -126,7 +128,13 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     }
   }
 
+  // A scan is done once matched, or dropped: the pacing simulator may then go on.
   void process(const sensor_msgs::LaserScan& scan_msg) {
+    match(scan_msg);
+    pace_.processed(scan_msg.header.stamp);
+  }
+
+  void match(const sensor_msgs::LaserScan& scan_msg) {
     const sensor_msgs::LaserScan* msg = &scan_msg;
     if (msg->ranges.empty() || !std::isfinite(msg->angle_min) || !std::isfinite(msg->angle_increment) ||
         msg->angle_increment == 0.0f) {
@@ -208,6 +216,7 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     stat.add("NaN readings skipped", nan_readings_);
   }
 
+  rescue_common::PaceReporter pace_;
   ScanMatcherOptions options_;
   MotionNoiseOptions noise_;
   std::unique_ptr<ScanMatcher> matcher_;

@@ -2,6 +2,7 @@
 // "imu/data" in; rescue_msgs/VisualOdometry on "visual_odometry" and rescue_msgs/Displacement2D on "displacement"
 // (for dead reckoning and the RFID edge estimator) out.
 #include <cmath>
+#include <deque>
 #include <memory>
 #include <mutex>
 
@@ -18,6 +19,7 @@
 #include <rescue_msgs/VisualOdometry.h>
 
 #include "rescue_common/ros_frames.h"
+#include "rescue_common/ros_pace.h"
 #include "rescue_common/ros_parameters.h"
 #include "rescue_slam/node_options.h"
 #include "rescue_slam/visual_odometry.h"
@@ -51,6 +53,7 @@ class VisualOdometryNodelet : public nodelet::Nodelet {
     disp_pub_ = nh.advertise<rescue_msgs::Displacement2D>("displacement", 50);
     imu_sub_ = nh.subscribe("imu/data", 200, &VisualOdometryNodelet::onImu, this);
     image_sub_ = nh.subscribe("camera_side/image_raw", 5, &VisualOdometryNodelet::onImage, this);
+    pace_.init(nh, getName(), image_sub_);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(agent_.empty() ? "visual_odometry" : agent_);
     diagnostics_->add("visual odometry", this, &VisualOdometryNodelet::diagnose);
@@ -65,12 +68,49 @@ class VisualOdometryNodelet : public nodelet::Nodelet {
       ++bad_imu_;
       return;
     }
-    yaw_ = tf2::getYaw(q);
-    yaw_stamp_ = m->header.stamp;
+    const double t = m->header.stamp.toSec();
+    if (!yaws_.empty() && t < yaws_.back().first) return;  // out of order
+    yaws_.emplace_back(t, tf2::getYaw(q));
+    while (yaws_.size() > 2 && t - yaws_.front().first > 2.0) yaws_.pop_front();
+    drain(false);
   }
 
+  // Images wait for the IMU to reach their stamp (the IMU may come through a slower driver than the camera), so
+  // that each is paired with the yaw of its own time whatever the delays; one that waited longer than
+  // kMaxImuWait (stamps) goes on with what there is.
   void onImage(const sensor_msgs::Image::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mutex_);
+    if (!pending_.empty() && m->header.stamp <= pending_.back()->header.stamp) {
+      ++bad_images_;
+      pace_.processed(m->header.stamp);
+      return;
+    }
+    pending_.push_back(m);
+    drain(false);
+  }
+
+  void drain(bool all) {
+    static constexpr double kMaxImuWait = 0.3;  // s
+    while (!pending_.empty()) {
+      const sensor_msgs::Image::ConstPtr m = pending_.front();
+      const double t = m->header.stamp.toSec();
+      const bool imu_there = !yaws_.empty() && yaws_.back().first >= t;
+      const bool waited = pending_.back()->header.stamp.toSec() - t > kMaxImuWait;
+      if (!all && !imu_there && !waited) return;
+      pending_.pop_front();
+      handleImage(m);
+      pace_.processed(m->header.stamp);
+    }
+  }
+
+  // The IMU yaw at t: the newest sample not after it, if within imu_timeout; NaN otherwise.
+  double yawAt(double t) const {
+    for (auto it = yaws_.rbegin(); it != yaws_.rend(); ++it)
+      if (it->first <= t + 1e-9) return t - it->first < imu_timeout_ ? it->second : NAN;
+    return NAN;
+  }
+
+  void handleImage(const sensor_msgs::Image::ConstPtr& m) {
     if (!vo_) return;
     cv::Mat grey;
     const bool size_ok = m->height > 0 && m->width > 0 && m->data.size() >= static_cast<size_t>(m->step) * m->height;
@@ -91,9 +131,9 @@ class VisualOdometryNodelet : public nodelet::Nodelet {
     }
     have_stamp_ = true;
     last_stamp_ = m->header.stamp;
-    const bool yaw_fresh = !yaw_stamp_.isZero() && std::abs((m->header.stamp - yaw_stamp_).toSec()) < imu_timeout_;
-    if (!yaw_fresh) ++without_imu_;
-    const VisualOdometryFrame r = vo_->update(grey, m->header.stamp.toSec(), speed_, yaw_fresh ? yaw_ : NAN);
+    const double yaw = yawAt(m->header.stamp.toSec());
+    if (std::isnan(yaw)) ++without_imu_;
+    const VisualOdometryFrame r = vo_->update(grey, m->header.stamp.toSec(), speed_, yaw);
     ++frames_;
     ++motion_counts_[static_cast<int>(r.motion)];
     last_tracks_ = r.trackings;
@@ -147,14 +187,16 @@ class VisualOdometryNodelet : public nodelet::Nodelet {
   std::string model_error_, agent_, base_frame_;
   double speed_ = 0.25;       // m/s, v_T: the Lurker's relay speed
   double imu_timeout_ = 0.2;  // s
-  double yaw_ = 0.0;
-  ros::Time yaw_stamp_, last_stamp_;
+  std::deque<std::pair<double, double>> yaws_;        // (s, rad): the IMU yaw of the last two seconds
+  std::deque<sensor_msgs::Image::ConstPtr> pending_;  // images waiting for the IMU to reach their stamp
+  ros::Time last_stamp_;
   bool have_stamp_ = false;
   std::mutex mutex_;
   unsigned long frames_ = 0, bad_images_ = 0, without_imu_ = 0, bad_imu_ = 0, motion_counts_[3] = {0, 0, 0};
   int last_tracks_ = 0;
   ros::Publisher vo_pub_, disp_pub_;
   ros::Subscriber imu_sub_, image_sub_;
+  rescue_common::PaceReporter pace_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   ros::WallTimer timer_;
 };

@@ -1,0 +1,137 @@
+"""What a demo run left behind: the bag, the scenario, the parameters the stack ran with (params.yaml, dumped by
+scripts/demo.sh while the run was up) and the drivers' last diagnostics."""
+import math
+from dataclasses import dataclass, field
+
+import yaml
+
+
+def yaw_of(q):
+    """Heading of a geometry_msgs/Quaternion (rad): its rotation about z (tf2's getYaw convention)."""
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+@dataclass
+class Run:
+    """The recorded run. Trajectories are lists of tuples by time; positions in m, headings in rad."""
+    truth: dict = field(default_factory=dict)        # agent -> [(t, x, y, yaw)] in the map frame
+    odom: dict = field(default_factory=dict)         # estimate name -> [(t, x, y, yaw, var_x, var_y, var_yaw)] in <agent>/odom
+    drops: list = field(default_factory=list)        # [(t, agent, uid, x, y)] tags dropped (true positions)
+    radio: list = field(default_factory=list)        # [(t, [(a, b, connected)])]
+    detections: dict = field(default_factory=dict)   # agent -> {uid} tags read
+    starts: dict = field(default_factory=dict)       # agent -> (x, y, yaw) of <agent>/odom in the map
+    corrected: dict = field(default_factory=dict)    # agent -> the station's last corrected path [(t, x, y, yaw)]
+    heights: dict = field(default_factory=dict)      # agent -> ([(t, true z)], [(t, estimated z)])
+    tilts: dict = field(default_factory=dict)        # agent -> pitch of its tilted laser (rad, down positive)
+
+
+WHEEL_ONLY = " (wheel odometry alone)"  # suffix of the Zergs' baseline estimate (<agent>/wheel_odom)
+
+
+def read_bag(path):
+    import rosbag  # Debian's python3-rosbag; imported here so that the other parts need no ROS
+    run = Run()
+    with rosbag.Bag(path) as bag:
+        topics = bag.get_type_and_topic_info().topics
+        wanted = [t for t in topics if t.endswith(("/ground_truth", "/odom", "/wheel_odom", "/rfid/detections", "/pose3d")) or
+                  (t.startswith("/station/") and t.endswith("/corrected_path")) or t in ("/sim/tag_drops", "/sim/radio", "/tf_static")]
+        for topic, m, _ in bag.read_messages(topics=wanted):
+            if topic.endswith("/ground_truth"):
+                a = topic.split("/")[2]
+                p = m.pose.pose.position
+                t = m.header.stamp.to_sec()
+                run.truth.setdefault(a, []).append((t, p.x, p.y, yaw_of(m.pose.pose.orientation)))
+                run.heights.setdefault(a, ([], []))[0].append((t, p.z))
+            elif topic.endswith("/pose3d"):
+                run.heights.setdefault(topic.split("/")[1], ([], []))[1].append((m.header.stamp.to_sec(), m.pose.pose.position.z))
+            elif topic.endswith("/odom") or topic.endswith("/wheel_odom"):
+                a = topic.split("/")[1] + (WHEEL_ONLY if topic.endswith("/wheel_odom") else "")
+                p, c = m.pose.pose.position, m.pose.covariance
+                run.odom.setdefault(a, []).append((m.header.stamp.to_sec(), p.x, p.y, yaw_of(m.pose.pose.orientation), c[0], c[7], c[35]))
+            elif topic.endswith("/corrected_path"):
+                run.corrected[topic.split("/")[2]] = [(p.header.stamp.to_sec(), p.pose.position.x, p.pose.position.y,
+                                                       yaw_of(p.pose.orientation)) for p in m.poses]
+            elif topic == "/sim/tag_drops":
+                run.drops.append((m.header.stamp.to_sec(), m.agent, m.uid, m.pose.pose.position.x, m.pose.pose.position.y))
+            elif topic == "/sim/radio":
+                run.radio.append((m.header.stamp.to_sec(), [(k.a, k.b, k.connected) for k in m.links]))
+            elif topic.endswith("/rfid/detections"):
+                run.detections.setdefault(m.agent, set()).add(m.uid)
+            elif topic == "/tf_static":
+                for t in m.transforms:
+                    if t.child_frame_id.endswith("/laser_tilt"):
+                        q = t.transform.rotation
+                        run.tilts[t.child_frame_id.split("/")[0]] = math.asin(max(-1.0, min(1.0, 2.0 * (q.w * q.y - q.z * q.x))))
+                    if t.header.frame_id == "map" and t.child_frame_id.endswith("/odom"):
+                        run.starts[t.child_frame_id[:-5]] = (t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation))
+    return run
+
+
+DRIVERS = ("hokuyo", "hokuyo_tilt", "xsens", "mcu", "rfid_reader")
+
+
+def driver_status(path):
+    """The last diagnostics of each robot's device drivers: {agent: {driver: {key: value}}}, and the agents whose
+    sensors went through the device emulators (the simulator's outputs under /<agent>/device/)."""
+    import rosbag
+    last = {}
+    with rosbag.Bag(path) as bag:
+        topics = bag.get_type_and_topic_info().topics
+        emulated = {t.split("/")[1] for t in topics if t.startswith("/") and "/device/" in t}
+        if "/diagnostics" not in topics:
+            return last, emulated
+        for _, m, _ in bag.read_messages(topics=["/diagnostics"]):
+            for st in m.status:
+                head = st.name.split(":")[0]
+                if "/" not in head or ": " not in st.name or st.name.endswith("Frequency Status"):
+                    continue
+                agent, node = head.split("/")[-2:]
+                if node in DRIVERS:
+                    last.setdefault(agent, {})[node] = dict({kv.key: kv.value for kv in st.values}, _message=st.message)
+    return last, emulated
+
+
+def read_scenario(path):
+    with open(path) as f:
+        return yaml.safe_load(f)
+
+
+def scenario_starts(scenario):
+    """The agents' entry poses from the scenario: (x, y, yaw) by name."""
+    out = {}
+    for ag in scenario.get("agents", []):
+        if "start" in ag:
+            st = ag["start"]
+            out[ag["name"]] = (st[0], st[1], st[2] if len(st) > 2 else 0.0)
+    return out
+
+
+class Parameters:
+    """The ROS parameters of the run (`rosparam dump` of the whole tree), looked up by their full names."""
+
+    def __init__(self, tree=None):
+        self.tree = tree or {}
+
+    @classmethod
+    def load(cls, path):
+        try:
+            with open(path) as f:
+                return cls(yaml.safe_load(f) or {})
+        except FileNotFoundError:
+            return cls({})
+
+    def get(self, name, default=None):
+        node = self.tree
+        for part in name.strip("/").split("/"):
+            if not isinstance(node, dict) or part not in node:
+                return default
+            node = node[part]
+        return node
+
+    def first(self, names, default=None):
+        """The value of the first of `names` that was set."""
+        for n in names:
+            v = self.get(n)
+            if v is not None:
+                return v
+        return default

@@ -1,0 +1,231 @@
+"""report.md: the run's figures in prose and tables. Every configuration value the text names (watchdog, timeouts,
+keyframe spacing, map size, laser tilt, the station's optimiser) is read from what the run used: the parameters
+dumped during the run, the drivers' diagnostics and the bag's static transforms; where one is missing the text says
+so instead of a typed-in number."""
+import math
+import os
+
+import numpy as np
+
+from .metrics import rms
+
+ESTIMATORS = {"zerg": "slip-sensitive wheel odometry + IMU yaw, scan matching (Hokuyo, 4 m)",
+              "lurker": "visual odometry (side camera, KLT, tile coding) + IMU yaw",
+              "pedestrian": "PDR: steps x 0.7 m along the compass heading"}
+
+
+class Facts:
+    """Configuration values of the run, each with its source; `None` when the run did not record it."""
+
+    def __init__(self, params, drivers, tilts):
+        robot = sorted(drivers)[0] if drivers else None
+        mcu = drivers.get(robot, {}).get("mcu", {}) if robot else {}
+        self.watchdog_ms = _number(mcu.get("watchdog (ms)"))
+        p = params.get
+
+        def any_agent(node, key):  # the first robot's that has it: the robots share their driver configs
+            return params.first(["/%s/%s/%s" % (a, node, key) for a in sorted(drivers)])
+        self.mcu_data_timeout = any_agent("mcu", "data_timeout")
+        self.xsens_data_timeout = any_agent("xsens", "data_timeout")
+        self.hokuyo_scan_timeout = any_agent("hokuyo", "scan_timeout")
+        self.emulated_clock = any_agent("mcu", "device_clock_is_ros_time")
+        self.keyframe_distance = p("/station/global_grid/keyframe_distance")
+        self.optimizer = p("/station/rfid_slam_station/optimizer")
+        cells, cell = p("/lurker1/elevation_mapper/cells"), p("/lurker1/elevation_mapper/cell_size")
+        self.elevation_size_m = cells * cell if cells and cell else None
+        self.height_min = p("/lurker1/elevation_mapper/image_height_min")
+        self.height_max = p("/lurker1/elevation_mapper/image_height_max")
+        self.tilt_deg = math.degrees(tilts["lurker1"]) if "lurker1" in tilts else None
+        self.pace = p("/sim/simulator/pace")
+
+    def optimiser_text(self):
+        return {"lm": "Levenberg-Marquardt (Gauss-Newton steps, damped once a step fails to decrease chi2)",
+                "gn": "Gauss-Newton"}.get(self.optimizer, "the station's default optimiser (its parameter was not recorded)")
+
+
+def _number(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return None
+
+
+def _fmt(v, unit, fmt="%g"):
+    return (fmt % v) + " " + unit if v is not None else "(not recorded)"
+
+
+def agents_table(L, agents, run, summary):
+    from .metrics import path_length
+    L.append("## Agents\n")
+    L.append("| agent | type | distance (m) | tags dropped | distinct tags read | radio link to the command post |")
+    L.append("|---|---|---:|---:|---:|---:|")
+    for name, kind in agents.items():
+        frac = summary["radio_connected_fraction"].get(name)
+        L.append("| %s | %s | %.1f | %d | %d | %s |" % (
+            name, kind, path_length(run.truth.get(name, [])), sum(1 for d in run.drops if d[1] == name),
+            len(run.detections.get(name, ())), "%.0f %%" % (100 * frac) if frac is not None else "-"))
+
+
+def tracking_table(L, rows):
+    L.append("\n## Pose tracking error against ground truth\n")
+    L.append("Absolute trajectory error (APE, evo) of each agent's estimate in the map frame (known start pose, no "
+             "alignment); RPE: relative position error per metre travelled (evo, delta 1 m). `within 2σ`: fraction of "
+             "samples whose position error lies inside twice the estimator's own standard deviation (calibration of "
+             "the covariance). The same figures from the exported files: `evo_ape tum trajectories/<agent>_ground_truth.tum "
+             "trajectories/<agent>_odometry.tum`.\n")
+    L.append("| agent | estimator | ATE RMS (m) | max (m) | final (m) | final / distance | RPE (m/m) | yaw RMS (°) | within 2σ |")
+    L.append("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+    for r in rows:
+        if "ate_rms_m" in r:
+            w = r.get("within_2sigma")
+            L.append("| %s | %s | %.3f | %.3f | %.3f | %.2f %% | %.3f | %.2f | %s |" % (
+                r["agent"], r["estimator"], r["ate_rms_m"], r["max_m"], r["final_m"], r["final_pct_of_distance"],
+                r["rpe_rms_m_per_m"], r["yaw_rms_deg"], "%.0f %%" % (100 * w) if w is not None else "-"))
+        else:
+            L.append("| %s | %s | - | - | - | - | - | - | - |" % (r["agent"], r["estimator"]))
+    L.append("\nZergs: the wheel odometry detects slip (decision tree over wheel-speed differences, thesis 3.3) and takes "
+             "the slowest wheel then; the scan matcher (thesis 3.2.2) corrects it against a local map of recent laser "
+             "scans. The baseline rows integrate the same wheel odometry without the scan matcher. The IMU yaw jumps "
+             "where the scenario's magnetic zones bias the compass, which the scan matcher must absorb. Lurker: visual "
+             "odometry classifies each side-camera frame as forward, backward or none and takes the distance from the "
+             "relay speed (thesis 3.4), so it turns on the spot without moving and misses speed changes. PDR uses the "
+             "default step length (no GNSS indoors to calibrate it) and the compass, which the magnetic zones bias.\n")
+    L.append("![odometry error](odometry_error.png)\n")
+
+
+def _num(d, k):
+    try:
+        return int(float(d.get(k, 0)))
+    except ValueError:
+        return 0
+
+
+def drivers_section(L, drivers, emulated, facts, summary):
+    if not drivers:
+        return
+    L.append("## Device drivers\n")
+    L.append("The robots' sensors came %s the real drivers (rescue_drivers nodelets: SCIP 2.0, Xbus, the MCU and RFID "
+             "reader protocols over serial lines). Counts from each driver's last diagnostics:\n"
+             % ("through their device emulators (pseudo-terminals fed by the simulator) and" if emulated else "through"))
+    L.append("| robot | scans | IMU samples | MCU frames | tag reads | tag memory reads / writes | frames dropped (corrupt) | "
+             "samples lost in transit | MCU watchdog trips | reconnections |")
+    L.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for agent in sorted(drivers):
+        d = drivers[agent]
+        h = [d[n] for n in ("hokuyo", "hokuyo_tilt") if n in d]
+        x, m, r = d.get("xsens", {}), d.get("mcu", {}), d.get("rfid_reader", {})
+        dropped = (sum(_num(v, "replies dropped: bad checksum") + _num(v, "replies dropped: malformed") for v in h) +
+                   _num(x, "frames dropped: bad checksum") + _num(m, "frames dropped: bad CRC") + _num(m, "frames dropped: bad length") +
+                   _num(r, "replies dropped: bad CRC"))
+        lost = _num(x, "samples lost (packet counter gaps)") + _num(m, "sensor frames lost (sequence gaps)")
+        reconnect = sum(_num(v, "connections lost") for v in d.values())
+        summary.setdefault("drivers", {})[agent] = {"frames_dropped": dropped, "watchdog_trips": _num(m, "watchdog trips"),
+                                                    "reconnections": reconnect}
+        L.append("| %s | %d | %d | %d | %d | %d / %d | %d | %d | %d | %d |" % (
+            agent, sum(_num(v, "scans published") for v in h), _num(x, "samples published"), _num(m, "sensor frames"),
+            _num(r, "tag reads"), _num(r, "memory reads"), _num(r, "memory writes"), dropped, lost, _num(m, "watchdog trips"), reconnect))
+    clock = ("the simulation clock (the devices are emulated and stamp with it), so a paced simulator that waits for "
+             "the stack is not a silent device" if facts.emulated_clock else "wall time")
+    L.append("\nCorrupt frames are dropped by their checksums and counted, never published; samples lost in transit are "
+             "gaps in the devices' sequence counters (a pseudo-terminal whose reader is late drops bytes, as a serial "
+             "line does); a watchdog trip means no drive command reached the MCU for %s (its watchdog, from the MCU's "
+             "handshake) once driving had begun, and the MCU stopped the motors until the driver re-armed them. "
+             "Reconnections: a driver reopens a device that stays silent longer than its data timeout (MCU %s, Xsens %s, "
+             "Hokuyo %s), counted on %s.\n" % (
+                 _fmt(facts.watchdog_ms, "ms", "%.0f"), _fmt(facts.mcu_data_timeout, "s"), _fmt(facts.xsens_data_timeout, "s"),
+                 _fmt(facts.hokuyo_scan_timeout, "s"), clock))
+
+
+def rfid_section(L, rfid_rows, facts):
+    L.append("## RFID-SLAM: trajectories corrected at the station\n")
+    if not rfid_rows:
+        L.append("The station published no corrected trajectory in this run.\n")
+        return
+    L.append("Every agent's RFID edges (displacement between consecutive tag reads, from its pose tracking) joined at "
+             "the station into one graph, loop edges wherever two reads hit the same tag (eq 4.46), optimised (%s, "
+             "sparse Cholesky by CHOLMOD), and each trajectory bent onto its corrected reads (eq 4.45, arc-length "
+             "weights). Position RMS error against ground truth (cf. thesis Table 4.1):\n" % facts.optimiser_text())
+    L.append("| agent | type | tags read | odometry RMS (m) | RFID-SLAM RMS (m) | change |")
+    L.append("|---|---|---:|---:|---:|---:|")
+    for r in rfid_rows:
+        L.append("| %s | %s | %d | %.3f | %.3f | %+.0f %% |" % (r["agent"], r["type"], r["tags_read"], r["before_rms_m"],
+                 r["after_rms_m"], 100.0 * (r["after_rms_m"] - r["before_rms_m"]) / max(r["before_rms_m"], 1e-9)))
+    for label, sel in (("robots", [r for r in rfid_rows if r["type"] != "pedestrian"]),
+                       ("responders", [r for r in rfid_rows if r["type"] == "pedestrian"]), ("all agents", rfid_rows)):
+        if sel:
+            b = rms(np.concatenate([r["before"] for r in sel]))
+            c = rms(np.concatenate([r["after"] for r in sel]))
+            L.append("| **%s jointly** | | | %.3f | %.3f | %+.0f %% |" % (label, b, c, 100.0 * (c - b) / max(b, 1e-9)))
+    L.append("")
+
+
+def maps_section(L, out, facts, height, summary):
+    L.append("## Maps\n")
+    maps = os.path.join(out, "maps")
+
+    def have(name):
+        return os.path.exists(os.path.join(maps, name))
+    if have("global_grid.png"):
+        L.append("Global occupancy grid at the station: every robot's laser scans (a keyframe every %s of travel), "
+                 "rendered with log-odds (eq 5.2) along the trajectories corrected by RFID-SLAM (`maps/global_grid.pgm` "
+                 "+ `.yaml` load in map_server):\n" % _fmt(facts.keyframe_distance, "m"))
+        L.append("![global grid](maps/global_grid.png)\n")
+    else:
+        L.append("The station's global grid wrote no image in this run.\n")
+    if have("lurker1_elevation_height.png"):
+        L.append("The Lurker's elevation map from its tilted laser (%s down; thesis 5.3, Fig. 5.6 pattern; the local "
+                 "%s map rolling with the robot, in its odometry frame): height (blue %s to red %s), smoothed, and "
+                 "standard deviation (black 0 to white 0.10 m); then the global elevation map, patches anchored at the "
+                 "Lurker's tag reads and re-placed along its corrected trajectory:\n" % (
+                     _fmt(facts.tilt_deg, "degrees", "%.0f"), _fmt(facts.elevation_size_m, "m square", "%.0f"),
+                     _fmt(facts.height_min, "m"), _fmt(facts.height_max, "m")))
+        imgs = ["lurker1_elevation_height.png", "lurker1_elevation_height_smoothed.png", "lurker1_elevation_sigma.png",
+                "lurker1_elevation_global_height.png"]
+        L.append(" ".join("![%s](maps/%s)" % (i.replace(".png", ""), i) for i in imgs if have(i)) + "\n")
+        if height:
+            L.append("The Lurker's height from its 3D pose tracker (IMU pitch, visual odometry distance, corrected by the "
+                     "map under it) against the true ground height: RMS %.3f m, largest %.3f m, %+.3f m at the end.%s\n" % (
+                         height[0], height[2], height[1],
+                         " A height error left after the stairs (where the distance from visual odometry is least "
+                         "reliable) is not observable from the map afterwards: the ground ahead is measured from the "
+                         "same height." if abs(height[1]) > 0.1 else ""))
+            summary["lurker1_height_rms_m"] = height[0]
+        L.append("Accuracy against the simulator's height field: `bench/elevation_accuracy`; speed against OctoMap: "
+                 "`bench/elevation_vs_octomap` (README of rescue_mapping).\n")
+    if have("intel_corrected.png"):
+        L.append("A real building for comparison: the Intel Research Lab's corrected laser log (Radish; `../shared/data`, "
+                 "not in a user's clone) rendered by the same occupancy grid (`render_laser_log`):\n")
+        L.append("![Intel lab](maps/intel_corrected.png)\n")
+    if have("lurker1_octomap.bt"):
+        L.append("OctoMap of the Lurker's tilted-laser sweeps: `maps/lurker1_octomap.bt` (%.1f MiB; open with octovis).\n"
+                 % (os.path.getsize(os.path.join(maps, "lurker1_octomap.bt")) / 2**20))
+
+
+def write_report(path, ctx):
+    """ctx: scenario, scenario_path, agents {name: type}, run, summary, rows, rfid_rows, drivers, emulated, facts,
+    height, geo, out."""
+    sc, summary, facts = ctx["scenario"], ctx["summary"], ctx["facts"]
+    L = ["# Demo mission report: %s\n" % sc.get("name", "")]
+    L.append("Scenario `%s`, seed %s, %.0f s of simulated time, %d agents, map `%s`%s. Generated by `scripts/demo_report.py` "
+             "from `demo.bag`; every number below is computed from the recorded run.\n" % (
+                 os.path.basename(ctx["scenario_path"]), sc.get("seed"), summary["sim_seconds"], len(ctx["agents"]), sc["map"],
+                 "; the simulator was paced by the stack (it steps on once the estimators have taken each step's data)"
+                 if facts.pace else ""))
+    L.append("![trajectories](map_trajectories.png)\n")
+    agents_table(L, ctx["agents"], ctx["run"], summary)
+    tracking_table(L, ctx["rows"])
+    drivers_section(L, ctx["drivers"], ctx["emulated"], facts, summary)
+    rfid_section(L, ctx["rfid_rows"], facts)
+    maps_section(L, ctx["out"], facts, ctx["height"], summary)
+    geo = ctx["geo"]
+    L.append("## Files\n")
+    L.append("- `trajectories/*.csv`: ground truth and estimates per agent (t, x, y, yaw; estimates with variances)")
+    L.append("- `trajectories/*.tum`: the same in TUM format, for `evo_ape`, `evo_rpe` and `evo_traj`")
+    L.append("- `trajectories.gpx` (GPX 1.1) and `trajectories.kml` (Google Earth): tracks, tags and victims in WGS84 "
+             "around %.5f, %.5f" % (geo.lat0, geo.lon0))
+    L.append("- `summary.json`: the figures of this report; `params.yaml`: the parameters the stack ran with")
+    L.append("- `demo.bag`: the recorded run (all topics but images), replayable with `rosbag play --clock`\n")
+    L.append("## Not in this run yet\n")
+    L.append("Components still to come and so absent here: exploration, victim detection and the operator GUIs.")
+    with open(path, "w") as f:
+        f.write("\n".join(L) + "\n")

@@ -1,0 +1,167 @@
+"""The report's parts on hand-checked cases: evo's errors on trajectories with a known offset, the TUM, GPX and KML
+files read back by their own libraries, and configuration values taken from the run's parameters, not typed in."""
+import math
+import os
+import sys
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+
+from rescue_report import exporters, metrics, readers, report  # noqa: E402
+
+T0 = 1767225600.0
+
+
+def straight(n=101, dt=0.1, speed=0.5, dy=0.0, t_shift=0.0, var=None):
+    """Along x at `speed` m/s from the origin, offset dy in y; optional variances (x, y, yaw)."""
+    out = []
+    for k in range(n):
+        t = T0 + k * dt + t_shift
+        p = (t, speed * k * dt, dy, 0.0)
+        out.append(p + var if var else p)
+    return out
+
+
+def test_ape_of_a_constant_offset_is_the_offset():
+    truth = straight()
+    est = straight(dy=0.3, t_shift=0.01, var=(0.01, 0.01, 0.0))  # sigma 0.141 m: 0.3 m lies outside 2 sigma
+    e = metrics.TrajectoryErrors(truth, est, variances=est)
+    s = e.summary(metrics.path_length(truth))
+    assert s["samples"] == 101
+    assert s["ate_rms_m"] == pytest.approx(0.3, abs=1e-9)
+    assert s["final_m"] == pytest.approx(0.3, abs=1e-9)
+    assert s["distance_m"] == pytest.approx(5.0, abs=1e-9)
+    assert s["final_pct_of_distance"] == pytest.approx(6.0, abs=1e-6)
+    assert s["yaw_rms_deg"] == pytest.approx(0.0, abs=1e-9)
+    assert s["rpe_rms_m_per_m"] == pytest.approx(0.0, abs=1e-9)  # the offset does not grow
+    assert s["within_2sigma"] == 0.0
+    wide = metrics.TrajectoryErrors(truth, straight(dy=0.3, var=(0.04, 0.04, 0.0)), variances=straight(dy=0.3, var=(0.04, 0.04, 0.0)))
+    assert wide.summary(5.0)["within_2sigma"] == 1.0  # sigma 0.283 m: 0.3 m lies inside 2 sigma
+
+
+def test_a_heading_offset_shows_in_ape_and_yaw_not_in_rpe():
+    truth = straight()
+    est = [(t, x * math.cos(0.1), x * math.sin(0.1), 0.1) for t, x, _, _ in truth]  # 0.1 rad off from the start
+    s = metrics.TrajectoryErrors(truth, est).summary(5.0)
+    assert s["yaw_rms_deg"] == pytest.approx(math.degrees(0.1), rel=1e-6)
+    assert s["final_m"] == pytest.approx(2 * 5.0 * math.sin(0.05), rel=1e-6)  # chord of the 0.1 rad arc at 5 m
+    assert s["rpe_rms_m_per_m"] == pytest.approx(0.0, abs=1e-9)  # each metre's own motion is right
+
+
+def test_a_scale_error_shows_in_rpe_per_metre():
+    truth = straight()
+    est = [(t, 1.1 * x, y, th) for t, x, y, th in truth]  # 10 % too long
+    s = metrics.TrajectoryErrors(truth, est).summary(5.0)
+    assert s["rpe_rms_m_per_m"] == pytest.approx(0.1, abs=0.006)  # 0.1 x the pair's distance (evo picks 0.95-1 m)
+    assert s["final_m"] == pytest.approx(0.5, rel=1e-6)
+
+
+def test_samples_further_than_max_dt_from_truth_are_not_compared():
+    truth = straight(dt=0.5, n=11)
+    est = straight(dt=0.5, n=11, t_shift=0.2)  # 0.2 s > 0.05 s from every truth stamp
+    with pytest.raises(Exception):
+        metrics.TrajectoryErrors(truth, est)
+
+
+def test_odometry_goes_into_the_map_through_the_start():
+    est = [(T0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0)]
+    (t, x, y, th, *_), = metrics.to_map(est, (2.0, 3.0, math.pi / 2))
+    assert (x, y, th) == pytest.approx((2.0, 4.0, math.pi / 2))
+
+
+def test_rfid_slam_compares_over_the_corrected_span():
+    truth = straight()
+    odom = straight(dy=0.5)
+    corrected = [p for p in straight(dy=0.1)][:51]  # the station's path ends half way
+    before, after = metrics.before_and_after(truth, odom, corrected)
+    assert len(before) == len(after) == 51
+    assert metrics.rms(before) == pytest.approx(0.5) and metrics.rms(after) == pytest.approx(0.1)
+
+
+def test_height_and_radio():
+    assert metrics.height_errors([(T0, 0.0), (T0 + 1, 1.0)], [(T0 + 0.02, 0.1), (T0 + 0.99, 1.3)]) == pytest.approx((math.sqrt(0.05), 0.3, 0.3))
+    assert metrics.height_errors([], [(T0, 0.0)]) is None
+    radio = [(T0, [("station", "zerg1", True), ("zerg1", "zerg2", True)]), (T0 + 1, [("zerg1", "station", False)])]
+    assert metrics.radio_connected_fraction(radio) == {"zerg1": 0.5}
+
+
+def test_tum_file_reads_back_with_evo(tmp_path):
+    from evo.tools import file_interface
+    est = [(T0 + k, 0.1 * k, -0.2 * k, 0.3) for k in range(5)]
+    path = str(tmp_path / "x.tum")
+    exporters.write_tum(path, est)
+    back = file_interface.read_tum_trajectory_file(path)
+    assert np.allclose(back.timestamps, [p[0] for p in est])
+    assert np.allclose(back.positions_xyz[:, :2], [(p[1], p[2]) for p in est])
+    w, z = back.orientations_quat_wxyz[0][0], back.orientations_quat_wxyz[0][3]
+    assert 2 * math.atan2(z, w) == pytest.approx(0.3)
+
+
+def test_gpx_and_kml_read_back_where_they_belong(tmp_path):
+    import gpxpy
+    from lxml import etree
+    geo = exporters.Geo({"latitude": 47.99, "longitude": 7.85, "altitude": 250.0})
+    # 1000 m north and 1000 m east of the origin, by the geodesic, not a flat earth.
+    lat, lon = geo(0.0, 1000.0)
+    assert lat - 47.99 == pytest.approx(1000.0 / 111195.0, rel=2e-3) and lon == pytest.approx(7.85)
+    lat_e, lon_e = geo(1000.0, 0.0)
+    assert (lon_e - 7.85) * 111195.0 * math.cos(math.radians(47.99)) == pytest.approx(1000.0, rel=3e-3)
+    tracks = [("zerg1 ground truth", [(T0, 0.0, 0.0), (T0 + 1, 0.0, 1000.0)])]
+    wpts = [("victim 1", "victim (temperature 36.5 C)", 1000.0, 0.0, None)]
+    exporters.write_gpx(str(tmp_path / "t.gpx"), geo, tracks, wpts)
+    with open(tmp_path / "t.gpx") as f:
+        g = gpxpy.parse(f)
+    assert g.tracks[0].name == "zerg1 ground truth" and len(g.tracks[0].segments[0].points) == 2
+    p = g.tracks[0].segments[0].points[1]
+    assert (p.latitude, p.longitude) == pytest.approx((lat, lon), abs=1e-7)
+    assert p.time.timestamp() == pytest.approx(T0 + 1)
+    assert g.waypoints[0].name == "victim 1" and g.waypoints[0].longitude == pytest.approx(lon_e, abs=1e-7)
+    exporters.write_kml(str(tmp_path / "t.kml"), geo, tracks, wpts)
+    ns = {"k": "http://www.opengis.net/kml/2.2"}
+    doc = etree.parse(str(tmp_path / "t.kml"))
+    coords = doc.findall(".//k:LineString/k:coordinates", ns)[0].text.split()
+    assert len(coords) == 2
+    lon1, lat1, alt1 = map(float, coords[1].split(","))
+    assert (lat1, lon1, alt1) == pytest.approx((lat, lon, 250.0), abs=1e-6)
+    assert doc.findall(".//k:Placemark/k:name", ns)[-1].text == "victim 1"
+
+
+def test_configuration_in_the_text_comes_from_the_run(tmp_path):
+    params = readers.Parameters({"station": {"rfid_slam_station": {"optimizer": "gn"}, "global_grid": {"keyframe_distance": 0.45}},
+                                 "lurker1": {"elevation_mapper": {"cells": 200, "cell_size": 0.05}},
+                                 "zerg1": {"mcu": {"data_timeout": 0.7, "device_clock_is_ros_time": True}}})
+    drivers = {"zerg1": {"mcu": {"watchdog (ms)": "250", "watchdog trips": "2"}}}
+    facts = report.Facts(params, drivers, {"lurker1": math.radians(30.0)})
+    assert facts.watchdog_ms == 250 and facts.mcu_data_timeout == 0.7 and facts.keyframe_distance == 0.45
+    assert facts.elevation_size_m == pytest.approx(10.0) and facts.tilt_deg == pytest.approx(30.0)
+    lines, summary = [], {}
+    report.drivers_section(lines, drivers, set(), facts, summary)
+    text = "\n".join(lines)
+    assert "250 ms" in text and "MCU 0.7 s" in text and "simulation clock" in text
+    assert summary["drivers"]["zerg1"]["watchdog_trips"] == 2
+    lines = []
+    report.rfid_section(lines, [{"agent": "zerg1", "type": "zerg", "tags_read": 3, "before_rms_m": 1.0, "after_rms_m": 0.5,
+                                 "before": np.array([1.0]), "after": np.array([0.5])}], facts)
+    assert "(Gauss-Newton, sparse" in "\n".join(lines)
+    os.makedirs(tmp_path / "maps")
+    for name in ("global_grid.png", "lurker1_elevation_height.png"):
+        (tmp_path / "maps" / name).write_bytes(b"")
+    lines = []
+    report.maps_section(lines, str(tmp_path), facts, None, {})
+    text = "\n".join(lines)
+    assert "every 0.45 m" in text and "30 degrees down" in text and "local 10 m square" in text
+    # Nothing recorded: the text says so rather than inventing a figure.
+    bare = report.Facts(readers.Parameters({}), {}, {})
+    lines = []
+    report.maps_section(lines, str(tmp_path), bare, None, {})
+    assert "(not recorded)" in "\n".join(lines)
+
+
+def test_parameters_file(tmp_path):
+    (tmp_path / "p.yaml").write_text("zerg1:\n  mcu:\n    data_timeout: 0.5\n")
+    p = readers.Parameters.load(str(tmp_path / "p.yaml"))
+    assert p.get("/zerg1/mcu/data_timeout") == 0.5 and p.get("/zerg1/mcu/nothing") is None
+    assert p.first(["/zerg2/mcu/data_timeout", "/zerg1/mcu/data_timeout"]) == 0.5
+    assert readers.Parameters.load(str(tmp_path / "missing.yaml")).get("/a") is None
