@@ -4,7 +4,8 @@
 chi2 is computed here, in g2o's EDGE_SE2 convention (error = t2v(Z^-1 (Xi^-1 Xj)), weighted by the file's
 information matrix), by the same code for every result, so all are compared on one scale. Times are the
 optimisation alone (file parsing and graph construction excluded), best of --repeat runs:
-- ours: optimize_g2o's own timer (C++), default options (LM from the linear initialisation) and --method gn;
+- ours: optimize_g2o's own timer (C++), best of --repeat optimisations in its process (--repeat), default options
+  (LM from the linear initialisation) and --method gn;
 - g2o: g2o-python's SparseOptimizer.optimize (C++; the wheel's linear solver is Eigen's sparse Cholesky, it has no
   CHOLMOD), stopped like ours when an iteration gains less than 1e-9 of chi2;
 - GTSAM: LevenbergMarquardtOptimizer.optimize (C++);
@@ -78,11 +79,9 @@ def run_ours(binary, path, repeat, method):
     with tempfile.TemporaryDirectory() as d:
         out = os.path.join(d, "out.g2o")
 
-        def once():
-            args = [binary, path, "--output", out] + (["--method", method] if method else [])
-            r = json.loads(subprocess.run(args, check=True, stdout=subprocess.PIPE, text=True).stdout)
-            return r["time_s"], read_g2o(out)[0], r["iterations"]
-        return best_of(repeat, once)
+        args = [binary, path, "--output", out, "--repeat", str(repeat)] + (["--method", method] if method else [])
+        r = json.loads(subprocess.run(args, check=True, stdout=subprocess.PIPE, text=True).stdout)
+        return r["time_s"], read_g2o(out)[0], r["iterations"]
 
 
 def run_g2o(vertices, edges, repeat, method):

@@ -8,9 +8,10 @@
 #include <stdexcept>
 #include <unordered_map>
 
-#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
+#include <amd.h>
 
 #include "rescue_slam/dead_reckoning.h"
 
@@ -18,8 +19,11 @@ namespace rescue_slam {
 
 namespace {
 
+// Symmetric with positive leading minors (Sylvester's criterion; a 3x3 needs no factorisation).
 bool positiveDefinite(const Eigen::Matrix3d& m) {
-  return m.isApprox(m.transpose()) && Eigen::LLT<Eigen::Matrix3d>(m).info() == Eigen::Success;
+  if (!m.isApprox(m.transpose())) return false;
+  const double m2 = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+  return m(0, 0) > 0.0 && m2 > 0.0 && m.determinant() > 0.0;
 }
 
 }  // namespace
@@ -84,12 +88,29 @@ PoseGraph2D readG2o(std::istream& in) {
 std::vector<std::string> poseGraphProblems(const PoseGraph2D& g) {
   std::vector<std::string> out;
   if (g.vertices.empty()) return {"the graph has no vertices"};
+  std::unordered_map<int, int> dense;  // vertex id -> its place in the ordered map
+  dense.reserve(2 * g.vertices.size());
+  std::vector<int> id;
+  id.reserve(g.vertices.size());
+  for (const auto& v : g.vertices) {
+    dense[v.first] = static_cast<int>(id.size());
+    id.push_back(v.first);
+  }
+  const int nv = static_cast<int>(id.size());
   for (int f : g.fixed)
-    if (!g.vertices.count(f)) out.push_back("fixed vertex " + std::to_string(f) + " does not exist");
-  std::unordered_map<int, std::vector<int>> adjacent;
+    if (!dense.count(f)) out.push_back("fixed vertex " + std::to_string(f) + " does not exist");
+  // Union-find over the usable edges: every vertex must be tied to the gauge (a part without one floats: its
+  // system is singular).
+  std::vector<int> parent(nv);
+  for (int k = 0; k < nv; ++k) parent[k] = k;
+  auto root = [&](int k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
   for (size_t k = 0; k < g.edges.size(); ++k) {
     const PoseGraphEdge& e = g.edges[k];
-    if (!g.vertices.count(e.from) || !g.vertices.count(e.to)) {
+    auto a = dense.find(e.from), b = dense.find(e.to);
+    if (a == dense.end() || b == dense.end()) {
       out.push_back("edge " + std::to_string(k) + " names an unknown vertex");
       continue;
     }
@@ -98,31 +119,24 @@ std::vector<std::string> poseGraphProblems(const PoseGraph2D& g) {
                     ": the information matrix is not positive definite or the measurement is not finite");
       continue;
     }
-    adjacent[e.from].push_back(e.to);
-    adjacent[e.to].push_back(e.from);
+    parent[root(a->second)] = root(b->second);
   }
-  // Every vertex must be tied to the gauge by edges: a part without one floats (its system is singular).
-  std::vector<int> queue;
-  for (int f : g.fixed)
-    if (g.vertices.count(f)) queue.push_back(f);
-  if (queue.empty()) queue.push_back(g.vertices.begin()->first);
-  std::unordered_map<int, bool> seen;
-  for (int q : queue) seen[q] = true;
-  for (size_t q = 0; q < queue.size(); ++q)
-    for (int v : adjacent[queue[q]])
-      if (!seen[v]) {
-        seen[v] = true;
-        queue.push_back(v);
-      }
+  std::vector<char> anchored(nv, 0);
+  bool any_fixed = false;
+  for (int f : g.fixed) {
+    auto it = dense.find(f);
+    if (it != dense.end()) anchored[root(it->second)] = 1, any_fixed = true;
+  }
+  if (!any_fixed) anchored[root(0)] = 1;
   std::vector<int> floating;
-  for (const auto& v : g.vertices)
-    if (!seen[v.first]) floating.push_back(v.first);
+  for (int k = 0; k < nv; ++k)
+    if (!anchored[root(k)]) floating.push_back(id[k]);
   if (!floating.empty()) {
     std::string list;
     for (size_t k = 0; k < floating.size() && k < 5; ++k) list += (k ? ", " : "") + std::to_string(floating[k]);
     if (floating.size() > 5) list += ", ...";
     out.push_back(std::to_string(floating.size()) + " vertices (" + list + ") are not connected by edges to " +
-                  (g.fixed.empty() ? "vertex " + std::to_string(g.vertices.begin()->first) + " (the gauge)" : "a fixed vertex") +
+                  (g.fixed.empty() ? "vertex " + std::to_string(id[0]) + " (the gauge)" : "a fixed vertex") +
                   ": their poses are undetermined");
   }
   return out;
@@ -194,8 +208,13 @@ class CachedSolver : public SparseSpdSolver {
  public:
   explicit CachedSolver(const char* name) : name_(name) {}
   std::string name() const override { return name_; }
+  void setPreordered(bool preordered) override {
+    if (preordered != preordered_) analysed_ = false;
+    preordered_ = preordered;
+  }
   bool solve(const Eigen::SparseMatrix<double>& h, const Eigen::VectorXd& b, Eigen::VectorXd* x) override {
     if (!analysed_ || h.nonZeros() != nnz_ || h.rows() != rows_) {
+      configureOrdering(preordered_);
       f_.analyzePattern(h);
       analysed_ = true;
       nnz_ = h.nonZeros();
@@ -209,29 +228,144 @@ class CachedSolver : public SparseSpdSolver {
 
  private:
   bool positiveDefinite() const;
+  void configureOrdering(bool preordered);
   const char* name_;
   Factorisation f_;
+  bool preordered_ = false;
   bool analysed_ = false;
   Eigen::Index nnz_ = 0, rows_ = 0;
 };
 
-using CholmodLlt = Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
-using CholmodSimplicial = Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
+// Eigen's CHOLMOD wrappers report success whatever CHOLMOD found (it only warns "not positive definite" and leaves
+// a partial factor): the factor itself says whether the matrix was, by its `minor` (the column where it stopped)
+// and, for LDL^T, which CHOLMOD computes for indefinite matrices too, the signs of D.
+template <typename Base>
+struct CheckedCholmod : Base {
+  bool complete() const {
+    const cholmod_factor* l = this->m_cholmodFactor;
+    if (!l || l->minor < l->n) return false;
+    if (l->is_ll || l->is_super) return true;
+    const auto* p = static_cast<const int*>(l->p);
+    const auto* x = static_cast<const double*>(l->x);
+    for (size_t j = 0; j < l->n; ++j)
+      if (!(x[p[j]] > 0.0)) return false;  // D(j, j) is the first entry of column j
+    return true;
+  }
+};
+using CholmodLlt = CheckedCholmod<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Upper>>;
+using CholmodSimplicial = CheckedCholmod<Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Upper>>;
 // CHOLMOD's own choice: supernodal where the factor is dense enough to pay (flops / nnz(L) >= 40), else simplicial.
-struct CholmodAuto : Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> {
+struct CholmodAuto : CheckedCholmod<Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Upper>> {
   CholmodAuto() { setMode(Eigen::CholmodAuto); }
 };
-using EigenLdlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower>;
-// CHOLMOD's LL^T reports a non-positive-definite matrix through info(); an LDL^T needs its D checked.
-template <> bool CachedSolver<CholmodLlt>::positiveDefinite() const { return true; }
-template <> bool CachedSolver<CholmodSimplicial>::positiveDefinite() const { return true; }
-template <> bool CachedSolver<CholmodAuto>::positiveDefinite() const { return true; }
+// Simplicial LDL^T: no square roots, and on these very sparse 2D graphs the fastest (killian 0.0157 vs 0.0167 s
+// for LL^T in-process).
+struct CholmodLdlt : CheckedCholmod<Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Upper>> {
+  CholmodLdlt() { setMode(Eigen::CholmodLDLt); }
+};
+using EigenLdlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper>;
+template <> bool CachedSolver<CholmodLlt>::positiveDefinite() const { return f_.complete(); }
+template <> bool CachedSolver<CholmodSimplicial>::positiveDefinite() const { return f_.complete(); }
+template <> bool CachedSolver<CholmodAuto>::positiveDefinite() const { return f_.complete(); }
+template <> bool CachedSolver<CholmodLdlt>::positiveDefinite() const { return f_.complete(); }
 template <> bool CachedSolver<EigenLdlt>::positiveDefinite() const { return (f_.vectorD().array() > 0.0).all(); }
+// A preordered matrix goes to CHOLMOD as it is: no ordering of its own and no postordering, so that its factor's
+// permutation is the identity and a factorisation need not permute (transpose) the matrix first.
+template <typename F> void cholmodOrdering(F& f, bool preordered) {
+  cholmod_common& c = f.cholmod();
+  c.print = 0;  // a matrix that is not positive definite is reported by solve() returning false, not on stderr
+  if (preordered) {
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_NATURAL;
+    c.postorder = 0;
+  } else {
+    c.nmethods = 0;  // CHOLMOD's default: AMD (METIS only where AMD's fill is poor)
+    c.method[0].ordering = CHOLMOD_GIVEN;
+    c.postorder = 1;
+  }
+}
+template <> void CachedSolver<CholmodLlt>::configureOrdering(bool p) { cholmodOrdering(f_, p); }
+template <> void CachedSolver<CholmodSimplicial>::configureOrdering(bool p) { cholmodOrdering(f_, p); }
+template <> void CachedSolver<CholmodAuto>::configureOrdering(bool p) { cholmodOrdering(f_, p); }
+template <> void CachedSolver<CholmodLdlt>::configureOrdering(bool p) { cholmodOrdering(f_, p); }
+template <> void CachedSolver<EigenLdlt>::configureOrdering(bool) {}  // its AMD ordering is a template argument
 
+// A fill-reducing order of a pose graph's vertices: AMD (SuiteSparse) on the graph of its free vertices, whose
+// blocks are its normal equations' pattern, so that systems of 1, 2 or 3 unknowns per vertex share it and the
+// ordering works on a ninth of the 3-unknown matrix. Returns the new position of each vertex.
+std::vector<int> blockOrder(int n, const std::vector<std::pair<int, int>>& links) {
+  std::vector<int> count(n + 1, 0);
+  for (const auto& l : links)
+    if (l.first != l.second) ++count[l.first + 1], ++count[l.second + 1];
+  for (int k = 0; k < n; ++k) count[k + 1] += count[k];
+  std::vector<int> adjacent(count[n]), fill(count.begin(), count.end() - 1);
+  for (const auto& l : links)
+    if (l.first != l.second) adjacent[fill[l.first]++] = l.second, adjacent[fill[l.second]++] = l.first;
+  std::vector<int> order(n), position(n);
+  // Parallel edges give duplicate entries, which AMD accepts (AMD_OK_BUT_JUMBLED); on failure keep the file's order.
+  const int status = n > 0 ? amd_order(n, count.data(), adjacent.data(), order.data(), nullptr, nullptr) : AMD_OK;
+  if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED)
+    for (int k = 0; k < n; ++k) order[k] = k;
+  for (int k = 0; k < n; ++k) position[order[k]] = k;
+  return position;
+}
+
+
+// The upper triangle of a symmetric matrix of s x s blocks (one block row and column per free vertex), its pattern
+// built once from the links between vertices: column s*c+q holds the rows of the blocks above the diagonal in
+// column c (sorted), then the diagonal block's rows 0..q. Each iteration then only refills the values.
+class BlockPattern {
+ public:
+  BlockPattern(int blocks, int s, const std::vector<std::pair<int, int>>& links) : s_(s), rows_of_(blocks), outer_(s * blocks + 1, 0) {
+    for (const auto& l : links)
+      if (l.first != l.second) rows_of_[std::max(l.first, l.second)].push_back(std::min(l.first, l.second));
+    for (int c = 0; c < blocks; ++c) {
+      auto& v = rows_of_[c];
+      std::sort(v.begin(), v.end());
+      v.erase(std::unique(v.begin(), v.end()), v.end());
+      for (int q = 0; q < s; ++q) outer_[s * c + q + 1] = outer_[s * c + q] + s * static_cast<int>(v.size()) + q + 1;
+    }
+  }
+  // A matrix with this pattern and zero values.
+  Eigen::SparseMatrix<double> matrix() const {
+    const int n = static_cast<int>(outer_.size()) - 1;
+    Eigen::SparseMatrix<double> m(n, n);
+    m.resizeNonZeros(outer_[n]);
+    std::copy(outer_.begin(), outer_.end(), m.outerIndexPtr());
+    int* inner = m.innerIndexPtr();
+    for (int c = 0; c < static_cast<int>(rows_of_.size()); ++c)
+      for (int q = 0; q < s_; ++q) {
+        int k = outer_[s_ * c + q];
+        for (int rb : rows_of_[c])
+          for (int a = 0; a < s_; ++a) inner[k++] = s_ * rb + a;
+        for (int a = 0; a <= q; ++a) inner[k++] = s_ * c + a;
+      }
+    std::fill(m.valuePtr(), m.valuePtr() + outer_[n], 0.0);
+    return m;
+  }
+  // Value index of entry (a, q) of diagonal block b (a <= q).
+  int diagonal(int b, int a, int q) const { return outer_[s_ * b + q] + s_ * static_cast<int>(rows_of_[b].size()) + a; }
+  // Value index of entry (a, q) of the block (lo, hi), lo < hi: row s*lo+a, column s*hi+q.
+  int offDiagonal(int lo, int hi, int a, int q) const { return outer_[s_ * hi + q] + s_ * position(lo, hi) + a; }
+  int position(int lo, int hi) const {
+    const auto& v = rows_of_[hi];
+    return static_cast<int>(std::lower_bound(v.begin(), v.end(), lo) - v.begin());
+  }
+  int outer(int column) const { return outer_[column]; }
+  int blockSize() const { return s_; }
+
+ private:
+  int s_;
+  std::vector<std::vector<int>> rows_of_;
+  std::vector<int> outer_;
+};
 }  // namespace
 
 std::unique_ptr<SparseSpdSolver> makeCholmodSolver() {
   return std::unique_ptr<SparseSpdSolver>(new CachedSolver<CholmodLlt>("CHOLMOD supernodal LLt"));
+}
+std::unique_ptr<SparseSpdSolver> makeCholmodLdltSolver() {
+  return std::unique_ptr<SparseSpdSolver>(new CachedSolver<CholmodLdlt>("CHOLMOD simplicial LDLt"));
 }
 std::unique_ptr<SparseSpdSolver> makeCholmodAutoSolver() {
   return std::unique_ptr<SparseSpdSolver>(new CachedSolver<CholmodAuto>("CHOLMOD (auto: simplicial or supernodal)"));
@@ -243,91 +377,147 @@ std::unique_ptr<SparseSpdSolver> makeEigenLdltSolver() {
   return std::unique_ptr<SparseSpdSolver>(new CachedSolver<EigenLdlt>("Eigen simplicial LDLt"));
 }
 
-bool linearInitialization(PoseGraph2D* graph) {
+namespace {
+
+// linearInitialization with the free vertices' fill-reducing order given (their positions, free vertices counted
+// in the map's order), or computed here if null.
+bool linearInitializationOrdered(PoseGraph2D* graph, const std::vector<int>* order) {
   PoseGraph2D& g = *graph;
   if (g.vertices.size() < 2) return false;
-  std::vector<int> fixed = g.fixed;
-  if (fixed.empty()) fixed.push_back(g.vertices.begin()->first);
-  std::unordered_map<int, int> index;
+  // Dense indices: every vertex by its place in the (ordered) map, the free ones also by their unknown's index.
+  const int nv = static_cast<int>(g.vertices.size());
+  std::unordered_map<int, int> dense;
+  dense.reserve(2 * nv);
+  std::vector<Eigen::Vector3d*> vertex;
+  vertex.reserve(nv);
+  for (auto& v : g.vertices) {
+    dense[v.first] = static_cast<int>(vertex.size());
+    vertex.push_back(&v.second);
+  }
+  std::vector<char> is_fixed(nv, 0);
+  if (g.fixed.empty()) is_fixed[0] = 1;
+  for (int f : g.fixed) is_fixed[dense.at(f)] = 1;
+  std::vector<int> unknown(nv, -1);  // per dense vertex: its unknown's index (fill-reducing order), -1 if fixed
   int n = 0;
-  for (const auto& v : g.vertices)
-    if (std::find(fixed.begin(), fixed.end(), v.first) == fixed.end()) index[v.first] = n++;
-  auto idx = [&](int id) { auto it = index.find(id); return it == index.end() ? -1 : it->second; };
+  for (int k = 0; k < nv; ++k)
+    if (!is_fixed[k]) unknown[k] = n++;
+  struct E { int from, to; const PoseGraphEdge* e; };
+  std::vector<E> edges;
+  edges.reserve(g.edges.size());
+  for (const auto& e : g.edges) edges.push_back({dense.at(e.from), dense.at(e.to), &e});
+  {
+    std::vector<int> computed;
+    if (!order) {
+      std::vector<std::pair<int, int>> links;
+      for (const E& e : edges)
+        if (unknown[e.from] >= 0 && unknown[e.to] >= 0) links.emplace_back(unknown[e.from], unknown[e.to]);
+      computed = blockOrder(n, links);
+      order = &computed;
+    }
+    for (int k = 0; k < nv; ++k)
+      if (unknown[k] >= 0) unknown[k] = (*order)[unknown[k]];
+  }
   // 1. Orientations. The wrap of each edge is read off orientations composed along a breadth-first spanning tree of
   // the measurements (as LAGO does), which is consistent by construction whatever the initial guess is.
-  std::map<int, double> tree;
+  std::vector<double> tree(nv, 0.0);
   {
-    std::map<int, std::vector<std::pair<int, double>>> adj;  // neighbour, theta_neighbour - theta_self
-    for (const auto& e : g.edges) {
-      adj[e.from].emplace_back(e.to, e.measurement.z());
-      adj[e.to].emplace_back(e.from, -e.measurement.z());
+    std::vector<int> start(nv + 1, 0), next(2 * edges.size());  // adjacency in compressed rows: edge k as 2k, 2k+1
+    std::vector<double> turn(2 * edges.size());
+    for (const E& e : edges) ++start[e.from + 1], ++start[e.to + 1];
+    for (int k = 0; k < nv; ++k) start[k + 1] += start[k];
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (const E& e : edges) {
+      next[fill[e.from]] = e.to, turn[fill[e.from]++] = e.e->measurement.z();
+      next[fill[e.to]] = e.from, turn[fill[e.to]++] = -e.e->measurement.z();
     }
+    std::vector<char> seen(nv, 0);
     std::vector<int> queue;
-    for (int f : fixed) { tree[f] = g.vertices.at(f).z(); queue.push_back(f); }
-    for (size_t q = 0; q < queue.size(); ++q)
-      for (const auto& nb : adj[queue[q]])
-        if (!tree.count(nb.first)) { tree[nb.first] = tree[queue[q]] + nb.second; queue.push_back(nb.first); }
-    for (const auto& v : g.vertices)
-      if (!tree.count(v.first)) tree[v.first] = v.second.z();  // not connected to the gauge: keep the guess
+    queue.reserve(nv);
+    for (int k = 0; k < nv; ++k)
+      if (is_fixed[k]) tree[k] = vertex[k]->z(), seen[k] = 1, queue.push_back(k);
+    for (size_t q = 0; q < queue.size(); ++q) {
+      const int u = queue[q];
+      for (int a = start[u]; a < start[u + 1]; ++a)
+        if (!seen[next[a]]) seen[next[a]] = 1, tree[next[a]] = tree[u] + turn[a], queue.push_back(next[a]);
+    }
+    for (int k = 0; k < nv; ++k)
+      if (!seen[k]) tree[k] = vertex[k]->z();  // not connected to the gauge: keep the guess
   }
-  std::vector<Eigen::Triplet<double>> t;
+  std::vector<std::pair<int, int>> links;  // between free vertices, in unknowns
+  links.reserve(edges.size());
+  for (const E& e : edges)
+    if (unknown[e.from] >= 0 && unknown[e.to] >= 0) links.emplace_back(unknown[e.from], unknown[e.to]);
+  const BlockPattern pattern1(n, 1, links);
+  Eigen::SparseMatrix<double> h = pattern1.matrix();
   Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
-  for (const auto& e : g.edges) {
-    const int i = idx(e.from), j = idx(e.to);
-    const double ti = g.vertices.at(e.from).z(), tj = g.vertices.at(e.to).z();
-    const double k = std::round((tree[e.to] - tree[e.from] - e.measurement.z()) / (2.0 * M_PI));
-    const double d = e.measurement.z() + 2.0 * M_PI * k;  // theta_j - theta_i = d
-    const double w = std::max(e.information(2, 2), 1e-12);
-    if (i >= 0) { t.emplace_back(i, i, w); b[i] -= w * d; }
-    if (j >= 0) { t.emplace_back(j, j, w); b[j] += w * d; }
-    if (i >= 0 && j >= 0) { t.emplace_back(std::max(i, j), std::min(i, j), -w); }
-    if (i < 0 && j >= 0) b[j] += w * ti;
-    if (j < 0 && i >= 0) b[i] += w * tj;
+  {
+    double* value = h.valuePtr();
+    for (const E& e : edges) {
+      const int i = unknown[e.from], j = unknown[e.to];
+      const double z = e.e->measurement.z();
+      const double k = std::round((tree[e.to] - tree[e.from] - z) / (2.0 * M_PI));
+      const double d = z + 2.0 * M_PI * k;  // theta_j - theta_i = d
+      const double w = std::max(e.e->information(2, 2), 1e-12);
+      if (i >= 0) { value[pattern1.diagonal(i, 0, 0)] += w; b[i] -= w * d; }
+      if (j >= 0) { value[pattern1.diagonal(j, 0, 0)] += w; b[j] += w * d; }
+      if (i >= 0 && j >= 0 && i != j) value[pattern1.offDiagonal(std::min(i, j), std::max(i, j), 0, 0)] -= w;
+      if (i < 0 && j >= 0) b[j] += w * vertex[e.from]->z();
+      if (j < 0 && i >= 0) b[i] += w * vertex[e.to]->z();
+    }
   }
-  Eigen::SparseMatrix<double> h(n, n);
-  h.setFromTriplets(t.begin(), t.end());
   Eigen::VectorXd theta;
-  auto solver = makeCholmodAutoSolver();
+  auto solver = makeCholmodLdltSolver();
+  solver->setPreordered(true);
   if (!solver->solve(h, b, &theta)) return false;
-  std::map<int, double> angle;
-  for (const auto& v : g.vertices) angle[v.first] = idx(v.first) < 0 ? v.second.z() : theta[idx(v.first)];
+  std::vector<double> angle(nv);
+  for (int k = 0; k < nv; ++k) angle[k] = unknown[k] < 0 ? vertex[k]->z() : theta[unknown[k]];
   // 2. Positions, with the orientations fixed: t_j - t_i = R(theta_i) z_t, weighted by the rotated translational
   // information.
-  t.clear();
+  const BlockPattern pattern2(n, 2, links);
+  Eigen::SparseMatrix<double> hp = pattern2.matrix();
   Eigen::VectorXd bp = Eigen::VectorXd::Zero(2 * n);
-  for (const auto& e : g.edges) {
-    const int i = idx(e.from), j = idx(e.to);
-    const double c = std::cos(angle[e.from]), s = std::sin(angle[e.from]);
-    Eigen::Matrix2d r;
-    r << c, -s, s, c;
-    const Eigen::Vector2d d = r * e.measurement.head<2>();
-    const Eigen::Matrix2d w = r * e.information.topLeftCorner<2, 2>() * r.transpose();
-    auto add = [&](int row, int col, const Eigen::Matrix2d& blk) {
-      for (int a = 0; a < 2; ++a)
-        for (int cc = 0; cc < 2; ++cc)
-          if (2 * row + a >= 2 * col + cc) t.emplace_back(2 * row + a, 2 * col + cc, blk(a, cc));
-    };
-    if (i >= 0) { add(i, i, w); bp.segment<2>(2 * i) -= w * d; }
-    if (j >= 0) { add(j, j, w); bp.segment<2>(2 * j) += w * d; }
-    if (i >= 0 && j >= 0) {
-      if (j > i) add(j, i, -w);
-      else add(i, j, -w);
+  {
+    double* value = hp.valuePtr();
+    for (const E& e : edges) {
+      const int i = unknown[e.from], j = unknown[e.to];
+      const double c = std::cos(angle[e.from]), s = std::sin(angle[e.from]);
+      Eigen::Matrix2d r;
+      r << c, -s, s, c;
+      const Eigen::Vector2d d = r * e.e->measurement.head<2>();
+      const Eigen::Matrix2d w = r * e.e->information.topLeftCorner<2, 2>() * r.transpose();
+      if (i >= 0) {
+        for (int a = 0; a < 2; ++a)
+          for (int q = a; q < 2; ++q) value[pattern2.diagonal(i, a, q)] += w(a, q);
+        bp.segment<2>(2 * i) -= w * d;
+      }
+      if (j >= 0) {
+        for (int a = 0; a < 2; ++a)
+          for (int q = a; q < 2; ++q) value[pattern2.diagonal(j, a, q)] += w(a, q);
+        bp.segment<2>(2 * j) += w * d;
+      }
+      if (i >= 0 && j >= 0 && i != j) {
+        const int lo = std::min(i, j), hi = std::max(i, j), p = pattern2.position(lo, hi);
+        for (int a = 0; a < 2; ++a)
+          for (int q = 0; q < 2; ++q) value[pattern2.outer(2 * hi + q) + 2 * p + a] -= w(a, q);
+      }
+      if (i < 0 && j >= 0) bp.segment<2>(2 * j) += w * vertex[e.from]->head<2>();
+      if (j < 0 && i >= 0) bp.segment<2>(2 * i) += w * vertex[e.to]->head<2>();
     }
-    if (i < 0 && j >= 0) bp.segment<2>(2 * j) += w * g.vertices.at(e.from).head<2>();
-    if (j < 0 && i >= 0) bp.segment<2>(2 * i) += w * g.vertices.at(e.to).head<2>();
   }
-  Eigen::SparseMatrix<double> hp(2 * n, 2 * n);
-  hp.setFromTriplets(t.begin(), t.end());
   Eigen::VectorXd pos;
-  auto solver2 = makeCholmodAutoSolver();
+  auto solver2 = makeCholmodLdltSolver();
+  solver2->setPreordered(true);
   if (!solver2->solve(hp, bp, &pos)) return false;
-  for (auto& v : g.vertices) {
-    const int i = idx(v.first);
-    if (i < 0) continue;
-    v.second = Eigen::Vector3d(pos[2 * i], pos[2 * i + 1], wrapAngle(angle[v.first]));
+  for (int k = 0; k < nv; ++k) {
+    if (unknown[k] < 0) continue;
+    *vertex[k] = Eigen::Vector3d(pos[2 * unknown[k]], pos[2 * unknown[k] + 1], wrapAngle(angle[k]));
   }
   return true;
 }
+
+}  // namespace
+
+bool linearInitialization(PoseGraph2D* graph) { return linearInitializationOrdered(graph, nullptr); }
 
 PoseGraphOptimizer::PoseGraphOptimizer(const PoseGraphOptimizerOptions& options, std::unique_ptr<SparseSpdSolver> solver)
     : options_(options), solver_(std::move(solver)) {}
@@ -341,87 +531,157 @@ PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
     res.message = "not optimised";
     return res;
   }
-  // Index the free vertices; fixed ones (the gauge) are left out of the system.
+  // Index every vertex densely, the free ones also by their block in the system; fixed ones (the gauge) are left
+  // out of it.
   std::vector<int> fixed = g.fixed;
   if (fixed.empty()) fixed.push_back(g.vertices.begin()->first);
-  std::unordered_map<int, int> index;
-  std::vector<Eigen::Vector3d*> state;
+  std::unordered_map<int, int> dense;
+  dense.reserve(2 * g.vertices.size());
+  std::vector<Eigen::Vector3d*> vertex;
+  std::vector<int> free_index;  // per dense vertex: its index among the free ones, or -1 if fixed
+  int free_count = 0;
   for (auto& v : g.vertices) {
-    if (std::find(fixed.begin(), fixed.end(), v.first) != fixed.end()) continue;
-    index[v.first] = static_cast<int>(state.size());
-    state.push_back(&v.second);
+    dense[v.first] = static_cast<int>(vertex.size());
+    vertex.push_back(&v.second);
+    const bool is_fixed = std::find(fixed.begin(), fixed.end(), v.first) != fixed.end();
+    free_index.push_back(is_fixed ? -1 : free_count++);
   }
-  const int n = static_cast<int>(state.size()) * 3;
-  struct EdgeRef { const PoseGraphEdge* e; Eigen::Vector3d* xi; Eigen::Vector3d* xj; int bi; int bj; };
+  // The unknowns in a fill-reducing order of the vertices, so that the solver neither orders nor permutes.
+  std::vector<std::pair<int, int>> links;
+  links.reserve(g.edges.size());
+  for (const auto& e : g.edges) {
+    const int fi = free_index[dense.at(e.from)], fj = free_index[dense.at(e.to)];
+    if (fi >= 0 && fj >= 0) links.emplace_back(fi, fj);
+  }
+  const std::vector<int> position = blockOrder(free_count, links);
+  std::vector<Eigen::Vector3d*> state(free_count);
+  std::vector<int> block_of(vertex.size(), -1);  // per dense vertex: the first row of its block, or -1 if fixed
+  for (size_t k = 0; k < vertex.size(); ++k)
+    if (free_index[k] >= 0) {
+      block_of[k] = 3 * position[free_index[k]];
+      state[position[free_index[k]]] = vertex[k];
+    }
+  solver_->setPreordered(true);
+  const int n = free_count * 3;
+  struct EdgeRef {
+    const PoseGraphEdge* e;
+    int vi, vj;      // dense vertex indices
+    int bi, bj;      // first row of each vertex's block, -1 if fixed
+    double cz, sz;   // cos and sin of the measured heading change
+  };
   std::vector<EdgeRef> edges;
   edges.reserve(g.edges.size());
   for (const auto& e : g.edges) {
-    auto fi = index.find(e.from), fj = index.find(e.to);
-    edges.push_back({&e, &g.vertices.at(e.from), &g.vertices.at(e.to), fi == index.end() ? -1 : fi->second * 3,
-                     fj == index.end() ? -1 : fj->second * 3});
+    const int vi = dense.at(e.from), vj = dense.at(e.to);
+    edges.push_back({&e, vi, vj, block_of[vi], block_of[vj], std::cos(e.measurement.z()), std::sin(e.measurement.z())});
   }
+  // cos and sin of every vertex's heading, refreshed once per evaluation (each vertex is in several edges).
+  std::vector<Eigen::Vector2d> cs(vertex.size());
+  auto refresh_cs = [&]() {
+    for (size_t k = 0; k < vertex.size(); ++k) cs[k] = Eigen::Vector2d(std::cos(vertex[k]->z()), std::sin(vertex[k]->z()));
+  };
+  // The edge error of edgeError() from the cached cosines; also the Jacobians (edgeJacobians()) if asked.
+  auto error = [&](const EdgeRef& r, Eigen::Matrix3d* ji, Eigen::Matrix3d* jj) {
+    const Eigen::Vector3d& xi = *vertex[r.vi];
+    const Eigen::Vector3d& xj = *vertex[r.vj];
+    const double ci = cs[r.vi].x(), si = cs[r.vi].y();
+    const double dx = xj.x() - xi.x(), dy = xj.y() - xi.y();
+    const Eigen::Vector3d& z = r.e->measurement;
+    const double lx = ci * dx + si * dy - z.x(), ly = -si * dx + ci * dy - z.y();
+    if (ji) {
+      // a = Rz^T Ri^T; d e_t / d theta_i = Rz^T dRi^T/dtheta (tj - ti).
+      const double a00 = r.cz * ci - r.sz * si, a01 = r.cz * si + r.sz * ci;  // rows (a00, a01), (-a01, a00)
+      const double px = -si * dx + ci * dy, py = -ci * dx - si * dy;
+      ji->setZero();
+      jj->setZero();
+      (*ji)(0, 0) = -a00, (*ji)(0, 1) = -a01, (*ji)(1, 0) = a01, (*ji)(1, 1) = -a00;
+      (*ji)(0, 2) = r.cz * px + r.sz * py, (*ji)(1, 2) = -r.sz * px + r.cz * py, (*ji)(2, 2) = -1.0;
+      (*jj)(0, 0) = a00, (*jj)(0, 1) = a01, (*jj)(1, 0) = -a01, (*jj)(1, 1) = a00, (*jj)(2, 2) = 1.0;
+    }
+    return Eigen::Vector3d(r.cz * lx + r.sz * ly, -r.sz * lx + r.cz * ly, wrapAngle(xj.z() - xi.z() - z.z()));
+  };
   auto total_chi2 = [&]() {
+    refresh_cs();
     double s = 0.0;
     for (const EdgeRef& r : edges) {
-      const Eigen::Vector3d err = edgeError(*r.xi, *r.xj, r.e->measurement);
+      const Eigen::Vector3d err = error(r, nullptr, nullptr);
       s += err.dot(r.e->information * err);
     }
     return s;
   };
 
-  // The sparsity pattern is fixed: build the triplet positions once and refill the values each iteration.
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(edges.size() * 27 + n);
-  Eigen::SparseMatrix<double> h(n, n);
+  // The sparsity pattern is fixed: built once, with each edge's places in the value array of H (its upper
+  // triangle), so that each iteration only refills the values.
+  std::vector<std::pair<int, int>> block_links;
+  block_links.reserve(edges.size());
+  for (const EdgeRef& r : edges)
+    if (r.bi >= 0 && r.bj >= 0) block_links.emplace_back(r.bi / 3, r.bj / 3);
+  const BlockPattern pattern(n / 3, 3, block_links);
+  Eigen::SparseMatrix<double> h = pattern.matrix();
+  struct Slots { int ii[9], jj[9], ij[9]; };  // value index of each entry of the blocks (i,i), (j,j), (min,max)
+  std::vector<Slots> slots(edges.size());
+  for (size_t k = 0; k < edges.size(); ++k) {
+    const EdgeRef& r = edges[k];
+    const int lo = std::min(r.bi, r.bj) / 3, hi = std::max(r.bi, r.bj) / 3;
+    const bool off = r.bi >= 0 && r.bj >= 0 && r.bi != r.bj;
+    const int p = off ? pattern.position(lo, hi) : -1;
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 3; ++c) {
+        slots[k].ii[3 * a + c] = r.bi >= 0 && a <= c ? pattern.diagonal(r.bi / 3, a, c) : -1;
+        slots[k].jj[3 * a + c] = r.bj >= 0 && a <= c ? pattern.diagonal(r.bj / 3, a, c) : -1;
+        slots[k].ij[3 * a + c] = off ? pattern.outer(3 * hi + c) + 3 * p + a : -1;
+      }
+  }
+  std::vector<int> diagonal_slot(n);
+  for (int k = 0; k < n; ++k) diagonal_slot[k] = pattern.outer(k + 1) - 1;  // last in its column
   Eigen::VectorXd b(n), dx(n), diag(n);
-  Eigen::SparseMatrix<double> damped;
+  Eigen::SparseMatrix<double> damped = h;
   auto linearise = [&]() {
-    triplets.clear();
+    refresh_cs();
+    double* value = h.valuePtr();
+    std::fill(value, value + h.nonZeros(), 0.0);
     b.setZero();
-    for (const EdgeRef& r : edges) {
+    for (size_t k = 0; k < edges.size(); ++k) {
+      const EdgeRef& r = edges[k];
       Eigen::Matrix3d ji, jj;
-      edgeJacobians(*r.xi, *r.xj, r.e->measurement, &ji, &jj);
+      const Eigen::Vector3d err = error(r, &ji, &jj);
       if (options_.local_parametrisation) {
         // x (+) d = (t + R(theta) d_t, theta + d_theta), as g2o's SE2 vertex: d e / d d = d e / d x * diag(R, 1).
-        auto local = [](const Eigen::Vector3d& x, Eigen::Matrix3d* j) {
-          const double c = std::cos(x.z()), s = std::sin(x.z());
-          Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
-          m.topLeftCorner<2, 2>() << c, -s, s, c;
-          *j = *j * m;
+        auto local = [](const Eigen::Vector2d& c_s, Eigen::Matrix3d* j) {
+          const Eigen::Vector3d c0 = j->col(0), c1 = j->col(1);
+          j->col(0) = c_s.x() * c0 + c_s.y() * c1;
+          j->col(1) = -c_s.y() * c0 + c_s.x() * c1;
         };
-        local(*r.xi, &ji);
-        local(*r.xj, &jj);
+        local(cs[r.vi], &ji);
+        local(cs[r.vj], &jj);
       }
-      const Eigen::Vector3d err = edgeError(*r.xi, *r.xj, r.e->measurement);
       const Eigen::Matrix3d& om = r.e->information;
       const Eigen::Matrix3d oji = om * ji, ojj = om * jj;
-      auto add = [&](int row, int col, const Eigen::Matrix3d& blk) {
+      const Eigen::Vector3d oe = om * err;
+      auto add = [&](const int* at, const Eigen::Matrix3d& blk) {
         for (int a = 0; a < 3; ++a)
           for (int c = 0; c < 3; ++c)
-            if (row + a >= col + c) triplets.emplace_back(row + a, col + c, blk(a, c));  // lower triangle
+            if (at[3 * a + c] >= 0) value[at[3 * a + c]] += blk(a, c);
       };
       if (r.bi >= 0) {
-        add(r.bi, r.bi, ji.transpose() * oji);
-        b.segment<3>(r.bi) -= ji.transpose() * om * err;
+        add(slots[k].ii, ji.transpose() * oji);
+        b.segment<3>(r.bi) -= ji.transpose() * oe;
       }
       if (r.bj >= 0) {
-        add(r.bj, r.bj, jj.transpose() * ojj);
-        b.segment<3>(r.bj) -= jj.transpose() * om * err;
+        add(slots[k].jj, jj.transpose() * ojj);
+        b.segment<3>(r.bj) -= jj.transpose() * oe;
       }
-      if (r.bi >= 0 && r.bj >= 0) {
-        if (r.bj > r.bi) add(r.bj, r.bi, jj.transpose() * oji);
-        else add(r.bi, r.bj, ji.transpose() * ojj);
-      }
+      if (r.bi >= 0 && r.bj >= 0 && r.bi != r.bj)
+        add(slots[k].ij, r.bi < r.bj ? Eigen::Matrix3d(ji.transpose() * ojj) : Eigen::Matrix3d(jj.transpose() * oji));
     }
-    for (int k = 0; k < n; ++k) triplets.emplace_back(k, k, 0.0);  // keep the diagonal in the pattern
-    h.setFromTriplets(triplets.begin(), triplets.end());
-    diag = h.diagonal();
+    for (int k = 0; k < n; ++k) diag[k] = value[diagonal_slot[k]];
   };
 
   res.initial_chi2 = total_chi2();
   // The linear start is used even where its chi2 is higher than the guess's: its orientations are consistent with
   // the measurements, which is what keeps the iteration out of the local minima of a poor guess (MITb, INTEL).
-  if (options_.linear_initialization && !linearInitialization(&g)) res.message = "linear initialisation singular; ";
+  if (options_.linear_initialization && !linearInitializationOrdered(&g, &position))
+    res.message = "linear initialisation singular; ";
   double current = total_chi2();
   const bool lm = options_.method == PoseGraphOptimizerOptions::LEVENBERG_MARQUARDT;
   double lambda = -1.0, nu = 2.0;
@@ -433,9 +693,9 @@ PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
   if (lm) lambda = options_.initial_lambda * lambda_scale;
   auto damping = [&](int k) { return marquardt ? std::max(diag[k], 1e-9) : 1.0; };
   while (res.iterations < options_.max_iterations) {
-    damped = h;
+    std::copy(h.valuePtr(), h.valuePtr() + h.nonZeros(), damped.valuePtr());
     if (lm && lambda > 0.0)
-      for (int k = 0; k < n; ++k) damped.coeffRef(k, k) += lambda * damping(k);
+      for (int k = 0; k < n; ++k) damped.valuePtr()[diagonal_slot[k]] += lambda * damping(k);
     ++res.iterations;
     const bool ok = solver_->solve(damped, b, &dx);
     if (!ok) {

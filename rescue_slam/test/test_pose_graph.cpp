@@ -275,3 +275,25 @@ int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+TEST(SparseSpdSolver, EachSolvesAnSpdSystemAndRefusesAnIndefiniteOne) {
+  // Upper triangles: [[4, 1], [1, 3]] (SPD) and [[1, 2], [2, 1]] (eigenvalues 3 and -1).
+  auto upper = [](double a, double b, double c) {
+    Eigen::SparseMatrix<double> m(2, 2);
+    m.insert(0, 0) = a;
+    m.insert(0, 1) = b;
+    m.insert(1, 1) = c;
+    m.makeCompressed();
+    return m;
+  };
+  const Eigen::Vector2d rhs(1.0, 2.0);
+  for (auto make : {makeCholmodLdltSolver, makeCholmodAutoSolver, makeCholmodSolver, makeCholmodSimplicialSolver, makeEigenLdltSolver}) {
+    auto s = make();
+    Eigen::VectorXd x;
+    ASSERT_TRUE(s->solve(upper(4, 1, 3), rhs, &x)) << s->name();
+    EXPECT_NEAR(x[0], 1.0 / 11.0, 1e-12) << s->name();  // [[4,1],[1,3]]^-1 (1, 2) = (1, 7) / 11
+    EXPECT_NEAR(x[1], 7.0 / 11.0, 1e-12) << s->name();
+    auto t = make();
+    EXPECT_FALSE(t->solve(upper(1, 2, 1), rhs, &x)) << s->name() << " took an indefinite matrix";
+  }
+}

@@ -49,16 +49,21 @@ void edgeJacobians(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, const E
 // Sum over edges of e^T Omega e (g2o's chi2).
 double chi2(const PoseGraph2D& graph);
 
-// Solves H dx = b for a symmetric positive definite sparse H. A solver keeps what it can between calls with the same
+// Solves H dx = b for a symmetric positive definite sparse H given by its upper triangle (CHOLMOD's layout: a
+// lower one costs a second transpose per factorisation). A solver keeps what it can between calls with the same
 // sparsity pattern (CHOLMOD keeps the symbolic factorisation).
 class SparseSpdSolver {
  public:
   virtual ~SparseSpdSolver() = default;
   virtual std::string name() const = 0;
+  // The matrices to come are already in a fill-reducing order (the optimiser orders its vertices): the solver need
+  // not order them again. A solver that cannot take the hint ignores it.
+  virtual void setPreordered(bool) {}
   // Returns false if H is not (numerically) positive definite.
   virtual bool solve(const Eigen::SparseMatrix<double>& h, const Eigen::VectorXd& b, Eigen::VectorXd* x) = 0;
 };
-std::unique_ptr<SparseSpdSolver> makeCholmodAutoSolver();   // CHOLMOD picks simplicial or supernodal (the default)
+std::unique_ptr<SparseSpdSolver> makeCholmodLdltSolver();   // simplicial LDL^T (SuiteSparse CHOLMOD; the default)
+std::unique_ptr<SparseSpdSolver> makeCholmodAutoSolver();   // CHOLMOD picks simplicial or supernodal LL^T
 std::unique_ptr<SparseSpdSolver> makeCholmodSolver();       // supernodal LL^T (SuiteSparse CHOLMOD)
 std::unique_ptr<SparseSpdSolver> makeCholmodSimplicialSolver();  // simplicial LL^T (SuiteSparse CHOLMOD)
 std::unique_ptr<SparseSpdSolver> makeEigenLdltSolver();     // Eigen's simplicial LDL^T, for comparison
@@ -96,7 +101,7 @@ bool linearInitialization(PoseGraph2D* graph);
 class PoseGraphOptimizer {
  public:
   explicit PoseGraphOptimizer(const PoseGraphOptimizerOptions& options = PoseGraphOptimizerOptions(),
-                              std::unique_ptr<SparseSpdSolver> solver = makeCholmodAutoSolver());
+                              std::unique_ptr<SparseSpdSolver> solver = makeCholmodLdltSolver());
   // Optimises the vertices of `graph` in place.
   PoseGraphOptimizerResult optimize(PoseGraph2D* graph);
 
