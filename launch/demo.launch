@@ -23,6 +23,8 @@
     <arg name="publish_start_transforms" value="false"/>  <!-- the station publishes map -> <agent>/odom -->
     <arg name="device_agents" value="$(eval '[zerg1, zerg2, lurker1]' if emulated_drivers else '[]')"/>
     <arg name="pace" value="$(arg pace)"/>
+    <!-- The recorder must hear the run from its first step. -->
+    <arg name="wait_for_subscribers" value="$(eval '[/sim/zerg1/ground_truth, /sim/zerg2/ground_truth, /sim/lurker1/ground_truth, /sim/responder1/ground_truth, /sim/responder2/ground_truth, /sim/tag_drops]' if record else '[]')"/>
     <arg name="wait_for" value="[/zerg1/scan_matcher, /zerg2/scan_matcher, /lurker1/visual_odometry, /lurker1/elevation_mapper, /responder1/pdr, /responder2/pdr, /zerg1/rfid_edge_estimator, /zerg2/rfid_edge_estimator, /lurker1/rfid_edge_estimator, /responder1/rfid_edge_estimator, /responder2/rfid_edge_estimator, /zerg1/drfid_agent, /zerg2/drfid_agent, /lurker1/drfid_agent, /responder1/drfid_agent, /responder2/drfid_agent]"/>
   </include>
 

@@ -17,6 +17,8 @@
        nodes to hear from before the first step. -->
   <arg name="pace" default="false"/>
   <arg name="wait_for" default="[]"/>
+  <!-- Topics that need a subscriber before the first step, e.g. a recorder's "[/sim/zerg1/ground_truth]". -->
+  <arg name="wait_for_subscribers" default="[]"/>
   <param name="use_sim_time" value="true"/>
   <group ns="sim">
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="$(arg shutdown_when_finished)"/>
@@ -31,6 +33,7 @@
       <rosparam param="device_agents" subst_value="true">$(arg device_agents)</rosparam>
       <param name="pace" value="$(arg pace)"/>
       <rosparam param="wait_for" subst_value="true">$(arg wait_for)</rosparam>
+      <rosparam param="wait_for_subscribers" subst_value="true">$(arg wait_for_subscribers)</rosparam>
     </node>
   </group>
 </launch>

@@ -97,7 +97,9 @@ std::string ParameterDeclaration::expected() const {
     case ParameterValue::INT: s = "an integer"; break;
     case ParameterValue::DOUBLE: s = "a number"; break;
     case ParameterValue::STRING: s = "a string"; break;
-    case ParameterValue::DOUBLE_LIST: s = size_ >= 0 ? "a list of " + std::to_string(size_) + " numbers" : "a list of numbers"; break;
+    case ParameterValue::DOUBLE_LIST:
+      s = size_ >= 0 ? "a list of " + std::to_string(size_) + " numbers" : "a list of numbers";
+      break;
     case ParameterValue::STRING_LIST: s = "a list of strings"; break;
     case ParameterValue::OTHER: s = "?"; break;
   }
@@ -106,9 +108,12 @@ std::string ParameterDeclaration::expected() const {
     for (size_t i = 0; i < choices_.size(); ++i) s += (i ? ", " : " ") + choices_[i];
   }
   const bool has_lo = std::isfinite(lo_), has_hi = std::isfinite(hi_);
-  if (has_lo && has_hi) s += std::string(" in ") + (lo_open_ ? "(" : "[") + formatNumber(lo_) + ", " + formatNumber(hi_) + "]";
-  else if (has_lo) s += (lo_open_ ? " > " : " >= ") + formatNumber(lo_);
-  else if (has_hi) s += " <= " + formatNumber(hi_);
+  if (has_lo && has_hi)
+    s += std::string(" in ") + (lo_open_ ? "(" : "[") + formatNumber(lo_) + ", " + formatNumber(hi_) + "]";
+  else if (has_lo)
+    s += (lo_open_ ? " > " : " >= ") + formatNumber(lo_);
+  else if (has_hi)
+    s += " <= " + formatNumber(hi_);
   if (!unit_.empty()) s += " (" + unit_ + ")";
   return s;
 }
@@ -127,11 +132,13 @@ std::string ParameterDeclaration::check(const ParameterValue& v, ParameterValue*
       c.boolean = v.boolean;
       break;
     case ParameterValue::INT:
-      if (v.kind == ParameterValue::INT) c.integer = v.integer;
+      if (v.kind == ParameterValue::INT)
+        c.integer = v.integer;
       else if (v.kind == ParameterValue::DOUBLE && std::isfinite(v.number) && v.number == std::floor(v.number) &&
                std::abs(v.number) < 2e9)
         c.integer = static_cast<long>(v.number);
-      else return "expected " + expected();
+      else
+        return "expected " + expected();
       if (c.integer < -2147483647L || c.integer > 2147483647L || !inRange(static_cast<double>(c.integer)))
         return "expected " + expected();
       c.number = static_cast<double>(c.integer);
@@ -166,8 +173,7 @@ std::string ParameterDeclaration::check(const ParameterValue& v, ParameterValue*
           return "expected " + expected();
       break;
     }
-    case ParameterValue::OTHER:
-      return "undeclared kind";
+    case ParameterValue::OTHER: return "undeclared kind";
   }
   *out = c;
   return "";
@@ -199,7 +205,9 @@ std::string nearestName(const std::string& name, const std::vector<std::string>&
 }
 
 bool sameValue(const ParameterValue& a, const ParameterValue& b) {
-  auto close = [](double x, double y) { return x == y || std::abs(x - y) <= 1e-9 * std::max(std::abs(x), std::abs(y)); };
+  auto close = [](double x, double y) {
+    return x == y || std::abs(x - y) <= 1e-9 * std::max(std::abs(x), std::abs(y));
+  };
   if (a.kind != b.kind) return false;
   switch (a.kind) {
     case ParameterValue::BOOL: return a.boolean == b.boolean;
@@ -256,8 +264,7 @@ ParameterValue fromYaml(const YAML::Node& n, ParameterValue::Kind kind) {
       }
       case ParameterValue::OTHER: break;
     }
-  } catch (const YAML::Exception&) {
-  }
+  } catch (const YAML::Exception&) {}
   return v;
 }
 }  // namespace
@@ -267,9 +274,7 @@ std::map<std::string, ParameterValue> readYamlParameters(const std::string& path
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  } catch (const YAML::Exception& e) { throw std::runtime_error(path + ": " + e.what()); }
   std::map<std::string, ParameterValue> out;
   if (root.IsNull()) return out;
   if (!root.IsMap()) throw std::runtime_error(path + ": not a map of parameters");

@@ -28,7 +28,7 @@ ParameterValue fromXmlRpc(const XmlRpc::XmlRpcValue& v) {
         std::vector<double> out;
         for (int i = 0; i < x.size(); ++i)
           out.push_back(x[i].getType() == XmlRpc::XmlRpcValue::TypeInt ? static_cast<double>(static_cast<int>(x[i]))
-                                                                        : static_cast<double>(x[i]));
+                                                                       : static_cast<double>(x[i]));
         return ParameterValue::of(out);
       }
       if (strings) {

@@ -40,22 +40,26 @@ TeamMember teamMemberFromYaml(const YAML::Node& n, const std::string& where) {
   try {
     if (!n["name"]) throw fail("agent without a name");
     m.name = n["name"].as<std::string>();
-    if (!validName(m.name)) throw fail("agent name '" + m.name + "' must start with a letter and hold only letters, digits and '_'");
+    if (!validName(m.name))
+      throw fail("agent name '" + m.name + "' must start with a letter and hold only letters, digits and '_'");
     const std::string type = n["type"] ? n["type"].as<std::string>() : "zerg";
-    if (type == "zerg") m.type = TeamMember::ZERG;
-    else if (type == "lurker") m.type = TeamMember::LURKER;
-    else if (type == "pedestrian") m.type = TeamMember::PEDESTRIAN;
-    else throw fail("agent " + m.name + ": type '" + type + "' is not zerg, lurker or pedestrian");
+    if (type == "zerg")
+      m.type = TeamMember::ZERG;
+    else if (type == "lurker")
+      m.type = TeamMember::LURKER;
+    else if (type == "pedestrian")
+      m.type = TeamMember::PEDESTRIAN;
+    else
+      throw fail("agent " + m.name + ": type '" + type + "' is not zerg, lurker or pedestrian");
     if (const YAML::Node s = n["start"]) {
       const auto v = s.as<std::vector<double>>();
-      if (v.size() != 2 && v.size() != 3) throw fail("agent " + m.name + ": start must be [x, y] or [x, y, yaw] (m, m, rad)");
+      if (v.size() != 2 && v.size() != 3)
+        throw fail("agent " + m.name + ": start must be [x, y] or [x, y, yaw] (m, m, rad)");
       for (double x : v)
         if (!std::isfinite(x)) throw fail("agent " + m.name + ": start holds a value that is not a finite number");
       m.start = Eigen::Vector3d(v[0], v[1], v.size() == 3 ? v[2] : 0.0);
     }
-  } catch (const YAML::Exception& e) {
-    throw fail(std::string("malformed agent: ") + e.msg);
-  }
+  } catch (const YAML::Exception& e) { throw fail(std::string("malformed agent: ") + e.msg); }
   return m;
 }
 
@@ -63,7 +67,8 @@ namespace {
 std::vector<TeamMember> fromRoot(const YAML::Node& root, const std::string& source) {
   if (!root.IsMap() || !root["agents"]) throw TeamFileError(source + ": no `agents` list");
   const YAML::Node agents = root["agents"];
-  if (!agents.IsSequence() || agents.size() == 0) throw TeamFileError(at(source, agents) + ": `agents` must be a non-empty list");
+  if (!agents.IsSequence() || agents.size() == 0)
+    throw TeamFileError(at(source, agents) + ": `agents` must be a non-empty list");
   std::vector<TeamMember> team;
   std::set<std::string> names;
   for (const YAML::Node& a : agents) {
@@ -79,9 +84,7 @@ std::vector<TeamMember> loadTeamFile(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw TeamFileError(path + ": cannot be read");
-  } catch (const YAML::Exception& e) {
+  } catch (const YAML::BadFile&) { throw TeamFileError(path + ": cannot be read"); } catch (const YAML::Exception& e) {
     throw TeamFileError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   return fromRoot(root, path);

@@ -19,7 +19,7 @@ struct Inner {
 };
 struct Options {
   Inner inner;
-  double rate = 10.0;            // Hz
+  double rate = 10.0;                 // Hz
   double tilt = 35.0 * M_PI / 180.0;  // rad, declared in degrees
   bool publish_tf = true;
   std::string mode = "continuous";
@@ -73,11 +73,11 @@ TEST(Parameters, ValuesReachTheirFieldsWithTheirScale) {
 
 TEST(Parameters, EveryProblemIsReportedAndNothingApplied) {
   try {
-    parameters().apply({{"sigam", ParameterValue::of(0.1)},           // a typo
-                        {"sigma", ParameterValue::of(-1.0)},          // out of range
-                        {"scans", ParameterValue::of(2.5)},           // not an integer
-                        {"rate", ParameterValue::of("fast")},         // wrong type
-                        {"mode", ParameterValue::of("sometimes")},    // not a choice
+    parameters().apply({{"sigam", ParameterValue::of(0.1)},                        // a typo
+                        {"sigma", ParameterValue::of(-1.0)},                       // out of range
+                        {"scans", ParameterValue::of(2.5)},                        // not an integer
+                        {"rate", ParameterValue::of("fast")},                      // wrong type
+                        {"mode", ParameterValue::of("sometimes")},                 // not a choice
                         {"start", ParameterValue::of(std::vector<double>{1, 2})},  // wrong size
                         {"tilt_deg", ParameterValue::of(std::nan(""))},            // not finite
                         {"publish_tf", ParameterValue::of(1)}});                   // an int is not a bool

@@ -13,9 +13,7 @@ namespace {
 std::string errorOf(const std::string& text) {
   try {
     parseTeam(text, "team.yaml");
-  } catch (const TeamFileError& e) {
-    return e.what();
-  }
+  } catch (const TeamFileError& e) { return e.what(); }
   return "";
 }
 }  // namespace

@@ -120,7 +120,9 @@ bool statusOk(const Frame& f, std::string* error) {
     switch (f.code) {
       case NO_TAG: *error = "no tag answered"; break;
       case RF_ERROR: *error = "RF error (CRC or collision on the air)"; break;
-      case TAG_ERROR: *error = "the tag reported an error" + (f.data.empty() ? std::string() : " 0x" + std::to_string(f.data[0])); break;
+      case TAG_ERROR:
+        *error = "the tag reported an error" + (f.data.empty() ? std::string() : " 0x" + std::to_string(f.data[0]));
+        break;
       case BAD_REQUEST: *error = "the reader refused the request"; break;
       default: *error = "unknown status " + std::to_string(f.code);
     }
@@ -194,13 +196,13 @@ std::vector<uint8_t> ReaderDevice::handle(const Frame& cmd) {
       auto& mem = it->second;
       mem.resize(blocks_per_tag * kBlockSize, 0);
       if (cmd.code == READ_BLOCKS)
-        return frame(OK, std::vector<uint8_t>(mem.begin() + first * kBlockSize, mem.begin() + (first + count) * kBlockSize));
+        return frame(
+            OK, std::vector<uint8_t>(mem.begin() + first * kBlockSize, mem.begin() + (first + count) * kBlockSize));
       if (cmd.data.size() != 10u + count * kBlockSize) return frame(BAD_REQUEST, {});
       std::copy(cmd.data.begin() + 10, cmd.data.end(), mem.begin() + first * kBlockSize);
       return frame(OK, {});
     }
-    default:
-      return frame(BAD_REQUEST, {});
+    default: return frame(BAD_REQUEST, {});
   }
 }
 

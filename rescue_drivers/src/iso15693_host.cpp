@@ -99,7 +99,8 @@ bool ReaderSession::service(ByteLink& link, std::string* error) {
     return true;  // a failed memory request is the tag's (out of reach), not the reader's
   }
   if (Clock::now() < next_inventory_) return true;
-  next_inventory_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o_.inventory_rate));
+  next_inventory_ = Clock::now() +
+                    std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o_.inventory_rate));
   Frame f;
   if (!transact(link, inventoryRequest(), &f, error)) return false;
   std::vector<Uid> uids;
@@ -188,8 +189,9 @@ bool ReaderSession::writeMemory(const std::string& uid_hex, int offset, const st
         for (size_t at = 0; at < bytes.size();) {
           const size_t n = std::min<size_t>(bytes.size() - at, kMaxBlocksPerCommand * kBlockSize);
           Frame f;
-          if (!transact(link, writeBlocksRequest(uid, (offset + at) / kBlockSize,
-                                                 std::vector<uint8_t>(bytes.begin() + at, bytes.begin() + at + n)),
+          if (!transact(link,
+                        writeBlocksRequest(uid, (offset + at) / kBlockSize,
+                                           std::vector<uint8_t>(bytes.begin() + at, bytes.begin() + at + n)),
                         &f, m))
             return false;
           if (!parseWriteBlocks(f, m)) return false;
@@ -199,8 +201,10 @@ bool ReaderSession::writeMemory(const std::string& uid_hex, int offset, const st
       },
       message, nullptr);
   std::lock_guard<std::mutex> l(mutex_);
-  if (ok) ++stats_.memory_writes;
-  else if (message->rfind("reader too slow", 0) != 0) ++stats_.memory_failures;
+  if (ok)
+    ++stats_.memory_writes;
+  else if (message->rfind("reader too slow", 0) != 0)
+    ++stats_.memory_failures;
   return ok;
 }
 

@@ -221,8 +221,7 @@ std::vector<Frame> Device::handle(const Frame& c, double now) {
       left_ = right_ = 0.0;
       relays_ = {0, 0, 0, 0};
       break;
-    default:
-      return error(UNKNOWN_TYPE);
+    default: return error(UNKNOWN_TYPE);
   }
   last_command_ = now;
   ++commands;

@@ -55,9 +55,12 @@ bool HostSession::connect(ByteLink& link, std::string* error) {
       if (f.type != IDENT) continue;  // sensor frames of a running MCU before the reply
       Ident id;
       if (!decodeIdent(f, &id, error)) return (*error = "IDENT: " + *error), false;
-      if (id.version != kProtocolVersion) return (*error = "MCU speaks protocol version " + std::to_string(id.version)), false;
+      if (id.version != kProtocolVersion)
+        return (*error = "MCU speaks protocol version " + std::to_string(id.version)), false;
       if ((id.robot == LURKER) != lurker())
-        return (*error = std::string("the MCU is a ") + (id.robot == LURKER ? "Lurker's" : "Zerg's") + ", ~robot is " + o_.robot), false;
+        return (*error = std::string("the MCU is a ") + (id.robot == LURKER ? "Lurker's" : "Zerg's") + ", ~robot is " +
+                         o_.robot),
+               false;
       if (1000.0 / o_.command_rate >= id.watchdog_ms && on_event_) on_event_(Event::COMMAND_RATE_TOO_SLOW);
       // Arm the motors from rest.
       if (!send(link, driveWheels(0, 0), error) || !send(link, enable(true), error)) return false;
@@ -137,8 +140,9 @@ HostSession::Release HostSession::release() {
   releases_.erase(id);
   r.success = res.first == RELEASED;
   r.remaining = res.second;
-  r.message = res.first == RELEASED ? "" : res.first == MAGAZINE_EMPTY ? "the releaser is empty"
-                                                                     : "the motors are held (e-stop or watchdog)";
+  r.message = res.first == RELEASED         ? ""
+              : res.first == MAGAZINE_EMPTY ? "the releaser is empty"
+                                            : "the motors are held (e-stop or watchdog)";
   return r;
 }
 
@@ -148,7 +152,8 @@ bool HostSession::service(ByteLink& link, std::string* error) {
     std::lock_guard<std::mutex> l(mutex_);
     const auto now = Clock::now();
     if (now < next_command_) return true;
-    next_command_ = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o_.command_rate));
+    next_command_ =
+        now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o_.command_rate));
     const auto stale = std::chrono::duration<double>(o_.cmd_vel_timeout);
     if (rearm_pending_) {
       // After a watchdog trip: once commands flow again, stop first, then arm (the MCU starts from rest anyway).
@@ -236,7 +241,8 @@ void HostSession::handle(const Frame& f, double received) {
     const uint32_t tpm = stats_.ident.ticks_per_meter;
     for (int w = 0; w < 4; ++w)
       speed[w] = dt > 0 && tpm > 0
-                     ? static_cast<int32_t>(static_cast<uint32_t>(s.ticks[w]) - static_cast<uint32_t>(last_.ticks[w])) / (dt * tpm)
+                     ? static_cast<int32_t>(static_cast<uint32_t>(s.ticks[w]) - static_cast<uint32_t>(last_.ticks[w])) /
+                           (dt * tpm)
                      : 0.0;
     stats_.battery_v = 1e-3 * s.battery_mv;
     stats_.motors_enabled = s.flags & MOTORS_ENABLED;

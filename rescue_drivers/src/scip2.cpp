@@ -62,7 +62,8 @@ std::vector<std::string> splitLines(const std::string& s) {
 }
 
 bool isCommandEcho(const std::string& e) {
-  if (e.size() < 2 || !std::isupper(static_cast<unsigned char>(e[0])) || !std::isupper(static_cast<unsigned char>(e[1])))
+  if (e.size() < 2 || !std::isupper(static_cast<unsigned char>(e[0])) ||
+      !std::isupper(static_cast<unsigned char>(e[1])))
     return false;
   for (unsigned char c : e)
     if (c < 0x20 || c > 0x7E) return false;
@@ -96,7 +97,9 @@ bool StreamParser::next(Response* out) {
       std::string echo = lines[i], st;
       // Garbage glued to the front of the echo: the echo starts at the first pair of capital letters.
       size_t p = 0;
-      while (p + 1 < echo.size() && !(std::isupper(static_cast<unsigned char>(echo[p])) && std::isupper(static_cast<unsigned char>(echo[p + 1])))) ++p;
+      while (p + 1 < echo.size() && !(std::isupper(static_cast<unsigned char>(echo[p])) &&
+                                      std::isupper(static_cast<unsigned char>(echo[p + 1]))))
+        ++p;
       echo = echo.substr(p);
       // The status is two characters and its checksum: a parameter line's "X;S" form (checksum before the ';')
       // would pass lineOk with a one-character status (found by fuzzing).
@@ -174,9 +177,12 @@ bool decodeScan(const Response& r, ScanData* out, std::string* error) {
   if (e.size() < 12) return fail("echo too short for a range command: " + e);
   const std::string cmd = e.substr(0, 2);
   int chars;
-  if (cmd == "GD" || cmd == "MD") chars = 3;
-  else if (cmd == "GS" || cmd == "MS") chars = 2;
-  else return fail("not a range reply: " + cmd);
+  if (cmd == "GD" || cmd == "MD")
+    chars = 3;
+  else if (cmd == "GS" || cmd == "MS")
+    chars = 2;
+  else
+    return fail("not a range reply: " + cmd);
   if (!(r.status == "00" || r.status == "99")) return fail("status " + r.status);
   const std::string digits = e.substr(2, 10);
   if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
@@ -223,7 +229,8 @@ std::string gdCommand(int start, int end, int cluster, bool three_char) {
   return std::string(three_char ? "GD" : "GS") + fourDigits(start) + fourDigits(end) + twoDigits(cluster) + "\n";
 }
 
-std::string Device::reply(const std::string& echo, const std::string& status, const std::vector<std::string>& lines) const {
+std::string Device::reply(const std::string& echo, const std::string& status,
+                          const std::vector<std::string>& lines) const {
   std::string s = echo + "\n" + status + checksum(status) + "\n";
   // Parameter lines "KEY:value;" are summed without their ';' (as the device does).
   for (const auto& l : lines) s += l + checksum(!l.empty() && l.back() == ';' ? l.substr(0, l.size() - 1) : l) + "\n";
@@ -266,17 +273,21 @@ std::string Device::handle(const std::string& command) {
   const std::string op = c.substr(0, 2);
   if (c == "SCIP2.0") return reply(c, "0E", {});  // already SCIP 2.0 (the device answers "0E" when it is)
   if (op == "VV")
-    return reply(c, "00", {"VEND:Hokuyo Automatic Co.,Ltd.;", "PROD:SOKUIKI Sensor URG-04LX;", "FIRM:3.4.03(rescue_drivers emulator);",
-                           "PROT:SCIP 2.0;", "SERI:" + (p_.serial.empty() ? std::string("EMU0000001") : p_.serial) + ";"});
+    return reply(
+        c, "00",
+        {"VEND:Hokuyo Automatic Co.,Ltd.;", "PROD:SOKUIKI Sensor URG-04LX;", "FIRM:3.4.03(rescue_drivers emulator);",
+         "PROT:SCIP 2.0;", "SERI:" + (p_.serial.empty() ? std::string("EMU0000001") : p_.serial) + ";"});
   if (op == "PP")
-    return reply(c, "00", {"MODL:URG-04LX(Hokuyo Automatic Co.,Ltd.);", "DMIN:" + std::to_string(p_.dmin) + ";",
-                           "DMAX:" + std::to_string(p_.dmax) + ";", "ARES:" + std::to_string(p_.ares) + ";",
-                           "AMIN:" + std::to_string(p_.amin) + ";", "AMAX:" + std::to_string(p_.amax) + ";",
-                           "AFRT:" + std::to_string(p_.afrt) + ";", "SCAN:" + std::to_string(p_.scan_rpm) + ";"});
+    return reply(c, "00",
+                 {"MODL:URG-04LX(Hokuyo Automatic Co.,Ltd.);", "DMIN:" + std::to_string(p_.dmin) + ";",
+                  "DMAX:" + std::to_string(p_.dmax) + ";", "ARES:" + std::to_string(p_.ares) + ";",
+                  "AMIN:" + std::to_string(p_.amin) + ";", "AMAX:" + std::to_string(p_.amax) + ";",
+                  "AFRT:" + std::to_string(p_.afrt) + ";", "SCAN:" + std::to_string(p_.scan_rpm) + ";"});
   if (op == "II")
-    return reply(c, "00", {"MODL:URG-04LX(Hokuyo Automatic Co.,Ltd.);", std::string("LASR:") + (laser_on_ ? "ON;" : "OFF;"),
-                           "SCSP:" + std::to_string(p_.scan_rpm) + ";", "MESM:Measuring by Normal Mode;", "SBPS:115200;",
-                           "TIME:" + encode(clock_ms & 0xFFFFFF, 4) + ";", "STAT:Stable;"});
+    return reply(c, "00",
+                 {"MODL:URG-04LX(Hokuyo Automatic Co.,Ltd.);", std::string("LASR:") + (laser_on_ ? "ON;" : "OFF;"),
+                  "SCSP:" + std::to_string(p_.scan_rpm) + ";", "MESM:Measuring by Normal Mode;", "SBPS:115200;",
+                  "TIME:" + encode(clock_ms & 0xFFFFFF, 4) + ";", "STAT:Stable;"});
   if (op == "BM") {
     const bool was = laser_on_;
     laser_on_ = true;

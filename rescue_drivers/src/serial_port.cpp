@@ -148,7 +148,8 @@ bool PseudoTerminal::write(const std::string& data) {
   size_t done = 0;
   while (done < data.size()) {
     const ssize_t n = ::write(master_, data.data() + done, data.size() - done);
-    if (n > 0) done += n;
+    if (n > 0)
+      done += n;
     else if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
       pollfd p{master_, POLLOUT, 0};
       if (::poll(&p, 1, 50) <= 0) return false;  // nobody reads: drop, as a device's buffer overflows

@@ -33,12 +33,8 @@ bool open(const Source& s, const CaptureOptions& o, cv::VideoCapture* capture, s
         }
         if (ok && o.fps > 0) capture->set(cv::CAP_PROP_FPS, o.fps);
         break;
-      case Source::IMAGE_SEQUENCE:
-        ok = capture->open(s.path, cv::CAP_IMAGES);
-        break;
-      case Source::VIDEO_FILE:
-        ok = capture->open(s.path, cv::CAP_ANY);
-        break;
+      case Source::IMAGE_SEQUENCE: ok = capture->open(s.path, cv::CAP_IMAGES); break;
+      case Source::VIDEO_FILE: ok = capture->open(s.path, cv::CAP_ANY); break;
     }
   } catch (const cv::Exception& e) {
     if (error) *error = std::string("OpenCV: ") + e.what();
@@ -70,11 +66,15 @@ FrameStatus toThermalImage(const cv::Mat& grabbed, const ImageOptions& o, cv::Ma
     case 4: cv::cvtColor(grabbed, grey, cv::COLOR_BGRA2GRAY); break;
     default: return FrameStatus::UNSUPPORTED;
   }
-  if (grey.depth() == CV_16U) grey.convertTo(grey, CV_8U, 1.0 / 257.0);
-  else if (grey.depth() != CV_8U) return FrameStatus::UNSUPPORTED;
+  if (grey.depth() == CV_16U)
+    grey.convertTo(grey, CV_8U, 1.0 / 257.0);
+  else if (grey.depth() != CV_8U)
+    return FrameStatus::UNSUPPORTED;
   cv::Mat sized;
-  if (grey.cols == o.width && grey.rows == o.height) sized = grey.clone();
-  else cv::resize(grey, sized, cv::Size(o.width, o.height), 0, 0, grey.cols > o.width ? cv::INTER_AREA : cv::INTER_LINEAR);
+  if (grey.cols == o.width && grey.rows == o.height)
+    sized = grey.clone();
+  else
+    cv::resize(grey, sized, cv::Size(o.width, o.height), 0, 0, grey.cols > o.width ? cv::INTER_AREA : cv::INTER_LINEAR);
   cv::Scalar mean, stddev;
   cv::meanStdDev(sized, mean, stddev);
   if (stddev[0] < o.min_spread) return FrameStatus::NO_SIGNAL;

@@ -113,14 +113,38 @@ bool decodeMtData2(const std::vector<uint8_t>& payload, Sample* out, std::string
     const uint16_t type = id & 0xFFF0;  // without format and coordinate-frame bits
     bool ok = true;
     switch (type) {
-      case 0x1020: ok = size == 2; if (ok) s.counter = static_cast<uint16_t>(d[0] << 8 | d[1]), s.has_counter = true; break;
-      case 0x1060: ok = size == 4; if (ok) s.sample_time_fine = be32(d), s.has_sample_time = true; break;
-      case 0x2010: ok = values(id, d, size, 4, s.quaternion.data()); s.has_quaternion = ok; break;
-      case 0x2030: ok = values(id, d, size, 3, s.euler_deg.data()); s.has_euler = ok; break;
-      case 0x4020: ok = values(id, d, size, 3, s.acceleration.data()); s.has_acceleration = ok; break;
-      case 0x8020: ok = values(id, d, size, 3, s.rate_of_turn.data()); s.has_rate_of_turn = ok; break;
-      case 0xC020: ok = values(id, d, size, 3, s.magnetic.data()); s.has_magnetic = ok; break;
-      case 0xE020: ok = size == 4; if (ok) s.status = be32(d), s.has_status = true; break;
+      case 0x1020:
+        ok = size == 2;
+        if (ok) s.counter = static_cast<uint16_t>(d[0] << 8 | d[1]), s.has_counter = true;
+        break;
+      case 0x1060:
+        ok = size == 4;
+        if (ok) s.sample_time_fine = be32(d), s.has_sample_time = true;
+        break;
+      case 0x2010:
+        ok = values(id, d, size, 4, s.quaternion.data());
+        s.has_quaternion = ok;
+        break;
+      case 0x2030:
+        ok = values(id, d, size, 3, s.euler_deg.data());
+        s.has_euler = ok;
+        break;
+      case 0x4020:
+        ok = values(id, d, size, 3, s.acceleration.data());
+        s.has_acceleration = ok;
+        break;
+      case 0x8020:
+        ok = values(id, d, size, 3, s.rate_of_turn.data());
+        s.has_rate_of_turn = ok;
+        break;
+      case 0xC020:
+        ok = values(id, d, size, 3, s.magnetic.data());
+        s.has_magnetic = ok;
+        break;
+      case 0xE020:
+        ok = size == 4;
+        if (ok) s.status = be32(d), s.has_status = true;
+        break;
       default: ++s.unknown_groups;
     }
     if (!ok) return fail("group 0x" + std::to_string(id) + " has an unexpected size " + std::to_string(size));
@@ -130,7 +154,8 @@ bool decodeMtData2(const std::vector<uint8_t>& payload, Sample* out, std::string
   return true;
 }
 
-bool decodeMtData(const std::vector<uint8_t>& payload, uint16_t mode, uint32_t settings, Sample* out, std::string* error) {
+bool decodeMtData(const std::vector<uint8_t>& payload, uint16_t mode, uint32_t settings, Sample* out,
+                  std::string* error) {
   Sample s;
   size_t p = 0;
   auto fail = [&](const char* e) {
@@ -164,7 +189,8 @@ bool decodeMtData(const std::vector<uint8_t>& payload, uint16_t mode, uint32_t s
       floats(m, 9);
       // Rotation matrix (row major, sensor to global) to a quaternion.
       const double w = std::sqrt(std::max(0.0, 1.0 + m[0] + m[4] + m[8])) / 2.0;
-      s.quaternion = {w, (m[7] - m[5]) / (4 * w + 1e-12), (m[2] - m[6]) / (4 * w + 1e-12), (m[3] - m[1]) / (4 * w + 1e-12)};
+      s.quaternion = {w, (m[7] - m[5]) / (4 * w + 1e-12), (m[2] - m[6]) / (4 * w + 1e-12),
+                      (m[3] - m[1]) / (4 * w + 1e-12)};
       s.has_quaternion = true;
     }
   }
@@ -197,7 +223,9 @@ std::vector<uint8_t> encodeMtData2(const Sample& s) {
     }
     return d;
   };
-  auto u32 = [](uint32_t v) { return std::vector<uint8_t>{uint8_t(v >> 24), uint8_t(v >> 16), uint8_t(v >> 8), uint8_t(v)}; };
+  auto u32 = [](uint32_t v) {
+    return std::vector<uint8_t>{uint8_t(v >> 24), uint8_t(v >> 16), uint8_t(v >> 8), uint8_t(v)};
+  };
   if (s.has_counter) group(0x1020, {static_cast<uint8_t>(s.counter >> 8), static_cast<uint8_t>(s.counter & 0xFF)});
   if (s.has_sample_time) group(0x1060, u32(s.sample_time_fine));
   if (s.has_quaternion) group(0x2010, floats(s.quaternion.data(), 4));
@@ -241,8 +269,10 @@ std::vector<uint8_t> encodeMtData(const Sample& s, uint16_t mode, uint32_t setti
 
 std::array<double, 4> quaternionFromEuler(const std::array<double, 3>& e) {
   const double r = e[0] * M_PI / 360.0, p = e[1] * M_PI / 360.0, y = e[2] * M_PI / 360.0;  // half angles
-  const double cr = std::cos(r), sr = std::sin(r), cp = std::cos(p), sp = std::sin(p), cy = std::cos(y), sy = std::sin(y);
-  return {cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy};
+  const double cr = std::cos(r), sr = std::sin(r), cp = std::cos(p), sp = std::sin(p), cy = std::cos(y),
+               sy = std::sin(y);
+  return {cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+          cr * cp * sy - sr * sp * cy};
 }
 
 // The Xsens convention (roll, pitch, yaw about x, y, z; pitch within +-90 deg). Not Eigen's eulerAngles(2, 1, 0),
@@ -250,14 +280,18 @@ std::array<double, 4> quaternionFromEuler(const std::array<double, 3>& e) {
 std::array<double, 3> eulerFromQuaternion(const std::array<double, 4>& q) {
   const double w = q[0], x = q[1], y = q[2], z = q[3];
   const double k = 180.0 / M_PI;
-  return {k * std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)), k * std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0)),
+  return {k * std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)),
+          k * std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0)),
           k * std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))};
 }
 
 bool orientation(const Sample& s, std::array<double, 4>* q) {
-  if (s.has_quaternion) *q = s.quaternion;
-  else if (s.has_euler) *q = quaternionFromEuler(s.euler_deg);
-  else return false;
+  if (s.has_quaternion)
+    *q = s.quaternion;
+  else if (s.has_euler)
+    *q = quaternionFromEuler(s.euler_deg);
+  else
+    return false;
   return true;
 }
 

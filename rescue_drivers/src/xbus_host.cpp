@@ -32,7 +32,8 @@ bool HostSession::request(ByteLink& link, const Message& m, double timeout_s, st
     parser_.feed(reinterpret_cast<const uint8_t*>(buf), n);
     Message r;
     while (parser_.next(&r)) {
-      if (r.mid == ERROR) return (*error = "device error " + std::to_string(r.payload.empty() ? 0 : r.payload[0])), false;
+      if (r.mid == ERROR)
+        return (*error = "device error " + std::to_string(r.payload.empty() ? 0 : r.payload[0])), false;
       if (r.mid == static_cast<uint8_t>(m.mid + 1)) return true;
     }
   }
@@ -58,8 +59,9 @@ bool HostSession::connect(ByteLink& link, std::string* error) {
     period.payload = {static_cast<uint8_t>(ticks >> 8), static_cast<uint8_t>(ticks & 0xFF)};
     if (!request(link, mode, 1.0, error) || !request(link, settings, 1.0, error) || !request(link, period, 1.0, error))
       return false;
-  } else if (!request(link, outputConfiguration({{0x1020, 0xFFFF}, {0x1060, 0xFFFF}, {0x2010, hz}, {0x4020, hz},
-                                                 {0x8020, hz}, {0xC020, hz}}),
+  } else if (!request(link,
+                      outputConfiguration(
+                          {{0x1020, 0xFFFF}, {0x1060, 0xFFFF}, {0x2010, hz}, {0x4020, hz}, {0x8020, hz}, {0xC020, hz}}),
                       1.0, error)) {
     return false;
   }
@@ -99,7 +101,8 @@ void HostSession::handle(const Message& m, double received) {
   }
   Sample s;
   std::string err;
-  const bool decoded = legacy_ ? decodeMtData(m.payload, kLegacyMode, legacy_settings_, &s, &err) : decodeMtData2(m.payload, &s, &err);
+  const bool decoded =
+      legacy_ ? decodeMtData(m.payload, kLegacyMode, legacy_settings_, &s, &err) : decodeMtData2(m.payload, &s, &err);
   std::array<double, 4> q;
   if (!decoded || !orientation(s, &q)) {
     std::lock_guard<std::mutex> l(mutex_);

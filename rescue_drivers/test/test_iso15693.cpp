@@ -68,9 +68,12 @@ TEST(Iso15693, FramingRoundTripResyncAndCorruption) {
   int good = 0;
   for (int k = 0; k < 40; ++k) {
     auto f = writeBlocksRequest(u, k % 60, data);
-    if (k % 4 == 1) for (int j = 0; j < 7; ++j) stream.push_back(static_cast<uint8_t>(rng()));  // garbage
-    if (k % 4 == 2) f[5] ^= 0x20;                                                           // corrupt
-    else ++good;
+    if (k % 4 == 1)
+      for (int j = 0; j < 7; ++j) stream.push_back(static_cast<uint8_t>(rng()));  // garbage
+    if (k % 4 == 2)
+      f[5] ^= 0x20;  // corrupt
+    else
+      ++good;
     stream.insert(stream.end(), f.begin(), f.end());
   }
   StreamParser p;

@@ -49,7 +49,8 @@ TEST(Mcu, FramesByteByByte) {
             (std::vector<uint8_t>{0xA5, 0x5A, 0x05, 0x10, 0x01, 0xF4, 0xFE, 0x0C, 0xF1, 0x2F}));
   EXPECT_EQ(driveRelays(5, -3, 0, 1).payload, (std::vector<uint8_t>{0x01, 0xFF, 0x00, 0x01}));
   EXPECT_EQ(setServo(0.35).payload, (std::vector<uint8_t>{0x01, 0x5E}));  // 350 mrad
-  EXPECT_EQ(driveWheels(std::nan(""), 100.0).payload, (std::vector<uint8_t>{0x00, 0x00, 0x7F, 0xFF}));  // NaN -> 0, clamp
+  EXPECT_EQ(driveWheels(std::nan(""), 100.0).payload,
+            (std::vector<uint8_t>{0x00, 0x00, 0x7F, 0xFF}));  // NaN -> 0, clamp
 }
 
 TEST(Mcu, SensorFrameRoundTrip) {
@@ -202,8 +203,8 @@ TEST(Mcu, SkidSteerConversionIsInvertible) {
 
 TEST(ClockSync, MicrosecondCounterWrapsAt32Bits) {
   ClockSync c(20, 32, 1e-6);
-  const double a = c.stamp(0xFFFFFF00u, 100.0);          // 256 us before the wrap
-  const double b = c.stamp(0x00000100u, 100.000512);     // 256 us after it
+  const double a = c.stamp(0xFFFFFF00u, 100.0);       // 256 us before the wrap
+  const double b = c.stamp(0x00000100u, 100.000512);  // 256 us after it
   EXPECT_NEAR(b - a, 512e-6, 1e-9);
   EXPECT_NEAR(c.unrolled(0x00000200u) - c.unrolled(0x00000300u), -256e-6, 1e-9);
 }

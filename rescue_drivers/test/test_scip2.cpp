@@ -128,11 +128,17 @@ TEST(Scip2, GarbageTruncationAndCorruptionInAStream) {
   for (int k = 0; k < 50; ++k) {
     std::string scan = d.scanReply(ranges, 100 * k);
     switch (k % 5) {
-      case 0: ++expected; break;                                      // clean
-      case 1: stream += "\x13\xff garbage \n"; ++expected; break;     // garbage before the frame
-      case 2: scan[40] ^= 0x01; break;                                // a flipped bit in the data: dropped
+      case 0: ++expected; break;  // clean
+      case 1:
+        stream += "\x13\xff garbage \n";
+        ++expected;
+        break;                                                         // garbage before the frame
+      case 2: scan[40] ^= 0x01; break;                                 // a flipped bit in the data: dropped
       case 3: scan = scan.substr(0, scan.size() / 2) + "\n\n"; break;  // truncated, then the next starts: dropped
-      case 4: stream += "\x00\x00"; ++expected; break;                // NULs
+      case 4:
+        stream += "\x00\x00";
+        ++expected;
+        break;  // NULs
     }
     stream += scan;
   }

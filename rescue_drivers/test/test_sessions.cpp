@@ -30,8 +30,11 @@ class DeviceThread {
  public:
   DeviceThread(const std::string& name, std::function<std::string(const std::string&)> on_bytes,
                std::function<std::string()> tick, int period_ms)
-      : link_(::testing::TempDir() + name + "_" + std::to_string(::getpid())), pty_(link_), on_bytes_(std::move(on_bytes)),
-        tick_(std::move(tick)), period_ms_(period_ms) {
+      : link_(::testing::TempDir() + name + "_" + std::to_string(::getpid())),
+        pty_(link_),
+        on_bytes_(std::move(on_bytes)),
+        tick_(std::move(tick)),
+        period_ms_(period_ms) {
     std::string err;
     EXPECT_TRUE(pty_.plug(&err)) << err;
     thread_ = std::thread([this] { run(); });
@@ -163,7 +166,10 @@ TEST(Sessions, HokuyoStreamsScansKeepsErrorCodesAndReconnects) {
   });
   SerialDeviceRunner runner(serial(dev.link()), session, hostNow, quiet);
   runner.start();
-  ASSERT_TRUE(eventually([&] { std::lock_guard<std::mutex> l(scans_m); return scans.size() >= 3; }));
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(scans_m);
+    return scans.size() >= 3;
+  }));
   {
     std::lock_guard<std::mutex> l(scans_m);
     const scip2::Scan& s = scans.back();
@@ -179,7 +185,10 @@ TEST(Sessions, HokuyoStreamsScansKeepsErrorCodesAndReconnects) {
   // A corrupt scan is dropped and counted; none with wrong ranges is delivered.
   dev.corruptNext();
   dev.garbage("junk\n\n");
-  ASSERT_TRUE(eventually([&] { const auto st = session.stats(); return st.parser.bad_checksum + st.parser.malformed > 0; }));
+  ASSERT_TRUE(eventually([&] {
+    const auto st = session.stats();
+    return st.parser.bad_checksum + st.parser.malformed > 0;
+  }));
   {
     std::lock_guard<std::mutex> l(scans_m);
     for (const auto& s : scans) EXPECT_EQ(s.data.ranges, fed);
@@ -187,8 +196,14 @@ TEST(Sessions, HokuyoStreamsScansKeepsErrorCodesAndReconnects) {
   // Unplugged: the scans stop, the runner reconnects (a new handshake) and they flow again.
   dev.unplugFor(300);
   ASSERT_TRUE(eventually([&] { return runner.status().connects >= 2; }, 5.0)) << runner.status().last_error;
-  const size_t before = [&] { std::lock_guard<std::mutex> l(scans_m); return scans.size(); }();
-  EXPECT_TRUE(eventually([&] { std::lock_guard<std::mutex> l(scans_m); return scans.size() > before + 2; }));
+  const size_t before = [&] {
+    std::lock_guard<std::mutex> l(scans_m);
+    return scans.size();
+  }();
+  EXPECT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(scans_m);
+    return scans.size() > before + 2;
+  }));
   EXPECT_GE(runner.status().disconnects, 1u);
   runner.stop();
 }
@@ -236,7 +251,10 @@ TEST(Sessions, XsensConfiguresTheDeviceAndDeliversItsSamples) {
     });
     SerialDeviceRunner runner(serial(dev.link()), session, hostNow, quiet);
     runner.start();
-    ASSERT_TRUE(eventually([&] { std::lock_guard<std::mutex> l(sm); return samples.size() >= 10; })) << format;
+    ASSERT_TRUE(eventually([&] {
+      std::lock_guard<std::mutex> l(sm);
+      return samples.size() >= 10;
+    })) << format;
     EXPECT_EQ(device.legacy(), format != "mtdata2");
     {
       std::lock_guard<std::mutex> l(sm);
@@ -289,7 +307,10 @@ TEST(Sessions, RfidReaderInventoriesAndServesTagMemory) {
       hostNow);
   SerialDeviceRunner runner(serial(dev.link()), session, hostNow, quiet);
   runner.start();
-  ASSERT_TRUE(eventually([&] { std::lock_guard<std::mutex> l(im); return seen.size() >= 3; }));
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(im);
+    return seen.size() >= 3;
+  }));
   EXPECT_EQ(seen.front(), "E0070000000000A1");
   // 200 bytes: more than one command of 32 blocks each way.
   std::vector<uint8_t> data(200);
@@ -347,8 +368,9 @@ TEST(Sessions, McuDrivesWithItsWatchdogPolicyAndReleases) {
           while (!device.release_requests.empty()) {
             const uint8_t id = device.release_requests.front();
             device.release_requests.erase(device.release_requests.begin());
-            out.push_back(mcu::Frame{mcu::RELEASE_DONE, {id, tags ? uint8_t(mcu::RELEASED) : uint8_t(mcu::MAGAZINE_EMPTY),
-                                                        static_cast<uint8_t>(tags ? --tags : 0)}});
+            out.push_back(mcu::Frame{mcu::RELEASE_DONE,
+                                     {id, tags ? uint8_t(mcu::RELEASED) : uint8_t(mcu::MAGAZINE_EMPTY),
+                                      static_cast<uint8_t>(tags ? --tags : 0)}});
           }
         }
         return frames(out);
@@ -403,7 +425,10 @@ TEST(Sessions, McuDrivesWithItsWatchdogPolicyAndReleases) {
   }
   ASSERT_TRUE(eventually([&] { return !session.stats().tripped; }));
   // The twist is older than cmd_vel_timeout by now: the robot stands.
-  ASSERT_TRUE(eventually([&] { std::lock_guard<std::mutex> l(m); return device.leftSpeed() == 0.0; }));
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> l(m);
+    return device.leftSpeed() == 0.0;
+  }));
   // Releases: three tags, then the magazine is empty.
   for (int k = 2; k >= 0; --k) {
     const auto r = session.release();

@@ -139,7 +139,8 @@ TEST(Xbus, OutputConfigurationMessage) {
 
 TEST(Xbus, EncodedSamplesDecodeBack) {
   Sample s;
-  s.has_quaternion = s.has_acceleration = s.has_rate_of_turn = s.has_magnetic = s.has_counter = s.has_sample_time = true;
+  s.has_quaternion = s.has_acceleration = s.has_rate_of_turn = s.has_magnetic = s.has_counter = s.has_sample_time =
+      true;
   s.quaternion = {0.9238795, 0.0, 0.0, 0.3826834};  // 45 deg about z
   s.acceleration = {0.1, -0.2, 9.81};
   s.rate_of_turn = {0.01, 0.02, -0.5};

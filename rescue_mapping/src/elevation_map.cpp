@@ -204,7 +204,8 @@ size_t ElevationMap::updateSmoothing() {
         recompute.push_back(static_cast<uint32_t>(n));
       }
   }
-  for (uint32_t n : recompute) cells_[n].smoothed = smoothCell(static_cast<int>(n % o_.cells), static_cast<int>(n / o_.cells));
+  for (uint32_t n : recompute)
+    cells_[n].smoothed = smoothCell(static_cast<int>(n % o_.cells), static_cast<int>(n / o_.cells));
   for (uint32_t n : recompute) dirty_flag_[n] = 0;
   dirty_.clear();
   return recompute.size();

@@ -27,7 +27,8 @@ bool ElevationMapper::addAttitude(double t, double roll, double pitch) {
   }
   if (!attitude_.empty() && t < attitude_.back().t) return false;
   attitude_.push_back({t, roll, pitch});
-  while (attitude_.size() > 2 && attitude_.back().t - attitude_.front().t > 2.0 * o_.max_wait + 1.0) attitude_.pop_front();
+  while (attitude_.size() > 2 && attitude_.back().t - attitude_.front().t > 2.0 * o_.max_wait + 1.0)
+    attitude_.pop_front();
   drain();
   return true;
 }
@@ -39,7 +40,8 @@ ElevationMapper::ScanResult ElevationMapper::addScan(double t, const Eigen::Isom
     ++stats_.waiting;
     return ScanResult::WAITING;
   }
-  if (!std::isfinite(t) || !std::isfinite(angle_min) || !std::isfinite(angle_increment) || !mount.matrix().allFinite()) {
+  if (!std::isfinite(t) || !std::isfinite(angle_min) || !std::isfinite(angle_increment) ||
+      !mount.matrix().allFinite()) {
     ++stats_.bad_input;
     return ScanResult::BAD;
   }
@@ -109,13 +111,16 @@ void ElevationMapper::insert(const QueuedScan& s) {
   const Eigen::Vector3d q = tracker_->position();
   base_.setIdentity();
   base_.translation() = q;
-  base_.linear() = (Eigen::AngleAxisd(pose.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(att->pitch, Eigen::Vector3d::UnitY()) *
-                    Eigen::AngleAxisd(att->roll, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  base_.linear() =
+      (Eigen::AngleAxisd(pose.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(att->pitch, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(att->roll, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   if (map_->recenterIfNear(q.x(), q.y(), o_.recenter_margin)) ++stats_.recentered;
   std::vector<float> ranges(s.ranges);
   for (float& r : ranges)
     if (!(r >= s.range_min && r <= s.range_max)) r = std::numeric_limits<float>::quiet_NaN();
-  const auto st = map_->insertScan(base_ * s.mount, ranges, s.angle_min, s.angle_increment, tracker_->covariance()(2, 2));
+  const auto st =
+      map_->insertScan(base_ * s.mount, ranges, s.angle_min, s.angle_increment, tracker_->covariance()(2, 2));
   ++stats_.scans;
   stats_.beams_rejected += st.rejected;
   out.base = base_;

@@ -23,8 +23,9 @@ ElevationPatch cutPatch(const ElevationMap& map, const std::vector<uint32_t>& ce
   return p;
 }
 
-ElevationMap mergePatches(const std::vector<ElevationPatch>& patches, const std::map<std::string, Eigen::Vector3d>& anchors,
-                          const ElevationMapOptions& options, GlobalElevationStats* stats, int max_cells) {
+ElevationMap mergePatches(const std::vector<ElevationPatch>& patches,
+                          const std::map<std::string, Eigen::Vector3d>& anchors, const ElevationMapOptions& options,
+                          GlobalElevationStats* stats, int max_cells) {
   GlobalElevationStats st;
   st.patches = patches.size();
   // Where every cell goes, then a map that holds them all.

@@ -52,7 +52,8 @@ cv::Mat occupancyImage(const OccupancyGrid& grid) {
   for (int j = 0; j < grid.height(); ++j)
     for (int i = 0; i < grid.width(); ++i)
       if (grid.explored(i, j))
-        img.at<uint8_t>(grid.height() - 1 - j, i) = static_cast<uint8_t>(std::lround(255.0 * (1.0 - grid.probability(i, j))));
+        img.at<uint8_t>(grid.height() - 1 - j, i) =
+            static_cast<uint8_t>(std::lround(255.0 * (1.0 - grid.probability(i, j))));
   return img;
 }
 

@@ -8,10 +8,10 @@ rescue_common::ParameterSet<ElevationMapperNodeOptions> elevationMapperParameter
   using O = ElevationMapperNodeOptions;
   rescue_common::ParameterSet<O> p("elevation_mapper");
   auto map = [](auto member) {
-    return [member](O& o) -> auto& { return o.mapper.map.*member; };
+    return [member](O & o) -> auto& { return o.mapper.map.*member; };
   };
   auto tracker = [](auto member) {
-    return [member](O& o) -> auto& { return o.mapper.tracker.*member; };
+    return [member](O & o) -> auto& { return o.mapper.tracker.*member; };
   };
   using M = ElevationMapOptions;
   using T = Pose3DTrackerOptions;

@@ -34,8 +34,8 @@ Eigen::Vector2d OccupancyGrid::cellCenter(int i, int j) const {
 
 void OccupancyGrid::update(int i, int j, float delta) {
   const size_t k = index(i, j);
-  log_odds_[k] = std::clamp(log_odds_[k] + delta, static_cast<float>(-o_.log_odds_clamp),
-                            static_cast<float>(o_.log_odds_clamp));
+  log_odds_[k] =
+      std::clamp(log_odds_[k] + delta, static_cast<float>(-o_.log_odds_clamp), static_cast<float>(o_.log_odds_clamp));
   explored_[k] = 1;
 }
 
@@ -43,8 +43,10 @@ void OccupancyGrid::insertRay(double x0, double y0, double x1, double y1, bool h
   if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) return;
   // Cell coordinates (may lie outside the grid); Bresenham over the integer lattice, clipped cell by cell.
   const double r = o_.resolution;
-  int i = static_cast<int>(std::floor((x0 - origin_.x()) / r)), j = static_cast<int>(std::floor((y0 - origin_.y()) / r));
-  const int i1 = static_cast<int>(std::floor((x1 - origin_.x()) / r)), j1 = static_cast<int>(std::floor((y1 - origin_.y()) / r));
+  int i = static_cast<int>(std::floor((x0 - origin_.x()) / r)),
+      j = static_cast<int>(std::floor((y0 - origin_.y()) / r));
+  const int i1 = static_cast<int>(std::floor((x1 - origin_.x()) / r)),
+            j1 = static_cast<int>(std::floor((y1 - origin_.y()) / r));
   const int di = std::abs(i1 - i), dj = -std::abs(j1 - j), si = i < i1 ? 1 : -1, sj = j < j1 ? 1 : -1;
   int err = di + dj;
   // A beam longer than the grid's diagonal can only leave it: bound the walk.
@@ -125,13 +127,15 @@ void OccupancyGrid::recenter(double x, double y) {
   origin_ += o_.resolution * Eigen::Vector2d(si, sj);
 }
 
-bool OccupancyGrid::writeMapServer(const std::string& pgm_path, const std::string& yaml_path, std::string* error) const {
+bool OccupancyGrid::writeMapServer(const std::string& pgm_path, const std::string& yaml_path,
+                                   std::string* error) const {
   std::ofstream pgm(pgm_path, std::ios::binary);
   if (!pgm) {
     if (error) *error = "cannot write " + pgm_path;
     return false;
   }
-  pgm << "P5\n# rescue_mapping occupancy grid, " << o_.resolution << " m/cell\n" << o_.width << " " << o_.height << "\n255\n";
+  pgm << "P5\n# rescue_mapping occupancy grid, " << o_.resolution << " m/cell\n"
+      << o_.width << " " << o_.height << "\n255\n";
   // PGM rows run top to bottom; map_server puts the image's last row at the origin.
   for (int j = o_.height - 1; j >= 0; --j)
     for (int i = 0; i < o_.width; ++i) {
@@ -157,7 +161,8 @@ std::vector<float> inflatedProbabilities(const OccupancyGrid& grid, double sigma
   std::vector<float> p(static_cast<size_t>(w) * h);
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i)
-      p[static_cast<size_t>(j) * w + i] = grid.explored(i, j) ? static_cast<float>(grid.probability(i, j)) : unknown_value;
+      p[static_cast<size_t>(j) * w + i] =
+          grid.explored(i, j) ? static_cast<float>(grid.probability(i, j)) : unknown_value;
   const int r = std::max(0, static_cast<int>(std::ceil(truncate_sigmas * sigma / grid.resolution())));
   if (r == 0 || sigma <= 0.0) return p;
   // Separable Gaussian, weights normalised by the kernel's peak so that an isolated wall cell keeps its

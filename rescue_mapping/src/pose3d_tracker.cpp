@@ -8,10 +8,8 @@ void Pose3DTracker::predict(double delta, double phi, double theta) {
   if (!std::isfinite(delta) || !std::isfinite(phi) || !std::isfinite(theta)) return;
   const double cp = std::cos(phi), sp = std::sin(phi), ct = std::cos(theta), st = std::sin(theta);
   x_ += Eigen::Vector3d(delta * ct * cp, delta * st * cp, delta * sp);  // eq 5.19
-  Eigen::Matrix3d fu;  // eq 5.24, columns (phi, theta, delta)
-  fu << -delta * ct * sp, -delta * st * cp, ct * cp,
-        -delta * st * sp, delta * ct * cp, st * cp,
-        delta * cp, 0.0, sp;
+  Eigen::Matrix3d fu;                                                   // eq 5.24, columns (phi, theta, delta)
+  fu << -delta * ct * sp, -delta * st * cp, ct * cp, -delta * st * sp, delta * ct * cp, st * cp, delta * cp, 0.0, sp;
   const double sd = o_.sigma_distance_per_meter * std::abs(delta);
   const Eigen::Vector3d su(o_.sigma_pitch * o_.sigma_pitch, o_.sigma_yaw * o_.sigma_yaw, sd * sd);
   cov_ += fu * su.asDiagonal() * fu.transpose();  // eq 5.25 with grad F_l = I

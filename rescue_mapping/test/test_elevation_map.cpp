@@ -217,7 +217,8 @@ TEST(Pose3DTracker, ClimbsARampAndPropagatesEq524) {
   j.col(0) = (f(phi + e, theta, 1.0) - f(phi - e, theta, 1.0)) / (2 * e);
   j.col(1) = (f(phi, theta + e, 1.0) - f(phi, theta - e, 1.0)) / (2 * e);
   j.col(2) = (f(phi, theta, 1.0 + e) - f(phi, theta, 1.0 - e)) / (2 * e);
-  const Eigen::Matrix3d expected = j * Eigen::Vector3d(0.01 * 0.01, 0.02 * 0.02, 0.1 * 0.1).asDiagonal() * j.transpose();
+  const Eigen::Matrix3d expected =
+      j * Eigen::Vector3d(0.01 * 0.01, 0.02 * 0.02, 0.1 * 0.1).asDiagonal() * j.transpose();
   EXPECT_TRUE(t.covariance().isApprox(expected, 1e-6)) << t.covariance() << "\n" << expected;
   // A height observation with the same variance halves the height variance and moves halfway.
   const double p = t.covariance()(2, 2), h0 = t.position().z();

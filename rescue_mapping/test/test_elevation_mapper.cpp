@@ -88,7 +88,8 @@ TEST(ElevationMapper, ScansWaitForTheOdometryAndAttitudeOfTheirTime) {
   EXPECT_EQ(m.stats().waiting, 2u);
   EXPECT_EQ(m.stats().stale, 1u);
   EXPECT_EQ(m.stats().bad_input, 3u);  // NaN attitude, NaN odometry, a NaN scan angle
-  EXPECT_EQ(m.addScan(2.0, mount(), r, amin, inc, 0.02, 4.0), ElevationMapper::ScanResult::BAD) << "older than one taken";
+  EXPECT_EQ(m.addScan(2.0, mount(), r, amin, inc, 0.02, 4.0), ElevationMapper::ScanResult::BAD)
+      << "older than one taken";
   EXPECT_EQ(m.stats().out_of_order, 2u);
 }
 

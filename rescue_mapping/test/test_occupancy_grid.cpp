@@ -47,15 +47,15 @@ TEST(OccupancyGrid, ClampsLogOdds) {
 
 TEST(OccupancyGrid, ScanMaxRangeClearsAndBadReadingsAreSkipped) {
   OccupancyGrid g(small());
-  const std::vector<float> ranges = {0.5f, std::numeric_limits<float>::quiet_NaN(), -1.0f, 4.0f,
-                                     std::numeric_limits<float>::infinity(), 0.001f};
+  const std::vector<float> ranges = {0.5f, std::numeric_limits<float>::quiet_NaN(), -1.0f,
+                                     4.0f, std::numeric_limits<float>::infinity(),  0.001f};
   // Beams at 0, 60, 120, 180, 240, 300 degrees from a sensor in the middle.
   const auto s = g.insertScan(Eigen::Vector3d(1.05, 1.05, 0.0), ranges, 0.0, M_PI / 3, 0.02, 0.8);
   EXPECT_EQ(s.beams, 6);
   EXPECT_EQ(s.hits, 1);
-  EXPECT_EQ(s.max_range, 2);    // 4.0 (at range_max) and +inf (no return)
-  EXPECT_EQ(s.rejected, 3);     // NaN, negative, below range_min
-  EXPECT_GT(g.probability(15, 10), 0.7);   // the hit at 0.5 m east
+  EXPECT_EQ(s.max_range, 2);              // 4.0 (at range_max) and +inf (no return)
+  EXPECT_EQ(s.rejected, 3);               // NaN, negative, below range_min
+  EXPECT_GT(g.probability(15, 10), 0.7);  // the hit at 0.5 m east
   // The max-range beam at 180 degrees (west) clears 0.8 m, to cell 2, and marks no end.
   for (int i = 2; i < 10; ++i) EXPECT_NEAR(g.probability(i, 10), 0.2, 1e-6) << i;
   EXPECT_FALSE(g.explored(1, 10));

@@ -24,8 +24,12 @@ class Filler {
   void operator()(float& v) { v = static_cast<float>(next()) + 0.25f; }
   void operator()(double& v) { v = static_cast<double>(next()) + 0.125; }
   void operator()(std::string& v) { v = "s" + std::to_string(next()); }
-  void operator()(ros::Time& v) { v = ros::Time(1767225600 + static_cast<uint32_t>(next()), 1000u * static_cast<uint32_t>(next())); }
-  void operator()(ros::Duration& v) { v = ros::Duration(static_cast<int32_t>(next()), 1000 * static_cast<int32_t>(next())); }
+  void operator()(ros::Time& v) {
+    v = ros::Time(1767225600 + static_cast<uint32_t>(next()), 1000u * static_cast<uint32_t>(next()));
+  }
+  void operator()(ros::Duration& v) {
+    v = ros::Duration(static_cast<int32_t>(next()), 1000 * static_cast<int32_t>(next()));
+  }
   size_t length() { return static_cast<size_t>(next() % 3 + 1); }
   template <class A>
   void size(A&) {}  // fixed-size arrays keep theirs

@@ -23,3 +23,5 @@ pace_max_lead: 0.3               # sim s a consumer may lag behind what was sent
 pace_timeout: 2.0                # wall s a consumer may hold the simulator; then not waited for until it moves on
 first_wait: 10.0                 # wall s at most before the first step, waiting for the nodes in wait_for
 wait_for: []                     # node names (as they report on /sim/pace) to hear from before the first step
+wait_for_subscribers: []         # simulator topics (full names) that need a subscriber before the first step, e.g.
+                                 # a recorder's /sim/<agent>/ground_truth (waited for first_wait at most, pace or not)

@@ -11,18 +11,21 @@
 namespace rescue_sim {
 
 OccupancyMap::OccupancyMap(int width, int height, double resolution, double origin_x, double origin_y)
-    : width_(width), height_(height), resolution_(resolution), origin_x_(origin_x), origin_y_(origin_y),
+    : width_(width),
+      height_(height),
+      resolution_(resolution),
+      origin_x_(origin_x),
+      origin_y_(origin_y),
       cells_(static_cast<size_t>(width) * height, FREE) {
-  if (width <= 0 || height <= 0 || !(resolution > 0.0)) throw std::runtime_error("OccupancyMap: bad size or resolution");
+  if (width <= 0 || height <= 0 || !(resolution > 0.0))
+    throw std::runtime_error("OccupancyMap: bad size or resolution");
 }
 
 OccupancyMap OccupancyMap::loadYaml(const std::string& yaml_path) {
   YAML::Node y;
   try {
     y = YAML::LoadFile(yaml_path);
-  } catch (const std::exception& e) {
-    throw std::runtime_error("map " + yaml_path + ": " + e.what());
-  }
+  } catch (const std::exception& e) { throw std::runtime_error("map " + yaml_path + ": " + e.what()); }
   for (const char* key : {"image", "resolution", "origin"})
     if (!y[key]) throw std::runtime_error("map " + yaml_path + ": missing key '" + key + "'");
   std::string image = y["image"].as<std::string>();
@@ -49,7 +52,6 @@ OccupancyMap OccupancyMap::loadYaml(const std::string& yaml_path) {
   }
   return m;
 }
-
 
 double OccupancyMap::raycast(double x, double y, double theta, double max_range) const {
   const double dx = std::cos(theta), dy = std::sin(theta);
@@ -126,18 +128,14 @@ double HeightField::height(double x, double y) const {
     if (p.descending) along = 1.0 - along;
     double h = 0.0;
     switch (p.type) {
-      case HeightPrimitive::RAMP:
-        h = along * p.rise;
-        break;
+      case HeightPrimitive::RAMP: h = along * p.rise; break;
       case HeightPrimitive::STAIRS: {
         const int steps = std::max(1, static_cast<int>(std::round(p.rise / p.step_height)));
         // steps + 1 treads: the first at ground level, the last at the full rise.
         h = std::min(steps, static_cast<int>(std::floor(along * (steps + 1)))) * (p.rise / steps);
         break;
       }
-      case HeightPrimitive::BOX:
-        h = p.rise;
-        break;
+      case HeightPrimitive::BOX: h = p.rise; break;
       case HeightPrimitive::STEP_FIELD: {
         const int bi = static_cast<int>(std::floor((x - p.x0) / p.block_size));
         const int bj = static_cast<int>(std::floor((y - p.y0) / p.block_size));

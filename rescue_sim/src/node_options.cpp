@@ -23,6 +23,7 @@ rescue_common::ParameterSet<SimulatorNodeOptions> simulatorParameters() {
   p.add("pace_timeout", &O::pace_timeout).positive().unit("s");
   p.add("first_wait", &O::first_wait).min(0.0).unit("s");
   p.add("wait_for", &O::wait_for);
+  p.add("wait_for_subscribers", &O::wait_for_subscribers);
   return p;
 }
 

@@ -21,7 +21,8 @@ std::vector<float> clearanceField(const OccupancyMap& map) {
   // Distance from a cell centre to the nearest solid cell's edge (half a cell less than centre to centre).
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i)
-      out[static_cast<size_t>(j) * w + i] = std::max(0.0f, (dist.at<float>(j, i) - 0.5f) * static_cast<float>(map.resolution()));
+      out[static_cast<size_t>(j) * w + i] =
+          std::max(0.0f, (dist.at<float>(j, i) - 0.5f) * static_cast<float>(map.resolution()));
   return out;
 }
 
@@ -86,13 +87,15 @@ std::vector<std::pair<double, double>> PathPlanner::plan(double x0, double y0, d
     const int n = 2 * std::max(std::abs(bi - ai), std::abs(bj - aj)) + 1;
     for (int k = 0; k <= n; ++k) {
       const double f = static_cast<double>(k) / n;
-      const int i = static_cast<int>(std::lround(ai + f * (bi - ai))), j = static_cast<int>(std::lround(aj + f * (bj - aj)));
+      const int i = static_cast<int>(std::lround(ai + f * (bi - ai))),
+                j = static_cast<int>(std::lround(aj + f * (bj - aj)));
       if (blocked[j * w + i]) return false;
     }
     return true;
   };
   auto centre = [&](int c) {
-    return std::make_pair(map.originX() + (c % w + 0.5) * map.resolution(), map.originY() + (c / w + 0.5) * map.resolution());
+    return std::make_pair(map.originX() + (c % w + 0.5) * map.resolution(),
+                          map.originY() + (c / w + 0.5) * map.resolution());
   };
   std::vector<std::pair<double, double>> out;
   size_t anchor = 0;

@@ -15,7 +15,7 @@ struct Sprite {
   double z_center, w, h;  // m: centre height above ground, width, height
   uint8_t bgr[3];
   bool face;
-  double temperature;     // deg C
+  double temperature;  // deg C
   double dist = 0.0;
 };
 
@@ -29,15 +29,35 @@ static std::vector<Sprite> sprites(const Scenario& s, double t) {
   std::vector<Sprite> out;
   for (const VictimSpec& v : s.victims) {
     Sprite sp{v.x, v.y, 0.35, 0.45, 0.55, {40, 60, 160}, v.face, v.temperature};
-    if (v.skin) { sp.bgr[0] = 120; sp.bgr[1] = 165; sp.bgr[2] = 225; }
+    if (v.skin) {
+      sp.bgr[0] = 120;
+      sp.bgr[1] = 165;
+      sp.bgr[2] = 225;
+    }
     if (v.motion) sp.x += 0.08 * std::sin(2.0 * M_PI * 0.7 * t + v.id);  // waving
     out.push_back(sp);
   }
   for (const FakeSpec& f : s.fakes) {
     Sprite sp{f.x, f.y, 0.3, 0.4, 0.4, {90, 90, 90}, false, 20.0};
-    if (f.type == FakeSpec::HEAT) { sp.temperature = f.temperature; sp.bgr[0] = 40; sp.bgr[1] = 40; sp.bgr[2] = 40; }
-    if (f.type == FakeSpec::FACE) { sp.face = true; sp.bgr[0] = 120; sp.bgr[1] = 165; sp.bgr[2] = 225; sp.z_center = 1.2; }
-    if (f.type == FakeSpec::MOTION) { sp.x += 0.15 * std::sin(2.0 * M_PI * 0.5 * t); sp.bgr[0] = 30; sp.bgr[1] = 120; sp.bgr[2] = 30; }
+    if (f.type == FakeSpec::HEAT) {
+      sp.temperature = f.temperature;
+      sp.bgr[0] = 40;
+      sp.bgr[1] = 40;
+      sp.bgr[2] = 40;
+    }
+    if (f.type == FakeSpec::FACE) {
+      sp.face = true;
+      sp.bgr[0] = 120;
+      sp.bgr[1] = 165;
+      sp.bgr[2] = 225;
+      sp.z_center = 1.2;
+    }
+    if (f.type == FakeSpec::MOTION) {
+      sp.x += 0.15 * std::sin(2.0 * M_PI * 0.5 * t);
+      sp.bgr[0] = 30;
+      sp.bgr[1] = 120;
+      sp.bgr[2] = 30;
+    }
     out.push_back(sp);
   }
   return out;
@@ -59,7 +79,8 @@ static void renderColumns(const Simulator& sim, size_t agent, int width, int hei
     const double hx = cam_x + r * std::cos(p.yaw + a), hy = cam_y + r * std::sin(p.yaw + a);
     const int top = static_cast<int>(cy - f * (c.wall_height - c.height) / perp);
     const int bottom = static_cast<int>(cy + f * c.height / perp);
-    for (int v = 0; v < height; ++v) wall(u, v, v >= top && v <= bottom && r < c.max_range, v < top, hx, hy, perp, top, bottom);
+    for (int v = 0; v < height; ++v)
+      wall(u, v, v >= top && v <= bottom && r < c.max_range, v < top, hx, hy, perp, top, bottom);
   }
   std::vector<Sprite> sp = sprites(sim.scenario(), sim.elapsed());
   for (Sprite& s : sp) s.dist = std::hypot(s.x - cam_x, s.y - cam_y);
@@ -98,7 +119,8 @@ ImageOut Simulator::renderColor(size_t agent) const {
   ImageOut img = blankImage(agentSpec(agent).name, "camera_color", time(), scenario_.camera.color_width,
                             scenario_.camera.color_height, 3);
   auto px = [&](int u, int v) { return &img.data[(static_cast<size_t>(v) * img.width + u) * 3]; };
-  renderColumns(*this, agent, img.width, img.height,
+  renderColumns(
+      *this, agent, img.width, img.height,
       [&](int u, int v, bool is_wall, bool above, double hx, double hy, double perp, int top, int bottom) {
         uint8_t* q = px(u, v);
         if (is_wall) {
@@ -108,13 +130,16 @@ ImageOut Simulator::renderColor(size_t agent) const {
           const double along = std::abs(hx + hy) + (row & 1) * 0.25;
           const bool mortar = zh - row * 0.25 < 0.03 || along - 0.5 * std::floor(along * 2.0) < 0.03;
           const double shade = std::max(0.35, 1.0 - perp / 10.0);
-          const uint8_t base[3] = {mortar ? uint8_t(170) : uint8_t(60), mortar ? uint8_t(170) : uint8_t(80), mortar ? uint8_t(170) : uint8_t(150)};
+          const uint8_t base[3] = {mortar ? uint8_t(170) : uint8_t(60), mortar ? uint8_t(170) : uint8_t(80),
+                                   mortar ? uint8_t(170) : uint8_t(150)};
           for (int k = 0; k < 3; ++k) q[k] = static_cast<uint8_t>(base[k] * shade);
         } else if (above) {
           q[0] = q[1] = q[2] = 200;  // ceiling / dust-grey sky
         } else {
           const uint8_t g = static_cast<uint8_t>(60 + 40 * (double(v) / img.height));  // floor, darker far away
-          q[0] = g; q[1] = static_cast<uint8_t>(g + 10); q[2] = static_cast<uint8_t>(g + 20);
+          q[0] = g;
+          q[1] = static_cast<uint8_t>(g + 10);
+          q[2] = static_cast<uint8_t>(g + 20);
         }
       },
       [&](int u, int v, const Sprite& s, double nu, double nv) {
@@ -124,7 +149,11 @@ ImageOut Simulator::renderColor(size_t agent) const {
           const bool eye = (std::pow((nu + 0.35) / 0.15, 2) + std::pow((nv + 0.25) / 0.12, 2) < 1.0) ||
                            (std::pow((nu - 0.35) / 0.15, 2) + std::pow((nv + 0.25) / 0.12, 2) < 1.0);
           const bool mouth = std::abs(nu) < 0.35 && std::abs(nv - 0.4) < 0.07;
-          if (eye || mouth) { q[0] = 30; q[1] = 30; q[2] = 50; }
+          if (eye || mouth) {
+            q[0] = 30;
+            q[1] = 30;
+            q[2] = 50;
+          }
         }
       });
   return img;
@@ -133,7 +162,8 @@ ImageOut Simulator::renderColor(size_t agent) const {
 ImageOut Simulator::renderThermal(size_t agent) const {
   ImageOut img = blankImage(agentSpec(agent).name, "camera_thermal", time(), scenario_.camera.thermal_width,
                             scenario_.camera.thermal_height, 1);
-  renderColumns(*this, agent, img.width, img.height,
+  renderColumns(
+      *this, agent, img.width, img.height,
       [&](int u, int v, bool is_wall, bool above, double, double, double, int, int) {
         img.data[static_cast<size_t>(v) * img.width + u] = thermalValue(is_wall ? 20.0 : above ? 19.0 : 18.0);
       },
@@ -193,7 +223,8 @@ constexpr int kAzimuthBins = 3600;
 static int azimuthBin(double x, double y, int hint) {
   static const std::vector<std::pair<double, double>> edges = [] {
     std::vector<std::pair<double, double>> e(kAzimuthBins + 1);
-    for (int k = 0; k <= kAzimuthBins; ++k) e[k] = {std::cos(k * 2.0 * M_PI / kAzimuthBins), std::sin(k * 2.0 * M_PI / kAzimuthBins)};
+    for (int k = 0; k <= kAzimuthBins; ++k)
+      e[k] = {std::cos(k * 2.0 * M_PI / kAzimuthBins), std::sin(k * 2.0 * M_PI / kAzimuthBins)};
     return e;
   }();
   auto inBin = [&](int k) {
@@ -239,10 +270,11 @@ ImageOut Simulator::renderSide(size_t agent) const {
   // Wall distances per azimuth bin, cached: the ray casts dominate otherwise.
   std::vector<double> wall_cache(kAzimuthBins, -1.0);
   auto wallRange = [&](int k) {
-    if (wall_cache[k] < 0.0) wall_cache[k] = map_.raycast(camx, camy, (k + 0.5) * 2.0 * M_PI / kAzimuthBins, c.max_range);
+    if (wall_cache[k] < 0.0)
+      wall_cache[k] = map_.raycast(camx, camy, (k + 0.5) * 2.0 * M_PI / kAzimuthBins, c.max_range);
     return wall_cache[k];
   };
-  int bin = 0;  // azimuth bin of the previous pixel: the next one lies in it or next to it
+  int bin = 0;         // azimuth bin of the previous pixel: the next one lies in it or next to it
   Rubble floor, wall;  // separate caches: floor and wall points lie in different places
   // Ray directions d = (fwd + xc right) + yc down: the bracket per column, the last term per row.
   std::vector<std::array<double, 3>> column(img.width);

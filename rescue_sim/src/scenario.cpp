@@ -42,7 +42,8 @@ struct Reader {
       const std::string k = kv.first.as<std::string>();
       if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
       const std::string near = rescue_common::nearestName(k, allowed);
-      fail(kv.first, where.empty() ? k : where + "." + k, "unknown key" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+      fail(kv.first, where.empty() ? k : where + "." + k,
+           "unknown key" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
     }
   }
 
@@ -52,9 +53,7 @@ struct Reader {
     if (!v) return;
     try {
       *out = v.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(v, name(where, key), "cannot be read as " + std::string(typeName<T>()));
-    }
+    } catch (const YAML::Exception&) { fail(v, name(where, key), "cannot be read as " + std::string(typeName<T>())); }
   }
   // A number, finite and within [lo, hi] (strictly above lo when open).
   void number(const YAML::Node& n, const char* key, double* out, const std::string& where, double lo = -kInf,
@@ -64,11 +63,10 @@ struct Reader {
     double x;
     try {
       x = v.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(v, name(where, key), "is not a number");
-    }
+    } catch (const YAML::Exception&) { fail(v, name(where, key), "is not a number"); }
     if (!std::isfinite(x)) fail(v, name(where, key), "must be a finite number");
-    if (open ? !(x > lo) : !(x >= lo)) fail(v, name(where, key), "must be " + std::string(open ? "> " : ">= ") + str(lo));
+    if (open ? !(x > lo) : !(x >= lo))
+      fail(v, name(where, key), "must be " + std::string(open ? "> " : ">= ") + str(lo));
     if (!(x <= hi)) fail(v, name(where, key), "must be <= " + str(hi));
     *out = x;
   }
@@ -78,10 +76,9 @@ struct Reader {
     int x;
     try {
       x = v.as<int>();
-    } catch (const YAML::Exception&) {
-      fail(v, name(where, key), "is not an integer");
-    }
-    if (x < lo || x > hi) fail(v, name(where, key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    } catch (const YAML::Exception&) { fail(v, name(where, key), "is not an integer"); }
+    if (x < lo || x > hi)
+      fail(v, name(where, key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     *out = x;
   }
   // A list of `size` finite numbers (any size if size < 0).
@@ -92,13 +89,12 @@ struct Reader {
       double x;
       try {
         x = e.as<double>();
-      } catch (const YAML::Exception&) {
-        fail(e, where, "holds something that is not a number");
-      }
+      } catch (const YAML::Exception&) { fail(e, where, "holds something that is not a number"); }
       if (!std::isfinite(x)) fail(e, where, "holds a value that is not a finite number");
       out.push_back(x);
     }
-    if (size >= 0 && static_cast<int>(out.size()) != size) fail(v, where, "must hold " + std::to_string(size) + " numbers");
+    if (size >= 0 && static_cast<int>(out.size()) != size)
+      fail(v, where, "must hold " + std::to_string(size) + " numbers");
     return out;
   }
   const YAML::Node& sequence(const YAML::Node& v, const std::string& where) const {
@@ -130,8 +126,9 @@ Rect rect(const YAML::Node& n, const Reader& r, const std::string& where) {
 }
 
 LaserSpec laser(const YAML::Node& n, LaserSpec l, const Reader& r, const std::string& w) {
-  r.keys(n, w, {"model", "name", "range_max", "range_min", "fov", "beams", "rate", "range_sigma", "dropout_probability",
-                "x", "y", "z", "pitch"});
+  r.keys(n, w,
+         {"model", "name", "range_max", "range_min", "fov", "beams", "rate", "range_sigma", "dropout_probability", "x",
+          "y", "z", "pitch"});
   r.get(n, "name", &l.name, w);
   r.number(n, "range_min", &l.range_min, w, 0.0);
   r.number(n, "range_max", &l.range_max, w, l.range_min, kInf, true);
@@ -160,18 +157,40 @@ LaserSpec sickS300() {
 }
 
 AgentSpec agent(const YAML::Node& a, const Reader& r, const std::string& w) {
-  r.keys(a, w, {"name", "type", "start", "route", "loop_route", "speed", "turn_rate", "max_acceleration", "tags",
-                "tag_drop_distance", "step_length", "step_frequency", "step_impact", "lasers", "radius",
-                "planning_clearance", "corner_tolerance", "waypoint_tolerance", "heading_gain", "slowdown_angle",
-                "slide_step", "stuck_give_up", "escape_distance", "relay_deadband", "relay_spin_angle",
-                "relay_pivot_angle", "flipper_rate", "flipper_limit"});
+  r.keys(a, w,
+         {"name",
+          "type",
+          "start",
+          "route",
+          "loop_route",
+          "speed",
+          "turn_rate",
+          "max_acceleration",
+          "tags",
+          "tag_drop_distance",
+          "step_length",
+          "step_frequency",
+          "step_impact",
+          "lasers",
+          "radius",
+          "planning_clearance",
+          "corner_tolerance",
+          "waypoint_tolerance",
+          "heading_gain",
+          "slowdown_angle",
+          "slide_step",
+          "stuck_give_up",
+          "escape_distance",
+          "relay_deadband",
+          "relay_spin_angle",
+          "relay_pivot_angle",
+          "flipper_rate",
+          "flipper_limit"});
   // Name, type and start by the team-file rules (rescue_common/team.h): the station reads the same file.
   rescue_common::TeamMember m;
   try {
     m = rescue_common::teamMemberFromYaml(a, "scenario " + r.at(a) + ": " + w);
-  } catch (const rescue_common::TeamFileError& e) {
-    throw std::runtime_error(e.what());
-  }
+  } catch (const rescue_common::TeamFileError& e) { throw std::runtime_error(e.what()); }
   AgentSpec as = defaultsFor(m.type == rescue_common::TeamMember::LURKER       ? AgentSpec::LURKER
                              : m.type == rescue_common::TeamMember::PEDESTRIAN ? AgentSpec::PEDESTRIAN
                                                                                : AgentSpec::ZERG);
@@ -215,9 +234,12 @@ AgentSpec agent(const YAML::Node& a, const Reader& r, const std::string& w) {
       std::string model = "hokuyo";
       r.get(ln, "model", &model, lw);
       LaserSpec base;
-      if (model == "sick_s300") base = sickS300();
-      else if (model == "hokuyo_tilted") base = defaultLasers(AgentSpec::LURKER)[1];
-      else if (model != "hokuyo") r.fail(ln, lw + ".model", "'" + model + "' is not hokuyo, hokuyo_tilted or sick_s300");
+      if (model == "sick_s300")
+        base = sickS300();
+      else if (model == "hokuyo_tilted")
+        base = defaultLasers(AgentSpec::LURKER)[1];
+      else if (model != "hokuyo")
+        r.fail(ln, lw + ".model", "'" + model + "' is not hokuyo, hokuyo_tilted or sick_s300");
       as.lasers.push_back(laser(ln, base, r, lw));
     }
   }
@@ -260,15 +282,14 @@ Scenario loadScenario(const std::string& yaml_path) {
   YAML::Node y;
   try {
     y = YAML::LoadFile(yaml_path);
-  } catch (const YAML::BadFile&) {
-    r.fail("file", "cannot be read");
-  } catch (const YAML::Exception& e) {
+  } catch (const YAML::BadFile&) { r.fail("file", "cannot be read"); } catch (const YAML::Exception& e) {
     throw std::runtime_error("scenario " + yaml_path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   if (!y.IsMap()) r.fail("file", "a scenario is a map of keys (name, map, agents, ...)");
-  r.keys(y, "", {"name", "map", "unknown_is_free", "seed", "duration", "start_time", "tag_memory_bytes", "tag_block_size",
-                 "geo_origin", "station", "heights", "slippery", "magnetic", "radio", "tags", "victims", "fakes",
-                 "agents", "noise", "rates", "camera"});
+  r.keys(y, "",
+         {"name",           "map",        "unknown_is_free", "seed",    "duration", "start_time", "tag_memory_bytes",
+          "tag_block_size", "geo_origin", "station",         "heights", "slippery", "magnetic",   "radio",
+          "tags",           "victims",    "fakes",           "agents",  "noise",    "rates",      "camera"});
   Scenario s;
   r.get(y, "name", &s.name, "");
   if (!y["map"]) r.fail("map", "missing (path of a map_server YAML, relative to the scenario)");
@@ -299,16 +320,25 @@ Scenario loadScenario(const std::string& yaml_path) {
     r.keys(h, w, {"type", "x", "y", "axis", "rise", "step_height", "block_size", "max_height", "seed"});
     HeightPrimitive p;
     const Rect rc = rect(h, r, w);
-    p.x0 = rc.x0; p.x1 = rc.x1; p.y0 = rc.y0; p.y1 = rc.y1;
+    p.x0 = rc.x0;
+    p.x1 = rc.x1;
+    p.y0 = rc.y0;
+    p.y1 = rc.y1;
     std::string type = "ramp", axis = "x";
     r.get(h, "type", &type, w);
     r.get(h, "axis", &axis, w);
-    if (type == "ramp") p.type = HeightPrimitive::RAMP;
-    else if (type == "stairs") p.type = HeightPrimitive::STAIRS;
-    else if (type == "step_field") p.type = HeightPrimitive::STEP_FIELD;
-    else if (type == "box") p.type = HeightPrimitive::BOX;
-    else r.fail(h["type"], w + ".type", "'" + type + "' is not ramp, stairs, step_field or box");
-    if (axis != "x" && axis != "y" && axis != "-x" && axis != "-y") r.fail(h["axis"], w + ".axis", "must be x, y, -x or -y");
+    if (type == "ramp")
+      p.type = HeightPrimitive::RAMP;
+    else if (type == "stairs")
+      p.type = HeightPrimitive::STAIRS;
+    else if (type == "step_field")
+      p.type = HeightPrimitive::STEP_FIELD;
+    else if (type == "box")
+      p.type = HeightPrimitive::BOX;
+    else
+      r.fail(h["type"], w + ".type", "'" + type + "' is not ramp, stairs, step_field or box");
+    if (axis != "x" && axis != "y" && axis != "-x" && axis != "-y")
+      r.fail(h["axis"], w + ".axis", "must be x, y, -x or -y");
     p.descending = axis[0] == '-';
     p.axis = axis.back() == 'x' ? 0 : 1;
     r.number(h, "rise", &p.rise, w, 0.0, 10.0);
@@ -337,8 +367,9 @@ Scenario loadScenario(const std::string& yaml_path) {
     s.magnetic.push_back(mz);
   }
   if (const YAML::Node n = y["radio"]) {
-    r.keys(n, "radio", {"tx_power_dbm", "path_loss_at_1m_db", "path_loss_exponent", "wall_attenuation_db",
-                        "sensitivity_dbm", "max_range"});
+    r.keys(n, "radio",
+           {"tx_power_dbm", "path_loss_at_1m_db", "path_loss_exponent", "wall_attenuation_db", "sensitivity_dbm",
+            "max_range"});
     r.number(n, "tx_power_dbm", &s.radio.tx_power_dbm, "radio");
     r.number(n, "path_loss_at_1m_db", &s.radio.path_loss_at_1m_db, "radio", 0.0);
     r.number(n, "path_loss_exponent", &s.radio.path_loss_exponent, "radio", 0.0, 10.0, true);
@@ -347,8 +378,9 @@ Scenario loadScenario(const std::string& yaml_path) {
     r.number(n, "max_range", &s.radio.max_range, "radio", 0.0, kInf, true);
   }
   if (const YAML::Node n = y["noise"]) {
-    r.keys(n, "noise", {"wheel_sigma_d", "slip_correlation_time", "ticks_per_meter", "wheel_base", "imu_yaw_sigma",
-                        "imu_tilt_sigma", "imu_gyro_sigma", "imu_accel_sigma", "compass_sigma"});
+    r.keys(n, "noise",
+           {"wheel_sigma_d", "slip_correlation_time", "ticks_per_meter", "wheel_base", "imu_yaw_sigma",
+            "imu_tilt_sigma", "imu_gyro_sigma", "imu_accel_sigma", "compass_sigma"});
     r.number(n, "wheel_sigma_d", &s.noise.wheel_sigma_d, "noise", 0.0);
     r.number(n, "slip_correlation_time", &s.noise.slip_correlation_time, "noise", 0.0, kInf, true);
     r.number(n, "ticks_per_meter", &s.noise.ticks_per_meter, "noise", 0.0, 1e7, true);
@@ -373,9 +405,9 @@ Scenario loadScenario(const std::string& yaml_path) {
     r.number(n, "clock", &s.rates.clock, "rates", 0.0, 10000.0);
   }
   if (const YAML::Node n = y["camera"]) {
-    r.keys(n, "camera", {"enabled", "color_width", "color_height", "thermal_width", "thermal_height", "fov", "height",
-                         "wall_height", "max_range", "side_enabled", "side_width", "side_height", "side_fov",
-                         "side_mount_height", "side_pitch"});
+    r.keys(n, "camera",
+           {"enabled", "color_width", "color_height", "thermal_width", "thermal_height", "fov", "height", "wall_height",
+            "max_range", "side_enabled", "side_width", "side_height", "side_fov", "side_mount_height", "side_pitch"});
     r.get(n, "enabled", &s.camera.enabled, "camera");
     r.integer(n, "color_width", &s.camera.color_width, "camera", 1, 10000);
     r.integer(n, "color_height", &s.camera.color_height, "camera", 1, 10000);
@@ -431,10 +463,14 @@ Scenario loadScenario(const std::string& yaml_path) {
     FakeSpec fs;
     std::string type = "heat";
     r.get(f, "type", &type, w);
-    if (type == "heat") fs.type = FakeSpec::HEAT;
-    else if (type == "face") fs.type = FakeSpec::FACE;
-    else if (type == "motion") fs.type = FakeSpec::MOTION;
-    else r.fail(f["type"], w + ".type", "'" + type + "' is not heat, face or motion");
+    if (type == "heat")
+      fs.type = FakeSpec::HEAT;
+    else if (type == "face")
+      fs.type = FakeSpec::FACE;
+    else if (type == "motion")
+      fs.type = FakeSpec::MOTION;
+    else
+      r.fail(f["type"], w + ".type", "'" + type + "' is not heat, face or motion");
     if (!f["x"] || !f["y"]) r.fail(f, w, "needs x and y");
     r.number(f, "x", &fs.x, w);
     r.number(f, "y", &fs.y, w);

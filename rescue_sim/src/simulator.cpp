@@ -68,10 +68,10 @@ struct Simulator::AgentState {
   AgentSpec spec;
   size_t index = 0;
   AgentTruth truth;
-  std::vector<std::pair<double, double>> path;  // planned waypoints still to visit
-  size_t route_next = 0;                        // index in spec.route of the next scenario waypoint
-  std::pair<double, double> segment_goal{0, 0}; // the scenario waypoint (or goal) the current path leads to
-  double blocked_since = -1.0;                  // s of sim time since the agent has been blocked, -1 if moving
+  std::vector<std::pair<double, double>> path;   // planned waypoints still to visit
+  size_t route_next = 0;                         // index in spec.route of the next scenario waypoint
+  std::pair<double, double> segment_goal{0, 0};  // the scenario waypoint (or goal) the current path leads to
+  double blocked_since = -1.0;                   // s of sim time since the agent has been blocked, -1 if moving
   bool route_done = false;
   double cmd_v = 0, cmd_omega = 0, cmd_until = -1;  // external velocity command
   double accel = 0.0;                               // m/s^2 forward, last step
@@ -100,7 +100,8 @@ Simulator::Simulator(const Scenario& scenario, const OccupancyMap& map) : scenar
   for (const HeightPrimitive& p : scenario_.heights) heights_.add(p);
   // One planner per planning clearance (the inflated grid is computed once for each): robots and walkers by default.
   for (const AgentSpec& a : scenario_.agents)
-    if (!planners_.count(a.planning_clearance)) planners_[a.planning_clearance].reset(new PathPlanner(map_, a.planning_clearance));
+    if (!planners_.count(a.planning_clearance))
+      planners_[a.planning_clearance].reset(new PathPlanner(map_, a.planning_clearance));
   clearance_ = clearanceField(map_);
   for (const TagSpec& t : scenario_.tags) {
     Tag tag;
@@ -213,14 +214,19 @@ Simulator::Motion Simulator::desiredMotion(AgentState& a, double dt) {
   // Next target: planned path first, then the scenario route (planned segment by segment).
   while (a.path.empty() && !a.route_done) {
     if (a.route_next >= spec.route.size()) {
-      if (spec.loop_route && !spec.route.empty()) a.route_next = 0;
-      else { a.route_done = true; break; }
+      if (spec.loop_route && !spec.route.empty())
+        a.route_next = 0;
+      else {
+        a.route_done = true;
+        break;
+      }
     }
     const auto& w = spec.route[a.route_next++];
     a.segment_goal = w;
     a.path = plannerFor(a).plan(p.x, p.y, w.first, w.second);
-    if (a.path.empty()) std::fprintf(stderr, "rescue_sim: %s cannot reach waypoint (%.2f, %.2f); skipped\n",
-                                     spec.name.c_str(), w.first, w.second);
+    if (a.path.empty())
+      std::fprintf(stderr, "rescue_sim: %s cannot reach waypoint (%.2f, %.2f); skipped\n", spec.name.c_str(), w.first,
+                   w.second);
   }
   if (a.path.empty()) return m;
   const auto& t = a.path.front();
@@ -264,7 +270,7 @@ void Simulator::driveRelays(AgentState& a, Motion* m) const {
   } else if (std::abs(m->heading_error) > spec.relay_pivot_angle) {  // pivot around the stopped inner track when a
     a.left_track = m->heading_error > 0 ? 0 : 1;                     // little off,
     a.right_track = m->heading_error > 0 ? 1 : 0;
-  } else {                                                           // and drive straight when on course
+  } else {  // and drive straight when on course
     a.left_track = a.right_track = m->v < 0 ? -1 : 1;
   }
   if (a.left_track != a.right_track && a.left_track != 0 && a.right_track != 0) {
@@ -312,8 +318,8 @@ void Simulator::recoverFromStuck(AgentState& a) {
   if (a.blocked_since < 0) a.blocked_since = elapsed();
   if (a.path.empty()) return;
   if (elapsed() - a.blocked_since > a.spec.stuck_give_up) {
-    std::fprintf(stderr, "rescue_sim: %s is stuck at (%.2f, %.2f); skipping waypoint (%.2f, %.2f)\n", a.spec.name.c_str(),
-                 p.x, p.y, a.segment_goal.first, a.segment_goal.second);
+    std::fprintf(stderr, "rescue_sim: %s is stuck at (%.2f, %.2f); skipping waypoint (%.2f, %.2f)\n",
+                 a.spec.name.c_str(), p.x, p.y, a.segment_goal.first, a.segment_goal.second);
     a.path.clear();
     a.blocked_since = -1.0;
     return;
@@ -370,8 +376,10 @@ void Simulator::moveAgent(AgentState& a, double dt) {
   if (a.spec.type == AgentSpec::LURKER) moveFlippers(a, dt);
   if (!stepPosition(a, v, dt)) {
     v = 0.0;
-    if (!m.commanded) recoverFromStuck(a);
-    else if (a.blocked_since < 0) a.blocked_since = elapsed();
+    if (!m.commanded)
+      recoverFromStuck(a);
+    else if (a.blocked_since < 0)
+      a.blocked_since = elapsed();
   } else if (v != 0.0) {
     a.blocked_since = -1.0;
   }
@@ -383,7 +391,8 @@ void Simulator::moveAgent(AgentState& a, double dt) {
   a.truth.distance += std::abs(v) * dt;
   settleOnTerrain(a);
   if (a.spec.type == AgentSpec::ZERG) turnWheels(a, v, m.omega, dt);
-  if (a.spec.type == AgentSpec::PEDESTRIAN && a.spec.step_length > 0) a.gait_phase += std::abs(v) * dt / a.spec.step_length;
+  if (a.spec.type == AgentSpec::PEDESTRIAN && a.spec.step_length > 0)
+    a.gait_phase += std::abs(v) * dt / a.spec.step_length;
   // Automatic tag drops along the route.
   if (a.spec.tag_drop_distance > 0 && a.tags_left > 0 &&
       (a.tags_dropped == 0 || a.truth.distance - a.distance_at_last_drop >= a.spec.tag_drop_distance) &&
@@ -430,7 +439,10 @@ bool Simulator::readTag(size_t i, const std::string& uid, int offset, int length
                         std::string* message) const {
   for (const Tag& t : tags_) {
     if (t.uid != uid) continue;
-    if (!tagInReach(i, t)) { *message = "tag " + uid + " is out of reader range"; return false; }
+    if (!tagInReach(i, t)) {
+      *message = "tag " + uid + " is out of reader range";
+      return false;
+    }
     const int cap = static_cast<int>(t.memory.size());
     if (length == 0) length = cap - offset;
     if (offset < 0 || offset % scenario_.tag_block_size || length < 0 || offset + length > cap) {
@@ -448,7 +460,10 @@ bool Simulator::writeTag(size_t i, const std::string& uid, int offset, const std
                          std::string* message) {
   for (Tag& t : tags_) {
     if (t.uid != uid) continue;
-    if (!tagInReach(i, t)) { *message = "tag " + uid + " is out of reader range"; return false; }
+    if (!tagInReach(i, t)) {
+      *message = "tag " + uid + " is out of reader range";
+      return false;
+    }
     const int bs = scenario_.tag_block_size;
     const int padded = static_cast<int>((data.size() + bs - 1) / bs * bs);
     if (offset < 0 || offset % bs || offset + padded > static_cast<int>(t.memory.size())) {
@@ -477,7 +492,8 @@ Pose3D Simulator::sensorPose(const AgentState& a, double x, double y, double z) 
 
 double Simulator::castBeam3D(const Pose3D& s, double beam, double pitch_down, double max_range) const {
   // Beam direction in the sensor frame, pitched down about its y axis, then into the map frame.
-  const double local[3] = {std::cos(beam) * std::cos(pitch_down), std::sin(beam), -std::cos(beam) * std::sin(pitch_down)};
+  const double local[3] = {std::cos(beam) * std::cos(pitch_down), std::sin(beam),
+                           -std::cos(beam) * std::sin(pitch_down)};
   double d[3];
   rotate(s, local, d);
   const double step = 0.5 * map_.resolution();
@@ -513,15 +529,18 @@ void Simulator::emitLaser(AgentState& a, const LaserSpec& spec, SimSink& sink) {
   const bool planar = spec.pitch == 0.0;
   for (int k = 0; k < spec.beams; ++k) {
     const double beam = -0.5 * spec.fov + k * inc;
-    const double r = planar ? map_.raycast(s.x, s.y, s.yaw + beam, spec.range_max)
-                            : castBeam3D(s, beam, spec.pitch, spec.range_max);
+    const double r =
+        planar ? map_.raycast(s.x, s.y, s.yaw + beam, spec.range_max) : castBeam3D(s, beam, spec.pitch, spec.range_max);
     const double noise = spec.range_sigma * gauss(a.rng_laser);
     const bool dropout = uniform(a.rng_laser) < spec.dropout_probability;
     // REP 117: a beam that failed (glass, a black surface) is NaN, one with nothing within range +inf. A failed beam
     // says nothing about the space along it; +inf would let mappers clear free space through the wall it hit.
-    if (dropout) out.ranges[k] = std::numeric_limits<float>::quiet_NaN();
-    else if (r >= spec.range_max) out.ranges[k] = std::numeric_limits<float>::infinity();
-    else out.ranges[k] = static_cast<float>(std::max(spec.range_min, r + noise));
+    if (dropout)
+      out.ranges[k] = std::numeric_limits<float>::quiet_NaN();
+    else if (r >= spec.range_max)
+      out.ranges[k] = std::numeric_limits<float>::infinity();
+    else
+      out.ranges[k] = static_cast<float>(std::max(spec.range_min, r + noise));
   }
   sink.laser(out);
 }
@@ -569,7 +588,8 @@ void Simulator::emitWheels(AgentState& a, SimSink& sink) {
   const double dt = o.stamp - a.last_wheel_stamp;
   for (int w = 0; w < 4; ++w) {
     o.ticks[w] = static_cast<int32_t>(std::floor(a.wheel_distance[w] * o.ticks_per_meter));
-    o.velocity[w] = a.last_wheel_stamp > 0 && dt > 0 ? (a.wheel_distance[w] - a.wheel_distance_at_last_output[w]) / dt : 0.0;
+    o.velocity[w] =
+        a.last_wheel_stamp > 0 && dt > 0 ? (a.wheel_distance[w] - a.wheel_distance_at_last_output[w]) / dt : 0.0;
     a.wheel_distance_at_last_output[w] = a.wheel_distance[w];
   }
   o.slipping = a.slipping;
@@ -586,7 +606,10 @@ void Simulator::emitRfid(AgentState& a, SimSink& sink) {
 }
 
 void Simulator::emitRadio(SimSink& sink) {
-  struct Node { std::string name; double x, y; };
+  struct Node {
+    std::string name;
+    double x, y;
+  };
   std::vector<Node> nodes;
   const double sx = scenario_.has_station ? scenario_.station_x : scenario_.agents.front().x;
   const double sy = scenario_.has_station ? scenario_.station_y : scenario_.agents.front().y;
@@ -601,7 +624,8 @@ void Simulator::emitRadio(SimSink& sink) {
       l.b = nodes[j].name;
       l.distance = std::hypot(nodes[i].x - nodes[j].x, nodes[i].y - nodes[j].y);
       l.walls = map_.wallsBetween(nodes[i].x, nodes[i].y, nodes[j].x, nodes[j].y);
-      l.signal_dbm = r.tx_power_dbm - r.path_loss_at_1m_db - 10.0 * r.path_loss_exponent * std::log10(std::max(1.0, l.distance)) -
+      l.signal_dbm = r.tx_power_dbm - r.path_loss_at_1m_db -
+                     10.0 * r.path_loss_exponent * std::log10(std::max(1.0, l.distance)) -
                      l.walls * r.wall_attenuation_db;
       l.connected = l.distance <= r.max_range && l.signal_dbm >= r.sensitivity_dbm;
       links.push_back(l);
@@ -631,7 +655,8 @@ void Simulator::step(SimSink& sink) {
     if (due(scenario_.rates.rfid)) emitRfid(s, sink);
     for (const LaserSpec& l : s.spec.lasers)
       if (due(l.rate)) emitLaser(s, l, sink);
-    if (scenario_.camera.enabled && sink.wantsImages() && s.spec.type != AgentSpec::PEDESTRIAN && due(scenario_.rates.camera)) {
+    if (scenario_.camera.enabled && sink.wantsImages() && s.spec.type != AgentSpec::PEDESTRIAN &&
+        due(scenario_.rates.camera)) {
       sink.image(renderColor(s.index));
       sink.image(renderThermal(s.index));
     }

@@ -19,7 +19,6 @@ using rescue_sim::OccupancyMap;
 
 namespace {
 
-
 std::string tmpFile(const std::string& name, const std::string& content) {
   const std::string path = ::testing::TempDir() + name;
   std::ofstream(path, std::ios::binary) << content;
@@ -45,14 +44,16 @@ TEST(OccupancyMap, ImageRowZeroIsTheTopAndNegateInverts) {
   std::string pgm = "P5\n3 2\n255\n";
   pgm += std::string("\x00\xff\xff\xff\xff\xff", 6);
   const std::string img = tmpFile("tiny.pgm", pgm);
-  const std::string yaml = tmpFile("tiny.yaml", "image: " + img + "\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\nnegate: 0\n"
-                                                "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const std::string yaml = tmpFile("tiny.yaml", "image: " + img +
+                                                    "\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\nnegate: 0\n"
+                                                    "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   const OccupancyMap m = OccupancyMap::loadYaml(yaml);
   EXPECT_EQ(m.cell(0, 1), OccupancyMap::OCCUPIED);  // top row is j = height - 1
   EXPECT_EQ(m.cell(0, 0), OccupancyMap::FREE);
   EXPECT_TRUE(m.solid(1.1, 2.9));
   EXPECT_FALSE(m.solid(1.1, 2.1));
-  const std::string neg = tmpFile("tiny_neg.yaml", "image: " + img + "\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 1\n");
+  const std::string neg =
+      tmpFile("tiny_neg.yaml", "image: " + img + "\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 1\n");
   EXPECT_EQ(OccupancyMap::loadYaml(neg).cell(0, 1), OccupancyMap::FREE);
 }
 
@@ -75,7 +76,7 @@ TEST(Raycast, DistancesToTheWallsOfARoom) {
   EXPECT_NEAR(m.raycast(5.0, 3.0, M_PI / 2, 20.0), 2.95, 1e-9);
   EXPECT_NEAR(m.raycast(5.0, 3.0, -M_PI / 4, 20.0), 2.95 * std::sqrt(2.0), 1e-9);
   EXPECT_NEAR(m.raycast(5.0, 3.0, 0.0, 2.0), 2.0, 1e-12);  // nothing within range
-  EXPECT_EQ(m.raycast(0.02, 3.0, 0.0, 5.0), 0.0);           // starts inside the wall
+  EXPECT_EQ(m.raycast(0.02, 3.0, 0.0, 5.0), 0.0);          // starts inside the wall
   // Any direction: the hit point lies on the wall boundary.
   for (double a = 0.05; a < 2 * M_PI; a += 0.37) {
     const double r = m.raycast(5.0, 3.0, a, 20.0);
@@ -96,7 +97,11 @@ TEST(Raycast, WallsBetweenCountsDividingWalls) {
 TEST(HeightField, RampStairsAndStepField) {
   HeightField h;
   HeightPrimitive ramp;
-  ramp.x0 = 0; ramp.x1 = 2; ramp.y0 = 0; ramp.y1 = 1; ramp.rise = 0.4;
+  ramp.x0 = 0;
+  ramp.x1 = 2;
+  ramp.y0 = 0;
+  ramp.y1 = 1;
+  ramp.rise = 0.4;
   h.add(ramp);
   EXPECT_NEAR(h.height(1.0, 0.5), 0.2, 1e-12);
   double gx, gy;
@@ -108,7 +113,13 @@ TEST(HeightField, RampStairsAndStepField) {
   HeightField s;
   HeightPrimitive st;
   st.type = HeightPrimitive::STAIRS;
-  st.x0 = 0; st.x1 = 1; st.y0 = 0; st.y1 = 2; st.axis = 1; st.rise = 0.51; st.step_height = 0.17;
+  st.x0 = 0;
+  st.x1 = 1;
+  st.y0 = 0;
+  st.y1 = 2;
+  st.axis = 1;
+  st.rise = 0.51;
+  st.step_height = 0.17;
   s.add(st);
   // 3 steps -> 4 treads of 0.5 m: 0, 0.17, 0.34, 0.51.
   EXPECT_NEAR(s.height(0.5, 0.25), 0.0, 1e-12);
@@ -119,7 +130,12 @@ TEST(HeightField, RampStairsAndStepField) {
   HeightField f;
   HeightPrimitive sf;
   sf.type = HeightPrimitive::STEP_FIELD;
-  sf.x0 = 0; sf.x1 = 2; sf.y0 = 0; sf.y1 = 2; sf.block_size = 0.2; sf.max_height = 0.2;
+  sf.x0 = 0;
+  sf.x1 = 2;
+  sf.y0 = 0;
+  sf.y1 = 2;
+  sf.block_size = 0.2;
+  sf.max_height = 0.2;
   f.add(sf);
   int distinct[5] = {0, 0, 0, 0, 0};
   for (double x = 0.1; x < 2.0; x += 0.2)
@@ -127,7 +143,7 @@ TEST(HeightField, RampStairsAndStepField) {
       const double v = f.height(x, y);
       const double level = v / 0.05;
       EXPECT_NEAR(level, std::round(level), 1e-9);  // quarter steps of max_height
-      EXPECT_EQ(v, f.height(x + 0.05, y - 0.05));    // constant over a block
+      EXPECT_EQ(v, f.height(x + 0.05, y - 0.05));   // constant over a block
       distinct[static_cast<int>(std::round(level))]++;
     }
   for (int k = 0; k < 5; ++k) EXPECT_GT(distinct[k], 5) << "level " << k << " (100 blocks)";

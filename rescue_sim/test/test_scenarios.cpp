@@ -56,7 +56,8 @@ TEST(ShippedScenarios, ThesisMapsHaveTheThesisSizes) {
   // Free area within 5 % of the thesis's 263, 589 and 1240 m^2 (SPEC 10.2, Fig. 4.4).
   const std::pair<const char*, double> sizes[] = {{"thesis_263", 263}, {"thesis_589", 589}, {"thesis_1240", 1240}};
   for (const auto& s : sizes) {
-    const rescue_sim::Scenario sc = rescue_sim::loadScenario(std::string(RESCUE_SIM_DIR) + "/scenarios/" + s.first + ".yaml");
+    const rescue_sim::Scenario sc =
+        rescue_sim::loadScenario(std::string(RESCUE_SIM_DIR) + "/scenarios/" + s.first + ".yaml");
     const double area = rescue_sim::OccupancyMap::loadYaml(sc.map_yaml).freeArea();
     EXPECT_NEAR(area, s.second, 0.05 * s.second) << s.first;
   }
@@ -84,18 +85,24 @@ TEST(ShippedScenarios, MalformedScenariosFailWithAReason) {
   expectFailure("map: m.yaml\nagents: [{name: a, start: [1]}]\n", "start must be [x, y] or [x, y, yaw]");
   expectFailure("map: [\n", "scenario");
   // What a user gets wrong: each is refused with the line and the reason, never run with a silent default.
-  expectFailure("map: m.yaml\nagents:\n  - {name: a, speed: -0.3}\n", "bad_scenario.yaml:3: agents[0].speed: must be > 0");
+  expectFailure("map: m.yaml\nagents:\n  - {name: a, speed: -0.3}\n",
+                "bad_scenario.yaml:3: agents[0].speed: must be > 0");
   expectFailure("map: m.yaml\nvictims:\n  - {x: .nan, y: 2}\nagents: [{name: a}]\n",
                 "bad_scenario.yaml:3: victims[0].x: must be a finite number");
   expectFailure("map: m.yaml\nvictims:\n  - {x: 1}\nagents: [{name: a}]\n", "victims[0]: needs x and y");
-  expectFailure("map: m.yaml\nagents:\n  - {name: a, sped: 0.3}\n", "agents[0].sped: unknown key (did you mean 'speed'?)");
-  expectFailure("map: m.yaml\nduraton: 30\nagents: [{name: a}]\n", "bad_scenario.yaml:2: duraton: unknown key (did you mean 'duration'?)");
-  expectFailure("map: m.yaml\nagents:\n  - {name: a, route: [[1, 2], [3]]}\n", "agents[0].route[1]: must hold 2 numbers");
+  expectFailure("map: m.yaml\nagents:\n  - {name: a, sped: 0.3}\n",
+                "agents[0].sped: unknown key (did you mean 'speed'?)");
+  expectFailure("map: m.yaml\nduraton: 30\nagents: [{name: a}]\n",
+                "bad_scenario.yaml:2: duraton: unknown key (did you mean 'duration'?)");
+  expectFailure("map: m.yaml\nagents:\n  - {name: a, route: [[1, 2], [3]]}\n",
+                "agents[0].route[1]: must hold 2 numbers");
   expectFailure("map: m.yaml\nagents: [{name: a}, {name: a}]\n", "a is listed twice");
   expectFailure("map: m.yaml\ntags: [{uid: E007, x: 1, y: 1}]\nagents: [{name: a}]\n", "16 upper-case hex digits");
   expectFailure("map: m.yaml\nrates: {step: 0}\nagents: [{name: a}]\n", "rates.step: must be > 0");
-  expectFailure("map: m.yaml\nagents:\n  - name: a\n    lasers: [{beams: 1}]\n", "agents[0].lasers[0].beams: must be in [2");
-  expectFailure("map: m.yaml\nradio: {max_range: .inf}\nagents: [{name: a}]\n", "radio.max_range: must be a finite number");
+  expectFailure("map: m.yaml\nagents:\n  - name: a\n    lasers: [{beams: 1}]\n",
+                "agents[0].lasers[0].beams: must be in [2");
+  expectFailure("map: m.yaml\nradio: {max_range: .inf}\nagents: [{name: a}]\n",
+                "radio.max_range: must be a finite number");
 }
 
 TEST(ShippedScenarios, AgentsReadAsTheTeamFileReadsThem) {

@@ -16,11 +16,12 @@ using namespace rescue_sim;
 
 namespace {
 
-
 AgentSpec agent(const char* name, AgentSpec::Type type, double x, double y, double theta) {
   AgentSpec a = defaultsFor(type);
   a.name = name;
-  a.x = x; a.y = y; a.theta = theta;
+  a.x = x;
+  a.y = y;
+  a.theta = theta;
   return a;
 }
 
@@ -51,7 +52,9 @@ struct Recorder : SimSink {
   void radio(double, const std::vector<RadioLinkOut>& l) override { radios.push_back(l); }
 };
 
-void run(Simulator& sim, SimSink& sink) { while (!sim.finished()) sim.step(sink); }
+void run(Simulator& sim, SimSink& sink) {
+  while (!sim.finished()) sim.step(sink);
+}
 
 }  // namespace
 
@@ -94,7 +97,7 @@ TEST(Laser, RangesMatchTheRoomGeometry) {
     const double b = -0.5 * scan.spec->fov + k * scan.spec->fov / (scan.spec->beams - 1);
     err += std::abs(scan.ranges[k] - sim.map().raycast(lx, 2.5, b, 30.0));
   }
-  EXPECT_LT(err / scan.ranges.size(), 0.012);  // mean |N(0, 0.01)| = 0.008
+  EXPECT_LT(err / scan.ranges.size(), 0.012);      // mean |N(0, 0.01)| = 0.008
   EXPECT_NEAR(scan.ranges[341], 7.95 - lx, 0.05);  // straight ahead: the wall at x = 7.95
 }
 
@@ -128,7 +131,9 @@ TEST(Laser, TiltedBeamHitsFlatGroundAtItsGeometricRange) {
   s.agents.push_back(agent("lurker1", AgentSpec::LURKER, 2.0, 2.5, 0.0));
   Simulator sim(s, room(8.0, 5.0));
   Pose3D sensor;
-  sensor.x = 2.0; sensor.y = 2.5; sensor.z = 0.45;
+  sensor.x = 2.0;
+  sensor.y = 2.5;
+  sensor.z = 0.45;
   const double pitch = 35.0 * M_PI / 180.0;
   EXPECT_NEAR(sim.castBeam3D(sensor, 0.0, pitch, 4.0), 0.45 / std::sin(pitch), 1e-3);
   // A beam 60 deg to the side travels further before reaching the ground: z / (cos(60) sin(35)).
@@ -138,12 +143,18 @@ TEST(Laser, TiltedBeamHitsFlatGroundAtItsGeometricRange) {
 TEST(Laser, TiltedBeamSeesARamp) {
   Scenario s = base(0.1);
   HeightPrimitive ramp;
-  ramp.x0 = 2.5; ramp.x1 = 4.5; ramp.y0 = 1.0; ramp.y1 = 4.0; ramp.rise = 0.4;  // slope 0.2
+  ramp.x0 = 2.5;
+  ramp.x1 = 4.5;
+  ramp.y0 = 1.0;
+  ramp.y1 = 4.0;
+  ramp.rise = 0.4;  // slope 0.2
   s.heights.push_back(ramp);
   s.agents.push_back(agent("lurker1", AgentSpec::LURKER, 2.0, 2.5, 0.0));
   Simulator sim(s, room(8.0, 5.0));
   Pose3D sensor;
-  sensor.x = 2.0; sensor.y = 2.5; sensor.z = 0.45;
+  sensor.x = 2.0;
+  sensor.y = 2.5;
+  sensor.z = 0.45;
   const double pitch = 35.0 * M_PI / 180.0, t = std::tan(pitch);
   // Ground hit x solves 0.45 - (x - 2) t = 0.2 (x - 2.5): x = (0.45 + 2 t + 0.5) / (t + 0.2).
   const double x = (0.45 + 2.0 * t + 0.5) / (t + 0.2);
@@ -237,8 +248,13 @@ TEST(Imu, MagneticZoneBiasesTheHeading) {
   double in = 0, out = 0;
   int nin = 0, nout = 0;
   for (const ImuOut& o : r.imus) {
-    if (o.agent == "responder1") { in += o.yaw - 0.5; ++nin; }
-    else { out += o.yaw - 0.5; ++nout; }
+    if (o.agent == "responder1") {
+      in += o.yaw - 0.5;
+      ++nin;
+    } else {
+      out += o.yaw - 0.5;
+      ++nout;
+    }
   }
   EXPECT_NEAR(in / nin, 0.35, 0.01);
   EXPECT_NEAR(out / nout, 0.0, 0.01);
@@ -246,7 +262,9 @@ TEST(Imu, MagneticZoneBiasesTheHeading) {
 
 TEST(Rfid, FootprintsOfRobotAndHuman) {
   Scenario s = base(1.0);
-  s.tags = {{"E0070000000000A1", 2.09, 2.0}, {"E0070000000000A2", 2.0, 2.08}, {"E0070000000000A3", 6.25, 2.0},
+  s.tags = {{"E0070000000000A1", 2.09, 2.0},
+            {"E0070000000000A2", 2.0, 2.08},
+            {"E0070000000000A3", 6.25, 2.0},
             {"E0070000000000A4", 6.35, 2.0}};
   s.agents.push_back(agent("zerg1", AgentSpec::ZERG, 2.0, 2.0, 0.0));
   s.agents.push_back(agent("responder1", AgentSpec::PEDESTRIAN, 6.0, 2.0, 0.0));
@@ -276,11 +294,11 @@ TEST(Rfid, TagMemoryReadWriteWithinReach) {
   EXPECT_EQ(written, 8);  // padded to whole 4-byte blocks
   ASSERT_TRUE(sim.readTag(0, "E0070000000000A1", 8, 8, &data, &msg));
   EXPECT_EQ(data, (std::vector<uint8_t>{1, 2, 3, 4, 5, 0, 0, 0}));
-  EXPECT_FALSE(sim.writeTag(0, "E0070000000000A1", 6, {1}, &written, &msg));    // not block aligned
+  EXPECT_FALSE(sim.writeTag(0, "E0070000000000A1", 6, {1}, &written, &msg));                // not block aligned
   EXPECT_FALSE(sim.writeTag(0, "E0070000000000A1", 252, {1, 2, 3, 4, 5}, &written, &msg));  // past the end
-  EXPECT_FALSE(sim.readTag(0, "E0070000000000A2", 0, 4, &data, &msg));           // out of reach
+  EXPECT_FALSE(sim.readTag(0, "E0070000000000A2", 0, 4, &data, &msg));                      // out of reach
   EXPECT_NE(msg.find("out of reader range"), std::string::npos);
-  EXPECT_FALSE(sim.readTag(0, "E00700000000FFFF", 0, 4, &data, &msg));           // no such tag
+  EXPECT_FALSE(sim.readTag(0, "E00700000000FFFF", 0, 4, &data, &msg));  // no such tag
 }
 
 TEST(Rfid, ReleaserDropsTagsThatTheAgentThenDetects) {
@@ -347,7 +365,8 @@ TEST(Determinism, SameSeedSameOutputsOtherSeedOther) {
     run(sim, r);
     double h = 0.0;
     for (const auto& sc : r.scans)
-      for (size_t k = 0; k < sc.ranges.size(); ++k) if (std::isfinite(sc.ranges[k])) h += sc.ranges[k] * (k + 1);
+      for (size_t k = 0; k < sc.ranges.size(); ++k)
+        if (std::isfinite(sc.ranges[k])) h += sc.ranges[k] * (k + 1);
     for (const auto& i : r.imus) h += i.yaw + i.accel[2];
     for (const auto& w : r.wheels_out) h += w.ticks[0] + w.ticks[3];
     return h;
@@ -360,7 +379,9 @@ TEST(Camera, VictimIsHotAndSkinColouredUnlessBehindAWall) {
   Scenario s = base(0.1);
   s.camera.enabled = true;
   VictimSpec v;
-  v.x = 4.0; v.y = 2.5; v.motion = false;
+  v.x = 4.0;
+  v.y = 2.5;
+  v.motion = false;
   s.victims.push_back(v);
   s.agents.push_back(agent("zerg1", AgentSpec::ZERG, 1.0, 2.5, 0.0));
   OccupancyMap m = room(10.0, 5.0);
@@ -371,7 +392,8 @@ TEST(Camera, VictimIsHotAndSkinColouredUnlessBehindAWall) {
   EXPECT_GT(hot, 50);
   const ImageOut col = sim.renderColor(0);
   int skin = 0;
-  for (size_t k = 0; k < col.data.size(); k += 3) skin += col.data[k] == 120 && col.data[k + 1] == 165 && col.data[k + 2] == 225;
+  for (size_t k = 0; k < col.data.size(); k += 3)
+    skin += col.data[k] == 120 && col.data[k + 1] == 165 && col.data[k + 2] == 225;
   EXPECT_GT(skin, 100);
   for (int j = 0; j < m.height(); ++j) m.setCell(50, j, OccupancyMap::OCCUPIED);  // a wall at x = 2.5 hides it
   Simulator hidden(s, m);

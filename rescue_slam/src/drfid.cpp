@@ -18,18 +18,22 @@ uint32_t drfidKey(const std::string& uid) {
     for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 16777619u;
     return h;
   };
-  if (uid.rfind("start/", 0) == 0)
-    return fnv1a(reinterpret_cast<const uint8_t*>(uid.data()), uid.size()) | 0x80000000u;
+  if (uid.rfind("start/", 0) == 0) return fnv1a(reinterpret_cast<const uint8_t*>(uid.data()), uid.size()) | 0x80000000u;
   std::vector<uint8_t> bytes;
   int nibble = -1;
   for (char c : uid) {
     int v = -1;
-    if (c >= '0' && c <= '9') v = c - '0';
-    else if (c >= 'a' && c <= 'f') v = c - 'a' + 10;
-    else if (c >= 'A' && c <= 'F') v = c - 'A' + 10;
+    if (c >= '0' && c <= '9')
+      v = c - '0';
+    else if (c >= 'a' && c <= 'f')
+      v = c - 'a' + 10;
+    else if (c >= 'A' && c <= 'F')
+      v = c - 'A' + 10;
     if (v < 0) continue;
-    if (nibble < 0) nibble = v;
-    else bytes.push_back(static_cast<uint8_t>(nibble << 4 | v)), nibble = -1;
+    if (nibble < 0)
+      nibble = v;
+    else
+      bytes.push_back(static_cast<uint8_t>(nibble << 4 | v)), nibble = -1;
   }
   return fnv1a(bytes.data(), bytes.size()) & 0x7FFFFFFFu;
 }
@@ -152,7 +156,8 @@ bool DrfidGraph::add(const DrfidEntry& e) {
 void drfidVisit(DrfidTagImage* tag, uint32_t from, const Eigen::Vector3d& d, const Eigen::Matrix3d& cov,
                 DrfidGraph* agent, int capacity) {
   auto has = [&](const DrfidEntry& e) {
-    return std::any_of(tag->entries.begin(), tag->entries.end(), [&](const DrfidEntry& x) { return x.key() == e.key(); });
+    return std::any_of(tag->entries.begin(), tag->entries.end(),
+                       [&](const DrfidEntry& x) { return x.key() == e.key(); });
   };
   auto makeRoom = [&]() {
     if (static_cast<int>(tag->entries.size()) < capacity) return true;
@@ -224,7 +229,8 @@ std::map<uint32_t, Eigen::Vector2d> drfidCorrectPositions(const DrfidGraph& grap
   PoseGraph2D pg;
   for (const auto& kv : id) {
     auto g = initial_guess.find(kv.first);
-    pg.vertices[kv.second] = g == initial_guess.end() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(g->second.x(), g->second.y(), 0.0);
+    pg.vertices[kv.second] =
+        g == initial_guess.end() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(g->second.x(), g->second.y(), 0.0);
   }
   pg.vertices[0] = Eigen::Vector3d(anchor_position.x(), anchor_position.y(), 0.0);
   pg.fixed.push_back(0);
@@ -236,7 +242,8 @@ std::map<uint32_t, Eigen::Vector2d> drfidCorrectPositions(const DrfidGraph& grap
     pe.to = b->second;
     pe.measurement = Eigen::Vector3d(e.d.x(), e.d.y(), 0.0);
     Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
-    c.topLeftCorner<2, 2>() = 0.5 * (e.covariance.topLeftCorner<2, 2>() + e.covariance.topLeftCorner<2, 2>().transpose());
+    c.topLeftCorner<2, 2>() =
+        0.5 * (e.covariance.topLeftCorner<2, 2>() + e.covariance.topLeftCorner<2, 2>().transpose());
     c.topLeftCorner<2, 2>() += 1e-6 * Eigen::Matrix2d::Identity();  // a zero-length edge stays invertible
     c(2, 2) = 1e-6;  // all vertex headings stay 0: the edges are north-aligned, headings are not estimated
     pe.information = c.inverse();

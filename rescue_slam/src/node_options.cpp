@@ -31,8 +31,12 @@ rescue_common::ParameterSet<WheelOdometryNodeOptions> wheelOdometryParameters() 
   p.add("max_wheel_speed", &O::odometry, &W::max_wheel_speed).positive().unit("m/s");
   p.add("wheel_rotation_variance_factor", &O::odometry, &W::wheel_rotation_variance_factor).positive();
   p.add<double>("sigma_d", [](O& o) -> double& { return o.odometry.noise.sigma_d; }).min(0.0).unit("m/sqrt(m)");
-  p.add<double>("sigma_alpha", [](O& o) -> double& { return o.odometry.noise.sigma_alpha; }).min(0.0).unit("rad/sqrt(rad)");
-  p.add<double>("sigma_alpha_floor", [](O& o) -> double& { return o.odometry.noise.sigma_alpha_floor; }).min(0.0).unit("rad");
+  p.add<double>("sigma_alpha", [](O& o) -> double& { return o.odometry.noise.sigma_alpha; })
+      .min(0.0)
+      .unit("rad/sqrt(rad)");
+  p.add<double>("sigma_alpha_floor", [](O& o) -> double& { return o.odometry.noise.sigma_alpha_floor; })
+      .min(0.0)
+      .unit("rad");
   p.add("sigma_d_slip", &O::odometry, &W::sigma_d_slip).min(0.0).unit("m/sqrt(m)");
   p.add("slip_model", &O::slip_model).optional();
   p.add("slip_speed_window", &O::slip, &SlipClassifierOptions::speed_window).min(1).unit("samples");
@@ -53,7 +57,9 @@ rescue_common::ParameterSet<PdrNodeOptions> pdrParameters() {
   p.add<double>("threshold_factor", [](O& o) -> double& { return o.pdr.steps.threshold_factor; }).min(0.0);
   p.add<double>("min_peak", [](O& o) -> double& { return o.pdr.steps.min_peak; }).min(0.0).unit("m/s^2");
   p.add<double>("window", [](O& o) -> double& { return o.pdr.steps.window; }).positive().unit("s");
-  p.add<double>("standing_variance", [](O& o) -> double& { return o.pdr.steps.standing_variance; }).min(0.0).unit("(m/s^2)^2");
+  p.add<double>("standing_variance", [](O& o) -> double& { return o.pdr.steps.standing_variance; })
+      .min(0.0)
+      .unit("(m/s^2)^2");
   p.add("imu_timeout", &O::imu_timeout).positive().unit("s");
   return p;
 }

@@ -16,7 +16,10 @@ bool PedestrianDeadReckoning::add(double t, double ax, double ay, double az, dou
   const unsigned n = head_ < 256 ? head_ : 256;
   for (unsigned k = 0; k < n; ++k) {
     const double dt = std::abs(headings_t_[k] - impact);
-    if (dt < best_dt) { best_dt = dt; best = headings_[k]; }
+    if (dt < best_dt) {
+      best_dt = dt;
+      best = headings_[k];
+    }
   }
   step->stamp = impact;
   step->d = o_.step_length;

@@ -50,7 +50,8 @@ PoseGraph2D readG2o(std::istream& in) {
       double x, y, t;
       if (!(s >> id >> x >> y >> t)) fail("malformed VERTEX_SE2 (want: id x y theta)");
       if (!std::isfinite(x + y + t)) fail("non-finite VERTEX_SE2 " + std::to_string(id));
-      if (!g.vertices.emplace(id, Eigen::Vector3d(x, y, t)).second) fail("vertex " + std::to_string(id) + " given twice");
+      if (!g.vertices.emplace(id, Eigen::Vector3d(x, y, t)).second)
+        fail("vertex " + std::to_string(id) + " given twice");
     } else if (tag == "EDGE_SE2") {
       PoseGraphEdge e;
       double m[3], i[6];
@@ -81,7 +82,8 @@ PoseGraph2D readG2o(std::istream& in) {
     if (!g.vertices.count(f.second)) fail("FIX names an unknown vertex " + std::to_string(f.second));
     g.fixed.push_back(f.second);
   }
-  if (g.vertices.empty()) throw std::runtime_error("no VERTEX_SE2 in " + std::to_string(n) + " lines: not a 2D g2o pose graph");
+  if (g.vertices.empty())
+    throw std::runtime_error("no VERTEX_SE2 in " + std::to_string(n) + " lines: not a 2D g2o pose graph");
   return g;
 }
 
@@ -147,14 +149,13 @@ PoseGraph2D readG2oFile(const std::string& path) {
   if (!f) throw std::runtime_error("cannot open " + path);
   try {
     return readG2o(f);
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  } catch (const std::runtime_error& e) { throw std::runtime_error(path + ": " + e.what()); }
 }
 
 void writeG2o(const PoseGraph2D& g, std::ostream& out) {
   out << std::setprecision(17);
-  for (const auto& v : g.vertices) out << "VERTEX_SE2 " << v.first << ' ' << v.second.x() << ' ' << v.second.y() << ' ' << v.second.z() << '\n';
+  for (const auto& v : g.vertices)
+    out << "VERTEX_SE2 " << v.first << ' ' << v.second.x() << ' ' << v.second.y() << ' ' << v.second.z() << '\n';
   for (int id : g.fixed) out << "FIX " << id << '\n';
   for (const auto& e : g.edges) {
     const Eigen::Matrix3d& I = e.information;
@@ -264,14 +265,30 @@ struct CholmodLdlt : CheckedCholmod<Eigen::CholmodDecomposition<Eigen::SparseMat
   CholmodLdlt() { setMode(Eigen::CholmodLDLt); }
 };
 using EigenLdlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper>;
-template <> bool CachedSolver<CholmodLlt>::positiveDefinite() const { return f_.complete(); }
-template <> bool CachedSolver<CholmodSimplicial>::positiveDefinite() const { return f_.complete(); }
-template <> bool CachedSolver<CholmodAuto>::positiveDefinite() const { return f_.complete(); }
-template <> bool CachedSolver<CholmodLdlt>::positiveDefinite() const { return f_.complete(); }
-template <> bool CachedSolver<EigenLdlt>::positiveDefinite() const { return (f_.vectorD().array() > 0.0).all(); }
+template <>
+bool CachedSolver<CholmodLlt>::positiveDefinite() const {
+  return f_.complete();
+}
+template <>
+bool CachedSolver<CholmodSimplicial>::positiveDefinite() const {
+  return f_.complete();
+}
+template <>
+bool CachedSolver<CholmodAuto>::positiveDefinite() const {
+  return f_.complete();
+}
+template <>
+bool CachedSolver<CholmodLdlt>::positiveDefinite() const {
+  return f_.complete();
+}
+template <>
+bool CachedSolver<EigenLdlt>::positiveDefinite() const {
+  return (f_.vectorD().array() > 0.0).all();
+}
 // A preordered matrix goes to CHOLMOD as it is: no ordering of its own and no postordering, so that its factor's
 // permutation is the identity and a factorisation need not permute (transpose) the matrix first.
-template <typename F> void cholmodOrdering(F& f, bool preordered) {
+template <typename F>
+void cholmodOrdering(F& f, bool preordered) {
   cholmod_common& c = f.cholmod();
   c.print = 0;  // a matrix that is not positive definite is reported by solve() returning false, not on stderr
   if (preordered) {
@@ -284,11 +301,24 @@ template <typename F> void cholmodOrdering(F& f, bool preordered) {
     c.postorder = 1;
   }
 }
-template <> void CachedSolver<CholmodLlt>::configureOrdering(bool p) { cholmodOrdering(f_, p); }
-template <> void CachedSolver<CholmodSimplicial>::configureOrdering(bool p) { cholmodOrdering(f_, p); }
-template <> void CachedSolver<CholmodAuto>::configureOrdering(bool p) { cholmodOrdering(f_, p); }
-template <> void CachedSolver<CholmodLdlt>::configureOrdering(bool p) { cholmodOrdering(f_, p); }
-template <> void CachedSolver<EigenLdlt>::configureOrdering(bool) {}  // its AMD ordering is a template argument
+template <>
+void CachedSolver<CholmodLlt>::configureOrdering(bool p) {
+  cholmodOrdering(f_, p);
+}
+template <>
+void CachedSolver<CholmodSimplicial>::configureOrdering(bool p) {
+  cholmodOrdering(f_, p);
+}
+template <>
+void CachedSolver<CholmodAuto>::configureOrdering(bool p) {
+  cholmodOrdering(f_, p);
+}
+template <>
+void CachedSolver<CholmodLdlt>::configureOrdering(bool p) {
+  cholmodOrdering(f_, p);
+}
+template <>
+void CachedSolver<EigenLdlt>::configureOrdering(bool) {}  // its AMD ordering is a template argument
 
 // A fill-reducing order of a pose graph's vertices: AMD (SuiteSparse) on the graph of its free vertices, whose
 // blocks are its normal equations' pattern, so that systems of 1, 2 or 3 unknowns per vertex share it and the
@@ -310,13 +340,13 @@ std::vector<int> blockOrder(int n, const std::vector<std::pair<int, int>>& links
   return position;
 }
 
-
 // The upper triangle of a symmetric matrix of s x s blocks (one block row and column per free vertex), its pattern
 // built once from the links between vertices: column s*c+q holds the rows of the blocks above the diagonal in
 // column c (sorted), then the diagonal block's rows 0..q. Each iteration then only refills the values.
 class BlockPattern {
  public:
-  BlockPattern(int blocks, int s, const std::vector<std::pair<int, int>>& links) : s_(s), rows_of_(blocks), outer_(s * blocks + 1, 0) {
+  BlockPattern(int blocks, int s, const std::vector<std::pair<int, int>>& links)
+      : s_(s), rows_of_(blocks), outer_(s * blocks + 1, 0) {
     for (const auto& l : links)
       if (l.first != l.second) rows_of_[std::max(l.first, l.second)].push_back(std::min(l.first, l.second));
     for (int c = 0; c < blocks; ++c) {
@@ -401,7 +431,10 @@ bool linearInitializationOrdered(PoseGraph2D* graph, const std::vector<int>* ord
   int n = 0;
   for (int k = 0; k < nv; ++k)
     if (!is_fixed[k]) unknown[k] = n++;
-  struct E { int from, to; const PoseGraphEdge* e; };
+  struct E {
+    int from, to;
+    const PoseGraphEdge* e;
+  };
   std::vector<E> edges;
   edges.reserve(g.edges.size());
   for (const auto& e : g.edges) edges.push_back({dense.at(e.from), dense.at(e.to), &e});
@@ -458,8 +491,14 @@ bool linearInitializationOrdered(PoseGraph2D* graph, const std::vector<int>* ord
       const double k = std::round((tree[e.to] - tree[e.from] - z) / (2.0 * M_PI));
       const double d = z + 2.0 * M_PI * k;  // theta_j - theta_i = d
       const double w = std::max(e.e->information(2, 2), 1e-12);
-      if (i >= 0) { value[pattern1.diagonal(i, 0, 0)] += w; b[i] -= w * d; }
-      if (j >= 0) { value[pattern1.diagonal(j, 0, 0)] += w; b[j] += w * d; }
+      if (i >= 0) {
+        value[pattern1.diagonal(i, 0, 0)] += w;
+        b[i] -= w * d;
+      }
+      if (j >= 0) {
+        value[pattern1.diagonal(j, 0, 0)] += w;
+        b[j] += w * d;
+      }
       if (i >= 0 && j >= 0 && i != j) value[pattern1.offDiagonal(std::min(i, j), std::max(i, j), 0, 0)] -= w;
       if (i < 0 && j >= 0) b[j] += w * vertex[e.from]->z();
       if (j < 0 && i >= 0) b[i] += w * vertex[e.to]->z();
@@ -519,7 +558,8 @@ bool linearInitializationOrdered(PoseGraph2D* graph, const std::vector<int>* ord
 
 bool linearInitialization(PoseGraph2D* graph) { return linearInitializationOrdered(graph, nullptr); }
 
-PoseGraphOptimizer::PoseGraphOptimizer(const PoseGraphOptimizerOptions& options, std::unique_ptr<SparseSpdSolver> solver)
+PoseGraphOptimizer::PoseGraphOptimizer(const PoseGraphOptimizerOptions& options,
+                                       std::unique_ptr<SparseSpdSolver> solver)
     : options_(options), solver_(std::move(solver)) {}
 
 PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
@@ -565,9 +605,9 @@ PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
   const int n = free_count * 3;
   struct EdgeRef {
     const PoseGraphEdge* e;
-    int vi, vj;      // dense vertex indices
-    int bi, bj;      // first row of each vertex's block, -1 if fixed
-    double cz, sz;   // cos and sin of the measured heading change
+    int vi, vj;     // dense vertex indices
+    int bi, bj;     // first row of each vertex's block, -1 if fixed
+    double cz, sz;  // cos and sin of the measured heading change
   };
   std::vector<EdgeRef> edges;
   edges.reserve(g.edges.size());
@@ -578,7 +618,8 @@ PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
   // cos and sin of every vertex's heading, refreshed once per evaluation (each vertex is in several edges).
   std::vector<Eigen::Vector2d> cs(vertex.size());
   auto refresh_cs = [&]() {
-    for (size_t k = 0; k < vertex.size(); ++k) cs[k] = Eigen::Vector2d(std::cos(vertex[k]->z()), std::sin(vertex[k]->z()));
+    for (size_t k = 0; k < vertex.size(); ++k)
+      cs[k] = Eigen::Vector2d(std::cos(vertex[k]->z()), std::sin(vertex[k]->z()));
   };
   // The edge error of edgeError() from the cached cosines; also the Jacobians (edgeJacobians()) if asked.
   auto error = [&](const EdgeRef& r, Eigen::Matrix3d* ji, Eigen::Matrix3d* jj) {
@@ -618,7 +659,9 @@ PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
     if (r.bi >= 0 && r.bj >= 0) block_links.emplace_back(r.bi / 3, r.bj / 3);
   const BlockPattern pattern(n / 3, 3, block_links);
   Eigen::SparseMatrix<double> h = pattern.matrix();
-  struct Slots { int ii[9], jj[9], ij[9]; };  // value index of each entry of the blocks (i,i), (j,j), (min,max)
+  struct Slots {
+    int ii[9], jj[9], ij[9];
+  };  // value index of each entry of the blocks (i,i), (j,j), (min,max)
   std::vector<Slots> slots(edges.size());
   for (size_t k = 0; k < edges.size(); ++k) {
     const EdgeRef& r = edges[k];
@@ -699,11 +742,17 @@ PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
     ++res.iterations;
     const bool ok = solver_->solve(damped, b, &dx);
     if (!ok) {
-      if (!lm) { res.error = "the normal equations are not positive definite"; break; }
+      if (!lm) {
+        res.error = "the normal equations are not positive definite";
+        break;
+      }
       if (lambda == 0.0) lambda = options_.damping_on_rejection * lambda_scale;
       lambda *= nu;
       nu *= 2.0;
-      if (++rejected > options_.max_rejected_steps) { res.error = "the normal equations stayed singular under damping"; break; }
+      if (++rejected > options_.max_rejected_steps) {
+        res.error = "the normal equations stayed singular under damping";
+        break;
+      }
       continue;
     }
     for (size_t k = 0; k < state.size(); ++k) {
@@ -721,7 +770,10 @@ PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
       const double gain = current - next;
       current = next;
       ++res.accepted_steps;
-      if (std::abs(gain) <= options_.relative_chi2_tolerance * current) { res.converged = true; break; }
+      if (std::abs(gain) <= options_.relative_chi2_tolerance * current) {
+        res.converged = true;
+        break;
+      }
       linearise();
       continue;
     }
@@ -738,14 +790,21 @@ PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
       lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
       if (lambda < 1e-3 * options_.damping_on_rejection * lambda_scale) lambda = 0.0;  // back to Gauss-Newton
       nu = 2.0;
-      if (improvement <= options_.relative_chi2_tolerance) { res.converged = true; break; }
+      if (improvement <= options_.relative_chi2_tolerance) {
+        res.converged = true;
+        break;
+      }
       linearise();
     } else {
       for (size_t k = 0; k < state.size(); ++k) *state[k] = backup[k];
       if (lambda == 0.0) lambda = options_.damping_on_rejection * lambda_scale;
       lambda *= nu;
       nu *= 2.0;
-      if (++rejected > options_.max_rejected_steps) { res.converged = true; res.message += "no further decrease; "; break; }
+      if (++rejected > options_.max_rejected_steps) {
+        res.converged = true;
+        res.message += "no further decrease; ";
+        break;
+      }
     }
   }
   res.final_chi2 = current;

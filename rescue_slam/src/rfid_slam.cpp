@@ -72,7 +72,8 @@ std::vector<RfidEdgeEstimate> TimeAlignedEdgeEstimator::increment(double t, doub
     const double part = upto - done;
     if (part <= 0.0) return;
     if (absolute) {
-      const double h = std::isfinite(heading_last_) ? wrapAngle(heading_last_ + upto * wrapAngle(alpha - heading_last_)) : alpha;
+      const double h =
+          std::isfinite(heading_last_) ? wrapAngle(heading_last_ + upto * wrapAngle(alpha - heading_last_)) : alpha;
       estimator_.absoluteHeadingStep(part * d, h, part * cov);
     } else {
       estimator_.increment(part * d, part * alpha, part * cov);
@@ -107,7 +108,8 @@ std::vector<Eigen::Vector3d> interpolateTrajectory(const std::vector<Eigen::Vect
   std::vector<Eigen::Vector3d> y = x;
   if (anchors_in.empty() || x.empty()) return y;
   std::vector<TrajectoryAnchor> anchors = anchors_in;
-  std::sort(anchors.begin(), anchors.end(), [](const TrajectoryAnchor& a, const TrajectoryAnchor& b) { return a.index < b.index; });
+  std::sort(anchors.begin(), anchors.end(),
+            [](const TrajectoryAnchor& a, const TrajectoryAnchor& b) { return a.index < b.index; });
   auto offset = [&](const TrajectoryAnchor& a) {
     Eigen::Vector3d o = x[a.index] - a.corrected;
     o.z() = wrapAngle(o.z());
@@ -123,7 +125,7 @@ std::vector<Eigen::Vector3d> interpolateTrajectory(const std::vector<Eigen::Vect
     if (next == 0) {
       o = offset(anchors.front());  // before the first detection
     } else if (next == anchors.size()) {
-      o = offset(anchors.back());   // after the last detection
+      o = offset(anchors.back());  // after the last detection
     } else {
       const TrajectoryAnchor& a = anchors[next - 1];
       const TrajectoryAnchor& b = anchors[next];

@@ -78,8 +78,8 @@ PoseGraphOptimizerResult RfidSlamGraph::optimize(const PoseGraphOptimizerOptions
   PoseGraphOptimizerOptions o = options;
   o.linear_initialization = o_.linear_initialization;
   const size_t new_edges = graph_.edges.size() - edges_at_solve_;
-  const bool few = optimized_ && o_.incremental_max_new_edges > 0 &&
-                   new_edges <= static_cast<size_t>(o_.incremental_max_new_edges);
+  const bool few =
+      optimized_ && o_.incremental_max_new_edges > 0 && new_edges <= static_cast<size_t>(o_.incremental_max_new_edges);
   if (few && loop_edges_ == loops_at_solve_) {
     // Every new edge hangs a new vertex off a chain's end, placed by composition from the solved one (addEdge):
     // its residual is zero and nothing else moves, so this is the optimum of the extended graph.
@@ -108,8 +108,10 @@ std::map<int, Eigen::Matrix3d> RfidSlamGraph::marginalCovariances() const {
   for (const auto& v : graph_.vertices) {
     bool fixed = false;
     for (int f : graph_.fixed) fixed = fixed || f == v.first;
-    if (fixed) out[v.first] = Eigen::Matrix3d::Zero();
-    else index[v.first] = static_cast<int>(index.size());
+    if (fixed)
+      out[v.first] = Eigen::Matrix3d::Zero();
+    else
+      index[v.first] = static_cast<int>(index.size());
   }
   const int n = static_cast<int>(index.size()) * 3;
   if (n == 0) return out;

@@ -28,8 +28,8 @@ const char* toString(ScanMatchStatus status) {
 
 // --- LikelihoodField --------------------------------------------------------------------------------------------
 
-void LikelihoodField::build(const std::vector<Eigen::Vector2d>& points, double cell_size, double sigma,
-                            double margin, double join_distance) {
+void LikelihoodField::build(const std::vector<Eigen::Vector2d>& points, double cell_size, double sigma, double margin,
+                            double join_distance) {
   cell_ = cell_size;
   data_.clear();
   width_ = height_ = 0;
@@ -58,7 +58,8 @@ void LikelihoodField::build(const std::vector<Eigen::Vector2d>& points, double c
     const Eigen::Vector2d& a = points[k];
     Eigen::Vector2d b = a;
     if (k + 1 < points.size() && (points[k + 1] - a).squaredNorm() < join2) b = points[k + 1];
-    const int ai = static_cast<int>(std::floor((a.x() - ox_) / cell_)), aj = static_cast<int>(std::floor((a.y() - oy_) / cell_));
+    const int ai = static_cast<int>(std::floor((a.x() - ox_) / cell_)),
+              aj = static_cast<int>(std::floor((a.y() - oy_) / cell_));
     const size_t own = static_cast<size_t>(std::clamp(aj, 0, height_ - 1)) * width_ + std::clamp(ai, 0, width_ - 1);
     if (seen[own]) continue;
     seen[own] = true;
@@ -158,7 +159,8 @@ void ScanMatcher::selectRevisits(const Eigen::Vector3d& pose) {
       if (d2 <= r2) near.emplace_back(d2, i);
     }
     std::sort(near.begin(), near.end());
-    for (size_t k = 0; k < near.size() && static_cast<int>(k) < o_.revisit_keyframes; ++k) chosen.push_back(near[k].second);
+    for (size_t k = 0; k < near.size() && static_cast<int>(k) < o_.revisit_keyframes; ++k)
+      chosen.push_back(near[k].second);
     std::sort(chosen.begin(), chosen.end());
   }
   if (chosen != revisit_set_) {
@@ -172,7 +174,8 @@ void ScanMatcher::addKeyframe(const Eigen::Vector3d& pose, const std::vector<Eig
   k.pose = pose;
   const double c = std::cos(pose.z()), s = std::sin(pose.z());
   k.points.reserve(base_points.size());
-  for (const auto& p : base_points) k.points.emplace_back(pose.x() + c * p.x() - s * p.y(), pose.y() + s * p.x() + c * p.y());
+  for (const auto& p : base_points)
+    k.points.emplace_back(pose.x() + c * p.x() - s * p.y(), pose.y() + s * p.x() + c * p.y());
   k.stamp_index = static_cast<double>(archived_upto_++);
   if (o_.revisit_radius > 0.0 &&
       (archive_.empty() || (archive_.back().pose.head<2>() - pose.head<2>()).norm() >= o_.archive_spacing))

@@ -23,12 +23,14 @@ std::array<double, 8> slipFeatures(const std::array<double, 4>& v) {
   return f;
 }
 
-DecisionTree::DecisionTree(std::vector<Node> nodes, int feature_count) : nodes_(std::move(nodes)), feature_count_(feature_count) {
+DecisionTree::DecisionTree(std::vector<Node> nodes, int feature_count)
+    : nodes_(std::move(nodes)), feature_count_(feature_count) {
   // Children must point forward (sklearn's order), which also rules out cycles.
   for (size_t i = 0; i < nodes_.size(); ++i) {
     const Node& n = nodes_[i];
     if (n.feature < 0) continue;
-    if (n.feature >= feature_count_) throw std::runtime_error("node " + std::to_string(i) + ": feature index out of range");
+    if (n.feature >= feature_count_)
+      throw std::runtime_error("node " + std::to_string(i) + ": feature index out of range");
     for (int c : {n.left, n.right})
       if (c <= static_cast<int>(i) || c >= static_cast<int>(nodes_.size()))
         throw std::runtime_error("node " + std::to_string(i) + ": child index out of range");
@@ -39,15 +41,15 @@ DecisionTree DecisionTree::loadYaml(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  } catch (const std::exception& e) { throw std::runtime_error(path + ": " + e.what()); }
   if (!root["nodes"] || !root["nodes"].IsSequence() || root["nodes"].size() == 0)
     throw std::runtime_error(path + ": no 'nodes' list");
-  const int features = root["features"] && root["features"].IsSequence() ? static_cast<int>(root["features"].size()) : 8;
+  const int features =
+      root["features"] && root["features"].IsSequence() ? static_cast<int>(root["features"].size()) : 8;
   std::vector<Node> nodes;
   for (const auto& n : root["nodes"]) {
-    if (!n.IsSequence() || n.size() != 5) throw std::runtime_error(path + ": a node is not [feature, threshold, left, right, class]");
+    if (!n.IsSequence() || n.size() != 5)
+      throw std::runtime_error(path + ": a node is not [feature, threshold, left, right, class]");
     Node x;
     x.feature = n[0].as<int>();
     x.threshold = n[1].as<double>();
@@ -58,9 +60,7 @@ DecisionTree DecisionTree::loadYaml(const std::string& path) {
   }
   try {
     return DecisionTree(std::move(nodes), features);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  } catch (const std::exception& e) { throw std::runtime_error(path + ": " + e.what()); }
 }
 
 int DecisionTree::classify(const double* f) const {
@@ -70,7 +70,8 @@ int DecisionTree::classify(const double* f) const {
   return nodes_[i].label;
 }
 
-SlipClassifier::SlipClassifier(DecisionTree tree, const SlipClassifierOptions& options) : tree_(std::move(tree)), o_(options) {}
+SlipClassifier::SlipClassifier(DecisionTree tree, const SlipClassifierOptions& options)
+    : tree_(std::move(tree)), o_(options) {}
 
 void SlipClassifier::reset() {
   speeds_.clear();
@@ -80,7 +81,8 @@ void SlipClassifier::reset() {
 
 bool SlipClassifier::update(const std::array<double, 4>& v) {
   for (double x : v)
-    if (!std::isfinite(x)) return votes_.empty() ? false : std::count(votes_.begin(), votes_.end(), true) >= o_.vote_needed;
+    if (!std::isfinite(x))
+      return votes_.empty() ? false : std::count(votes_.begin(), votes_.end(), true) >= o_.vote_needed;
   speeds_.push_back(v);
   while (static_cast<int>(speeds_.size()) > std::max(1, o_.speed_window)) speeds_.pop_front();
   mean_.fill(0.0);

@@ -33,9 +33,9 @@ TileCodingClassifier::TileCodingClassifier(int w, int h, const TileCodingOptions
 
 void TileCodingClassifier::tiles(const Tracking& t, std::vector<size_t>* out) const {
   const double dx = t.end.x - t.start.x, dy = t.end.y - t.start.y;
-  const double f[4] = {std::clamp(double(t.start.x) / width_, 0.0, 0.999), std::clamp(double(t.start.y) / height_, 0.0, 0.999),
-                       std::min(std::hypot(dx, dy) / o_.max_length, 0.999),
-                       (std::atan2(dy, dx) + M_PI) / (2.0 * M_PI + 1e-9)};
+  const double f[4] = {
+      std::clamp(double(t.start.x) / width_, 0.0, 0.999), std::clamp(double(t.start.y) / height_, 0.0, 0.999),
+      std::min(std::hypot(dx, dy) / o_.max_length, 0.999), (std::atan2(dy, dx) + M_PI) / (2.0 * M_PI + 1e-9)};
   const int b = o_.bins + 1;  // one extra tile per dimension for the offset
   const size_t per = static_cast<size_t>(b) * b * b * b;
   out->clear();
@@ -83,8 +83,9 @@ void TileCodingClassifier::save(const std::string& path) const {
   const float prior = 1.0f / (3 * o_.tilings);
   size_t touched = 0;
   for (const auto& w : weights_) touched += w[0] != prior || w[1] != prior || w[2] != prior;
-  f << "rescue_slam_tile_coding 2\n" << width_ << " " << height_ << " " << o_.tilings << " " << o_.bins << " "
-    << o_.max_length << " " << o_.seed << " " << samples_ << " " << touched << "\n";
+  f << "rescue_slam_tile_coding 2\n"
+    << width_ << " " << height_ << " " << o_.tilings << " " << o_.bins << " " << o_.max_length << " " << o_.seed << " "
+    << samples_ << " " << touched << "\n";
   f.precision(5);
   for (size_t i = 0; i < weights_.size(); ++i) {
     const auto& w = weights_[i];
@@ -98,7 +99,8 @@ TileCodingClassifier TileCodingClassifier::load(const std::string& path) {
   std::string magic;
   int version = 0;
   f >> magic >> version;
-  if (magic != "rescue_slam_tile_coding" || version != 2) throw std::runtime_error(path + ": not a tile-coding model (version 2)");
+  if (magic != "rescue_slam_tile_coding" || version != 2)
+    throw std::runtime_error(path + ": not a tile-coding model (version 2)");
   int w = 0, h = 0;
   TileCodingOptions o;
   size_t samples = 0, touched = 0;
@@ -193,7 +195,8 @@ VisualOdometryFrame VisualOdometry::update(const cv::Mat& grey, double stamp, do
     for (const auto& f : features_) prev.push_back(f.current);
     std::vector<uchar> status;
     std::vector<float> err;
-    cv::calcOpticalFlowPyrLK(previous_, grey, prev, next, status, err, cv::Size(o_.lk_window, o_.lk_window), o_.lk_levels);
+    cv::calcOpticalFlowPyrLK(previous_, grey, prev, next, status, err, cv::Size(o_.lk_window, o_.lk_window),
+                             o_.lk_levels);
     std::vector<Feature> kept;
     for (size_t i = 0; i < features_.size(); ++i) {
       if (!status[i] || err[i] > o_.max_lk_error || next[i].x < 0 || next[i].y < 0 || next[i].x >= grey.cols ||
@@ -218,14 +221,16 @@ VisualOdometryFrame VisualOdometry::update(const cv::Mat& grey, double stamp, do
     derotate(out.rotation, &last_);
   }
   for (const auto& t : last_) out.votes[static_cast<int>(classifier_.classify(t))] += t.frames;
-  if (!last_.empty()) out.motion = static_cast<Motion>(std::max_element(out.votes.begin(), out.votes.end()) - out.votes.begin());
+  if (!last_.empty())
+    out.motion = static_cast<Motion>(std::max_element(out.votes.begin(), out.votes.end()) - out.votes.begin());
 
   // Restart old trackings from where they are, and top up the features.
   for (auto& f : features_)
     if (f.frames >= o_.max_track_frames) f.start = f.current, f.frames = 0;
   if (static_cast<int>(features_.size()) < o_.min_features) {
     cv::Mat mask(grey.size(), CV_8U, cv::Scalar(255));
-    for (const auto& f : features_) cv::circle(mask, f.current, static_cast<int>(o_.feature_min_distance), cv::Scalar(0), -1);
+    for (const auto& f : features_)
+      cv::circle(mask, f.current, static_cast<int>(o_.feature_min_distance), cv::Scalar(0), -1);
     std::vector<cv::Point2f> corners;
     cv::goodFeaturesToTrack(grey, corners, o_.max_features - static_cast<int>(features_.size()), o_.feature_quality,
                             o_.feature_min_distance, mask);

@@ -39,11 +39,14 @@ TEST(Jacobians, MatchNumericDifferentiation) {
     Pose2D a = p, b = p;
     (k == 0 ? a.x : k == 1 ? a.y : a.theta) += h;
     (k == 0 ? b.x : k == 1 ? b.y : b.theta) -= h;
-    const Eigen::Vector3d col = (asVec(KalmanDeadReckoning::move(a, d, alpha)) - asVec(KalmanDeadReckoning::move(b, d, alpha))) / (2 * h);
+    const Eigen::Vector3d col =
+        (asVec(KalmanDeadReckoning::move(a, d, alpha)) - asVec(KalmanDeadReckoning::move(b, d, alpha))) / (2 * h);
     EXPECT_TRUE(col.isApprox(jl.col(k), 1e-7)) << "pose column " << k << ": " << col.transpose();
   }
-  const Eigen::Vector3d dd = (asVec(KalmanDeadReckoning::move(p, d + h, alpha)) - asVec(KalmanDeadReckoning::move(p, d - h, alpha))) / (2 * h);
-  const Eigen::Vector3d da = (asVec(KalmanDeadReckoning::move(p, d, alpha + h)) - asVec(KalmanDeadReckoning::move(p, d, alpha - h))) / (2 * h);
+  const Eigen::Vector3d dd =
+      (asVec(KalmanDeadReckoning::move(p, d + h, alpha)) - asVec(KalmanDeadReckoning::move(p, d - h, alpha))) / (2 * h);
+  const Eigen::Vector3d da =
+      (asVec(KalmanDeadReckoning::move(p, d, alpha + h)) - asVec(KalmanDeadReckoning::move(p, d, alpha - h))) / (2 * h);
   EXPECT_TRUE(dd.isApprox(ju.col(0), 1e-7));
   EXPECT_TRUE(da.isApprox(ju.col(1), 1e-7));
 }
@@ -113,7 +116,7 @@ TEST(Circle, ClosesOnItself) {
 TEST(AbsoluteHeading, HeadingVarianceDoesNotAccumulate) {
   KalmanDeadReckoning f;
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  cov(0, 0) = 0.0025 * 0.7;       // (0.05 m)^2 per m of a 0.7 m step
+  cov(0, 0) = 0.0025 * 0.7;  // (0.05 m)^2 per m of a 0.7 m step
   cov(1, 1) = std::pow(15.0 * M_PI / 180.0, 2);
   for (int i = 0; i < 100; ++i) f.predictAbsoluteHeading(0.7, M_PI / 2, cov);
   EXPECT_NEAR(f.pose().x, 0.0, 1e-9);

@@ -90,7 +90,7 @@ TEST(DrfidAgent, FailedReadsAndWritesLeaveTheEdgePendingAndNothingMerged) {
   Tags tags;
   DrfidAgent a(options("zerg1", 0, 0, 0));
   a.addEdge(edge("start/zerg1", kA1, 10.0, 1.0));
-  EXPECT_FALSE(visit(a, tags, kA1, false));       // read fails
+  EXPECT_FALSE(visit(a, tags, kA1, false));  // read fails
   EXPECT_TRUE(a.pending(kA1));
   EXPECT_EQ(a.stats().read_retries, 1u);
   EXPECT_FALSE(visit(a, tags, kA1, true, false));  // write fails: the tag keeps its old (blank) image
@@ -133,7 +133,7 @@ TEST(DrfidAgent, PendingEdgesOfOtherTagsAreGivenUpAfterTheirTime) {
   std::vector<std::string> given_up;
   EXPECT_FALSE(a.detected(kA2, 12.0, &given_up));  // within give_up_after (3 s)
   EXPECT_TRUE(given_up.empty());
-  EXPECT_TRUE(a.detected(kA1, 12.5, &given_up));   // its own tag again: still pending
+  EXPECT_TRUE(a.detected(kA1, 12.5, &given_up));  // its own tag again: still pending
   EXPECT_FALSE(a.detected(kA2, 13.5, &given_up));
   ASSERT_EQ(given_up.size(), 1u);
   EXPECT_EQ(given_up[0], kA1);

@@ -17,7 +17,8 @@ namespace {
 Eigen::Vector3d between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const double c = std::cos(a.z()), s = std::sin(a.z());
   const double dx = b.x() - a.x(), dy = b.y() - a.y();
-  return Eigen::Vector3d(c * dx + s * dy, -s * dx + c * dy, std::atan2(std::sin(b.z() - a.z()), std::cos(b.z() - a.z())));
+  return Eigen::Vector3d(c * dx + s * dy, -s * dx + c * dy,
+                         std::atan2(std::sin(b.z() - a.z()), std::cos(b.z() - a.z())));
 }
 
 // A closed square loop of side 2 m with 4 poses per side; measurements exact, plus a loop closure.
@@ -27,12 +28,15 @@ PoseGraph2D square(double perturbation, unsigned seed) {
     for (int k = 0; k < 4; ++k) {
       const double t = side * M_PI / 2, d = 0.5 * k;
       const Eigen::Vector2d corner[4] = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
-      truth.emplace_back(corner[side].x() + d * std::cos(t), corner[side].y() + d * std::sin(t), std::atan2(std::sin(t), std::cos(t)));
+      truth.emplace_back(corner[side].x() + d * std::cos(t), corner[side].y() + d * std::sin(t),
+                         std::atan2(std::sin(t), std::cos(t)));
     }
   PoseGraph2D g;
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0.0, perturbation);
-  for (size_t i = 0; i < truth.size(); ++i) g.vertices[static_cast<int>(i)] = truth[i] + (i ? Eigen::Vector3d(n(rng), n(rng), n(rng)) : Eigen::Vector3d::Zero());
+  for (size_t i = 0; i < truth.size(); ++i)
+    g.vertices[static_cast<int>(i)] =
+        truth[i] + (i ? Eigen::Vector3d(n(rng), n(rng), n(rng)) : Eigen::Vector3d::Zero());
   for (size_t i = 0; i < truth.size(); ++i) {
     const size_t j = (i + 1) % truth.size();  // the last edge closes the loop
     PoseGraphEdge e;
@@ -67,7 +71,9 @@ TEST(EdgeError, JacobiansMatchNumericDifferentiation) {
       d[k] = h;
       Eigen::Vector3d ni = (edgeError(xi + d, xj, z) - edgeError(xi - d, xj, z)) / (2 * h);
       Eigen::Vector3d nj = (edgeError(xi, xj + d, z) - edgeError(xi, xj - d, z)) / (2 * h);
-      EXPECT_TRUE(ni.isApprox(ji.col(k), 1e-6) || (ni - ji.col(k)).norm() < 1e-7) << "i col " << k << "\n" << ni << "\n" << ji.col(k);
+      EXPECT_TRUE(ni.isApprox(ji.col(k), 1e-6) || (ni - ji.col(k)).norm() < 1e-7) << "i col " << k << "\n"
+                                                                                  << ni << "\n"
+                                                                                  << ji.col(k);
       EXPECT_TRUE(nj.isApprox(jj.col(k), 1e-6) || (nj - jj.col(k)).norm() < 1e-7) << "j col " << k;
     }
   }
@@ -93,9 +99,7 @@ TEST(G2o, RoundTripAndErrors) {
   try {
     readG2o(bad2);
     FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("line 1"), std::string::npos);
-  }
+  } catch (const std::runtime_error& e) { EXPECT_NE(std::string(e.what()).find("line 1"), std::string::npos); }
 }
 
 namespace {
@@ -105,14 +109,13 @@ std::string readError(const std::string& text) {
   std::stringstream s(text);
   try {
     readG2o(s);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
+  } catch (const std::runtime_error& e) { return e.what(); }
   return "";
 }
 
 ::testing::AssertionResult mentions(const std::string& message, const std::string& a, const std::string& b) {
-  if (message.find(a) != std::string::npos && message.find(b) != std::string::npos) return ::testing::AssertionSuccess();
+  if (message.find(a) != std::string::npos && message.find(b) != std::string::npos)
+    return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "\"" << message << "\" should name \"" << a << "\" and \"" << b << "\"";
 }
 
@@ -123,8 +126,10 @@ const char kTwo[] = "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n";
 TEST(G2o, BadFilesAreRefusedWithTheLineAndTheReason) {
   EXPECT_EQ(readError(std::string(kTwo) + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"), "") << "a good file";
   // An information matrix with a negative eigenvalue (I11 = -1), one that is only semi-definite (I33 = 0).
-  EXPECT_TRUE(mentions(readError(std::string(kTwo) + "EDGE_SE2 0 1 1 0 0 -1 0 0 1 0 1\n"), "line 3", "not positive definite"));
-  EXPECT_TRUE(mentions(readError(std::string(kTwo) + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 0\n"), "line 3", "not positive definite"));
+  EXPECT_TRUE(
+      mentions(readError(std::string(kTwo) + "EDGE_SE2 0 1 1 0 0 -1 0 0 1 0 1\n"), "line 3", "not positive definite"));
+  EXPECT_TRUE(
+      mentions(readError(std::string(kTwo) + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 0\n"), "line 3", "not positive definite"));
   EXPECT_TRUE(mentions(readError(std::string(kTwo) + "EDGE_SE2 1 1 1 0 0 1 0 0 1 0 1\n"), "line 3", "to itself"));
   EXPECT_TRUE(mentions(readError(std::string(kTwo) + "VERTEX_SE2 1 5 5 0\n"), "line 3", "given twice"));
   EXPECT_TRUE(mentions(readError(std::string(kTwo) + "FIX 7\n"), "line 3", "unknown vertex 7"));
@@ -174,7 +179,8 @@ TEST(OptimizeG2oTool, ExitsNonZeroWithTheReasonOnBadInput) {
       std::ofstream f(in, std::ios::binary);
       f << text;
     }
-    const int status = std::system((std::string(OPTIMIZE_G2O_TOOL) + " " + in + " --output " + in + ".out > /dev/null 2> " + log).c_str());
+    const int status = std::system(
+        (std::string(OPTIMIZE_G2O_TOOL) + " " + in + " --output " + in + ".out > /dev/null 2> " + log).c_str());
     std::ifstream l(log);
     err->assign(std::istreambuf_iterator<char>(l), std::istreambuf_iterator<char>());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -287,7 +293,8 @@ TEST(SparseSpdSolver, EachSolvesAnSpdSystemAndRefusesAnIndefiniteOne) {
     return m;
   };
   const Eigen::Vector2d rhs(1.0, 2.0);
-  for (auto make : {makeCholmodLdltSolver, makeCholmodAutoSolver, makeCholmodSolver, makeCholmodSimplicialSolver, makeEigenLdltSolver}) {
+  for (auto make : {makeCholmodLdltSolver, makeCholmodAutoSolver, makeCholmodSolver, makeCholmodSimplicialSolver,
+                    makeEigenLdltSolver}) {
     auto s = make();
     Eigen::VectorXd x;
     ASSERT_TRUE(s->solve(upper(4, 1, 3), rhs, &x)) << s->name();

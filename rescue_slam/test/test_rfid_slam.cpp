@@ -10,10 +10,10 @@ using namespace rescue_slam;
 TEST(RfidEdgeEstimator, EdgesBetweenConsecutiveTagsInTheFirstTagsFrame) {
   RfidEdgeEstimator e;
   const Eigen::Matrix2d cov = Eigen::Vector2d(1e-4, 1e-6).asDiagonal();
-  EXPECT_FALSE(e.detection("A", 0.0));  // the first tag opens the first edge
-  for (int i = 0; i < 10; ++i) e.increment(0.1, 0.0, cov);   // 1 m straight
-  e.increment(0.0, M_PI / 2, cov);                           // turn left
-  for (int i = 0; i < 5; ++i) e.increment(0.1, 0.0, cov);    // 0.5 m
+  EXPECT_FALSE(e.detection("A", 0.0));                      // the first tag opens the first edge
+  for (int i = 0; i < 10; ++i) e.increment(0.1, 0.0, cov);  // 1 m straight
+  e.increment(0.0, M_PI / 2, cov);                          // turn left
+  for (int i = 0; i < 5; ++i) e.increment(0.1, 0.0, cov);   // 0.5 m
   const auto edge = e.detection("B", 3.0);
   ASSERT_TRUE(edge);
   EXPECT_EQ(edge->from_uid, "A");
@@ -37,7 +37,7 @@ TEST(RfidEdgeEstimator, NoSelfEdgeWhileStandingOnATagButALoopBackCounts) {
   const Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-6;
   e.detection("A", 0.0);
   e.increment(0.1, 0.0, cov);
-  EXPECT_FALSE(e.detection("A", 0.5));  // 10 cm < rearm distance: still on the tag
+  EXPECT_FALSE(e.detection("A", 0.5));                                      // 10 cm < rearm distance: still on the tag
   for (int i = 0; i < 20; ++i) e.increment(0.1, i == 9 ? M_PI : 0.0, cov);  // 1 m out, turn back, 1 m in
   const auto loop = e.detection("A", 10.0);
   ASSERT_TRUE(loop);
@@ -51,7 +51,7 @@ TEST(TimeAlignedEdgeEstimator, AReadEndsItsEdgeAtItsTimeWithinAnIncrement) {
   const Eigen::Matrix2d cov = Eigen::Vector2d(4e-4, 1e-6).asDiagonal();
   e.start("A", 0.0);
   EXPECT_TRUE(e.increment(0.0, 0.0, 0.0, Eigen::Matrix2d::Zero()).empty());  // the stream starts at t = 0
-  EXPECT_TRUE(e.increment(1.0, 1.0, 0.0, cov).empty());  // 1 m in [0, 1] s
+  EXPECT_TRUE(e.increment(1.0, 1.0, 0.0, cov).empty());                      // 1 m in [0, 1] s
   // A read at 1.25 s arrives before the increment that covers it (keyframes lag the reads).
   EXPECT_TRUE(e.detection("B", 1.25).empty());
   EXPECT_EQ(e.waiting(), 1u);
@@ -88,7 +88,7 @@ TEST(TimeAlignedEdgeEstimator, AbsoluteHeadingsAreInterpolated) {
   TimeAlignedEdgeEstimator e;
   const Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-6;
   e.start("A", 0.0);
-  e.increment(0.0, 0.0, 0.2, cov, true);       // standing, heading 0.2 rad
+  e.increment(0.0, 0.0, 0.2, cov, true);  // standing, heading 0.2 rad
   e.detection("B", 0.5);
   const auto edges = e.increment(1.0, 0.0, 0.6, cov, true);  // turned to 0.6 rad over [0, 1] s
   ASSERT_EQ(edges.size(), 1u);

@@ -58,7 +58,8 @@ TEST(RfidSlamGraph, JointCorrectionBeatsEachAgentAlone) {
   // Eight tags on a 6 x 6 m square. Agent a walks it counter-clockwise, agent b clockwise, both from the corner at
   // the origin, each with a heading bias of 2 degrees per edge plus noise: alone each drifts, together (loop edges
   // at every shared tag, and at the start corner) they correct each other.
-  const std::vector<Eigen::Vector3d> tags = {{3, 0, 0}, {6, 0, 0}, {6, 3, 0}, {6, 6, 0}, {3, 6, 0}, {0, 6, 0}, {0, 3, 0}, {0, 0.2, 0}};
+  const std::vector<Eigen::Vector3d> tags = {{3, 0, 0}, {6, 0, 0}, {6, 3, 0}, {6, 6, 0},
+                                             {3, 6, 0}, {0, 6, 0}, {0, 3, 0}, {0, 0.2, 0}};
   std::mt19937 rng(4);
   std::normal_distribution<double> n(0.0, 1.0);
   RfidSlamGraph g;
@@ -78,7 +79,8 @@ TEST(RfidSlamGraph, JointCorrectionBeatsEachAgentAlone) {
       meas.z() += bias + 0.01 * n(rng);
       // A heading error at the start of the edge turns its displacement too.
       const double c = std::cos(bias), s = std::sin(bias);
-      meas.head<2>() = Eigen::Vector2d(c * d.x() - s * d.y(), s * d.x() + c * d.y()) + 0.02 * Eigen::Vector2d(n(rng), n(rng));
+      meas.head<2>() =
+          Eigen::Vector2d(c * d.x() - s * d.y(), s * d.x() + c * d.y()) + 0.02 * Eigen::Vector2d(n(rng), n(rng));
       ids.emplace_back(g.addEdge(agent, "T" + std::to_string(k), 0.0, meas, cov), k);
       prev = truth;
     }

@@ -15,7 +15,9 @@ using rescue_slam::ScanMatchStatus;
 namespace {
 
 // Ray cast from pose (x, y, theta) against axis-aligned segments; 181 readings over 180 degrees, 20 m max.
-struct Segment { double x0, y0, x1, y1; };
+struct Segment {
+  double x0, y0, x1, y1;
+};
 
 LaserScan2D castScan(const std::vector<Segment>& walls, double px, double py, double pth, double range_max = 20.0) {
   LaserScan2D s;
@@ -42,8 +44,8 @@ LaserScan2D castScan(const std::vector<Segment>& walls, double px, double py, do
 
 // A 10 x 6 m room with an L-shaped cabinet and a pillar: structure in every direction.
 std::vector<Segment> room() {
-  return {{0, 0, 10, 0}, {10, 0, 10, 6}, {10, 6, 0, 6}, {0, 6, 0, 0},
-          {3, 0, 3, 1.5}, {3, 1.5, 4, 1.5}, {6.5, 4, 7, 4}, {7, 4, 7, 4.5}, {7, 4.5, 6.5, 4.5}, {6.5, 4.5, 6.5, 4}};
+  return {{0, 0, 10, 0},    {10, 0, 10, 6}, {10, 6, 0, 6},  {0, 6, 0, 0},       {3, 0, 3, 1.5},
+          {3, 1.5, 4, 1.5}, {6.5, 4, 7, 4}, {7, 4, 7, 4.5}, {7, 4.5, 6.5, 4.5}, {6.5, 4.5, 6.5, 4}};
 }
 
 // A 200 m long, 2 m wide corridor without doors: no structure along x within the 20 m range.
@@ -66,7 +68,8 @@ TEST(LikelihoodField, PeakAtPointAndGaussianFalloff) {
 TEST(LikelihoodField, GradientMatchesFiniteDifferences) {
   LikelihoodField f;
   f.build({Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.3, 0.1)}, 0.01, 0.08, 0.5);
-  for (const Eigen::Vector2d p : {Eigen::Vector2d(0.05, 0.03), Eigen::Vector2d(0.2, 0.0), Eigen::Vector2d(-0.1, 0.07)}) {
+  for (const Eigen::Vector2d p :
+       {Eigen::Vector2d(0.05, 0.03), Eigen::Vector2d(0.2, 0.0), Eigen::Vector2d(-0.1, 0.07)}) {
     Eigen::Vector2d g;
     f.value(p, &g);
     const double h = 1e-4;
@@ -93,7 +96,8 @@ TEST(ScanMatcher, RecoversTrueMotionFromBiasedOdometry) {
     th += turn;
     ox += 1.1 * step * std::cos(oth);
     oth += turn - (i < 1 ? 0.0524 : 0.0);  // one 3-degree heading error early on
-    const auto r = m.update(castScan(walls, x, 3.0 + 0.0, th), Eigen::Vector3d(1.1 * step, 0.0, turn - (i < 1 ? 0.0524 : 0.0)), cov);
+    const auto r = m.update(castScan(walls, x, 3.0 + 0.0, th),
+                            Eigen::Vector3d(1.1 * step, 0.0, turn - (i < 1 ? 0.0524 : 0.0)), cov);
     EXPECT_EQ(r.status, ScanMatchStatus::MATCHED) << i;
   }
   EXPECT_NEAR(m.pose().x, x, 0.02);
@@ -114,8 +118,8 @@ TEST(ScanMatcher, CorridorCorrectsOnlyTheConstrainedDirection) {
   // Truth: 0.3 m along x, 0 lateral. Odometry: 0.4 m along x and 0.1 m lateral drift.
   const auto r = m.update(castScan(corridor(), 0.3, 0.0, 0.0), Eigen::Vector3d(0.4, 0.1, 0.0), cov);
   ASSERT_EQ(r.status, ScanMatchStatus::MATCHED);
-  EXPECT_NEAR(r.pose.y, 0.0, 0.02);   // the walls fix y
-  EXPECT_NEAR(r.pose.x, 0.4, 0.05);   // nothing fixes x: odometry's value stands
+  EXPECT_NEAR(r.pose.y, 0.0, 0.02);  // the walls fix y
+  EXPECT_NEAR(r.pose.x, 0.4, 0.05);  // nothing fixes x: odometry's value stands
   // The covariance says so: x stays less certain than y. (Not by orders of magnitude: the few readings where the
   // first scan's 20 m range ended mark an edge of the local map, which a match does feel.)
   EXPECT_GT(r.increment_covariance(0, 0), 2.0 * r.increment_covariance(1, 1));

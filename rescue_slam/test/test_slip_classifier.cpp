@@ -23,9 +23,7 @@ std::string writeTemp(const std::string& text) {
   return name;
 }
 // Slip if |dv_left| > 0.1 m/s.
-DecisionTree leftTree() {
-  return DecisionTree({{0, 0.1, 1, 2, 0}, {-1, 0, -1, -1, 0}, {-1, 0, -1, -1, 1}});
-}
+DecisionTree leftTree() { return DecisionTree({{0, 0.1, 1, 2, 0}, {-1, 0, -1, -1, 0}, {-1, 0, -1, -1, 1}}); }
 }  // namespace
 
 TEST(SlipFeatures, DifferencesAndScaling) {
@@ -46,7 +44,9 @@ TEST(DecisionTree, ClassifiesAndLoads) {
   double a[8] = {0.05, 0, 0, 0, 0, 0, 0, 0}, b[8] = {0.2, 0, 0, 0, 0, 0, 0, 0};
   EXPECT_EQ(t.classify(a), 0);
   EXPECT_EQ(t.classify(b), 1);
-  const std::string path = writeTemp("features: [a, b, c, d, e, f, g, h]\nnodes:\n  - [0, 0.1, 1, 2, 0]\n  - [-1, 0, -1, -1, 0]\n  - [-1, 0, -1, -1, 1]\n");
+  const std::string path = writeTemp(
+      "features: [a, b, c, d, e, f, g, h]\nnodes:\n  - [0, 0.1, 1, 2, 0]\n  - [-1, 0, -1, -1, 0]\n  - [-1, 0, -1, -1, "
+      "1]\n");
   const DecisionTree u = DecisionTree::loadYaml(path);
   EXPECT_EQ(u.size(), 3u);
   EXPECT_EQ(u.classify(b), 1);
@@ -59,7 +59,8 @@ TEST(DecisionTree, RejectsMalformedFiles) {
   // A child pointing backwards would loop forever.
   const std::string cycle = writeTemp("nodes:\n  - [0, 0.1, 0, 1, 0]\n  - [-1, 0, -1, -1, 1]\n");
   EXPECT_THROW(DecisionTree::loadYaml(cycle), std::runtime_error);
-  const std::string feature = writeTemp("features: [a]\nnodes:\n  - [3, 0.1, 1, 2, 0]\n  - [-1, 0, -1, -1, 0]\n  - [-1, 0, -1, -1, 1]\n");
+  const std::string feature =
+      writeTemp("features: [a]\nnodes:\n  - [3, 0.1, 1, 2, 0]\n  - [-1, 0, -1, -1, 0]\n  - [-1, 0, -1, -1, 1]\n");
   EXPECT_THROW(DecisionTree::loadYaml(feature), std::runtime_error);
   EXPECT_THROW(DecisionTree::loadYaml("/nonexistent/slip_tree.yaml"), std::runtime_error);
   for (const auto& p : {missing, cycle, feature}) std::remove(p.c_str());
@@ -70,13 +71,13 @@ TEST(SlipClassifier, MajorityFilterNeedsThreeOfFive) {
   o.speed_window = 1;  // no averaging: each sample decides alone
   SlipClassifier c(leftTree(), o);
   const std::array<double, 4> slip{0.5, 0.3, 0.2, 0.3}, normal{0.3, 0.3, 0.3, 0.3};
-  EXPECT_FALSE(c.update(slip));   // 1 of 1
-  EXPECT_FALSE(c.update(normal)); // 1 of 2
-  EXPECT_FALSE(c.update(slip));   // 2 of 3
-  EXPECT_TRUE(c.update(slip));    // 3 of 4
+  EXPECT_FALSE(c.update(slip));    // 1 of 1
+  EXPECT_FALSE(c.update(normal));  // 1 of 2
+  EXPECT_FALSE(c.update(slip));    // 2 of 3
+  EXPECT_TRUE(c.update(slip));     // 3 of 4
   EXPECT_TRUE(c.rawDecision());
-  EXPECT_TRUE(c.update(normal));  // 3 of 5 still
-  EXPECT_FALSE(c.update(normal)); // 2 of 5
+  EXPECT_TRUE(c.update(normal));   // 3 of 5 still
+  EXPECT_FALSE(c.update(normal));  // 2 of 5
   // NaN speeds are ignored, not classified.
   EXPECT_FALSE(c.update({NAN, 0.3, 0.3, 0.3}));
 }

@@ -44,7 +44,8 @@ int countSynthetic(int steps, double freq, double noise, double standing_s, unsi
     double a = 9.81;
     if (t < walk) {
       const double ph = t * freq - std::floor(t * freq);
-      a += 4.0 * std::exp(-0.5 * std::pow((ph - 0.5) / 0.06, 2)) + 1.2 * std::exp(-0.5 * std::pow((ph - 0.85) / 0.08, 2)) - 1.0;
+      a += 4.0 * std::exp(-0.5 * std::pow((ph - 0.5) / 0.06, 2)) +
+           1.2 * std::exp(-0.5 * std::pow((ph - 0.85) / 0.08, 2)) - 1.0;
     }
     a += n(rng);
     // Tilted sensor: the same magnitude spread over three axes.
@@ -57,13 +58,11 @@ int countSynthetic(int steps, double freq, double noise, double standing_s, unsi
 
 TEST(StepDetector, CountsEveryStepAtWalkingFrequencies) {
   EXPECT_EQ(countSynthetic(100, 1.8, 0.2, 5.0, 1), 100);
-  EXPECT_EQ(countSynthetic(60, 1.2, 0.2, 5.0, 2), 60);   // slow walk; the push-off must not count twice
-  EXPECT_EQ(countSynthetic(80, 2.6, 0.2, 5.0, 3), 80);   // brisk walk
+  EXPECT_EQ(countSynthetic(60, 1.2, 0.2, 5.0, 2), 60);  // slow walk; the push-off must not count twice
+  EXPECT_EQ(countSynthetic(80, 2.6, 0.2, 5.0, 3), 80);  // brisk walk
 }
 
-TEST(StepDetector, StandingStillCountsNothing) {
-  EXPECT_EQ(countSynthetic(0, 1.8, 0.1, 20.0, 4), 0);
-}
+TEST(StepDetector, StandingStillCountsNothing) { EXPECT_EQ(countSynthetic(0, 1.8, 0.1, 20.0, 4), 0); }
 
 TEST(StepDetector, IgnoresNonFiniteSamples) {
   StepDetector d;

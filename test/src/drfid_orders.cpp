@@ -50,12 +50,21 @@ int main(int argc, char** argv) {
   int memory = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--scenario") path = v;
-    else if (k == "--seed") seed = static_cast<unsigned>(std::atoi(v.c_str()));
-    else if (k == "--memory") memory = std::atoi(v.c_str());
-    else { std::cerr << "usage: drfid_orders --scenario FILE [--seed S] [--memory BYTES]\n"; return 2; }
+    if (k == "--scenario")
+      path = v;
+    else if (k == "--seed")
+      seed = static_cast<unsigned>(std::atoi(v.c_str()));
+    else if (k == "--memory")
+      memory = std::atoi(v.c_str());
+    else {
+      std::cerr << "usage: drfid_orders --scenario FILE [--seed S] [--memory BYTES]\n";
+      return 2;
+    }
   }
-  if (path.empty()) { std::cerr << "drfid_orders: --scenario is required\n"; return 2; }
+  if (path.empty()) {
+    std::cerr << "drfid_orders: --scenario is required\n";
+    return 2;
+  }
   const rescue_sim::Scenario sc = rescue_sim::loadScenario(path);
   const rescue_sim::OccupancyMap map = rescue_sim::OccupancyMap::loadYaml(sc.map_yaml);
   Recorder rec;
@@ -85,7 +94,8 @@ int main(int argc, char** argv) {
     for (const Read& r : reads) {
       const Eigen::Vector2d t = r.truth - prev_truth;
       const double len = t.norm();
-      const Eigen::Vector2d rot(std::cos(bias) * t.x() - std::sin(bias) * t.y(), std::sin(bias) * t.x() + std::cos(bias) * t.y());
+      const Eigen::Vector2d rot(std::cos(bias) * t.x() - std::sin(bias) * t.y(),
+                                std::sin(bias) * t.x() + std::cos(bias) * t.y());
       walks[w].from.push_back(prev);
       walks[w].to.push_back(r.tag);
       walks[w].d.push_back(scale * rot + 0.05 * std::sqrt(len) * Eigen::Vector2d(g(rng), g(rng)));
@@ -127,8 +137,8 @@ int main(int argc, char** argv) {
     }
     ++orders;
   } while (std::next_permutation(order.begin(), order.end()));
-  std::cout << "{\"orders\": " << orders << ", \"memory_bytes\": " << memory << ", \"capacity\": "
-            << (memory > 0 ? capacity : -1) << ", \"before_m\": [";
+  std::cout << "{\"orders\": " << orders << ", \"memory_bytes\": " << memory
+            << ", \"capacity\": " << (memory > 0 ? capacity : -1) << ", \"before_m\": [";
   for (int i = 0; i < n; ++i) std::cout << (i ? ", " : "") << before_sum[i] / orders;
   std::cout << "], \"after_m\": [";
   for (int i = 0; i < n; ++i) std::cout << (i ? ", " : "") << after_sum[i] / orders;

@@ -39,9 +39,9 @@ namespace {
 struct Input {
   enum Kind { ODOMETRY, ATTITUDE, SCAN } kind;
   double t;
-  Eigen::Vector3d pose;       // ODOMETRY: x, y, yaw
-  double roll = 0, pitch = 0; // ATTITUDE
-  size_t scan = 0;            // SCAN: index into the scans
+  Eigen::Vector3d pose;        // ODOMETRY: x, y, yaw
+  double roll = 0, pitch = 0;  // ATTITUDE
+  size_t scan = 0;             // SCAN: index into the scans
 };
 struct Scan {
   Eigen::Isometry3d mount;
@@ -53,7 +53,11 @@ class Feeder : public rescue_sim::SimSink {
  public:
   Feeder(const rescue_sim::Simulator& sim, int agent, rescue_mapping::ElevationMapper* mapper, double pitch_bias,
          double scale_error)
-      : sim_(sim), agent_(agent), name_(sim.agentSpec(agent).name), mapper_(mapper), pitch_bias_(pitch_bias),
+      : sim_(sim),
+        agent_(agent),
+        name_(sim.agentSpec(agent).name),
+        mapper_(mapper),
+        pitch_bias_(pitch_bias),
         scale_error_(scale_error) {
     const auto& p = sim.agentTruth(agent).pose;
     dead_reckoned_ = Eigen::Vector3d(p.x, p.y, p.yaw);
@@ -154,20 +158,34 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     auto next = [&]() -> std::string {
-      if (i + 1 >= argc) { std::cerr << "elevation_bench: " << k << " needs a value\n"; std::exit(2); }
+      if (i + 1 >= argc) {
+        std::cerr << "elevation_bench: " << k << " needs a value\n";
+        std::exit(2);
+      }
       return argv[++i];
     };
-    if (k == "--scenario") scenario_path = next();
-    else if (k == "--agent") agent_name = next();
-    else if (k == "--pitch-bias-deg") bias_deg = std::stod(next());
-    else if (k == "--scale-error") scale_error = std::stod(next());
-    else if (k == "--no-correction") correct = false;
-    else if (k == "--sigma-pitch-deg") sigma_pitch_deg = std::stod(next());
-    else if (k == "--max-spread") spread = std::stod(next());
-    else if (k == "--gate") gate = std::stod(next());
-    else if (k == "--png") png = next();
-    else if (k == "--accuracy-cells") accuracy_cells = std::stoi(next());
-    else if (k == "--octomap-bt") bt = next();
+    if (k == "--scenario")
+      scenario_path = next();
+    else if (k == "--agent")
+      agent_name = next();
+    else if (k == "--pitch-bias-deg")
+      bias_deg = std::stod(next());
+    else if (k == "--scale-error")
+      scale_error = std::stod(next());
+    else if (k == "--no-correction")
+      correct = false;
+    else if (k == "--sigma-pitch-deg")
+      sigma_pitch_deg = std::stod(next());
+    else if (k == "--max-spread")
+      spread = std::stod(next());
+    else if (k == "--gate")
+      gate = std::stod(next());
+    else if (k == "--png")
+      png = next();
+    else if (k == "--accuracy-cells")
+      accuracy_cells = std::stoi(next());
+    else if (k == "--octomap-bt")
+      bt = next();
     else {
       std::cerr << "usage: elevation_bench --scenario S.yaml [--agent lurker1] [--pitch-bias-deg B] [--scale-error E]"
                    " [--no-correction] [--sigma-pitch-deg D] [--gate G] [--max-spread M] [--accuracy-cells N]"
@@ -175,7 +193,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (scenario_path.empty()) { std::cerr << "elevation_bench: --scenario is required\n"; return 2; }
+  if (scenario_path.empty()) {
+    std::cerr << "elevation_bench: --scenario is required\n";
+    return 2;
+  }
   rescue_sim::Scenario sc;
   try {
     sc = rescue_sim::loadScenario(scenario_path);
@@ -186,7 +207,10 @@ int main(int argc, char** argv) {
   const rescue_sim::OccupancyMap occ = rescue_sim::OccupancyMap::loadYaml(sc.map_yaml);
   rescue_sim::Simulator sim(sc, occ);
   const int agent = sim.agentIndex(agent_name);
-  if (agent < 0) { std::cerr << "elevation_bench: no agent " << agent_name << "\n"; return 1; }
+  if (agent < 0) {
+    std::cerr << "elevation_bench: no agent " << agent_name << "\n";
+    return 1;
+  }
   rescue_mapping::ElevationMapperOptions shipped;  // the nodelet's defaults: 300 cells of 5 cm (the thesis's N)
   if (sigma_pitch_deg > 0) shipped.tracker.sigma_pitch = sigma_pitch_deg * M_PI / 180.0;
   if (gate > 0) shipped.tracker.correction_gate = gate;
@@ -233,7 +257,9 @@ int main(int argc, char** argv) {
 
   // Speed: the same inputs through the shipped pipeline, timed per scan.
   using clk = std::chrono::steady_clock;
-  auto ms = [](clk::time_point a, clk::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  auto ms = [](clk::time_point a, clk::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  };
   const size_t ns = feeder.scans.size();
   double t_plain = 0, t_smooth = 0, t_octo = 0, full_smoothing_ms = 0;
   {
@@ -266,7 +292,8 @@ int main(int argc, char** argv) {
     for (const Input& in : feeder.inputs) {
       Feeder::apply(m, in, feeder.scans);
       for (const auto& p : m.takeProcessed())
-        if (p.result == rescue_mapping::ElevationMapper::ScanResult::INSERTED) placed.emplace_back(p.base, scan_at.at(p.t));
+        if (p.result == rescue_mapping::ElevationMapper::ScanResult::INSERTED)
+          placed.emplace_back(p.base, scan_at.at(p.t));
     }
     octomap::OcTree tree(shipped.map.cell_size);
     const auto a = clk::now();
@@ -295,25 +322,26 @@ int main(int argc, char** argv) {
     rescue_mapping::ElevationMap m = map;
     m.smoothAll();
     bool ok = rescue_mapping::writePng(png + "_height.png", rescue_mapping::heightImage(m, false, -0.05, 0.40), &err) &&
-              rescue_mapping::writePng(png + "_height_smoothed.png", rescue_mapping::heightImage(m, true, -0.05, 0.40), &err) &&
+              rescue_mapping::writePng(png + "_height_smoothed.png", rescue_mapping::heightImage(m, true, -0.05, 0.40),
+                                       &err) &&
               rescue_mapping::writePng(png + "_sigma.png", rescue_mapping::sigmaImage(m, 0.10), &err);
     if (!ok) std::cerr << "elevation_bench: " << err << "\n";
   }
   std::cout << "{\"scenario\": \"" << sc.name << "\", \"agent\": \"" << agent_name << "\", \"scans\": " << ns
-            << ", \"scans_inserted\": " << mapper.stats().scans << ", \"beams_per_scan\": " << feeder.scans.front().ranges.size()
-            << ", \"pitch_bias_deg\": " << bias_deg << ", \"scale_error\": " << scale_error
-            << ", \"height_correction\": " << (correct ? "true" : "false") << ", \"cells_evaluated\": " << n
-            << ", \"rms_m\": " << (n ? std::sqrt(sum2 / n) : NAN) << ", \"median_abs_m\": " << pct(0.5)
-            << ", \"p90_abs_m\": " << pct(0.9)
+            << ", \"scans_inserted\": " << mapper.stats().scans
+            << ", \"beams_per_scan\": " << feeder.scans.front().ranges.size() << ", \"pitch_bias_deg\": " << bias_deg
+            << ", \"scale_error\": " << scale_error << ", \"height_correction\": " << (correct ? "true" : "false")
+            << ", \"cells_evaluated\": " << n << ", \"rms_m\": " << (n ? std::sqrt(sum2 / n) : NAN)
+            << ", \"median_abs_m\": " << pct(0.5) << ", \"p90_abs_m\": " << pct(0.9)
             << ", \"bias_m\": " << (n ? bias / n : NAN)
             << ", \"mean_surface_rms_m\": " << (n ? std::sqrt(sum2_mean / n) : NAN)
             << ", \"within_2sigma_mean_surface\": " << (n ? static_cast<double>(inside_mean) / n : NAN)
             << ", \"within_2sigma_at_update\": " << (n ? static_cast<double>(inside_update) / n : NAN)
             << ", \"within_2sigma_inflated\": " << (n ? static_cast<double>(inside_inflated) / n : NAN)
-            << ", \"final_height_error_m\": " << final_height_error
-            << ", \"ours_ms_per_scan\": " << t_plain << ", \"ours_smoothed_ms_per_scan\": " << t_smooth
-            << ", \"octomap_ms_per_scan\": " << t_octo << ", \"octomap_points_per_scan\": " << double(octo_points) / ns
-            << ", \"octomap_leaves\": " << octo_leaves << ", \"full_smoothing_ms\": " << full_smoothing_ms
-            << ", \"map_cells\": " << shipped.map.cells << "}" << std::endl;
+            << ", \"final_height_error_m\": " << final_height_error << ", \"ours_ms_per_scan\": " << t_plain
+            << ", \"ours_smoothed_ms_per_scan\": " << t_smooth << ", \"octomap_ms_per_scan\": " << t_octo
+            << ", \"octomap_points_per_scan\": " << double(octo_points) / ns << ", \"octomap_leaves\": " << octo_leaves
+            << ", \"full_smoothing_ms\": " << full_smoothing_ms << ", \"map_cells\": " << shipped.map.cells << "}"
+            << std::endl;
   return 0;
 }

@@ -33,7 +33,7 @@ namespace {
 struct AgentLog {
   bool human = false;
   std::vector<double> t;
-  std::vector<Eigen::Vector3d> pose;           // ground truth at 50 Hz
+  std::vector<Eigen::Vector3d> pose;  // ground truth at 50 Hz
   std::vector<std::pair<double, std::string>> reads;
 };
 
@@ -70,9 +70,12 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--scenario") scenarios.push_back(v);
-    else if (k == "--runs") runs = std::atoi(v.c_str());
-    else if (k == "--seed") seed = static_cast<unsigned>(std::atoi(v.c_str()));
+    if (k == "--scenario")
+      scenarios.push_back(v);
+    else if (k == "--runs")
+      runs = std::atoi(v.c_str());
+    else if (k == "--seed")
+      seed = static_cast<unsigned>(std::atoi(v.c_str()));
     else if (k == "--levels") {
       levels.clear();
       std::stringstream ss(v);
@@ -83,7 +86,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (scenarios.empty()) { std::cerr << "rfid_slam_sweep: give at least one --scenario\n"; return 2; }
+  if (scenarios.empty()) {
+    std::cerr << "rfid_slam_sweep: give at least one --scenario\n";
+    return 2;
+  }
   for (const std::string& path : scenarios) {
     rescue_sim::Scenario sc;
     try {
@@ -114,7 +120,10 @@ int main(int argc, char** argv) {
         std::mt19937 rng(seed * 7919u + run * 104729u + static_cast<unsigned>(level * 1e4));
         std::normal_distribution<double> n(0.0, 1.0);
         // Each agent's edges once per run, so that every graph below sees the same noise.
-        struct Edge { rescue_slam::RfidEdgeEstimate e; Eigen::Vector3d truth; };
+        struct Edge {
+          rescue_slam::RfidEdgeEstimate e;
+          Eigen::Vector3d truth;
+        };
         std::map<std::string, std::vector<Edge>> edges;
         for (auto& kv : logs) {
           const AgentLog& a = kv.second;
@@ -131,8 +140,8 @@ int main(int argc, char** argv) {
             const double ad = std::abs(d);
             const double dm = d * (1.0 + scale) + (level / 5.0) * std::sqrt(ad) * n(rng);
             const double am = inc.z() + level * std::sqrt(ad) * n(rng) + drift * ad;
-            Eigen::Matrix2d cov = Eigen::Vector2d((level / 5.0) * (level / 5.0) * ad + 1e-10,
-                                                  level * level * ad + 1e-10).asDiagonal();
+            Eigen::Matrix2d cov =
+                Eigen::Vector2d((level / 5.0) * (level / 5.0) * ad + 1e-10, level * level * ad + 1e-10).asDiagonal();
             est.increment(dm, am, cov);
             while (r < a.reads.size() && a.reads[r].first <= a.t[k]) {
               const auto e = est.detection(a.reads[r].second, a.reads[r].first);
@@ -177,12 +186,14 @@ int main(int argc, char** argv) {
           std::vector<std::tuple<double, std::string, const Edge*>> order;
           for (const auto& kv : edges)
             for (const auto& e : kv.second) order.emplace_back(e.e.t_to, kv.first, &e);
-          std::sort(order.begin(), order.end(), [](const auto& x, const auto& y) { return std::get<0>(x) < std::get<0>(y); });
+          std::sort(order.begin(), order.end(),
+                    [](const auto& x, const auto& y) { return std::get<0>(x) < std::get<0>(y); });
           for (int incremental = 1; incremental >= 0; --incremental) {
             rescue_slam::RfidSlamGraphOptions go;
             if (!incremental) go.incremental_max_new_edges = 0;
             rescue_slam::RfidSlamGraph graph(go);
-            for (const auto& kv : edges) graph.addAgent(kv.first, logs.at(kv.first).pose.front(), logs.at(kv.first).human);
+            for (const auto& kv : edges)
+              graph.addAgent(kv.first, logs.at(kv.first).pose.front(), logs.at(kv.first).human);
             std::vector<std::pair<int, Eigen::Vector3d>> truth_at;
             double total = 0.0;
             for (const auto& o : order) {
@@ -217,11 +228,11 @@ int main(int argc, char** argv) {
                 << ", \"tags\": " << uids.size() << ", \"agents\": " << logs.size()
                 << ", \"before_m\": " << mean(before) << ", \"before_std\": " << stdev(before)
                 << ", \"after_m\": " << mean(after) << ", \"after_std\": " << stdev(after)
-                << ", \"optimise_s\": " << mean(secs)
-                << ", \"robots_alone_m\": " << mean(robots_alone) << ", \"robots_joint_m\": " << mean(joint_robots)
-                << ", \"humans_alone_m\": " << mean(humans_alone) << ", \"humans_joint_m\": " << mean(joint_humans)
-                << ", \"online_edges\": " << online_edges << ", \"online_incremental_s\": " << online_inc_s
-                << ", \"online_full_s\": " << online_full_s << ", \"online_incremental_after_m\": " << online_inc_m
+                << ", \"optimise_s\": " << mean(secs) << ", \"robots_alone_m\": " << mean(robots_alone)
+                << ", \"robots_joint_m\": " << mean(joint_robots) << ", \"humans_alone_m\": " << mean(humans_alone)
+                << ", \"humans_joint_m\": " << mean(joint_humans) << ", \"online_edges\": " << online_edges
+                << ", \"online_incremental_s\": " << online_inc_s << ", \"online_full_s\": " << online_full_s
+                << ", \"online_incremental_after_m\": " << online_inc_m
                 << ", \"online_full_after_m\": " << online_full_m << "}" << std::endl;
     }
   }

@@ -52,13 +52,20 @@ class ParameterError : public std::runtime_error {
 // The kind a field of type T takes; a static_assert refuses any other type.
 template <class T>
 constexpr ParameterValue::Kind kindOf() {
-  if constexpr (std::is_same_v<T, bool>) return ParameterValue::BOOL;
-  else if constexpr (std::is_same_v<T, int>) return ParameterValue::INT;
-  else if constexpr (std::is_same_v<T, double>) return ParameterValue::DOUBLE;
-  else if constexpr (std::is_same_v<T, std::string>) return ParameterValue::STRING;
-  else if constexpr (std::is_same_v<T, std::vector<double>>) return ParameterValue::DOUBLE_LIST;
-  else if constexpr (std::is_same_v<T, std::vector<std::string>>) return ParameterValue::STRING_LIST;
-  else static_assert(!sizeof(T), "parameters are bool, int, double, std::string or vectors of double or string");
+  if constexpr (std::is_same_v<T, bool>)
+    return ParameterValue::BOOL;
+  else if constexpr (std::is_same_v<T, int>)
+    return ParameterValue::INT;
+  else if constexpr (std::is_same_v<T, double>)
+    return ParameterValue::DOUBLE;
+  else if constexpr (std::is_same_v<T, std::string>)
+    return ParameterValue::STRING;
+  else if constexpr (std::is_same_v<T, std::vector<double>>)
+    return ParameterValue::DOUBLE_LIST;
+  else if constexpr (std::is_same_v<T, std::vector<std::string>>)
+    return ParameterValue::STRING_LIST;
+  else
+    static_assert(!sizeof(T), "parameters are bool, int, double, std::string or vectors of double or string");
 }
 
 // What one key may hold and how it maps onto its field. Ranges are in the file's units (before `scale`).
@@ -66,20 +73,47 @@ class ParameterDeclaration {
  public:
   ParameterDeclaration(std::string name, ParameterValue::Kind kind) : name_(std::move(name)), kind_(kind) {}
   // Inclusive bounds.
-  ParameterDeclaration& range(double lo, double hi) { lo_ = lo, hi_ = hi; return *this; }
-  ParameterDeclaration& min(double lo) { lo_ = lo; return *this; }
-  ParameterDeclaration& max(double hi) { hi_ = hi; return *this; }
+  ParameterDeclaration& range(double lo, double hi) {
+    lo_ = lo, hi_ = hi;
+    return *this;
+  }
+  ParameterDeclaration& min(double lo) {
+    lo_ = lo;
+    return *this;
+  }
+  ParameterDeclaration& max(double hi) {
+    hi_ = hi;
+    return *this;
+  }
   // Strictly above lo (rates, periods, standard deviations).
-  ParameterDeclaration& above(double lo) { lo_ = lo, lo_open_ = true; return *this; }
+  ParameterDeclaration& above(double lo) {
+    lo_ = lo, lo_open_ = true;
+    return *this;
+  }
   ParameterDeclaration& positive() { return above(0.0); }
   ParameterDeclaration& probability() { return range(0.0, 1.0); }
-  ParameterDeclaration& oneOf(std::vector<std::string> values) { choices_ = std::move(values); return *this; }
-  ParameterDeclaration& size(size_t n) { size_ = static_cast<long>(n); return *this; }
+  ParameterDeclaration& oneOf(std::vector<std::string> values) {
+    choices_ = std::move(values);
+    return *this;
+  }
+  ParameterDeclaration& size(size_t n) {
+    size_ = static_cast<long>(n);
+    return *this;
+  }
   // field = file value x factor, e.g. M_PI / 180 for a key in degrees whose field is in radians.
-  ParameterDeclaration& scale(double factor) { scale_ = factor; return *this; }
-  ParameterDeclaration& unit(std::string u) { unit_ = std::move(u); return *this; }
+  ParameterDeclaration& scale(double factor) {
+    scale_ = factor;
+    return *this;
+  }
+  ParameterDeclaration& unit(std::string u) {
+    unit_ = std::move(u);
+    return *this;
+  }
   // Not in the shipped config file: set per robot or per run (a device path, a model file, a start pose).
-  ParameterDeclaration& optional() { optional_ = true; return *this; }
+  ParameterDeclaration& optional() {
+    optional_ = true;
+    return *this;
+  }
 
   const std::string& name() const { return name_; }
   ParameterValue::Kind kind() const { return kind_; }
@@ -155,7 +189,8 @@ class ParameterSet {
       const Entry* e = entry(kv.first);
       if (!e) {
         const std::string near = nearestName(kv.first, names());
-        problems.push_back("unknown parameter '" + kv.first + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+        problems.push_back("unknown parameter '" + kv.first + "'" +
+                           (near.empty() ? "" : " (did you mean '" + near + "'?)"));
         continue;
       }
       ParameterValue v;
@@ -190,17 +225,25 @@ class ParameterSet {
     const ParameterDeclaration* d = e.declaration.get();
     e.get = [ref, d](Options& o) -> ParameterValue {
       const T& field = ref(o);
-      if constexpr (std::is_same_v<T, double>) return ParameterValue::of(field / d->scaleFactor());
-      else return ParameterValue::of(field);
+      if constexpr (std::is_same_v<T, double>)
+        return ParameterValue::of(field / d->scaleFactor());
+      else
+        return ParameterValue::of(field);
     };
     e.set = [ref, d](Options& o, const ParameterValue& v) {
       T& field = ref(o);
-      if constexpr (std::is_same_v<T, bool>) field = v.boolean;
-      else if constexpr (std::is_same_v<T, int>) field = static_cast<int>(v.integer);
-      else if constexpr (std::is_same_v<T, double>) field = v.number * d->scaleFactor();
-      else if constexpr (std::is_same_v<T, std::string>) field = v.text;
-      else if constexpr (std::is_same_v<T, std::vector<double>>) field = v.numbers;
-      else field = v.texts;
+      if constexpr (std::is_same_v<T, bool>)
+        field = v.boolean;
+      else if constexpr (std::is_same_v<T, int>)
+        field = static_cast<int>(v.integer);
+      else if constexpr (std::is_same_v<T, double>)
+        field = v.number * d->scaleFactor();
+      else if constexpr (std::is_same_v<T, std::string>)
+        field = v.text;
+      else if constexpr (std::is_same_v<T, std::vector<double>>)
+        field = v.numbers;
+      else
+        field = v.texts;
     };
     entries_.push_back(std::move(e));
     return *entries_.back().declaration;
@@ -237,8 +280,10 @@ std::vector<std::string> compareWithDefaults(const std::string& yaml_path, const
     }
     ParameterValue v;
     const std::string why = set.find(n)->check(it->second, &v);
-    if (!why.empty()) diff.push_back("'" + n + "' = " + it->second.describe() + ": " + why);
-    else if (!sameValue(v, def)) diff.push_back("'" + n + "' = " + v.describe() + " but the default is " + def.describe());
+    if (!why.empty())
+      diff.push_back("'" + n + "' = " + it->second.describe() + ": " + why);
+    else if (!sameValue(v, def))
+      diff.push_back("'" + n + "' = " + v.describe() + " but the default is " + def.describe());
   }
   for (const auto& kv : file)
     if (!set.find(kv.first)) diff.push_back("'" + kv.first + "' is in the file but not a parameter");

@@ -18,8 +18,8 @@ namespace rescue_common {
 
 struct TeamMember {
   enum Type { ZERG, LURKER, PEDESTRIAN };
-  std::string name;               // the agent's namespace, e.g. "zerg1"
-  Type type = ZERG;               // "zerg" (the default), "lurker" or "pedestrian" (a responder)
+  std::string name;                                 // the agent's namespace, e.g. "zerg1"
+  Type type = ZERG;                                 // "zerg" (the default), "lurker" or "pedestrian" (a responder)
   Eigen::Vector3d start = Eigen::Vector3d::Zero();  // entry pose in the map (m, m, rad)
   bool isRobot() const { return type != PEDESTRIAN; }
 };

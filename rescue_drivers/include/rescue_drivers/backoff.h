@@ -10,16 +10,15 @@ namespace rescue_drivers {
 class Backoff {
  public:
   Backoff(double min_s = 0.5, double max_s = 8.0) { set(min_s, max_s); }
-  void set(double min_s, double max_s) {
-    min_ = std::max(0.01, min_s), max_ = std::max(min_, max_s), delay_ = min_;
-  }
+  void set(double min_s, double max_s) { min_ = std::max(0.01, min_s), max_ = std::max(min_, max_s), delay_ = min_; }
   double delay() const { return delay_; }  // s, the next wait
   void reset() { delay_ = min_; }          // after a successful connection
   // Waits the current delay in small steps (returning early once keep_going() is false), then doubles it.
   template <class KeepGoing>
   void wait(KeepGoing keep_going) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(delay_);
-    while (keep_going() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (keep_going() && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     grow();
   }
   void grow() { delay_ = std::min(max_, 2.0 * delay_); }

@@ -20,13 +20,20 @@ class EmulatedFaults {
     double v = 1;
     in >> what >> v;
     *unplug_for = 0.0;
-    if (what == "corrupt") corrupt_ += static_cast<int>(v);
-    else if (what == "garbage") garbage_ += static_cast<int>(v);
-    else if (what == "truncate") truncate_ += static_cast<int>(v);
-    else if (what == "silence") silent_until_ = now + v;
-    else if (what == "deaf") deaf_until_ = now + v;
-    else if (what == "unplug") *unplug_for = v;
-    else return false;
+    if (what == "corrupt")
+      corrupt_ += static_cast<int>(v);
+    else if (what == "garbage")
+      garbage_ += static_cast<int>(v);
+    else if (what == "truncate")
+      truncate_ += static_cast<int>(v);
+    else if (what == "silence")
+      silent_until_ = now + v;
+    else if (what == "deaf")
+      deaf_until_ = now + v;
+    else if (what == "unplug")
+      *unplug_for = v;
+    else
+      return false;
     return true;
   }
   bool silent(double now) const { return now < silent_until_; }

@@ -20,12 +20,12 @@ inline uint16_t crc16(const std::vector<uint8_t>& d) { return crc16(d.data(), d.
 // True if the last two bytes are the CRC (LSB first) of the rest, as on the air.
 bool checkRfCrc(const std::vector<uint8_t>& frame);
 
-using Uid = std::array<uint8_t, 8>;   // as transmitted: LSB first (the printed UID "E007..." is reversed)
+using Uid = std::array<uint8_t, 8>;    // as transmitted: LSB first (the printed UID "E007..." is reversed)
 std::string uidToHex(const Uid& uid);  // "E0078098 3E796083" style, most significant byte first, no spaces
 bool uidFromHex(const std::string& hex, Uid* out);
 
 constexpr uint8_t kStx = 0x02;
-constexpr int kBlockSize = 4;          // bytes per block (Tagsys Ario: 64 blocks of 4 bytes = 2048 bit)
+constexpr int kBlockSize = 4;  // bytes per block (Tagsys Ario: 64 blocks of 4 bytes = 2048 bit)
 constexpr int kMaxBlocksPerCommand = 32;
 
 // Host -> reader commands, reader -> host status.
@@ -35,7 +35,7 @@ enum Status : uint8_t { OK = 0x00, NO_TAG = 0x01, RF_ERROR = 0x02, TAG_ERROR = 0
 std::vector<uint8_t> frame(uint8_t code, const std::vector<uint8_t>& data);
 
 struct Frame {
-  uint8_t code = 0;            // command (host -> reader) or status (reader -> host)
+  uint8_t code = 0;  // command (host -> reader) or status (reader -> host)
   std::vector<uint8_t> data;
 };
 
@@ -70,7 +70,7 @@ std::vector<uint8_t> airInventory();
 // The reader's side (emulator): the tags in the antenna field and their memory.
 class ReaderDevice {
  public:
-  std::map<Uid, std::vector<uint8_t>> field;   // tags in reach: UID -> memory (kBlockSize * blocks)
+  std::map<Uid, std::vector<uint8_t>> field;  // tags in reach: UID -> memory (kBlockSize * blocks)
   int blocks_per_tag = 64;
   // The reply frame to one command frame.
   std::vector<uint8_t> handle(const Frame& command);

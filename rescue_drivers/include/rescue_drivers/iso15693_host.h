@@ -20,12 +20,12 @@ namespace rescue_drivers {
 namespace iso15693 {
 
 struct ReaderOptions {
-  double inventory_rate = 10.0;   // Hz
-  double reply_timeout = 0.2;     // s a command waits for its reply
-  int retries = 2;                // more attempts after a silent or corrupt reply
-  double service_timeout = 2.0;   // s a memory request waits for the reader
-  int memory_bytes = 256;         // user memory per tag
-  double data_timeout = 5.0;      // s without any answer before the reader counts as gone
+  double inventory_rate = 10.0;  // Hz
+  double reply_timeout = 0.2;    // s a command waits for its reply
+  int retries = 2;               // more attempts after a silent or corrupt reply
+  double service_timeout = 2.0;  // s a memory request waits for the reader
+  int memory_bytes = 256;        // user memory per tag
+  double data_timeout = 5.0;     // s without any answer before the reader counts as gone
 };
 
 struct ReaderStats {

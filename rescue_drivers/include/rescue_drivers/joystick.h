@@ -13,7 +13,7 @@ namespace joystick {
 struct Event {  // struct js_event
   uint32_t time_ms = 0;
   int16_t value = 0;
-  uint8_t type = 0;    // 0x01 button, 0x02 axis, | 0x80 initial state
+  uint8_t type = 0;  // 0x01 button, 0x02 axis, | 0x80 initial state
   uint8_t number = 0;
 };
 constexpr uint8_t kButton = 0x01, kAxis = 0x02, kInit = 0x80;
@@ -24,24 +24,24 @@ Event decode(const uint8_t* bytes);
 void encode(const Event& e, uint8_t* bytes);
 
 struct State {
-  std::vector<float> axes;    // [-1, 1]; the kernel's -32767..32767 (the value -32768 clips to -1)
-  std::vector<int> buttons;   // 0 / 1
-  bool changed = false;       // since the last take
+  std::vector<float> axes;   // [-1, 1]; the kernel's -32767..32767 (the value -32768 clips to -1)
+  std::vector<int> buttons;  // 0 / 1
+  bool changed = false;      // since the last take
 };
 // Applies an event; false for a record that is not a button or an axis, or a number beyond max_index (ignored).
 bool apply(const Event& e, State* s, int max_index = 64);
 
 struct TeleopOptions {
-  int deadman_button = 4;       // must be held to drive (left shoulder of the usual pads)
+  int deadman_button = 4;  // must be held to drive (left shoulder of the usual pads)
   int axis_linear = 1, axis_angular = 0;
-  double scale_linear = 0.5;    // m/s at full deflection
-  double scale_angular = 1.0;   // rad/s
-  double deadzone = 0.1;        // |axis| below: 0
+  double scale_linear = 0.5;   // m/s at full deflection
+  double scale_angular = 1.0;  // rad/s
+  double deadzone = 0.1;       // |axis| below: 0
   int flipper_front_up = 3, flipper_front_down = 0, flipper_rear_up = 2, flipper_rear_down = 1;
-  double track_threshold = 0.3; // Lurker relays: a track runs when its mixed command passes this
+  double track_threshold = 0.3;  // Lurker relays: a track runs when its mixed command passes this
 };
 struct TeleopCommand {
-  bool active = false;          // dead man held
+  bool active = false;  // dead man held
   double linear = 0.0, angular = 0.0;
   int left_track = 0, right_track = 0, front_flipper = 0, rear_flipper = 0;  // -1, 0, 1
 };

@@ -17,8 +17,8 @@ namespace mcu {
 
 constexpr uint8_t kSync1 = 0xA5, kSync2 = 0x5A;
 constexpr uint8_t kProtocolVersion = 1;
-constexpr size_t kMaxPayload = 64;     // longer LEN bytes are garbage, not frames
-constexpr int16_t kAbsent = INT16_MIN; // an angle field of a device the robot does not have
+constexpr size_t kMaxPayload = 64;      // longer LEN bytes are garbage, not frames
+constexpr int16_t kAbsent = INT16_MIN;  // an angle field of a device the robot does not have
 
 enum Type : uint8_t {
   // host -> MCU
@@ -75,14 +75,14 @@ struct Ident {
 struct SensorFrame {
   uint16_t sequence = 0;
   uint32_t mcu_time_us = 0;
-  std::array<int32_t, 4> ticks{};          // wheel encoders LF, RF, LR, RR (Zerg; 0 on the Lurker)
+  std::array<int32_t, 4> ticks{};  // wheel encoders LF, RF, LR, RR (Zerg; 0 on the Lurker)
   uint16_t battery_mv = 0;
-  int16_t front_flipper_mrad = kAbsent;    // potentiometers (Lurker)
+  int16_t front_flipper_mrad = kAbsent;  // potentiometers (Lurker)
   int16_t rear_flipper_mrad = kAbsent;
-  std::array<uint16_t, 4> touch{};         // touch sensor bits per flipper side (Lurker)
-  int16_t servo_mrad = 0;                  // laser tilt
+  std::array<uint16_t, 4> touch{};  // touch sensor bits per flipper side (Lurker)
+  int16_t servo_mrad = 0;           // laser tilt
   uint8_t tags_remaining = 0;
-  uint8_t flags = 0;                       // Flags
+  uint8_t flags = 0;  // Flags
 };
 
 Frame encodeIdent(const Ident& i);
@@ -91,7 +91,7 @@ Frame encodeSensors(const SensorFrame& s);
 bool decodeSensors(const Frame& f, SensorFrame* out, std::string* error);
 
 // Host commands.
-Frame driveWheels(double left_mps, double right_mps);   // clamped to +-32.767 m/s
+Frame driveWheels(double left_mps, double right_mps);  // clamped to +-32.767 m/s
 Frame driveRelays(int left_track, int right_track, int front_flipper, int rear_flipper);
 Frame setServo(double tilt_rad);
 Frame releaseTag(uint8_t request_id);
@@ -118,7 +118,7 @@ class Device {
   // The commands in force (zero while the motors are held).
   double leftSpeed() const { return motorsEnabled() ? left_ : 0.0; }
   double rightSpeed() const { return motorsEnabled() ? right_ : 0.0; }
-  std::array<int8_t, 4> relays() const;   // left, right, front flipper, rear flipper
+  std::array<int8_t, 4> relays() const;  // left, right, front flipper, rear flipper
   double servoRad() const { return servo_; }
   std::vector<uint8_t> release_requests;  // request ids of RELEASE_TAG frames not yet answered
   unsigned long commands = 0, trips = 0;

@@ -4,9 +4,9 @@
 // Lurker's relays likewise), servo and tag-release requests, and the sensor frames stamped through the MCU's clock.
 // The watchdog policy: the MCU stops every motor when commands stop arriving; a trip counts once the first command
 // of the stack (a twist or relay command) has got through (before it the robot stands still, and a keep-alive held
-// up while everything starts is not a fault), and the motors are re-armed from rest once commands flow again (repeated at most twice a second until the MCU reports the trip
-// cleared). A DeviceSession for SerialDeviceRunner; the command setters and release() may be called from any thread.
-// ROS-free.
+// up while everything starts is not a fault), and the motors are re-armed from rest once commands flow again (repeated
+// at most twice a second until the MCU reports the trip cleared). A DeviceSession for SerialDeviceRunner; the command
+// setters and release() may be called from any thread. ROS-free.
 #pragma once
 
 #include <array>
@@ -25,15 +25,15 @@ namespace rescue_drivers {
 namespace mcu {
 
 struct HostOptions {
-  std::string robot = "zerg";         // zerg | lurker: checked against the MCU's IDENT
-  double command_rate = 20.0;         // Hz of drive commands (must beat the MCU's watchdog)
-  double cmd_vel_timeout = 0.5;       // s: an older twist (or relay command) counts as stop
-  double track_width = 0.36;          // m, effective skid-steer track
-  double max_speed = 1.0;             // m/s per side; faster commands are scaled down keeping the turn radius
-  double data_timeout = 0.5;          // s without a sensor frame before the MCU counts as gone
-  double release_timeout = 3.0;       // s release() waits for the releaser
-  bool rearm_after_trip = true;       // re-arm the motors (from rest) after a watchdog trip once commands flow
-  int time_sync_window = 100;         // frames over which the least-delayed clock offset is taken
+  std::string robot = "zerg";             // zerg | lurker: checked against the MCU's IDENT
+  double command_rate = 20.0;             // Hz of drive commands (must beat the MCU's watchdog)
+  double cmd_vel_timeout = 0.5;           // s: an older twist (or relay command) counts as stop
+  double track_width = 0.36;              // m, effective skid-steer track
+  double max_speed = 1.0;                 // m/s per side; faster commands are scaled down keeping the turn radius
+  double data_timeout = 0.5;              // s without a sensor frame before the MCU counts as gone
+  double release_timeout = 3.0;           // s release() waits for the releaser
+  bool rearm_after_trip = true;           // re-arm the motors (from rest) after a watchdog trip once commands flow
+  int time_sync_window = 100;             // frames over which the least-delayed clock offset is taken
   bool device_clock_is_ros_time = false;  // an emulated MCU counts the host's time itself
 };
 
@@ -53,9 +53,10 @@ class HostSession : public DeviceSession {
  public:
   // on_sensors: a sensor frame with its stamp (s, host clock) and the wheel speeds since the previous one (m/s,
   // 0 at the first); on_event: what the driver should report (a trip, a command rate slower than the watchdog).
-  HostSession(const HostOptions& options,
-              std::function<void(const SensorFrame&, double stamp, const std::array<double, 4>& wheel_speed)> on_sensors,
-              std::function<void(Event)> on_event = nullptr);
+  HostSession(
+      const HostOptions& options,
+      std::function<void(const SensorFrame&, double stamp, const std::array<double, 4>& wheel_speed)> on_sensors,
+      std::function<void(Event)> on_event = nullptr);
   bool connect(ByteLink& link, std::string* error) override;
   void onBytes(const char* data, int n, double received) override;
   bool service(ByteLink& link, std::string* error) override;

@@ -66,10 +66,10 @@ struct SensorParameters {
 bool sensorParameters(const Response& pp, SensorParameters* out);
 
 struct ScanData {
-  uint32_t timestamp = 0;          // ms, the sensor's 24-bit clock
-  std::vector<uint32_t> ranges;    // mm, one per (clustered) step; below dmin: an error code
+  uint32_t timestamp = 0;        // ms, the sensor's 24-bit clock
+  std::vector<uint32_t> ranges;  // mm, one per (clustered) step; below dmin: an error code
   int start_step = 0, end_step = 0, cluster = 1;
-  int remaining_scans = 0;         // MD: scans still to come (0: continuous or last)
+  int remaining_scans = 0;  // MD: scans still to come (0: continuous or last)
 };
 // GD/GS/MD/MS replies: the echo gives the steps and the encoding (D: 3 characters, S: 2). False (and *error) on a
 // short, long or undecodable block.

@@ -15,11 +15,11 @@ namespace rescue_drivers {
 namespace scip2 {
 
 struct HostOptions {
-  int cluster = 1;              // steps merged per reading
-  bool polled = false;          // GD scans at poll_rate instead of the MD stream
-  double poll_rate = 10.0;      // Hz
-  double scan_timeout = 1.0;    // s without a scan before the sensor counts as gone
-  int time_sync_window = 100;   // scans over which the least-delayed clock offset is taken
+  int cluster = 1;                        // steps merged per reading
+  bool polled = false;                    // GD scans at poll_rate instead of the MD stream
+  double poll_rate = 10.0;                // Hz
+  double scan_timeout = 1.0;              // s without a scan before the sensor counts as gone
+  int time_sync_window = 100;             // scans over which the least-delayed clock offset is taken
   bool device_clock_is_ros_time = false;  // an emulated sensor counts the host's time itself
 };
 
@@ -27,7 +27,7 @@ struct HostOptions {
 struct Scan {
   ScanData data;
   SensorParameters params;
-  double stamp = 0.0;           // s, host clock
+  double stamp = 0.0;  // s, host clock
 };
 
 struct HostStats {

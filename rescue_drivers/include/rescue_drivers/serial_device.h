@@ -46,10 +46,10 @@ class DeviceSession {
 };
 
 struct SerialDeviceOptions {
-  std::string port;             // device path
-  int baud = 115200;            // RS-232 only (USB-ACM and pseudo-terminals ignore it)
-  double reconnect_min = 0.5;   // s, first back-off
-  double reconnect_max = 8.0;   // s, longest back-off
+  std::string port;            // device path
+  int baud = 115200;           // RS-232 only (USB-ACM and pseudo-terminals ignore it)
+  double reconnect_min = 0.5;  // s, first back-off
+  double reconnect_max = 8.0;  // s, longest back-off
   // Silence is measured on the host clock the runner stamps with (ROS time) instead of the steady clock: for a
   // device whose clock is ROS time (an emulator fed by a simulator), which is not silent while simulated time stands.
   bool silence_on_host_clock = false;
@@ -96,7 +96,7 @@ class SerialDeviceRunner {
   std::condition_variable wake_;
   SerialDeviceStatus status_;
   DeviceSession::Clock::time_point seen_last_data_;  // host-clock silence: the session's last data as last seen
-  double host_last_data_ = 0.0;                       // and the host time it was first seen at
+  double host_last_data_ = 0.0;                      // and the host time it was first seen at
   std::thread thread_;
 };
 

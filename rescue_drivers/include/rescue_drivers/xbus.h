@@ -15,8 +15,15 @@ namespace xbus {
 
 constexpr uint8_t kPreamble = 0xFA, kBusMaster = 0xFF;
 enum Mid : uint8_t {
-  GO_TO_CONFIG = 0x30, GO_TO_MEASUREMENT = 0x10, REQ_DID = 0x00, SET_OUTPUT_MODE = 0xD0, SET_OUTPUT_SETTINGS = 0xD2,
-  SET_OUTPUT_CONFIGURATION = 0xC0, MT_DATA = 0x32, MT_DATA2 = 0x36, ERROR = 0x42
+  GO_TO_CONFIG = 0x30,
+  GO_TO_MEASUREMENT = 0x10,
+  REQ_DID = 0x00,
+  SET_OUTPUT_MODE = 0xD0,
+  SET_OUTPUT_SETTINGS = 0xD2,
+  SET_OUTPUT_CONFIGURATION = 0xC0,
+  MT_DATA = 0x32,
+  MT_DATA2 = 0x36,
+  ERROR = 0x42
 };
 
 struct Message {
@@ -49,9 +56,9 @@ struct Sample {
   std::array<double, 3> rate_of_turn{};  // rad/s
   std::array<double, 3> magnetic{};      // arbitrary units (normalised to the field at calibration)
   uint16_t counter = 0;
-  uint32_t sample_time_fine = 0;         // 10 kHz ticks
+  uint32_t sample_time_fine = 0;  // 10 kHz ticks
   uint32_t status = 0;
-  int unknown_groups = 0;                // data ids this decoder does not know (skipped)
+  int unknown_groups = 0;  // data ids this decoder does not know (skipped)
 };
 // MTData2 payload. False (and *error) if a group overruns the payload or has a size that does not fit its id.
 bool decodeMtData2(const std::vector<uint8_t>& payload, Sample* out, std::string* error);

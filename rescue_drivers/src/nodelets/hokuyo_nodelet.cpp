@@ -32,9 +32,11 @@ class HokuyoNodelet : public SerialDriverNodelet {
     frame_ = rescue_common::prefixedFrame(rescue_common::tfPrefix(pnh, nh.getNamespace()), o.frame_id);
     pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 10);
     session_.reset(new scip2::HostSession(o.scip, [this](const scip2::Scan& s) { publish(s); }));
-    setupDiagnostics(nh, pnh, "hokuyo " + o.serial.port, "device",
-                     [this](diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) { diagnose(st, dev); });
-    freq_.reset(new diagnostic_updater::FrequencyStatus(diagnostic_updater::FrequencyStatusParam(&min_freq_, &max_freq_, 0.1, 5)));
+    setupDiagnostics(
+        nh, pnh, "hokuyo " + o.serial.port, "device",
+        [this](diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) { diagnose(st, dev); });
+    freq_.reset(new diagnostic_updater::FrequencyStatus(
+        diagnostic_updater::FrequencyStatusParam(&min_freq_, &max_freq_, 0.1, 5)));
     diagnostics().add(*freq_);
     // An emulated sensor counts simulated time: it is not silent while that stands still (a paced simulator).
     o.serial.silence_on_host_clock = o.scip.device_clock_is_ros_time;
@@ -66,7 +68,8 @@ class HokuyoNodelet : public SerialDriverNodelet {
     if (dev.connected) {
       if (s.parser.bad_checksum + s.parser.malformed + s.bad_scans > 0)
         st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "streaming; corrupt replies dropped");
-      else st.summary(diagnostic_msgs::DiagnosticStatus::OK, "streaming");
+      else
+        st.summary(diagnostic_msgs::DiagnosticStatus::OK, "streaming");
     }
     st.add("serial", s.serial);
     st.add("firmware", s.firmware);

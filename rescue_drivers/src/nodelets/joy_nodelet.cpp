@@ -45,7 +45,8 @@ class JoyNodelet : public nodelet::Nodelet {
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID("joypad " + device_);
     diagnostics_->add("device", this, &JoyNodelet::diagnose);
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    diag_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
     running_ = true;
     thread_ = std::thread(&JoyNodelet::run, this);
   }
@@ -107,8 +108,8 @@ class JoyNodelet : public nodelet::Nodelet {
         lost("device hung up");
         continue;
       }
-      const bool repeat = autorepeat_rate_ > 0 &&
-                          std::chrono::steady_clock::now() - last_pub_ > std::chrono::duration<double>(1.0 / autorepeat_rate_);
+      const bool repeat = autorepeat_rate_ > 0 && std::chrono::steady_clock::now() - last_pub_ >
+                                                      std::chrono::duration<double>(1.0 / autorepeat_rate_);
       if (state_.changed || (repeat && (!state_.axes.empty() || !state_.buttons.empty()))) {
         state_.changed = false;
         publish();
@@ -131,8 +132,10 @@ class JoyNodelet : public nodelet::Nodelet {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (fd_ < 0) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no joypad: " + last_error_);
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "reading");
+    if (fd_ < 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no joypad: " + last_error_);
+    else
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, "reading");
     s.add("device", device_);
     s.add("messages published", published_);
     s.add("events ignored", ignored_);

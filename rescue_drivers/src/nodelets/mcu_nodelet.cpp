@@ -38,7 +38,9 @@ class McuNodelet : public SerialDriverNodelet {
     frame_ = rescue_common::prefixedFrame(rescue_common::tfPrefix(pnh, nh.getNamespace()), o_.frame_id);
     session_.reset(new mcu::HostSession(
         o_.mcu,
-        [this](const mcu::SensorFrame& s, double stamp, const std::array<double, 4>& speed) { publish(s, stamp, speed); },
+        [this](const mcu::SensorFrame& s, double stamp, const std::array<double, 4>& speed) {
+          publish(s, stamp, speed);
+        },
         [this](mcu::Event e) { onEvent(e); }));
     if (!session_->lurker()) enc_pub_ = nh.advertise<rescue_msgs::WheelEncoders>("wheel_encoders", 100);
     state_pub_ = nh.advertise<rescue_msgs::McuState>("mcu_state", 20);
@@ -46,8 +48,9 @@ class McuNodelet : public SerialDriverNodelet {
     if (session_->lurker()) lurker_sub_ = nh.subscribe("lurker_cmd", 10, &McuNodelet::onLurker, this);
     tilt_sub_ = nh.subscribe("laser_tilt", 10, &McuNodelet::onTilt, this);
     release_srv_ = nh.advertiseService("deploy_tag", &McuNodelet::onRelease, this);
-    setupDiagnostics(nh, pnh, "mcu " + o_.serial.port, "mcu",
-                     [this](diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) { diagnose(st, dev); });
+    setupDiagnostics(
+        nh, pnh, "mcu " + o_.serial.port, "mcu",
+        [this](diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) { diagnose(st, dev); });
     o_.serial.silence_on_host_clock = o_.mcu.device_clock_is_ros_time;  // an emulated MCU: silence in sim time
     startDevice("mcu", o_.serial, *session_);
   }
@@ -74,10 +77,12 @@ class McuNodelet : public SerialDriverNodelet {
   void onEvent(mcu::Event e) {
     const mcu::HostStats s = session_->stats();
     if (e == mcu::Event::WATCHDOG_TRIPPED)
-      NODELET_ERROR("mcu: the MCU's watchdog stopped the motors (no command for %u ms)%s", s.ident.watchdog_ms,
-                    o_.mcu.rearm_after_trip ? "; re-arming from rest" : "; ~rearm_after_trip is off: motors stay stopped");
+      NODELET_ERROR(
+          "mcu: the MCU's watchdog stopped the motors (no command for %u ms)%s", s.ident.watchdog_ms,
+          o_.mcu.rearm_after_trip ? "; re-arming from rest" : "; ~rearm_after_trip is off: motors stay stopped");
     else
-      NODELET_WARN("mcu: command_rate %.1f Hz is too slow for the MCU's %u ms watchdog", o_.mcu.command_rate, s.ident.watchdog_ms);
+      NODELET_WARN("mcu: command_rate %.1f Hz is too slow for the MCU's %u ms watchdog", o_.mcu.command_rate,
+                   s.ident.watchdog_ms);
   }
 
   void publish(const mcu::SensorFrame& s, double stamp_s, const std::array<double, 4>& speed) {
@@ -115,12 +120,18 @@ class McuNodelet : public SerialDriverNodelet {
     const mcu::HostStats s = session_->stats();
     using S = diagnostic_msgs::DiagnosticStatus;
     if (dev.connected) {
-      if (s.have_frame && s.estop) st.summary(S::ERROR, "e-stop pressed: motors held");
-      else if (s.tripped) st.summary(S::ERROR, "watchdog tripped: motors stopped");
-      else if (!s.motors_enabled) st.summary(S::WARN, "motors held");
-      else if (s.battery_v < o_.battery_low) st.summary(S::WARN, "battery low");
-      else if (s.parser.bad_crc + s.parser.bad_length + s.undecodable > 0) st.summary(S::WARN, "running; corrupt frames dropped");
-      else st.summary(S::OK, "running");
+      if (s.have_frame && s.estop)
+        st.summary(S::ERROR, "e-stop pressed: motors held");
+      else if (s.tripped)
+        st.summary(S::ERROR, "watchdog tripped: motors stopped");
+      else if (!s.motors_enabled)
+        st.summary(S::WARN, "motors held");
+      else if (s.battery_v < o_.battery_low)
+        st.summary(S::WARN, "battery low");
+      else if (s.parser.bad_crc + s.parser.bad_length + s.undecodable > 0)
+        st.summary(S::WARN, "running; corrupt frames dropped");
+      else
+        st.summary(S::OK, "running");
     }
     st.add("robot", o_.mcu.robot);
     st.add("battery (V)", s.battery_v);

@@ -42,8 +42,9 @@ class RfidReaderNodelet : public SerialDriverNodelet {
         [] { return ros::Time::now().toSec(); }));
     read_srv_ = nh.advertiseService("rfid/read", &RfidReaderNodelet::onRead, this);
     write_srv_ = nh.advertiseService("rfid/write", &RfidReaderNodelet::onWrite, this);
-    setupDiagnostics(nh, pnh, "rfid reader " + o.serial.port, "reader",
-                     [this](diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) { diagnose(st, dev); });
+    setupDiagnostics(
+        nh, pnh, "rfid reader " + o.serial.port, "reader",
+        [this](diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) { diagnose(st, dev); });
     startDevice("rfid_reader", o.serial, *session_);
   }
 
@@ -96,7 +97,8 @@ class RfidReaderNodelet : public SerialDriverNodelet {
     if (dev.connected) {
       if (s.parser.bad_crc > 0 || s.retried > 0)
         st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "connected; corrupt or missing replies retried");
-      else st.summary(diagnostic_msgs::DiagnosticStatus::OK, "connected");
+      else
+        st.summary(diagnostic_msgs::DiagnosticStatus::OK, "connected");
     }
     st.add("inventories", s.inventories);
     st.add("tag reads", s.reads);

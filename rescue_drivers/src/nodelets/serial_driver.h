@@ -26,8 +26,10 @@ class SerialDriverNodelet : public nodelet::Nodelet {
     runner_.reset(new SerialDeviceRunner(
         options, session, [] { return ros::Time::now().toSec(); },
         [this](SerialDeviceRunner::Level level, const std::string& line) {
-          if (level == SerialDeviceRunner::Level::INFO) NODELET_INFO("%s: %s", name_.c_str(), line.c_str());
-          else NODELET_WARN_THROTTLE(10.0, "%s: %s", name_.c_str(), line.c_str());
+          if (level == SerialDeviceRunner::Level::INFO)
+            NODELET_INFO("%s: %s", name_.c_str(), line.c_str());
+          else
+            NODELET_WARN_THROTTLE(10.0, "%s: %s", name_.c_str(), line.c_str());
         }));
     runner_->start();
   }
@@ -38,14 +40,15 @@ class SerialDriverNodelet : public nodelet::Nodelet {
 
   // The diagnostics updater with one task: the device. `status` sets the summary and adds the driver's own counts;
   // the port, connection counts and last error are added here.
-  void setupDiagnostics(ros::NodeHandle& nh, ros::NodeHandle& pnh, const std::string& hardware_id,
-                        const std::string& task, std::function<void(diagnostic_updater::DiagnosticStatusWrapper&,
-                                                                     const SerialDeviceStatus&)> status) {
+  void setupDiagnostics(
+      ros::NodeHandle& nh, ros::NodeHandle& pnh, const std::string& hardware_id, const std::string& task,
+      std::function<void(diagnostic_updater::DiagnosticStatusWrapper&, const SerialDeviceStatus&)> status) {
     status_ = std::move(status);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(hardware_id);
     diagnostics_->add(task, this, &SerialDriverNodelet::diagnose);
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    diag_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
   }
   diagnostic_updater::Updater& diagnostics() { return *diagnostics_; }
   SerialDeviceStatus deviceStatus() const { return runner_ ? runner_->status() : SerialDeviceStatus(); }

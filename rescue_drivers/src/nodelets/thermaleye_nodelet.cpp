@@ -34,12 +34,12 @@ struct ThermalEyeOptions {
   std::string calibration_file;        // camera_calibration_parsers file; empty: nominal from the field of view
   std::string camera_name = "thermaleye";
   std::string frame_id = "camera_thermal";  // prefixed with the agent's namespace
-  thermal::CaptureOptions capture;     // grab_width, grab_height, fps (V4L2 only)
-  thermal::ImageOptions image;         // width, height (sensor), min_spread
-  double replay_rate = 30.0;           // Hz at which a file source is played (a device paces itself)
-  bool loop = true;                    // a file source starts again at its end
-  double latency = 0.033;              // s from exposure to the host (analog signal + grabber: about one frame)
-  double frame_timeout = 1.0;          // s without a good frame before a device counts as gone
+  thermal::CaptureOptions capture;          // grab_width, grab_height, fps (V4L2 only)
+  thermal::ImageOptions image;              // width, height (sensor), min_spread
+  double replay_rate = 30.0;                // Hz at which a file source is played (a device paces itself)
+  bool loop = true;                         // a file source starts again at its end
+  double latency = 0.033;                   // s from exposure to the host (analog signal + grabber: about one frame)
+  double frame_timeout = 1.0;               // s without a good frame before a device counts as gone
   double hfov_deg = 50.0, vfov_deg = 37.0;  // datasheet field of view, for the nominal model
 };
 
@@ -73,13 +73,15 @@ class ThermalEyeNodelet : public nodelet::Nodelet {
     o.vfov_deg = n.vfov_deg;
     backoff_.set(n.reconnect_min, n.reconnect_max);
     if (o.image.width < 2 || o.image.height < 2) {
-      NODELET_ERROR("thermaleye: ~width x ~height %d x %d is not an image size; using 160 x 120", o.image.width, o.image.height);
+      NODELET_ERROR("thermaleye: ~width x ~height %d x %d is not an image size; using 160 x 120", o.image.width,
+                    o.image.height);
       o.image.width = 160, o.image.height = 120;
     }
     source_ = thermal::parseSource(o.source);
     // OpenCV warns on every read past the last image of a sequence, i.e. at every loop; its warnings are
     // process-wide, so they are silenced only when such a replay is configured.
-    if (source_.kind == thermal::Source::IMAGE_SEQUENCE) cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+    if (source_.kind == thermal::Source::IMAGE_SEQUENCE)
+      cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
     frame_ = rescue_common::prefixedFrame(rescue_common::tfPrefix(pnh, nh.getNamespace()), o.frame_id);
     loadCameraInfo();
     ros::NodeHandle camera_nh(nh, "camera_thermal");
@@ -88,7 +90,8 @@ class ThermalEyeNodelet : public nodelet::Nodelet {
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID("thermaleye " + o.source);
     diagnostics_->add("camera", this, &ThermalEyeNodelet::diagnose);
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    diag_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
     running_ = true;
     thread_ = std::thread(&ThermalEyeNodelet::run, this);
   }
@@ -100,15 +103,17 @@ class ThermalEyeNodelet : public nodelet::Nodelet {
     std::string name;
     if (!o_.calibration_file.empty() && camera_calibration_parsers::readCalibration(o_.calibration_file, name, info_)) {
       if (static_cast<int>(info_.width) != o_.image.width || static_cast<int>(info_.height) != o_.image.height)
-        NODELET_WARN("thermaleye: %s is a calibration of %ux%u images, the driver publishes %dx%d", o_.calibration_file.c_str(),
-                     info_.width, info_.height, o_.image.width, o_.image.height);
+        NODELET_WARN("thermaleye: %s is a calibration of %ux%u images, the driver publishes %dx%d",
+                     o_.calibration_file.c_str(), info_.width, info_.height, o_.image.width, o_.image.height);
       calibration_ = o_.calibration_file;
       return;
     }
     if (!o_.calibration_file.empty())
-      NODELET_WARN("thermaleye: cannot read the calibration %s; using the nominal model from the field of view", o_.calibration_file.c_str());
+      NODELET_WARN("thermaleye: cannot read the calibration %s; using the nominal model from the field of view",
+                   o_.calibration_file.c_str());
     else
-      NODELET_WARN("thermaleye: no ~calibration_file; using the nominal model from the %.0f x %.0f deg field of view", o_.hfov_deg, o_.vfov_deg);
+      NODELET_WARN("thermaleye: no ~calibration_file; using the nominal model from the %.0f x %.0f deg field of view",
+                   o_.hfov_deg, o_.vfov_deg);
     double fx, fy, cx, cy;
     thermal::nominalIntrinsics(o_.image.width, o_.image.height, o_.hfov_deg, o_.vfov_deg, &fx, &fy, &cx, &cy);
     info_ = sensor_msgs::CameraInfo();
@@ -135,8 +140,10 @@ class ThermalEyeNodelet : public nodelet::Nodelet {
           ++opens_;
           last_good_ = Clock::now();
           backoff_.reset();
-          if (looped_) NODELET_DEBUG("thermaleye: %s from the start again", o_.source.c_str());
-          else NODELET_INFO("thermaleye: reading %s (%s)", o_.source.c_str(), isFile() ? "replay" : "V4L2");
+          if (looped_)
+            NODELET_DEBUG("thermaleye: %s from the start again", o_.source.c_str());
+          else
+            NODELET_INFO("thermaleye: reading %s (%s)", o_.source.c_str(), isFile() ? "replay" : "V4L2");
           looped_ = false;
         } else {
           note(err);
@@ -147,15 +154,14 @@ class ThermalEyeNodelet : public nodelet::Nodelet {
       }
       if (isFile()) {  // a file is played at the replay rate
         std::this_thread::sleep_until(next_frame);
-        next_frame = std::max(next_frame + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / std::max(0.1, o_.replay_rate))),
+        next_frame = std::max(next_frame + std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(1.0 / std::max(0.1, o_.replay_rate))),
                               Clock::now() - std::chrono::milliseconds(100));
       }
       bool got = false;
       try {
         got = capture_.read(grab);
-      } catch (const cv::Exception& e) {
-        note(std::string("OpenCV: ") + e.what());
-      }
+      } catch (const cv::Exception& e) { note(std::string("OpenCV: ") + e.what()); }
       const ros::Time stamp = ros::Time::now() - ros::Duration(o_.latency);
       if (!got) {
         if (isFile()) {
@@ -225,11 +231,14 @@ class ThermalEyeNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> l(mutex_);
     using S = diagnostic_msgs::DiagnosticStatus;
     const unsigned long dropped = dropped_[1] + dropped_[2] + dropped_[3];
-    if (!open_) st.summary(S::ERROR, "source not open: " + last_error_);
+    if (!open_)
+      st.summary(S::ERROR, "source not open: " + last_error_);
     else if (!isFile() && Clock::now() - last_good_ > std::chrono::duration<double>(o_.frame_timeout))
       st.summary(S::ERROR, "no image: " + last_error_);
-    else if (dropped > 0) st.summary(S::WARN, "streaming; bad frames dropped");
-    else st.summary(S::OK, "streaming");
+    else if (dropped > 0)
+      st.summary(S::WARN, "streaming; bad frames dropped");
+    else
+      st.summary(S::OK, "streaming");
     st.add("source", o_.source);
     st.add("calibration", calibration_);
     st.add("images published", published_);

@@ -31,8 +31,9 @@ class XsensNodelet : public SerialDriverNodelet {
     imu_pub_ = nh.advertise<sensor_msgs::Imu>("imu/data", 100);
     mag_pub_ = nh.advertise<sensor_msgs::MagneticField>("imu/mag", 100);
     session_.reset(new xbus::HostSession(o_.xbus, [this](const xbus::Sample& s, double stamp) { publish(s, stamp); }));
-    setupDiagnostics(nh, pnh, "xsens " + o_.serial.port, "device",
-                     [this](diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) { diagnose(st, dev); });
+    setupDiagnostics(
+        nh, pnh, "xsens " + o_.serial.port, "device",
+        [this](diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) { diagnose(st, dev); });
     o_.serial.silence_on_host_clock = o_.xbus.device_clock_is_ros_time;  // an emulated device: silence in sim time
     startDevice("xsens", o_.serial, *session_);
   }
@@ -49,12 +50,14 @@ class XsensNodelet : public SerialDriverNodelet {
     const double rp = o_.sigma_roll_pitch_deg * M_PI / 180.0, yw = o_.sigma_yaw_deg * M_PI / 180.0;
     imu->orientation_covariance = {rp * rp, 0, 0, 0, rp * rp, 0, 0, 0, yw * yw};
     if (s.has_rate_of_turn) {
-      imu->angular_velocity.x = s.rate_of_turn[0], imu->angular_velocity.y = s.rate_of_turn[1], imu->angular_velocity.z = s.rate_of_turn[2];
+      imu->angular_velocity.x = s.rate_of_turn[0], imu->angular_velocity.y = s.rate_of_turn[1],
+      imu->angular_velocity.z = s.rate_of_turn[2];
     } else {
       imu->angular_velocity_covariance[0] = -1;  // not provided (REP 145)
     }
     if (s.has_acceleration) {
-      imu->linear_acceleration.x = s.acceleration[0], imu->linear_acceleration.y = s.acceleration[1], imu->linear_acceleration.z = s.acceleration[2];
+      imu->linear_acceleration.x = s.acceleration[0], imu->linear_acceleration.y = s.acceleration[1],
+      imu->linear_acceleration.z = s.acceleration[2];
     } else {
       imu->linear_acceleration_covariance[0] = -1;
     }
@@ -63,7 +66,8 @@ class XsensNodelet : public SerialDriverNodelet {
       sensor_msgs::MagneticFieldPtr mag(new sensor_msgs::MagneticField);
       mag->header = imu->header;
       // The device reports the field normalised to the local field at calibration (a.u.), not in tesla.
-      mag->magnetic_field.x = s.magnetic[0], mag->magnetic_field.y = s.magnetic[1], mag->magnetic_field.z = s.magnetic[2];
+      mag->magnetic_field.x = s.magnetic[0], mag->magnetic_field.y = s.magnetic[1],
+      mag->magnetic_field.z = s.magnetic[2];
       mag_pub_.publish(mag);
     }
   }
@@ -71,8 +75,10 @@ class XsensNodelet : public SerialDriverNodelet {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) {
     const xbus::HostStats s = session_->stats();
     if (dev.connected) {
-      if (s.parser.bad_checksum + s.bad_samples > 0) st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "measuring; corrupt frames dropped");
-      else st.summary(diagnostic_msgs::DiagnosticStatus::OK, "measuring");
+      if (s.parser.bad_checksum + s.bad_samples > 0)
+        st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "measuring; corrupt frames dropped");
+      else
+        st.summary(diagnostic_msgs::DiagnosticStatus::OK, "measuring");
     }
     st.add("message format", o_.xbus.message_format);
     st.add("samples published", s.samples);

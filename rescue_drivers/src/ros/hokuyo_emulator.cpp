@@ -1,6 +1,7 @@
 // A Hokuyo URG-04LX that is not there: opens a pseudo-terminal linked at ~link (e.g. /tmp/zerg1_hokuyo) and speaks
 // SCIP 2.0 on it (rescue_drivers::scip2::Device), streaming the scans it is fed on "scan_in" (sensor_msgs/LaserScan,
-// e.g. rescue_sim's) as MD replies at the URG's own step angles, with the device clock taken from their stamps. Faults on command
+// e.g. rescue_sim's) as MD replies at the URG's own step angles, with the device clock taken from their stamps. Faults
+// on command
 // ("~fault", std_msgs/String): "corrupt N" (a flipped bit in each of the next N scan replies), "garbage N" (junk
 // bytes before the next N replies), "truncate N" (the next N replies cut in half), "silence S" (no reply for S
 // seconds), "unplug S" (the terminal disappears for S seconds, then a new one is linked in its place).
@@ -78,10 +79,13 @@ class HokuyoEmulator {
       const float r = s->ranges[j];
       // No return (inf) or beyond reach: the URG's error code 0 ("no object in range"); a failed reading (NaN, REP
       // 117: glass, a black surface) its code 1 ("reflected light has low intensity").
-      if (std::isnan(r)) mm[k] = 1;
-      else if (std::isfinite(r) && r * 1000.0f >= params_.dmin && r * 1000.0f <= params_.dmax) mm[k] = static_cast<uint32_t>(std::lround(r * 1000.0f));
+      if (std::isnan(r))
+        mm[k] = 1;
+      else if (std::isfinite(r) && r * 1000.0f >= params_.dmin && r * 1000.0f <= params_.dmax)
+        mm[k] = static_cast<uint32_t>(std::lround(r * 1000.0f));
     }
-    send(device_->scanReply(mm, static_cast<uint32_t>(static_cast<uint64_t>(s->header.stamp.toNSec() / 1000000ULL) & 0xFFFFFF)));
+    send(device_->scanReply(
+        mm, static_cast<uint32_t>(static_cast<uint64_t>(s->header.stamp.toNSec() / 1000000ULL) & 0xFFFFFF)));
     pace_.processed(s->header.stamp);
     if (!pending_gd_.empty()) {
       send(device_->handle(pending_gd_));
@@ -108,8 +112,10 @@ class HokuyoEmulator {
       pending_.erase(0, e + 1);
       // A polled scan (GD/GS) is answered, as by a URG, with the next scan it measures (the next one fed), and
       // meets the same faults as MD's replies.
-      if ((cmd.compare(0, 2, "GD") == 0 || cmd.compare(0, 2, "GS") == 0) && device_->laserOn()) pending_gd_ = cmd;
-      else if (!silent()) pty_->write(device_->handle(cmd));
+      if ((cmd.compare(0, 2, "GD") == 0 || cmd.compare(0, 2, "GS") == 0) && device_->laserOn())
+        pending_gd_ = cmd;
+      else if (!silent())
+        pty_->write(device_->handle(cmd));
     }
     if (pending_.size() > 4096) pending_.clear();
   }

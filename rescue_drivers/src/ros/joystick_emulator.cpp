@@ -41,13 +41,16 @@ class JoystickEmulator {
  private:
   void plug() {
     ::unlink(path_.c_str());
-    if (::mkfifo(path_.c_str(), 0666) != 0) ROS_FATAL("joystick_emulator: mkfifo %s: %s", path_.c_str(), std::strerror(errno));
+    if (::mkfifo(path_.c_str(), 0666) != 0)
+      ROS_FATAL("joystick_emulator: mkfifo %s: %s", path_.c_str(), std::strerror(errno));
     fd_ = ::open(path_.c_str(), O_RDWR | O_NONBLOCK);  // read-write: never blocks, and the pipe stays open
     last_ = sensor_msgs::Joy();
     last_.axes.assign(axes_, 0.0f);
     last_.buttons.assign(buttons_, 0);
-    for (int i = 0; i < axes_; ++i) write(joystick::Event{0, 0, joystick::kAxis | joystick::kInit, static_cast<uint8_t>(i)});
-    for (int i = 0; i < buttons_; ++i) write(joystick::Event{0, 0, joystick::kButton | joystick::kInit, static_cast<uint8_t>(i)});
+    for (int i = 0; i < axes_; ++i)
+      write(joystick::Event{0, 0, joystick::kAxis | joystick::kInit, static_cast<uint8_t>(i)});
+    for (int i = 0; i < buttons_; ++i)
+      write(joystick::Event{0, 0, joystick::kButton | joystick::kInit, static_cast<uint8_t>(i)});
     ROS_INFO("joystick_emulator: pad on %s", path_.c_str());
   }
 
@@ -61,7 +64,8 @@ class JoystickEmulator {
     if (fd_ < 0) return;
     uint8_t b[joystick::kEventBytes];
     joystick::encode(e, b);
-    if (::write(fd_, b, sizeof b) != static_cast<ssize_t>(sizeof b)) ROS_WARN_THROTTLE(5.0, "joystick_emulator: pipe full");
+    if (::write(fd_, b, sizeof b) != static_cast<ssize_t>(sizeof b))
+      ROS_WARN_THROTTLE(5.0, "joystick_emulator: pipe full");
   }
 
   void onFault(const std_msgs::String::ConstPtr& m) {
@@ -85,9 +89,11 @@ class JoystickEmulator {
     const uint32_t t = static_cast<uint32_t>(ros::WallTime::now().toNSec() / 1000000ULL);
     for (size_t i = 0; i < j->axes.size() && i < static_cast<size_t>(axes_); ++i)
       if (j->axes[i] != last_.axes[i])
-        write(joystick::Event{t, static_cast<int16_t>(std::lround(std::max(-1.0f, std::min(1.0f, j->axes[i])) * 32767)), joystick::kAxis, static_cast<uint8_t>(i)});
+        write(joystick::Event{t, static_cast<int16_t>(std::lround(std::max(-1.0f, std::min(1.0f, j->axes[i])) * 32767)),
+                              joystick::kAxis, static_cast<uint8_t>(i)});
     for (size_t i = 0; i < j->buttons.size() && i < static_cast<size_t>(buttons_); ++i)
-      if (j->buttons[i] != last_.buttons[i]) write(joystick::Event{t, static_cast<int16_t>(j->buttons[i] != 0), joystick::kButton, static_cast<uint8_t>(i)});
+      if (j->buttons[i] != last_.buttons[i])
+        write(joystick::Event{t, static_cast<int16_t>(j->buttons[i] != 0), joystick::kButton, static_cast<uint8_t>(i)});
     for (size_t i = 0; i < last_.axes.size() && i < j->axes.size(); ++i) last_.axes[i] = j->axes[i];
     for (size_t i = 0; i < last_.buttons.size() && i < j->buttons.size(); ++i) last_.buttons[i] = j->buttons[i];
   }

@@ -47,7 +47,8 @@ class McuEmulator {
              feed_ ? "fed by the simulator" : "on its own", device_.ident().watchdog_ms);
     fault_sub_ = pnh.subscribe("fault", 10, &McuEmulator::onFault, this);
     if (feed_) {
-      if (lurker_) state_sub_ = nh.subscribe("mcu_state_in", 50, &McuEmulator::onState, this);
+      if (lurker_)
+        state_sub_ = nh.subscribe("mcu_state_in", 50, &McuEmulator::onState, this);
       else {
         enc_sub_ = nh.subscribe("wheel_encoders_in", 100, &McuEmulator::onEncoders, this);
         state_sub_ = nh.subscribe("mcu_state_in", 50, &McuEmulator::onState, this);
@@ -59,7 +60,8 @@ class McuEmulator {
       release_client_ = nh.serviceClient<rescue_msgs::DeployTag>("deploy_tag_out");
     } else {
       const double period = 1.0 / std::max(1, static_cast<int>(device_.ident().rate_hz));
-      frame_timer_ = nh.createWallTimer(ros::WallDuration(period), [this](const ros::WallTimerEvent&) { standaloneFrame(); });
+      frame_timer_ =
+          nh.createWallTimer(ros::WallDuration(period), [this](const ros::WallTimerEvent&) { standaloneFrame(); });
     }
     timer_ = nh.createWallTimer(ros::WallDuration(0.002), [this](const ros::WallTimerEvent&) { poll(); });
   }
@@ -107,10 +109,13 @@ class McuEmulator {
     mcu::SensorFrame s;
     s.sequence = sequence_++;
     s.mcu_time_us = mcu_time_us;
-    for (int w = 0; w < 4; ++w) s.ticks[w] = static_cast<int32_t>(std::floor(wheel_m_[w] * device_.ident().ticks_per_meter));
+    for (int w = 0; w < 4; ++w)
+      s.ticks[w] = static_cast<int32_t>(std::floor(wheel_m_[w] * device_.ident().ticks_per_meter));
     if (feed_ && !lurker_) s.ticks = fed_ticks_;
     s.battery_mv = static_cast<uint16_t>(std::clamp(battery_ * 1000.0, 0.0, 65535.0));
-    auto mrad = [](double a) { return std::isfinite(a) ? static_cast<int16_t>(std::lround(std::clamp(a, -32.0, 32.0) * 1000.0)) : mcu::kAbsent; };
+    auto mrad = [](double a) {
+      return std::isfinite(a) ? static_cast<int16_t>(std::lround(std::clamp(a, -32.0, 32.0) * 1000.0)) : mcu::kAbsent;
+    };
     s.front_flipper_mrad = mrad(front_);
     s.rear_flipper_mrad = mrad(rear_);
     s.servo_mrad = static_cast<int16_t>(std::lround(device_.servoRad() * 1000.0));
@@ -139,7 +144,8 @@ class McuEmulator {
   void onEncoders(const rescue_msgs::WheelEncoders::ConstPtr& m) {
     for (int w = 0; w < 4; ++w) fed_ticks_[w] = m->ticks[w];
     checkWatchdog();
-    if (pty_->plugged()) sensorFrame(static_cast<uint32_t>(static_cast<uint64_t>(m->header.stamp.toSec() * 1e6) & 0xFFFFFFFFu));
+    if (pty_->plugged())
+      sensorFrame(static_cast<uint32_t>(static_cast<uint64_t>(m->header.stamp.toSec() * 1e6) & 0xFFFFFFFFu));
     pace_.processed(m->header.stamp);
   }
 
@@ -149,7 +155,8 @@ class McuEmulator {
     if (!lurker_) return;
     front_ = m->front_flipper_angle, rear_ = m->rear_flipper_angle;
     checkWatchdog();
-    if (pty_->plugged()) sensorFrame(static_cast<uint32_t>(static_cast<uint64_t>(m->header.stamp.toSec() * 1e6) & 0xFFFFFFFFu));
+    if (pty_->plugged())
+      sensorFrame(static_cast<uint32_t>(static_cast<uint64_t>(m->header.stamp.toSec() * 1e6) & 0xFFFFFFFFu));
     pace_.processed(m->header.stamp);
   }
 
@@ -185,12 +192,16 @@ class McuEmulator {
 
   void release(uint8_t id) {
     uint8_t result = mcu::RELEASED;
-    if (!device_.motorsEnabled()) result = mcu::MOTORS_HELD;
+    if (!device_.motorsEnabled())
+      result = mcu::MOTORS_HELD;
     else if (feed_) {
       rescue_msgs::DeployTag srv;
-      if (!release_client_.call(srv)) result = mcu::MOTORS_HELD;  // the simulator did not answer: nothing dropped
-      else if (!srv.response.success) result = mcu::MAGAZINE_EMPTY;
-      else tags_ = static_cast<uint8_t>(std::min<int>(255, srv.response.remaining));
+      if (!release_client_.call(srv))
+        result = mcu::MOTORS_HELD;  // the simulator did not answer: nothing dropped
+      else if (!srv.response.success)
+        result = mcu::MAGAZINE_EMPTY;
+      else
+        tags_ = static_cast<uint8_t>(std::min<int>(255, srv.response.remaining));
     } else if (tags_ == 0) {
       result = mcu::MAGAZINE_EMPTY;
     } else {

@@ -2,10 +2,10 @@
 // rescue_drivers/iso15693.h (rescue_drivers::iso15693::ReaderDevice). The tags in its antenna field: ~tags (UIDs
 // always in reach, e.g. for tests) plus "tags_in_field" (std_msgs/String, space-separated UIDs, replacing the
 // dynamic part), and a tag seen on "detections_in" (rescue_msgs/RfidDetection, e.g. rescue_sim's) stays in reach for
-// ~reach_hold seconds of ROS time (the simulator's clock under it, whatever its speed against the wall). Tag memory is the emulator's own (zeros at first), or with ~memory_service (e.g.
-// "device/rfid", rescue_sim's per-agent tag services) the simulated tags' memory, fetched at the first READ of a
-// visit (a tag unread for ~refetch_after seconds) and written through after every WRITE, so that agents share their
-// tags as in the real world. Faults on "~fault"
+// ~reach_hold seconds of ROS time (the simulator's clock under it, whatever its speed against the wall). Tag memory is
+// the emulator's own (zeros at first), or with ~memory_service (e.g. "device/rfid", rescue_sim's per-agent tag
+// services) the simulated tags' memory, fetched at the first READ of a visit (a tag unread for ~refetch_after seconds)
+// and written through after every WRITE, so that agents share their tags as in the real world. Faults on "~fault"
 // (std_msgs/String): as the Hokuyo emulator's (rescue_drivers/emulated_faults.h).
 #include <map>
 #include <memory>
@@ -55,8 +55,10 @@ class RfidEmulator {
  private:
   void addFixed(const std::string& hex) {
     iso::Uid u;
-    if (iso::uidFromHex(hex, &u)) fixed_.insert(u);
-    else ROS_WARN("rfid_emulator: '%s' is not a 16-digit UID", hex.c_str());
+    if (iso::uidFromHex(hex, &u))
+      fixed_.insert(u);
+    else
+      ROS_WARN("rfid_emulator: '%s' is not a 16-digit UID", hex.c_str());
   }
 
   void onField(const std_msgs::String::ConstPtr& m) {
@@ -110,14 +112,16 @@ class RfidEmulator {
       for (const auto& kv : dynamic_)
         if (kv.second > ros_now) field[kv.first] = memory_[kv.first];
       device_.field = field;
-      const bool memory_command = (cmd.code == iso::READ_BLOCKS || cmd.code == iso::WRITE_BLOCKS) && cmd.data.size() >= 10;
+      const bool memory_command =
+          (cmd.code == iso::READ_BLOCKS || cmd.code == iso::WRITE_BLOCKS) && cmd.data.size() >= 10;
       iso::Uid uid{};
       if (memory_command) std::copy(cmd.data.begin(), cmd.data.begin() + 8, uid.begin());
       if (memory_command && !memory_service_.empty() && device_.field.count(uid) && !fetch(uid, &device_.field[uid]))
         device_.field.erase(uid);  // the simulated tag is out of the simulated reader's range after all
       std::vector<uint8_t> reply = device_.handle(cmd);
       for (auto& kv : device_.field) memory_[kv.first] = kv.second;
-      if (memory_command && cmd.code == iso::WRITE_BLOCKS && !memory_service_.empty() && reply.size() > 2 && reply[2] == iso::OK &&
+      if (memory_command && cmd.code == iso::WRITE_BLOCKS && !memory_service_.empty() && reply.size() > 2 &&
+          reply[2] == iso::OK &&
           !store(uid, cmd.data[8] * iso::kBlockSize, std::vector<uint8_t>(cmd.data.begin() + 10, cmd.data.end())))
         reply = iso::frame(iso::RF_ERROR, {}), fetched_at_.erase(uid);  // the copy no longer matches the tag
       if (faults_.silent(now.toSec())) continue;

@@ -65,7 +65,8 @@ class XsensEmulator {
     s.rate_of_turn = {i->angular_velocity.x, i->angular_velocity.y, i->angular_velocity.z};
     const double yaw = tf2::getYaw(i->orientation);
     s.magnetic = {std::cos(yaw), -std::sin(yaw), -0.8};  // north in the sensor frame, dipping down
-    s.sample_time_fine = static_cast<uint32_t>(static_cast<uint64_t>(std::llround(i->header.stamp.toSec() * 1e4)) & 0xFFFFFFFFu);
+    s.sample_time_fine =
+        static_cast<uint32_t>(static_cast<uint64_t>(std::llround(i->header.stamp.toSec() * 1e4)) & 0xFFFFFFFFu);
     if (auto m = device_.measurement(s)) send(*m, true);
     pace_.processed(i->header.stamp);
   }

@@ -16,12 +16,12 @@
 namespace rescue_mapping {
 
 struct ElevationMapOptions {
-  double cell_size = 0.05;   // m (SPEC 4.3.6: with 300 cells a 15 m square)
-  int cells = 300;           // cells per side (thesis timing at N = 300)
-  double gate_c = 1.0;       // Mahalanobis gate c (thesis)
+  double cell_size = 0.05;  // m (SPEC 4.3.6: with 300 cells a 15 m square)
+  int cells = 300;          // cells per side (thesis timing at N = 300)
+  double gate_c = 1.0;      // Mahalanobis gate c (thesis)
   // Gate on sqrt(var_cell + var_obs) instead of the printed sqrt(var_cell) (SPEC 4.3.2 option).
   bool gate_with_observation_variance = false;
-  double sigma_range = 0.01;           // m, laser range noise (URG +-10 mm)
+  double sigma_range = 0.01;               // m, laser range noise (URG +-10 mm)
   double sigma_tilt = 0.5 * M_PI / 180.0;  // rad, vibration of the servo-held laser's pitch
   // Motion-dependent variance growth (eq 5.15): m^2 per m travelled and m^2 per rad turned since the last update.
   // SPEC 4.3.3 starts from (0.15 m)^2/m, the 3D error of visual odometry; a cell's height error from a position error
@@ -105,7 +105,9 @@ class ElevationMap {
   // Cells updated since the last call (for cutting patches, global_elevation.h), and clears the list.
   std::vector<uint32_t> takeTouched();
   const std::vector<uint32_t>& touchedCells() const { return touched_; }  // the same, without clearing
-  static void cellOfIndex(uint32_t k, int cells, int* i, int* j) { *i = static_cast<int>(k % cells), *j = static_cast<int>(k / cells); }
+  static void cellOfIndex(uint32_t k, int cells, int* i, int* j) {
+    *i = static_cast<int>(k % cells), *j = static_cast<int>(k / cells);
+  }
 
   // Rolls the map so that (x, y) lies in its centre cell, by whole cells; cells that stay keep their values.
   void recenter(double x, double y);

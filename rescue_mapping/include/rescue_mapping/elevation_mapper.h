@@ -2,9 +2,10 @@
 // the IMU's attitude in, each tilted scan placed at the 3D pose of rescue_mapping::Pose3DTracker (height from the
 // distance driven and the pitch, eqs 5.19-5.25, corrected by the map under the robot) and inserted into the rolling
 // ElevationMap. A scan waits until odometry and attitude have reached its stamp (they come through other drivers and
-// estimators, later than the laser), so that it goes in at the pose of its own time whatever the delays; the cells mapped between two RFID reads become a patch anchored at the earlier read, for the global
-// map re-placed along the station's corrected trajectory (global_elevation.h). The nodelet and bench/elevation_*
-// run this same class. ROS-free: Eigen only.
+// estimators, later than the laser), so that it goes in at the pose of its own time whatever the delays; the cells
+// mapped between two RFID reads become a patch anchored at the earlier read, for the global map re-placed along the
+// station's corrected trajectory (global_elevation.h). The nodelet and bench/elevation_* run this same class. ROS-free:
+// Eigen only.
 #pragma once
 
 #include <deque>
@@ -26,17 +27,17 @@ namespace rescue_mapping {
 struct ElevationMapperOptions {
   ElevationMapOptions map;
   Pose3DTrackerOptions tracker;
-  bool height_correction = true;   // fuse the ground under the robot into its height (thesis 5.3.5, eq 5.10)
-  double recenter_margin = 4.5;    // m from the border at which the map rolls
-  double max_scan_age = 0.5;       // s: a scan further than this from the nearest odometry sample is skipped
-  double max_wait = 1.0;           // s (stamps): a scan waits at most this long for odometry and attitude
-  double odometry_history = 900.0; // s of odometry kept to place RFID reads
-  double anchor_max_gap = 1.0;     // s: an RFID read further than this from any odometry sample is not placed
+  bool height_correction = true;    // fuse the ground under the robot into its height (thesis 5.3.5, eq 5.10)
+  double recenter_margin = 4.5;     // m from the border at which the map rolls
+  double max_scan_age = 0.5;        // s: a scan further than this from the nearest odometry sample is skipped
+  double max_wait = 1.0;            // s (stamps): a scan waits at most this long for odometry and attitude
+  double odometry_history = 900.0;  // s of odometry kept to place RFID reads
+  double anchor_max_gap = 1.0;      // s: an RFID read further than this from any odometry sample is not placed
 };
 
 struct ElevationMapperStats {
-  unsigned long scans = 0, beams_rejected = 0, waiting = 0, stale = 0, bad_input = 0, out_of_order = 0,
-                corrections = 0, recentered = 0, anchors = 0, anchors_unplaced = 0;
+  unsigned long scans = 0, beams_rejected = 0, waiting = 0, stale = 0, bad_input = 0, out_of_order = 0, corrections = 0,
+                recentered = 0, anchors = 0, anchors_unplaced = 0;
 };
 
 class ElevationMapper {
@@ -76,7 +77,7 @@ class ElevationMapper {
                            GlobalElevationStats* stats = nullptr) const;
 
   bool started() const { return map_ != nullptr; }
-  const ElevationMap& map() const { return *map_; }   // only when started()
+  const ElevationMap& map() const { return *map_; }  // only when started()
   ElevationMap& map() { return *map_; }
   const Pose3DTracker& tracker() const { return *tracker_; }
   // The base's 3D pose at the last inserted scan (odom frame) and the tracker's position covariance there.
@@ -103,7 +104,7 @@ class ElevationMapper {
     std::vector<float> ranges;
     double angle_min, angle_increment, range_min, range_max;
   };
-  void drain();                                 // inserts the queued scans whose time has come
+  void drain();  // inserts the queued scans whose time has come
   void insert(const QueuedScan& s);
 
   ElevationMapperOptions o_;

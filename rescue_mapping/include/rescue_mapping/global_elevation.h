@@ -16,9 +16,9 @@
 namespace rescue_mapping {
 
 struct ElevationPatch {
-  std::string anchor;                  // RFID graph vertex the patch hangs on (e.g. the tag UID of the read)
+  std::string anchor;  // RFID graph vertex the patch hangs on (e.g. the tag UID of the read)
   Eigen::Vector3d anchor_pose = Eigen::Vector3d::Zero();  // (x, y, yaw) of the anchor in the local map's frame
-  double cell_size = 0.05;             // m
+  double cell_size = 0.05;                                // m
   struct Cell {
     float x, y;      // m, in the anchor's frame
     float height;    // m
@@ -38,8 +38,8 @@ struct GlobalElevationStats {
 // Places every patch at its anchor's pose in `anchors` (corrected by the RFID graph; a patch whose anchor is not
 // there is left out and counted) and merges them into a map covering them all with `options` (cells is ignored:
 // the map is sized to the patches, at most max_cells per side).
-ElevationMap mergePatches(const std::vector<ElevationPatch>& patches, const std::map<std::string, Eigen::Vector3d>& anchors,
-                          const ElevationMapOptions& options, GlobalElevationStats* stats = nullptr,
-                          int max_cells = 2000);
+ElevationMap mergePatches(const std::vector<ElevationPatch>& patches,
+                          const std::map<std::string, Eigen::Vector3d>& anchors, const ElevationMapOptions& options,
+                          GlobalElevationStats* stats = nullptr, int max_cells = 2000);
 
 }  // namespace rescue_mapping

@@ -13,52 +13,52 @@ namespace rescue_mapping {
 
 struct ElevationMapperNodeOptions {
   ElevationMapperOptions mapper;
-  double publish_period = 1.0;        // s between elevation_map / elevation_cloud messages (incremental smoothing)
-  double global_period = 5.0;         // s between merges of the global map (0: never)
-  std::string odom_frame = "odom";    // prefixed with the agent's namespace
+  double publish_period = 1.0;      // s between elevation_map / elevation_cloud messages (incremental smoothing)
+  double global_period = 5.0;       // s between merges of the global map (0: never)
+  std::string odom_frame = "odom";  // prefixed with the agent's namespace
   std::string base_frame = "base_link";
-  std::string map_frame = "/map";     // global (leading slash: not prefixed)
-  std::string corrected_path_topic;   // "": /station/<agent>/corrected_path
-  std::string image_prefix;           // PNGs <prefix>_height.png, ... ("": none)
-  double image_period = 0.0;          // s between image writes (0: at shutdown only)
-  double image_height_min = -0.05;    // m, colour scale of the height images
-  double image_height_max = 0.40;     // m
+  std::string map_frame = "/map";    // global (leading slash: not prefixed)
+  std::string corrected_path_topic;  // "": /station/<agent>/corrected_path
+  std::string image_prefix;          // PNGs <prefix>_height.png, ... ("": none)
+  double image_period = 0.0;         // s between image writes (0: at shutdown only)
+  double image_height_min = -0.05;   // m, colour scale of the height images
+  double image_height_max = 0.40;    // m
 };
 rescue_common::ParameterSet<ElevationMapperNodeOptions> elevationMapperParameters();
 
 struct LocalGridNodeOptions {
-  OccupancyGridOptions grid;          // width and height follow from size / resolution
-  double size = 4.0;                  // m, side of the square grid centred on the robot
-  double inflation_sigma = 0.2;       // m, Gaussian of the planning copy (about half the robot's width)
-  double publish_period = 0.5;        // s
-  double max_tf_wait = 1.0;           // s (ROS time) a scan waits for the odometry at its stamp
+  OccupancyGridOptions grid;     // width and height follow from size / resolution
+  double size = 4.0;             // m, side of the square grid centred on the robot
+  double inflation_sigma = 0.2;  // m, Gaussian of the planning copy (about half the robot's width)
+  double publish_period = 0.5;   // s
+  double max_tf_wait = 1.0;      // s (ROS time) a scan waits for the odometry at its stamp
   std::string odom_frame = "odom";
 };
 rescue_common::ParameterSet<LocalGridNodeOptions> localGridParameters();
 
 struct GlobalGridNodeOptions {
-  double resolution = 0.05;           // m per cell
+  double resolution = 0.05;  // m per cell
   double p_occupied = 0.8;
   double p_free = 0.2;
-  double render_period = 10.0;        // s between renders from the corrected trajectories
-  double keyframe_distance = 0.3;     // m a robot moves before its next scan is kept
-  double keyframe_angle = 0.2;        // rad
-  double max_range = 5.6;             // m; readings beyond count as no return
-  std::string save_prefix;            // <prefix>.pgm, .yaml (map_server) and .png at each render ("": none)
+  double render_period = 10.0;     // s between renders from the corrected trajectories
+  double keyframe_distance = 0.3;  // m a robot moves before its next scan is kept
+  double keyframe_angle = 0.2;     // rad
+  double max_range = 5.6;          // m; readings beyond count as no return
+  std::string save_prefix;         // <prefix>.pgm, .yaml (map_server) and .png at each render ("": none)
   std::string map_frame = "map";
   std::string path_namespace = "/station";  // corrected paths on <path_namespace>/<robot>/corrected_path
-  std::vector<std::string> robots;    // the robots whose scans are mapped; empty: the robots of team_file
-  std::string team_file;              // rescue_common/team.h (pedestrians are skipped)
+  std::vector<std::string> robots;          // the robots whose scans are mapped; empty: the robots of team_file
+  std::string team_file;                    // rescue_common/team.h (pedestrians are skipped)
 };
 rescue_common::ParameterSet<GlobalGridNodeOptions> globalGridParameters();
 
 struct OctomapBuilderNodeOptions {
-  double resolution = 0.05;           // m, OcTree leaf size
-  double max_range = 4.0;             // m, longer readings are not inserted
-  int sweep_scans = 20;               // scans per published sweep_cloud
-  double marker_period = 2.0;         // s between octomap_markers
-  double save_period = 30.0;          // s between .bt saves (and at shutdown)
-  std::string bt_path;                // .bt file ("": not saved)
+  double resolution = 0.05;    // m, OcTree leaf size
+  double max_range = 4.0;      // m, longer readings are not inserted
+  int sweep_scans = 20;        // scans per published sweep_cloud
+  double marker_period = 2.0;  // s between octomap_markers
+  double save_period = 30.0;   // s between .bt saves (and at shutdown)
+  std::string bt_path;         // .bt file ("": not saved)
   std::string base_frame = "base_link";
 };
 rescue_common::ParameterSet<OctomapBuilderNodeOptions> octomapBuilderParameters();

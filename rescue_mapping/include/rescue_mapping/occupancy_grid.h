@@ -13,12 +13,12 @@
 namespace rescue_mapping {
 
 struct OccupancyGridOptions {
-  double resolution = 0.04;   // m per cell (thesis: 40 mm)
-  int width = 100;            // cells along x (thesis: 4 m square)
-  int height = 100;           // cells along y
-  double p_occupied = 0.8;    // inverse sensor model at the beam end (eq 5.2)
-  double p_free = 0.2;        // before the end
-  double p_prior = 0.5;       // cells the beam does not cover
+  double resolution = 0.04;     // m per cell (thesis: 40 mm)
+  int width = 100;              // cells along x (thesis: 4 m square)
+  int height = 100;             // cells along y
+  double p_occupied = 0.8;      // inverse sensor model at the beam end (eq 5.2)
+  double p_free = 0.2;          // before the end
+  double p_prior = 0.5;         // cells the beam does not cover
   double log_odds_clamp = 5.0;  // |L| bound, so that a cell can change its mind (SPEC 4.1)
 };
 

@@ -17,10 +17,10 @@ struct Pose3DTrackerOptions {
   // rad, IMU pitch noise. Larger than the IMU's white noise so that a bias of a few degrees (thesis Fig. 5.4: -2)
   // leaves room for the map's correction: bench/elevation_accuracy, -2 deg bias: 0.5 deg gives 1.2 m RMS, 3 deg 0.12 m.
   double sigma_pitch = 3.0 * 3.14159265358979 / 180.0;
-  double sigma_yaw = 1.0 * 3.14159265358979 / 180.0;    // rad, IMU yaw noise
-  double sigma_distance_per_meter = 0.05;               // m/m: delta's std is this times |delta|
-  double correction_gate = 5.0;        // a map height further than this many sigmas from the prediction is ignored
-  double ground_max_spread = 0.03;     // m: no correction where the 3x3 cells under the robot span more (an edge)
+  double sigma_yaw = 1.0 * 3.14159265358979 / 180.0;  // rad, IMU yaw noise
+  double sigma_distance_per_meter = 0.05;             // m/m: delta's std is this times |delta|
+  double correction_gate = 5.0;     // a map height further than this many sigmas from the prediction is ignored
+  double ground_max_spread = 0.03;  // m: no correction where the 3x3 cells under the robot span more (an edge)
 };
 
 class Pose3DTracker {

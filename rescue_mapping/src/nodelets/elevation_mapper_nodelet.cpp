@@ -82,10 +82,13 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(prefix_.empty() ? "elevation_mapper" : prefix_);
     diagnostics_->add("elevation map", this, &ElevationMapperNodelet::diagnose);
-    publish_timer_ = nh.createWallTimer(ros::WallDuration(o_.publish_period), [this](const ros::WallTimerEvent&) { publish(); });
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    publish_timer_ =
+        nh.createWallTimer(ros::WallDuration(o_.publish_period), [this](const ros::WallTimerEvent&) { publish(); });
+    diag_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
     if (o_.global_period > 0)
-      global_timer_ = nh.createWallTimer(ros::WallDuration(o_.global_period), [this](const ros::WallTimerEvent&) { mergeGlobal(); });
+      global_timer_ = nh.createWallTimer(ros::WallDuration(o_.global_period),
+                                         [this](const ros::WallTimerEvent&) { mergeGlobal(); });
     if (o_.image_period > 0 && !o_.image_prefix.empty())
       image_timer_ = nh.createWallTimer(ros::WallDuration(o_.image_period), [this](const ros::WallTimerEvent&) {
         std::lock_guard<std::mutex> l(mutex_);
@@ -152,7 +155,8 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
   void publishPoses() {
     for (const ElevationMapper::ProcessedScan& r : mapper_.takeProcessed()) {
       if (r.result == ElevationMapper::ScanResult::STALE) {
-        NODELET_WARN_THROTTLE(5.0, "elevation_mapper: no odometry within %.2f s of a scan; skipped", o_.mapper.max_scan_age);
+        NODELET_WARN_THROTTLE(5.0, "elevation_mapper: no odometry within %.2f s of a scan; skipped",
+                              o_.mapper.max_scan_age);
         continue;
       }
       geometry_msgs::PoseWithCovarianceStamped p;
@@ -181,8 +185,9 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
     if (!mapper_.started() || !path_ || path_->poses.empty()) return;
     const auto& poses = path_->poses;
     auto corrected = [&poses](double t, Eigen::Vector3d* out) {
-      auto it = std::lower_bound(poses.begin(), poses.end(), t,
-                                 [](const geometry_msgs::PoseStamped& s, double v) { return s.header.stamp.toSec() < v; });
+      auto it = std::lower_bound(poses.begin(), poses.end(), t, [](const geometry_msgs::PoseStamped& s, double v) {
+        return s.header.stamp.toSec() < v;
+      });
       if (it == poses.end()) --it;
       if (std::abs(it->header.stamp.toSec() - t) > 2.0) return false;  // the path does not reach it yet
       *out = rescue_common::planarPose(it->pose);
@@ -195,7 +200,8 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
     global_cloud_pub_.publish(toCloud(*global_, map_frame_, path_->header.stamp));
   }
 
-  rescue_msgs::ElevationMap toMsg(const ElevationMap& m, bool smoothed, const std::string& frame, const ros::Time& stamp) const {
+  rescue_msgs::ElevationMap toMsg(const ElevationMap& m, bool smoothed, const std::string& frame,
+                                  const ros::Time& stamp) const {
     rescue_msgs::ElevationMap msg;
     msg.header.stamp = stamp;
     msg.header.frame_id = frame;
@@ -269,10 +275,14 @@ class ElevationMapperNodelet : public nodelet::Nodelet {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
     const ElevationMapperStats& st = mapper_.stats();
-    if (!mapper_.started()) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for odometry, IMU and scans");
-    else if (missing_tf_ > 0 && st.scans == 0) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no laser mount transform");
-    else if (st.bad_input + bad_imu_ > 0 || st.stale + st.out_of_order > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some input dropped");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "mapping");
+    if (!mapper_.started())
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for odometry, IMU and scans");
+    else if (missing_tf_ > 0 && st.scans == 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no laser mount transform");
+    else if (st.bad_input + bad_imu_ > 0 || st.stale + st.out_of_order > 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some input dropped");
+    else
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, "mapping");
     s.add("scans integrated", st.scans);
     s.add("beams rejected (NaN, out of range)", st.beams_rejected);
     s.add("scans without odometry/IMU yet", st.waiting);

@@ -58,29 +58,34 @@ class GlobalGridNodelet : public nodelet::Nodelet {
     if (robots.empty() && !o.team_file.empty())
       for (const rescue_common::TeamMember& m : rescue_common::loadTeamFile(o.team_file))
         if (m.isRobot()) robots.push_back(m.name);
-    if (robots.empty()) throw std::runtime_error("global_grid: no robots to map (~robots, or ~team_file with robots in it)");
+    if (robots.empty())
+      throw std::runtime_error("global_grid: no robots to map (~robots, or ~team_file with robots in it)");
     tf_buffer_.reset(new tf2_ros::Buffer(ros::Duration(60.0)));
     tf_listener_.reset(new tf2_ros::TransformListener(*tf_buffer_));
     for (const auto& r : robots) {
       Robot& rb = robots_[r];
-      rb.scan_sub = nh.subscribe<sensor_msgs::LaserScan>("/" + r + "/scan", 20, [this, r](const sensor_msgs::LaserScan::ConstPtr& s) {
-        std::lock_guard<std::mutex> l(mutex_);
-        auto& q = robots_[r].queue;
-        q.push_back(s);
-        while (q.size() > 100) q.pop_front(), ++missing_tf_;
-      });
-      rb.path_sub = nh.subscribe<nav_msgs::Path>(path_ns + "/" + r + "/corrected_path", 2, [this, r](const nav_msgs::Path::ConstPtr& p) {
-        std::lock_guard<std::mutex> l(mutex_);
-        robots_[r].path = p;
-      });
+      rb.scan_sub = nh.subscribe<sensor_msgs::LaserScan>("/" + r + "/scan", 20,
+                                                         [this, r](const sensor_msgs::LaserScan::ConstPtr& s) {
+                                                           std::lock_guard<std::mutex> l(mutex_);
+                                                           auto& q = robots_[r].queue;
+                                                           q.push_back(s);
+                                                           while (q.size() > 100) q.pop_front(), ++missing_tf_;
+                                                         });
+      rb.path_sub = nh.subscribe<nav_msgs::Path>(path_ns + "/" + r + "/corrected_path", 2,
+                                                 [this, r](const nav_msgs::Path::ConstPtr& p) {
+                                                   std::lock_guard<std::mutex> l(mutex_);
+                                                   robots_[r].path = p;
+                                                 });
     }
     grid_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("global_grid", 1, true);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID("station");
     diagnostics_->add("global grid", this, &GlobalGridNodelet::diagnose);
     drain_timer_ = nh.createWallTimer(ros::WallDuration(0.05), [this](const ros::WallTimerEvent&) { drain(); });
-    render_timer_ = nh.createWallTimer(ros::WallDuration(render_period_), [this](const ros::WallTimerEvent&) { render(); });
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    render_timer_ =
+        nh.createWallTimer(ros::WallDuration(render_period_), [this](const ros::WallTimerEvent&) { render(); });
+    diag_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
   }
 
  private:
@@ -140,10 +145,12 @@ class GlobalGridNodelet : public nodelet::Nodelet {
   // Corrected base pose at t from a path (nearest pose within 0.5 s).
   static bool poseAt(const nav_msgs::Path& p, double t, Eigen::Vector3d* out) {
     if (p.poses.empty()) return false;
-    auto it = std::lower_bound(p.poses.begin(), p.poses.end(), t,
-                               [](const geometry_msgs::PoseStamped& s, double v) { return s.header.stamp.toSec() < v; });
+    auto it = std::lower_bound(p.poses.begin(), p.poses.end(), t, [](const geometry_msgs::PoseStamped& s, double v) {
+      return s.header.stamp.toSec() < v;
+    });
     if (it == p.poses.end()) --it;
-    if (it != p.poses.begin() && std::abs((it - 1)->header.stamp.toSec() - t) < std::abs(it->header.stamp.toSec() - t)) --it;
+    if (it != p.poses.begin() && std::abs((it - 1)->header.stamp.toSec() - t) < std::abs(it->header.stamp.toSec() - t))
+      --it;
     if (std::abs(it->header.stamp.toSec() - t) > 0.5) return false;
     geometry_msgs::Transform tr;
     tr.translation.x = it->pose.position.x, tr.translation.y = it->pose.position.y;
@@ -172,7 +179,8 @@ class GlobalGridNodelet : public nodelet::Nodelet {
     o.width = static_cast<int>(std::ceil((hi.x() - lo.x()) / o.resolution));
     o.height = static_cast<int>(std::ceil((hi.y() - lo.y()) / o.resolution));
     // Origin on the resolution's lattice, so that renders line up cell for cell.
-    const Eigen::Vector2d origin(std::floor(lo.x() / o.resolution) * o.resolution, std::floor(lo.y() / o.resolution) * o.resolution);
+    const Eigen::Vector2d origin(std::floor(lo.x() / o.resolution) * o.resolution,
+                                 std::floor(lo.y() / o.resolution) * o.resolution);
     OccupancyGrid grid(o, origin);
     const auto t0 = ros::WallTime::now();
     for (const auto& p : placed) {
@@ -204,9 +212,12 @@ class GlobalGridNodelet : public nodelet::Nodelet {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (robots_.empty()) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no robots configured");
-    else if (rendered_ == 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "nothing rendered yet (scans or corrected paths missing)");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "rendering");
+    if (robots_.empty())
+      s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no robots configured");
+    else if (rendered_ == 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "nothing rendered yet (scans or corrected paths missing)");
+    else
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, "rendering");
     s.add("keyframes", keyframes_);
     s.add("keyframes in the last render", rendered_);
     s.add("last render (s)", render_s_);

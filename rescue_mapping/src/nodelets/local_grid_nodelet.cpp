@@ -47,9 +47,11 @@ class LocalGridNodelet : public nodelet::Nodelet {
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(prefix_.empty() ? "local_grid" : prefix_);
     diagnostics_->add("local grid", this, &LocalGridNodelet::diagnose);
-    publish_timer_ = nh.createWallTimer(ros::WallDuration(publish_period_), [this](const ros::WallTimerEvent&) { publish(); });
+    publish_timer_ =
+        nh.createWallTimer(ros::WallDuration(publish_period_), [this](const ros::WallTimerEvent&) { publish(); });
     drain_timer_ = nh.createWallTimer(ros::WallDuration(0.02), [this](const ros::WallTimerEvent&) { drain(); });
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    diag_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
   }
 
  private:
@@ -101,7 +103,9 @@ class LocalGridNodelet : public nodelet::Nodelet {
       ++bad_scans_;
       return;
     }
-    if (!grid_) grid_.reset(new OccupancyGrid(options_, pose.head<2>() - 0.5 * options_.resolution * Eigen::Vector2d(options_.width, options_.height)));
+    if (!grid_)
+      grid_.reset(new OccupancyGrid(
+          options_, pose.head<2>() - 0.5 * options_.resolution * Eigen::Vector2d(options_.width, options_.height)));
     grid_->recenter(pose.x(), pose.y());
     const auto st = grid_->insertScan(pose, ranges, s->angle_min, s->angle_increment, s->range_min, s->range_max);
     ++scans_;
@@ -138,9 +142,12 @@ class LocalGridNodelet : public nodelet::Nodelet {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (!grid_) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no scan inserted yet");
-    else if (missing_tf_ > 0 || bad_scans_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some scans skipped");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "mapping");
+    if (!grid_)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no scan inserted yet");
+    else if (missing_tf_ > 0 || bad_scans_ > 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some scans skipped");
+    else
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, "mapping");
     s.add("scans inserted", scans_);
     s.add("scans skipped: no transform", missing_tf_);
     s.add("scans skipped: invalid", bad_scans_);

@@ -62,13 +62,15 @@ class OctomapBuilderNodelet : public nodelet::Nodelet {
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(prefix_.empty() ? "octomap_builder" : prefix_);
     diagnostics_->add("octomap", this, &OctomapBuilderNodelet::diagnose);
-    marker_timer_ = nh.createWallTimer(ros::WallDuration(marker_period_), [this](const ros::WallTimerEvent&) { publishMarkers(); });
+    marker_timer_ =
+        nh.createWallTimer(ros::WallDuration(marker_period_), [this](const ros::WallTimerEvent&) { publishMarkers(); });
     if (save_period_ > 0)
       save_timer_ = nh.createWallTimer(ros::WallDuration(save_period_), [this](const ros::WallTimerEvent&) {
         std::lock_guard<std::mutex> l(mutex_);
         save();
       });
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    diag_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
   }
 
  private:
@@ -81,7 +83,9 @@ class OctomapBuilderNodelet : public nodelet::Nodelet {
   void onPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& p) {
     std::lock_guard<std::mutex> l(mutex_);
     // The scan of the same stamp (the elevation mapper publishes one pose per scan it integrated).
-    auto it = std::find_if(scans_.begin(), scans_.end(), [&](const sensor_msgs::LaserScan::ConstPtr& s) { return s->header.stamp == p->header.stamp; });
+    auto it = std::find_if(scans_.begin(), scans_.end(), [&](const sensor_msgs::LaserScan::ConstPtr& s) {
+      return s->header.stamp == p->header.stamp;
+    });
     if (it == scans_.end()) {
       ++unpaired_;
       return;
@@ -93,7 +97,8 @@ class OctomapBuilderNodelet : public nodelet::Nodelet {
       mount = tf2::transformToEigen(tf_buffer_->lookupTransform(base_frame_, scan->header.frame_id, ros::Time(0)));
     } catch (const tf2::TransformException& e) {
       ++missing_tf_;
-      NODELET_WARN_THROTTLE(5.0, "octomap_builder: no transform %s -> %s (%s)", base_frame_.c_str(), scan->header.frame_id.c_str(), e.what());
+      NODELET_WARN_THROTTLE(5.0, "octomap_builder: no transform %s -> %s (%s)", base_frame_.c_str(),
+                            scan->header.frame_id.c_str(), e.what());
       return;
     }
     Eigen::Isometry3d base;
@@ -148,7 +153,8 @@ class OctomapBuilderNodelet : public nodelet::Nodelet {
       c.x = it.getX(), c.y = it.getY(), c.z = it.getZ();
       std_msgs::ColorRGBA col;
       const double h = std::clamp((c.z + 0.1) / 2.3, 0.0, 1.0);  // floor blue to wall tops red
-      col.r = static_cast<float>(h), col.g = static_cast<float>(1.0 - std::abs(2.0 * h - 1.0)), col.b = static_cast<float>(1.0 - h), col.a = 1.0f;
+      col.r = static_cast<float>(h), col.g = static_cast<float>(1.0 - std::abs(2.0 * h - 1.0)),
+      col.b = static_cast<float>(1.0 - h), col.a = 1.0f;
       m.points.push_back(c);
       m.colors.push_back(col);
     }
@@ -159,14 +165,18 @@ class OctomapBuilderNodelet : public nodelet::Nodelet {
 
   void save() {
     if (bt_path_.empty() || inserted_ == 0) return;
-    if (!tree_->writeBinary(bt_path_)) NODELET_ERROR_THROTTLE(30.0, "octomap_builder: cannot write %s", bt_path_.c_str());
+    if (!tree_->writeBinary(bt_path_))
+      NODELET_ERROR_THROTTLE(30.0, "octomap_builder: cannot write %s", bt_path_.c_str());
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (inserted_ == 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no scan inserted yet (needs scan_tilt and pose3d)");
-    else if (missing_tf_ > 0 || bad_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some scans dropped");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "mapping");
+    if (inserted_ == 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no scan inserted yet (needs scan_tilt and pose3d)");
+    else if (missing_tf_ > 0 || bad_ > 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some scans dropped");
+    else
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, "mapping");
     s.add("scans inserted", inserted_);
     s.add("points inserted", points_);
     s.add("scans without a pose", unpaired_);

@@ -45,7 +45,8 @@ bool parseFlaser(const std::string& line, double fov, Scan* out) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: render_laser_log LOG [--out PREFIX] [--resolution M] [--max-range M] [--fov RAD] [--traj FILE]\n";
+    std::cerr
+        << "usage: render_laser_log LOG [--out PREFIX] [--resolution M] [--max-range M] [--fov RAD] [--traj FILE]\n";
     return 2;
   }
   const std::string path = argv[1];
@@ -53,17 +54,28 @@ int main(int argc, char** argv) {
   double resolution = 0.05, max_range = 20.0, fov = M_PI;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--out") out = v;
-    else if (k == "--resolution") resolution = std::stod(v);
-    else if (k == "--max-range") max_range = std::stod(v);
-    else if (k == "--fov") fov = std::stod(v);
-    else if (k == "--traj") traj = v;
-    else { std::cerr << "render_laser_log: unknown option " << k << "\n"; return 2; }
+    if (k == "--out")
+      out = v;
+    else if (k == "--resolution")
+      resolution = std::stod(v);
+    else if (k == "--max-range")
+      max_range = std::stod(v);
+    else if (k == "--fov")
+      fov = std::stod(v);
+    else if (k == "--traj")
+      traj = v;
+    else {
+      std::cerr << "render_laser_log: unknown option " << k << "\n";
+      return 2;
+    }
   }
   std::ifstream file;
   if (path != "-") {
     file.open(path);
-    if (!file) { std::cerr << "render_laser_log: cannot read " << path << "\n"; return 1; }
+    if (!file) {
+      std::cerr << "render_laser_log: cannot read " << path << "\n";
+      return 1;
+    }
   }
   std::istream& in = path == "-" ? std::cin : file;
   std::vector<Scan> scans;
@@ -72,17 +84,25 @@ int main(int argc, char** argv) {
   while (std::getline(in, line)) {
     if (line.rfind("FLASER", 0) != 0) continue;
     Scan s;
-    if (parseFlaser(line, fov, &s)) scans.push_back(std::move(s));
-    else ++bad;
+    if (parseFlaser(line, fov, &s))
+      scans.push_back(std::move(s));
+    else
+      ++bad;
   }
   if (!traj.empty()) {
     std::ifstream t(traj);
     double tt, x, y, th;
     size_t k = 0;
     while (t >> tt >> x >> y >> th && k < scans.size()) scans[k++].pose = Eigen::Vector3d(x, y, th);
-    if (k != scans.size()) { std::cerr << "render_laser_log: " << traj << " has " << k << " poses for " << scans.size() << " scans\n"; return 1; }
+    if (k != scans.size()) {
+      std::cerr << "render_laser_log: " << traj << " has " << k << " poses for " << scans.size() << " scans\n";
+      return 1;
+    }
   }
-  if (scans.empty()) { std::cerr << "render_laser_log: no FLASER lines in " << path << "\n"; return 1; }
+  if (scans.empty()) {
+    std::cerr << "render_laser_log: no FLASER lines in " << path << "\n";
+    return 1;
+  }
   Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
   for (const auto& s : scans) {
     lo = lo.cwiseMin(s.pose.head<2>());

@@ -29,7 +29,9 @@ class OccupancyMap {
 
   bool inside(int i, int j) const { return i >= 0 && j >= 0 && i < width_ && j < height_; }
   Cell cell(int i, int j) const { return inside(i, j) ? cells_[j * width_ + i] : UNKNOWN; }
-  void setCell(int i, int j, Cell c) { if (inside(i, j)) cells_[j * width_ + i] = c; }
+  void setCell(int i, int j, Cell c) {
+    if (inside(i, j)) cells_[j * width_ + i] = c;
+  }
   int cellX(double x) const { return static_cast<int>(std::floor((x - origin_x_) / resolution_)); }
   int cellY(double y) const { return static_cast<int>(std::floor((y - origin_y_) / resolution_)); }
   // Solid means a laser beam, a camera's view and a radio signal stop there: occupied, outside the map (the world

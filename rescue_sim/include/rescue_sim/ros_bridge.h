@@ -48,8 +48,8 @@ visualization_msgs::MarkerArray worldMarkers(const Simulator& sim);
 
 // Adapts the core's outputs to a Writer with `template <class M> void write(const std::string& topic, const M&,
 // const ros::Time&)`. Topic names (per agent namespace): scan, scan_tilt, imu/data, wheel_encoders, mcu_state,
-// rfid/detections, camera_color/image_raw, camera_thermal/image_raw, camera_side/image_raw (Lurker); ground truth: /sim/<agent>/ground_truth and tf
-// map -> sim/<agent>; /sim/tag_drops, /sim/radio, /clock.
+// rfid/detections, camera_color/image_raw, camera_thermal/image_raw, camera_side/image_raw (Lurker); ground truth:
+// /sim/<agent>/ground_truth and tf map -> sim/<agent>; /sim/tag_drops, /sim/radio, /clock.
 template <typename Writer>
 class BridgeSink : public SimSink {
  public:
@@ -71,25 +71,32 @@ class BridgeSink : public SimSink {
     c.clock = toRosTime(stamp);
     w_.write("/clock", c, c.clock);
   }
-  void laser(const LaserScanOut& o) override { w_.write(deviceTopic(o.agent, o.spec->name), toMsg(o), toRosTime(o.stamp)); }
+  void laser(const LaserScanOut& o) override {
+    w_.write(deviceTopic(o.agent, o.spec->name), toMsg(o), toRosTime(o.stamp));
+  }
   void imu(const ImuOut& o) override { w_.write(deviceTopic(o.agent, "imu/data"), toMsg(o), toRosTime(o.stamp)); }
   void wheels(const WheelOut& o) override {
     w_.write(deviceTopic(o.agent, "wheel_encoders"), toMsg(o), toRosTime(o.stamp));
     mcu(o.agent, o.stamp, 0.0, 0.0);
   }
   void lurker(const LurkerStateOut& o) override { mcu(o.agent, o.stamp, o.front_flipper, o.rear_flipper); }
-  void rfid(const RfidOut& o) override { w_.write(deviceTopic(o.agent, "rfid/detections"), toMsg(o), toRosTime(o.stamp)); }
+  void rfid(const RfidOut& o) override {
+    w_.write(deviceTopic(o.agent, "rfid/detections"), toMsg(o), toRosTime(o.stamp));
+  }
   void tagDropped(const TagDropOut& o) override { w_.write("/sim/tag_drops", toMsg(o), toRosTime(o.stamp)); }
   void image(const ImageOut& o) override {
     if (o.camera == "camera_side" ? side_images_ : images_)
       w_.write("/" + o.agent + "/" + o.camera + "/image_raw", toMsg(o), toRosTime(o.stamp));
   }
-  void radio(double stamp, const std::vector<RadioLinkOut>& l) override { w_.write("/sim/radio", toMsg(stamp, l), toRosTime(stamp)); }
+  void radio(double stamp, const std::vector<RadioLinkOut>& l) override {
+    w_.write("/sim/radio", toMsg(stamp, l), toRosTime(stamp));
+  }
   void truth(const TruthOut& o) override {
     w_.write("/sim/" + o.agent + "/ground_truth", toMsg(o), toRosTime(o.stamp));
     tf2_msgs::TFMessage tf;
     if (truth_tf_) tf.transforms.push_back(truthTransform(o));
-    if (truth_odom_.count(o.agent)) tf.transforms.push_back(truthOdomTransform(o, sim_.agentSpec(sim_.agentIndex(o.agent))));
+    if (truth_odom_.count(o.agent))
+      tf.transforms.push_back(truthOdomTransform(o, sim_.agentSpec(sim_.agentIndex(o.agent))));
     if (!tf.transforms.empty()) w_.write("/tf", tf, toRosTime(o.stamp));
   }
 

@@ -27,16 +27,16 @@ struct MagneticZone {
 };
 
 struct RadioOptions {
-  double tx_power_dbm = 20.0;         // dBm
-  double path_loss_at_1m_db = 40.0;   // dB, free-space loss at 1 m (2.4 GHz)
-  double path_loss_exponent = 2.0;    // free space
-  double wall_attenuation_db = 8.0;   // dB per wall crossed
-  double sensitivity_dbm = -85.0;     // dBm, weakest signal that still carries a link
-  double max_range = 60.0;            // m, no link beyond this distance whatever the signal
+  double tx_power_dbm = 20.0;        // dBm
+  double path_loss_at_1m_db = 40.0;  // dB, free-space loss at 1 m (2.4 GHz)
+  double path_loss_exponent = 2.0;   // free space
+  double wall_attenuation_db = 8.0;  // dB per wall crossed
+  double sensitivity_dbm = -85.0;    // dBm, weakest signal that still carries a link
+  double max_range = 60.0;           // m, no link beyond this distance whatever the signal
 };
 
 struct TagSpec {
-  std::string uid;   // upper-case hex
+  std::string uid;  // upper-case hex
   double x = 0, y = 0;
 };
 
@@ -57,53 +57,53 @@ struct FakeSpec {
 };
 
 struct LaserSpec {
-  std::string name = "scan";          // topic and frame suffix
-  double range_max = 4.0;             // m (Hokuyo URG-04LX)
-  double range_min = 0.02;            // m
-  double fov = 4.18879;               // rad: 240 deg
-  int beams = 683;                    // URG-04LX: 2 pi / 1024 increments over 240 deg
-  double rate = 10.0;                 // Hz
-  double range_sigma = 0.01;          // m, Gaussian range noise
-  double dropout_probability = 0.002; // chance that a beam returns nothing (glass, black surfaces)
-  double x = 0.1, y = 0.0, z = 0.3;   // m, mount in base_link
-  double pitch = 0.0;                 // rad, positive = tilted down (35 deg for the elevation laser)
+  std::string name = "scan";           // topic and frame suffix
+  double range_max = 4.0;              // m (Hokuyo URG-04LX)
+  double range_min = 0.02;             // m
+  double fov = 4.18879;                // rad: 240 deg
+  int beams = 683;                     // URG-04LX: 2 pi / 1024 increments over 240 deg
+  double rate = 10.0;                  // Hz
+  double range_sigma = 0.01;           // m, Gaussian range noise
+  double dropout_probability = 0.002;  // chance that a beam returns nothing (glass, black surfaces)
+  double x = 0.1, y = 0.0, z = 0.3;    // m, mount in base_link
+  double pitch = 0.0;                  // rad, positive = tilted down (35 deg for the elevation laser)
 };
 
 struct AgentSpec {
   enum Type { ZERG, LURKER, PEDESTRIAN } type = ZERG;
   std::string name;
-  double x = 0, y = 0, theta = 0;      // m, rad: start pose in map
+  double x = 0, y = 0, theta = 0;                // m, rad: start pose in map
   std::vector<std::pair<double, double>> route;  // waypoints, m
-  bool loop_route = false;             // start over at the first waypoint after the last
-  double speed = 0.3;                  // m/s cruise (pedestrian: step_length x step_frequency)
-  double turn_rate = 0.8;              // rad/s maximal turn rate
-  double max_acceleration = 1.0;       // m/s^2 (robots 1.0, walkers 1.5 unless set)
+  bool loop_route = false;                       // start over at the first waypoint after the last
+  double speed = 0.3;                            // m/s cruise (pedestrian: step_length x step_frequency)
+  double turn_rate = 0.8;                        // rad/s maximal turn rate
+  double max_acceleration = 1.0;                 // m/s^2 (robots 1.0, walkers 1.5 unless set)
   std::vector<LaserSpec> lasers;
   // RFID
-  int tags_in_releaser = 0;            // tags the agent can drop
-  double tag_drop_distance = 0.0;      // m between automatic drops along the route; 0 = only on request
+  int tags_in_releaser = 0;        // tags the agent can drop
+  double tag_drop_distance = 0.0;  // m between automatic drops along the route; 0 = only on request
   // Pedestrian gait
-  double step_length = 0.7;            // m
-  double step_frequency = 1.8;         // Hz
-  double step_impact = 4.0;            // m/s^2, peak of the vertical acceleration impulse at heel strike
+  double step_length = 0.7;     // m
+  double step_frequency = 1.8;  // Hz
+  double step_impact = 4.0;     // m/s^2, peak of the vertical acceleration impulse at heel strike
   // How the agent follows its route (Simulator::moveAgent). Walkers get their own defaults (defaultsFor).
-  double radius = 0.2;                 // m, collision footprint (walkers 0.15)
-  double planning_clearance = 0.35;    // m kept from walls by its planned paths (walkers 0.3): more than the
-                                       // radius, so that tracking errors do not scrape the walls
-  double corner_tolerance = 0.15;      // m: a corner of a planned path counts as passed this close
-  double waypoint_tolerance = 0.04;    // m: a scenario waypoint (the end of a segment) is reached this close, so
-                                       // that tags placed on waypoints pass under every agent's antenna
-  double heading_gain = 2.0;           // 1/s: commanded turn rate per rad of heading error (capped at turn_rate)
-  double slowdown_angle = 0.6;         // rad of heading error at which the speed drops to 0 (turn on the spot)
-  double slide_step = 0.5;             // rad: grazing an obstacle, the agent slides up to 2 steps off its heading
-  double stuck_give_up = 10.0;         // s wedged before the waypoint is given up
-  double escape_distance = 0.3;        // m backed out towards the most open direction when wedged
+  double radius = 0.2;               // m, collision footprint (walkers 0.15)
+  double planning_clearance = 0.35;  // m kept from walls by its planned paths (walkers 0.3): more than the
+                                     // radius, so that tracking errors do not scrape the walls
+  double corner_tolerance = 0.15;    // m: a corner of a planned path counts as passed this close
+  double waypoint_tolerance = 0.04;  // m: a scenario waypoint (the end of a segment) is reached this close, so
+                                     // that tags placed on waypoints pass under every agent's antenna
+  double heading_gain = 2.0;         // 1/s: commanded turn rate per rad of heading error (capped at turn_rate)
+  double slowdown_angle = 0.6;       // rad of heading error at which the speed drops to 0 (turn on the spot)
+  double slide_step = 0.5;           // rad: grazing an obstacle, the agent slides up to 2 steps off its heading
+  double stuck_give_up = 10.0;       // s wedged before the waypoint is given up
+  double escape_distance = 0.3;      // m backed out towards the most open direction when wedged
   // Lurker: relays drive each track fully forward, stopped or backward.
-  double relay_deadband = 0.05;        // fraction of the speed below which a side's command means stop
-  double relay_spin_angle = 0.3;       // rad of heading error above which it spins on the spot
-  double relay_pivot_angle = 0.03;     // rad above which it pivots around the stopped inner track
-  double flipper_rate = 0.5;           // rad/s of the flipper motors
-  double flipper_limit = M_PI / 2;     // rad, either way
+  double relay_deadband = 0.05;     // fraction of the speed below which a side's command means stop
+  double relay_spin_angle = 0.3;    // rad of heading error above which it spins on the spot
+  double relay_pivot_angle = 0.03;  // rad above which it pivots around the stopped inner track
+  double flipper_rate = 0.5;        // rad/s of the flipper motors
+  double flipper_limit = M_PI / 2;  // rad, either way
 };
 // An agent of `type` with its type's defaults (sensors, speed, footprint).
 AgentSpec defaultsFor(AgentSpec::Type type);
@@ -136,10 +136,10 @@ struct CameraOptions {
   bool enabled = true;
   int color_width = 320, color_height = 240;
   int thermal_width = 160, thermal_height = 120;
-  double fov = 1.047;          // rad, horizontal (60 deg)
-  double height = 0.5;         // m above ground
-  double wall_height = 2.2;    // m
-  double max_range = 8.0;      // m
+  double fov = 1.047;        // rad, horizontal (60 deg)
+  double height = 0.5;       // m above ground
+  double wall_height = 2.2;  // m
+  double max_range = 8.0;    // m
   // Side camera of the Lurker for visual odometry (thesis 3.4): looks to the left, pitched down onto the rubble-
   // textured floor and walls beside the robot, so translation shows up as horizontal flow. Mono8.
   bool side_enabled = true;
@@ -150,19 +150,20 @@ struct CameraOptions {
 };
 
 struct GeoOrigin {
-  double latitude = 47.99;     // deg WGS84 of map (0, 0)
-  double longitude = 7.85;     // deg
-  double altitude = 280.0;     // m
+  double latitude = 47.99;  // deg WGS84 of map (0, 0)
+  double longitude = 7.85;  // deg
+  double altitude = 280.0;  // m
 };
 
 struct Scenario {
   std::string name;
-  std::string map_yaml;        // absolute path after loading
+  std::string map_yaml;          // absolute path after loading
   bool unknown_is_free = false;  // the map's unknown cells are open ground (default: solid, as a laser map's are)
   uint64_t seed = 1;
-  double duration = 60.0;      // s of sim time
-  double start_time = 1767225600.0;  // s since the Unix epoch at sim start (2026-01-01T00:00:00Z); ROS time 0 is invalid
-  bool has_station = false;    // radio base station (command post); default: the first agent's start
+  double duration = 60.0;  // s of sim time
+  double start_time =
+      1767225600.0;          // s since the Unix epoch at sim start (2026-01-01T00:00:00Z); ROS time 0 is invalid
+  bool has_station = false;  // radio base station (command post); default: the first agent's start
   double station_x = 0.0, station_y = 0.0;  // m
   GeoOrigin geo_origin;
   std::vector<HeightPrimitive> heights;

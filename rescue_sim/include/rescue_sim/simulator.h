@@ -21,8 +21,8 @@ struct Pose3D {
 
 struct AgentTruth {
   Pose3D pose;
-  double v = 0.0;      // m/s, forward speed
-  double omega = 0.0;  // rad/s, yaw rate
+  double v = 0.0;         // m/s, forward speed
+  double omega = 0.0;     // rad/s, yaw rate
   double distance = 0.0;  // m travelled so far
 };
 
@@ -36,26 +36,27 @@ struct LaserScanOut {
 struct ImuOut {
   std::string agent;
   double stamp = 0.0;
-  double roll = 0, pitch = 0, yaw = 0;  // rad, measured orientation (yaw from the magnetometer: biased in magnetic zones)
-  double gyro[3] = {0, 0, 0};           // rad/s, body frame
-  double accel[3] = {0, 0, 0};          // m/s^2, specific force in the body frame (gravity included)
-  double magnetic_bias = 0.0;           // rad, the bias acting now (ground truth, for evaluation)
+  double roll = 0, pitch = 0,
+         yaw = 0;               // rad, measured orientation (yaw from the magnetometer: biased in magnetic zones)
+  double gyro[3] = {0, 0, 0};   // rad/s, body frame
+  double accel[3] = {0, 0, 0};  // m/s^2, specific force in the body frame (gravity included)
+  double magnetic_bias = 0.0;   // rad, the bias acting now (ground truth, for evaluation)
 };
 
 struct WheelOut {
   std::string agent;
   double stamp = 0.0;
-  int32_t ticks[4] = {0, 0, 0, 0};  // LF, RF, LR, RR
+  int32_t ticks[4] = {0, 0, 0, 0};    // LF, RF, LR, RR
   double velocity[4] = {0, 0, 0, 0};  // m/s measured over the last period
   double ticks_per_meter = 0.0;
-  bool slipping = false;             // ground truth: the agent is in a slippery zone and slips
+  bool slipping = false;                // ground truth: the agent is in a slippery zone and slips
   double slip_ratio[4] = {0, 0, 0, 0};  // ground truth: wheel over-report now (measured / true travel - 1)
 };
 
 struct LurkerStateOut {
   std::string agent;
   double stamp = 0.0;
-  int8_t left_track = 0, right_track = 0;  // -1, 0, 1 as commanded to the relays
+  int8_t left_track = 0, right_track = 0;          // -1, 0, 1 as commanded to the relays
   double front_flipper = 0.0, rear_flipper = 0.0;  // rad
 };
 
@@ -100,7 +101,7 @@ class SimSink {
  public:
   virtual ~SimSink() = default;
   // A sink that drops images anyway says so, and the cameras are not rendered.
-  virtual bool wantsImages() const { return true; }      // colour and thermal cameras
+  virtual bool wantsImages() const { return true; }               // colour and thermal cameras
   virtual bool wantsSideImages() const { return wantsImages(); }  // the Lurker's side camera (visual odometry)
   virtual void clock(double /*stamp*/) {}
   virtual void laser(const LaserScanOut&) {}
@@ -117,8 +118,8 @@ class SimSink {
 struct Tag {
   std::string uid;
   double x = 0, y = 0;
-  std::string dropped_by;      // "" for pre-placed tags
-  std::vector<uint8_t> memory; // user memory, zero-initialised
+  std::string dropped_by;       // "" for pre-placed tags
+  std::vector<uint8_t> memory;  // user memory, zero-initialised
 };
 
 // Distance (m) from each cell of the map to the nearest solid cell (0 inside solid cells), row-major.
@@ -149,8 +150,8 @@ class Simulator {
 
   // Advances one physics step (scenario.rates.step) and emits what falls due to the sink.
   void step(SimSink& sink);
-  double time() const;          // s, absolute (scenario.start_time + elapsed)
-  double elapsed() const;       // s since start
+  double time() const;     // s, absolute (scenario.start_time + elapsed)
+  double elapsed() const;  // s since start
   bool finished() const { return elapsed() >= scenario_.duration - 1e-9; }
 
   const Scenario& scenario() const { return scenario_; }
@@ -172,7 +173,12 @@ class Simulator {
   // Replaces the agent's route by a planned path to (x, y). Returns false if no path exists.
   bool commandGoal(size_t agent, double x, double y);
 
-  struct DeployResult { bool success = false; std::string uid; int remaining = 0; std::string message; };
+  struct DeployResult {
+    bool success = false;
+    std::string uid;
+    int remaining = 0;
+    std::string message;
+  };
   DeployResult deployTag(size_t agent, SimSink* sink = nullptr);
   // Tag memory access, only for tags inside the agent's reader footprint. On failure, message says why.
   bool readTag(size_t agent, const std::string& uid, int offset, int length, std::vector<uint8_t>* out,
@@ -194,9 +200,9 @@ class Simulator {
   // One physics step of an agent, in named parts: what it wants (a command or its route), how relays and inertia
   // let it move, whether clutter lets it, recovery when wedged, and what its wheels measure meanwhile.
   struct Motion {
-    double v = 0.0, omega = 0.0;   // m/s, rad/s
-    double heading_error = 0.0;    // rad to the next waypoint
-    bool commanded = false;        // from an external velocity command, not the route
+    double v = 0.0, omega = 0.0;  // m/s, rad/s
+    double heading_error = 0.0;   // rad to the next waypoint
+    bool commanded = false;       // from an external velocity command, not the route
   };
   void moveAgent(AgentState& a, double dt);
   Motion desiredMotion(AgentState& a, double dt);
@@ -223,7 +229,7 @@ class Simulator {
   std::vector<std::unique_ptr<AgentState>> agents_;
   std::vector<size_t> pending_drops_;
   std::map<double, std::unique_ptr<PathPlanner>> planners_;  // by planning clearance
-  std::vector<float> clearance_;  // agents whose releaser fires at the end of this step
+  std::vector<float> clearance_;                             // agents whose releaser fires at the end of this step
   int64_t steps_ = 0;
 };
 

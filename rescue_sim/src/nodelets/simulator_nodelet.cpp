@@ -92,7 +92,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
     ros::NodeHandle nh = getNodeHandle();
     options_ = rescue_common::loadParameters(pnh, simulatorParameters());
     SimulatorNodeOptions& o = options_;
-    if (o.scenario.empty()) throw std::runtime_error("rescue_sim: parameter ~scenario (path of a scenario YAML) is required");
+    if (o.scenario.empty())
+      throw std::runtime_error("rescue_sim: parameter ~scenario (path of a scenario YAML) is required");
     try {
       Scenario sc = loadScenario(o.scenario);
       if (o.seed >= 0) sc.seed = static_cast<uint64_t>(o.seed);
@@ -104,20 +105,24 @@ class SimulatorNodelet : public nodelet::Nodelet {
       throw;  // the nodelet does not load: roslaunch shows the reason
     }
     writer_.reset(new PublisherWriter(nh));
-    sink_.reset(new BridgeSink<PublisherWriter>(*writer_, *sim_, o.publish_images, o.publish_truth_tf,
-                                                o.publish_side_images));
+    sink_.reset(
+        new BridgeSink<PublisherWriter>(*writer_, *sim_, o.publish_images, o.publish_truth_tf, o.publish_side_images));
     std::set<std::string> truth_odom;
     for (const std::string& a : o.truth_odom_agents) {
-      if (sim_->agentIndex(a) < 0) NODELET_WARN("rescue_sim: truth_odom_agents names '%s', which is not in the scenario", a.c_str());
-      else truth_odom.insert(a);
+      if (sim_->agentIndex(a) < 0)
+        NODELET_WARN("rescue_sim: truth_odom_agents names '%s', which is not in the scenario", a.c_str());
+      else
+        truth_odom.insert(a);
     }
     sink_->setTruthOdometry(truth_odom);
     std::set<std::string> device_agents;
     for (const std::string& a : o.device_agents) {
-      if (sim_->agentIndex(a) < 0) NODELET_WARN("rescue_sim: device_agents names '%s', which is not in the scenario", a.c_str());
+      if (sim_->agentIndex(a) < 0)
+        NODELET_WARN("rescue_sim: device_agents names '%s', which is not in the scenario", a.c_str());
       else if (sim_->agentSpec(sim_->agentIndex(a)).type == AgentSpec::PEDESTRIAN)
         NODELET_WARN("rescue_sim: '%s' is a responder; it has no emulated devices", a.c_str());
-      else device_agents.insert(a);
+      else
+        device_agents.insert(a);
     }
     sink_->setDeviceAgents(device_agents);
     advertiseAll(nh);
@@ -135,29 +140,32 @@ class SimulatorNodelet : public nodelet::Nodelet {
       const std::string a = "/" + sim_->agentSpec(i).name;
       // Commands and the tag services of an agent with emulated devices reach the simulator through its emulators.
       const std::string d = sink_->deviceTopic(sim_->agentSpec(i).name, "");
-      subs_.push_back(nh.subscribe<geometry_msgs::Twist>(d + "cmd_vel", 10, [this, i](const geometry_msgs::Twist::ConstPtr& m) {
-        if (!std::isfinite(m->linear.x) || !std::isfinite(m->angular.z)) {
-          NODELET_WARN_THROTTLE(5.0, "rescue_sim: ignored a non-finite cmd_vel");
-          return;
-        }
-        CallerLock l(*this);
-        sim_->commandVelocity(i, m->linear.x, m->angular.z);
-      }));
+      subs_.push_back(
+          nh.subscribe<geometry_msgs::Twist>(d + "cmd_vel", 10, [this, i](const geometry_msgs::Twist::ConstPtr& m) {
+            if (!std::isfinite(m->linear.x) || !std::isfinite(m->angular.z)) {
+              NODELET_WARN_THROTTLE(5.0, "rescue_sim: ignored a non-finite cmd_vel");
+              return;
+            }
+            CallerLock l(*this);
+            sim_->commandVelocity(i, m->linear.x, m->angular.z);
+          }));
       if (sim_->agentSpec(i).type == AgentSpec::LURKER)
-        subs_.push_back(nh.subscribe<rescue_msgs::LurkerCommand>(d + "lurker_cmd", 10, [this, i](const rescue_msgs::LurkerCommand::ConstPtr& m) {
-          CallerLock l(*this);
-          sim_->commandLurker(i, m->left_track, m->right_track, m->front_flipper, m->rear_flipper);
-        }));
-      subs_.push_back(nh.subscribe<geometry_msgs::PoseStamped>(a + "/goal", 10, [this, i](const geometry_msgs::PoseStamped::ConstPtr& m) {
-        if (m->header.frame_id != "map" && !m->header.frame_id.empty()) {
-          NODELET_WARN("rescue_sim: goals must be in frame map, got '%s'", m->header.frame_id.c_str());
-          return;
-        }
-        CallerLock l(*this);
-        if (!sim_->commandGoal(i, m->pose.position.x, m->pose.position.y))
-          NODELET_WARN("rescue_sim: %s has no path to (%.2f, %.2f)", sim_->agentSpec(i).name.c_str(),
-                       m->pose.position.x, m->pose.position.y);
-      }));
+        subs_.push_back(nh.subscribe<rescue_msgs::LurkerCommand>(
+            d + "lurker_cmd", 10, [this, i](const rescue_msgs::LurkerCommand::ConstPtr& m) {
+              CallerLock l(*this);
+              sim_->commandLurker(i, m->left_track, m->right_track, m->front_flipper, m->rear_flipper);
+            }));
+      subs_.push_back(nh.subscribe<geometry_msgs::PoseStamped>(
+          a + "/goal", 10, [this, i](const geometry_msgs::PoseStamped::ConstPtr& m) {
+            if (m->header.frame_id != "map" && !m->header.frame_id.empty()) {
+              NODELET_WARN("rescue_sim: goals must be in frame map, got '%s'", m->header.frame_id.c_str());
+              return;
+            }
+            CallerLock l(*this);
+            if (!sim_->commandGoal(i, m->pose.position.x, m->pose.position.y))
+              NODELET_WARN("rescue_sim: %s has no path to (%.2f, %.2f)", sim_->agentSpec(i).name.c_str(),
+                           m->pose.position.x, m->pose.position.y);
+          }));
       services_.push_back(nh.advertiseService<rescue_msgs::DeployTag::Request, rescue_msgs::DeployTag::Response>(
           d + "deploy_tag", [this, i](rescue_msgs::DeployTag::Request&, rescue_msgs::DeployTag::Response& res) {
             CallerLock l(*this);
@@ -193,10 +201,12 @@ class SimulatorNodelet : public nodelet::Nodelet {
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID("rescue_sim");
     diagnostics_->add("simulator", this, &SimulatorNodelet::diagnose);
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
-    NODELET_INFO("rescue_sim: scenario '%s', %zu agents, %.0f s, %s%s", sim_->scenario().name.c_str(), sim_->agentCount(),
-                 sim_->scenario().duration,
-                 o.realtime_factor > 0 ? ("at most x" + std::to_string(o.realtime_factor) + " real time").c_str() : "as fast as possible",
+    diag_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    NODELET_INFO("rescue_sim: scenario '%s', %zu agents, %.0f s, %s%s", sim_->scenario().name.c_str(),
+                 sim_->agentCount(), sim_->scenario().duration,
+                 o.realtime_factor > 0 ? ("at most x" + std::to_string(o.realtime_factor) + " real time").c_str()
+                                       : "as fast as possible",
                  o.pace ? ", paced by its consumers" : "");
     running_ = true;
     thread_ = std::thread(&SimulatorNodelet::loop, this);
@@ -216,7 +226,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
       w.advertise<sensor_msgs::Imu>(sink_->deviceTopic(a.name, "imu/data"));
       w.advertise<rescue_msgs::RfidDetection>(sink_->deviceTopic(a.name, "rfid/detections"));
       for (const LaserSpec& l : a.lasers) w.advertise<sensor_msgs::LaserScan>(sink_->deviceTopic(a.name, l.name));
-      if (a.type == AgentSpec::ZERG) w.advertise<rescue_msgs::WheelEncoders>(sink_->deviceTopic(a.name, "wheel_encoders"));
+      if (a.type == AgentSpec::ZERG)
+        w.advertise<rescue_msgs::WheelEncoders>(sink_->deviceTopic(a.name, "wheel_encoders"));
       if (a.type != AgentSpec::PEDESTRIAN) {
         w.advertise<rescue_msgs::McuState>(sink_->deviceTopic(a.name, "mcu_state"));
         if (options_.publish_images && sim_->scenario().camera.enabled) {
@@ -254,12 +265,14 @@ class SimulatorNodelet : public nodelet::Nodelet {
         const int tenth = static_cast<int>(10.0 * sim_->elapsed() / sim_->scenario().duration);
         if (tenth > reported_tenth) {
           reported_tenth = tenth;
-          NODELET_INFO("rescue_sim: %3d %% of the scenario (%.0f of %.0f s sim time, %.1f x real time, %zu tags placed)",
-                       10 * tenth, sim_->elapsed(), sim_->scenario().duration, achieved_factor_.load(), sim_->tags().size());
+          NODELET_INFO(
+              "rescue_sim: %3d %% of the scenario (%.0f of %.0f s sim time, %.1f x real time, %zu tags placed)",
+              10 * tenth, sim_->elapsed(), sim_->scenario().duration, achieved_factor_.load(), sim_->tags().size());
         }
       }
       // Let waiting callbacks in before the next step (a few ms at most: the simulation must go on).
-      for (int k = 0; k < 50 && callers_waiting_.load() > 0; ++k) std::this_thread::sleep_for(std::chrono::microseconds(100));
+      for (int k = 0; k < 50 && callers_waiting_.load() > 0; ++k)
+        std::this_thread::sleep_for(std::chrono::microseconds(100));
       if (options_.pace) paceWait();
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       if (wall > 0) achieved_factor_ = (sim_elapsed_ - sim0) / wall;
@@ -324,14 +337,17 @@ class SimulatorNodelet : public nodelet::Nodelet {
   // Before the first step: every node named in ~wait_for has reported (is up), and every stream a consumer reported
   // on has its subscribers connected; or first_wait passed. A stream's first messages would be lost otherwise.
   void waitForConsumers() {
-    if (!options_.pace || options_.wait_for.empty()) return;
+    const bool consumers = options_.pace && !options_.wait_for.empty();
+    if (!consumers && options_.wait_for_subscribers.empty()) return;
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.first_wait);
     std::vector<std::string> missing;
     while (running_ && ros::ok()) {
       missing.clear();
       {
         std::lock_guard<std::mutex> l(pace_mutex_);
-        for (const auto& n : options_.wait_for) {
+        for (const auto& t : options_.wait_for_subscribers)
+          if (writer_->subscribers(t) == 0) missing.push_back("a subscriber of " + t);
+        for (const auto& n : consumers ? options_.wait_for : std::vector<std::string>()) {
           bool seen = false;
           for (const auto& kv : consumers_) seen |= kv.first.first == n;
           if (!seen) missing.push_back(n);
@@ -353,7 +369,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     if (!missing.empty()) {
       std::string list;
       for (const auto& n : missing) list += (list.empty() ? "" : ", ") + n;
-      NODELET_WARN("rescue_sim: starting without %s (no pace report within %.0f s)", list.c_str(), options_.first_wait);
+      NODELET_WARN("rescue_sim: starting without %s (not there within %.0f s)", list.c_str(), options_.first_wait);
     }
   }
 
@@ -386,10 +402,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
           if (now - c.caught_up > std::chrono::duration<double>(options_.pace_timeout)) {
             c.stalled_at = c.reported;
             ++pace_dropped_;
-            NODELET_WARN("rescue_sim: %s has not processed %s past %.2f s (sent %.2f s) for %.1f s; not waiting for it "
-                         "until it moves on", kv.first.first.c_str(), kv.first.second.c_str(),
-                         c.reported - sim_->scenario().start_time, sent.second - sim_->scenario().start_time,
-                         options_.pace_timeout);
+            NODELET_WARN(
+                "rescue_sim: %s has not processed %s past %.2f s (sent %.2f s) for %.1f s; not waiting for it "
+                "until it moves on",
+                kv.first.first.c_str(), kv.first.second.c_str(), c.reported - sim_->scenario().start_time,
+                sent.second - sim_->scenario().start_time, options_.pace_timeout);
             continue;
           }
           lagging = true;

@@ -15,11 +15,14 @@ namespace {
 struct BagWriter {
   rosbag::Bag* bag;
   template <class M>
-  void write(const std::string& topic, const M& msg, const ros::Time& t) { bag->write(topic, t, msg); }
+  void write(const std::string& topic, const M& msg, const ros::Time& t) {
+    bag->write(topic, t, msg);
+  }
 };
 
 int usage() {
-  std::cerr << "usage: record_scenario --scenario FILE.yaml --output OUT.bag [--duration S] [--seed N] [--no-images] [--truth-tf]\n";
+  std::cerr << "usage: record_scenario --scenario FILE.yaml --output OUT.bag [--duration S] [--seed N] [--no-images] "
+               "[--truth-tf]\n";
   return 2;
 }
 
@@ -32,14 +35,27 @@ int main(int argc, char** argv) {
   bool images = true, truth_tf = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto next = [&]() -> std::string { if (i + 1 >= argc) { usage(); std::exit(2); } return argv[++i]; };
-    if (a == "--scenario") scenario_path = next();
-    else if (a == "--output") output = next();
-    else if (a == "--duration") duration = std::atof(next().c_str());
-    else if (a == "--seed") seed = std::atoll(next().c_str());
-    else if (a == "--no-images") images = false;
-    else if (a == "--truth-tf") truth_tf = true;
-    else return usage();
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        usage();
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--scenario")
+      scenario_path = next();
+    else if (a == "--output")
+      output = next();
+    else if (a == "--duration")
+      duration = std::atof(next().c_str());
+    else if (a == "--seed")
+      seed = std::atoll(next().c_str());
+    else if (a == "--no-images")
+      images = false;
+    else if (a == "--truth-tf")
+      truth_tf = true;
+    else
+      return usage();
   }
   if (scenario_path.empty() || output.empty()) return usage();
   try {

@@ -11,12 +11,15 @@ geometry_msgs::Quaternion quat(double roll, double pitch, double yaw) {
   tf2::Quaternion q;
   q.setRPY(roll, pitch, yaw);
   geometry_msgs::Quaternion m;
-  m.x = q.x(); m.y = q.y(); m.z = q.z(); m.w = q.w();
+  m.x = q.x();
+  m.y = q.y();
+  m.z = q.z();
+  m.w = q.w();
   return m;
 }
 
-geometry_msgs::TransformStamped mount(const std::string& parent, const std::string& child, double x, double y,
-                                      double z, double pitch, double yaw = 0.0) {
+geometry_msgs::TransformStamped mount(const std::string& parent, const std::string& child, double x, double y, double z,
+                                      double pitch, double yaw = 0.0) {
   geometry_msgs::TransformStamped t;
   t.header.frame_id = parent;
   t.child_frame_id = child;
@@ -39,8 +42,13 @@ visualization_msgs::Marker marker(const std::string& ns, int id, int type, doubl
   m.pose.position.y = y;
   m.pose.position.z = z;
   m.pose.orientation.w = 1.0;
-  m.scale.x = sx; m.scale.y = sy; m.scale.z = sz;
-  m.color.r = r; m.color.g = g; m.color.b = b; m.color.a = a;
+  m.scale.x = sx;
+  m.scale.y = sy;
+  m.scale.z = sz;
+  m.color.r = r;
+  m.color.g = g;
+  m.color.b = b;
+  m.color.a = a;
   return m;
 }
 
@@ -308,10 +316,15 @@ visualization_msgs::MarkerArray worldMarkers(const Simulator& sim) {
     for (double x = p.x0 + 0.05; x < p.x1; x += 0.1)
       for (double y = p.y0 + 0.05; y < p.y1; y += 0.1) {
         geometry_msgs::Point q;
-        q.x = x; q.y = y; q.z = sim.heights().height(x, y);
+        q.x = x;
+        q.y = y;
+        q.z = sim.heights().height(x, y);
         std_msgs::ColorRGBA c;
         const float f = static_cast<float>(std::min(1.0, q.z / 0.6));
-        c.r = 0.3f + 0.7f * f; c.g = 0.8f - 0.5f * f; c.b = 0.2f; c.a = 1.0f;
+        c.r = 0.3f + 0.7f * f;
+        c.g = 0.8f - 0.5f * f;
+        c.b = 0.2f;
+        c.a = 1.0f;
         h.points.push_back(q);
         h.colors.push_back(c);
       }

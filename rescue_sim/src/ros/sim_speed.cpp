@@ -79,12 +79,21 @@ int main(int argc, char** argv) {
   bool images = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--scenario" && i + 1 < argc) path = argv[++i];
-    else if (a == "--duration" && i + 1 < argc) duration = std::atof(argv[++i]);
-    else if (a == "--images") images = true;
-    else { std::cerr << "usage: sim_speed --scenario FILE.yaml [--duration S] [--images]\n"; return 2; }
+    if (a == "--scenario" && i + 1 < argc)
+      path = argv[++i];
+    else if (a == "--duration" && i + 1 < argc)
+      duration = std::atof(argv[++i]);
+    else if (a == "--images")
+      images = true;
+    else {
+      std::cerr << "usage: sim_speed --scenario FILE.yaml [--duration S] [--images]\n";
+      return 2;
+    }
   }
-  if (path.empty()) { std::cerr << "usage: sim_speed --scenario FILE.yaml [--duration S] [--images]\n"; return 2; }
+  if (path.empty()) {
+    std::cerr << "usage: sim_speed --scenario FILE.yaml [--duration S] [--images]\n";
+    return 2;
+  }
   try {
     rescue_sim::Scenario sc = rescue_sim::loadScenario(path);
     if (duration > 0) sc.duration = duration;
@@ -101,9 +110,11 @@ int main(int argc, char** argv) {
     std::printf("core, no cameras    %.1f x real time\n", core);
     std::printf("core with cameras   %.1f x real time (%s)\n", core_cameras,
                 images ? "side, colour and thermal" : "the Lurker's side camera; colour and thermal off");
-    std::printf("with messages       %.1f x real time (%zu messages, %.1f MB serialised)\n", full, w.messages, w.bytes / 1e6);
+    std::printf("with messages       %.1f x real time (%zu messages, %.1f MB serialised)\n", full, w.messages,
+                w.bytes / 1e6);
     std::vector<std::pair<std::string, std::pair<size_t, size_t>>> topics(w.per_topic.begin(), w.per_topic.end());
-    std::sort(topics.begin(), topics.end(), [](const auto& a, const auto& b) { return a.second.second > b.second.second; });
+    std::sort(topics.begin(), topics.end(),
+              [](const auto& a, const auto& b) { return a.second.second > b.second.second; });
     std::printf("\n%-34s %10s %10s %7s\n", "topic (all agents)", "messages", "MB", "share");
     std::string json_topics;
     for (const auto& t : topics) {
@@ -112,11 +123,12 @@ int main(int argc, char** argv) {
       json_topics += (json_topics.empty() ? "" : ", ") + std::string("\"") + t.first + "\": [" +
                      std::to_string(t.second.first) + ", " + std::to_string(t.second.second) + "]";
     }
-    std::printf("{\"scenario\": \"%s\", \"agents\": %zu, \"lasers\": %zu, \"sim_seconds\": %.1f, \"images\": %s, "
-                "\"core_realtime_factor\": %.2f, \"core_with_cameras_realtime_factor\": %.2f, \"realtime_factor\": %.2f, "
-                "\"messages\": %zu, \"bytes\": %zu, \"topics\": {%s}}\n",
-                sc.name.c_str(), sc.agents.size(), lasers, sc.duration, images ? "true" : "false", core, core_cameras,
-                full, w.messages, w.bytes, json_topics.c_str());
+    std::printf(
+        "{\"scenario\": \"%s\", \"agents\": %zu, \"lasers\": %zu, \"sim_seconds\": %.1f, \"images\": %s, "
+        "\"core_realtime_factor\": %.2f, \"core_with_cameras_realtime_factor\": %.2f, \"realtime_factor\": %.2f, "
+        "\"messages\": %zu, \"bytes\": %zu, \"topics\": {%s}}\n",
+        sc.name.c_str(), sc.agents.size(), lasers, sc.duration, images ? "true" : "false", core, core_cameras, full,
+        w.messages, w.bytes, json_topics.c_str());
   } catch (const std::exception& e) {
     std::cerr << "sim_speed: " << e.what() << "\n";
     return 1;

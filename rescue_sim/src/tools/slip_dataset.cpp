@@ -6,7 +6,8 @@
 //   slip_dataset --fig38 --seed S --out FILE.csv    one 30 m straight run, slippery from 10 to 20 m (thesis Fig 3.8)
 // Columns: run, situation (straight|turn|accelerate), slip_zone (0|1), t (s), ticks_lf, ticks_rf, ticks_lr,
 // ticks_rr, ticks_per_meter, v_lf, v_rf, v_lr, v_rr (m/s), imu_yaw (rad), slipping (ground truth 0|1: in a
-// slippery zone and moving), slip_ratio (ground truth mean wheel over-report, measured / true travel - 1), truth_x, truth_y, truth_yaw (m, m, rad), truth_v (m/s).
+// slippery zone and moving), slip_ratio (ground truth mean wheel over-report, measured / true travel - 1), truth_x,
+// truth_y, truth_yaw (m, m, rad), truth_v (m/s).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -47,10 +48,12 @@ struct Recorder : SimSink {
   void wheels(const WheelOut& w) override {
     const AgentTruth& t = sim->agentTruth(0);
     char line[512];
-    std::snprintf(line, sizeof line, "%d,%s,%d,%.3f,%d,%d,%d,%d,%.3f,%.5f,%.5f,%.5f,%.5f,%.6f,%d,%.4f,%.5f,%.5f,%.6f,%.5f\n",
-                  run, situation.c_str(), zone, w.stamp, w.ticks[0], w.ticks[1], w.ticks[2], w.ticks[3],
-                  w.ticks_per_meter, w.velocity[0], w.velocity[1], w.velocity[2], w.velocity[3], yaw,
-                  w.slipping ? 1 : 0, 0.25 * (w.slip_ratio[0] + w.slip_ratio[1] + w.slip_ratio[2] + w.slip_ratio[3]), t.pose.x, t.pose.y, t.pose.yaw, t.v);
+    std::snprintf(line, sizeof line,
+                  "%d,%s,%d,%.3f,%d,%d,%d,%d,%.3f,%.5f,%.5f,%.5f,%.5f,%.6f,%d,%.4f,%.5f,%.5f,%.6f,%.5f\n", run,
+                  situation.c_str(), zone, w.stamp, w.ticks[0], w.ticks[1], w.ticks[2], w.ticks[3], w.ticks_per_meter,
+                  w.velocity[0], w.velocity[1], w.velocity[2], w.velocity[3], yaw, w.slipping ? 1 : 0,
+                  0.25 * (w.slip_ratio[0] + w.slip_ratio[1] + w.slip_ratio[2] + w.slip_ratio[3]), t.pose.x, t.pose.y,
+                  t.pose.yaw, t.v);
     *out << line;
   }
 };
@@ -65,16 +68,32 @@ int main(int argc, char** argv) {
   bool fig38 = false;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
-    if (k == "--fig38") { fig38 = true; continue; }
-    if (i + 1 >= argc) { std::cerr << "slip_dataset: " << k << " needs a value\n"; return 2; }
+    if (k == "--fig38") {
+      fig38 = true;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::cerr << "slip_dataset: " << k << " needs a value\n";
+      return 2;
+    }
     const std::string v = argv[++i];
-    if (k == "--runs") runs = std::atoi(v.c_str());
-    else if (k == "--seed") seed = static_cast<unsigned>(std::atoi(v.c_str()));
-    else if (k == "--duration") duration = std::atof(v.c_str());
-    else if (k == "--out") out_path = v;
-    else { std::cerr << "usage: slip_dataset [--fig38] --runs N --seed S --duration T --out FILE.csv\n"; return 2; }
+    if (k == "--runs")
+      runs = std::atoi(v.c_str());
+    else if (k == "--seed")
+      seed = static_cast<unsigned>(std::atoi(v.c_str()));
+    else if (k == "--duration")
+      duration = std::atof(v.c_str());
+    else if (k == "--out")
+      out_path = v;
+    else {
+      std::cerr << "usage: slip_dataset [--fig38] --runs N --seed S --duration T --out FILE.csv\n";
+      return 2;
+    }
   }
-  if (out_path.empty()) { std::cerr << "slip_dataset: --out FILE.csv is required\n"; return 2; }
+  if (out_path.empty()) {
+    std::cerr << "slip_dataset: --out FILE.csv is required\n";
+    return 2;
+  }
   std::ofstream out(out_path);
   out << "run,situation,slip_zone,t,ticks_lf,ticks_rf,ticks_lr,ticks_rr,ticks_per_meter,v_lf,v_rf,v_lr,v_rr,imu_yaw,"
          "slipping,slip_ratio,truth_x,truth_y,truth_yaw,truth_v\n";

@@ -41,8 +41,8 @@ struct Sink : SimSink {
     const AgentTruth& t = sim->agentTruth(0);
     char line[384];
     std::snprintf(line, sizeof line, "%d,%s,%.3f,%d,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.4f,%.5f,%.3f\n", frame, name,
-                  img.stamp, command, t.v, t.pose.x, t.pose.y, t.pose.z, t.pose.yaw, t.pose.pitch, t.distance,
-                  imu_yaw, speed);
+                  img.stamp, command, t.v, t.pose.x, t.pose.y, t.pose.z, t.pose.yaw, t.pose.pitch, t.distance, imu_yaw,
+                  speed);
     *csv << line;
     ++frame;
   }
@@ -50,8 +50,10 @@ struct Sink : SimSink {
 
 OccupancyMap hall() {
   OccupancyMap m(200, 120, 0.1, 0.0, 0.0);
-  for (int i = 0; i < m.width(); ++i) m.setCell(i, 0, OccupancyMap::OCCUPIED), m.setCell(i, m.height() - 1, OccupancyMap::OCCUPIED);
-  for (int j = 0; j < m.height(); ++j) m.setCell(0, j, OccupancyMap::OCCUPIED), m.setCell(m.width() - 1, j, OccupancyMap::OCCUPIED);
+  for (int i = 0; i < m.width(); ++i)
+    m.setCell(i, 0, OccupancyMap::OCCUPIED), m.setCell(i, m.height() - 1, OccupancyMap::OCCUPIED);
+  for (int j = 0; j < m.height(); ++j)
+    m.setCell(0, j, OccupancyMap::OCCUPIED), m.setCell(m.width() - 1, j, OccupancyMap::OCCUPIED);
   return m;
 }
 }  // namespace
@@ -63,15 +65,30 @@ int main(int argc, char** argv) {
   bool ramp = false;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
-    if (k == "--ramp") { ramp = true; continue; }
-    if (i + 1 >= argc) { std::cerr << "vo_dataset: " << k << " needs a value\n"; return 2; }
+    if (k == "--ramp") {
+      ramp = true;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::cerr << "vo_dataset: " << k << " needs a value\n";
+      return 2;
+    }
     const std::string v = argv[++i];
-    if (k == "--out") dir = v;
-    else if (k == "--seed") seed = static_cast<unsigned>(std::atoi(v.c_str()));
-    else if (k == "--duration") duration = std::atof(v.c_str());
-    else { std::cerr << "usage: vo_dataset --out DIR [--seed S] [--duration T] [--ramp]\n"; return 2; }
+    if (k == "--out")
+      dir = v;
+    else if (k == "--seed")
+      seed = static_cast<unsigned>(std::atoi(v.c_str()));
+    else if (k == "--duration")
+      duration = std::atof(v.c_str());
+    else {
+      std::cerr << "usage: vo_dataset --out DIR [--seed S] [--duration T] [--ramp]\n";
+      return 2;
+    }
   }
-  if (dir.empty()) { std::cerr << "vo_dataset: --out DIR is required\n"; return 2; }
+  if (dir.empty()) {
+    std::cerr << "vo_dataset: --out DIR is required\n";
+    return 2;
+  }
   mkdir(dir.c_str(), 0755);
   Scenario sc;
   sc.name = "vo_dataset";

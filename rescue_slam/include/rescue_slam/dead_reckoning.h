@@ -19,8 +19,8 @@ struct Pose2D {
 // Noise model of one increment u = (d, alpha), eq 3.5 with |alpha| [SPEC A5]:
 //   Sigma_u = diag(|d| sigma_d^2, |alpha| sigma_alpha^2 + sigma_alpha_floor^2).
 struct MotionNoiseOptions {
-  double sigma_d = 0.00816;               // m / sqrt(m): thesis 3.3, normal (no slip) Zerg odometry, 0.816 cm/m
-  double sigma_alpha = 0.02;              // rad / sqrt(rad): heading noise per radian turned (SPEC 3.1 suggestion)
+  double sigma_d = 0.00816;   // m / sqrt(m): thesis 3.3, normal (no slip) Zerg odometry, 0.816 cm/m
+  double sigma_alpha = 0.02;  // rad / sqrt(rad): heading noise per radian turned (SPEC 3.1 suggestion)
   // rad per increment: IMU yaw noise even when not turning. 0.03 deg: at 20 Hz about 1 deg of heading uncertainty
   // per minute, the drift of an MTi-class gyro between magnetometer corrections (0.2 deg per step, SPEC 3.1s
   // suggestion, would claim 5 deg after a minute and make every bound meaninglessly loose).

@@ -23,21 +23,21 @@ uint32_t drfidKey(const std::string& uid);
 inline bool drfidIsStart(uint32_t key) { return (key & 0x80000000u) != 0; }
 
 struct DrfidEntry {
-  uint32_t from = 0;      // key (drfidKey) of the tag the agent came from, or of its start
-  uint32_t to = 0;        // key of the managing tag (the one written when the agent arrived)
-  uint8_t counter = 0;    // the managing tag's counter at the write (wraps after 256 writes to one tag; by then the
-                          // entry it could collide with has long left the 8-entry tag)
-  Eigen::Vector3d d = Eigen::Vector3d::Zero();          // pose of `to` in the frame of `from` (m, m, rad)
+  uint32_t from = 0;    // key (drfidKey) of the tag the agent came from, or of its start
+  uint32_t to = 0;      // key of the managing tag (the one written when the agent arrived)
+  uint8_t counter = 0;  // the managing tag's counter at the write (wraps after 256 writes to one tag; by then the
+                        // entry it could collide with has long left the 8-entry tag)
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();  // pose of `to` in the frame of `from` (m, m, rad)
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   std::tuple<uint32_t, uint32_t, uint8_t> key() const { return {from, to, counter}; }
 };
 
 // What one tag holds.
 struct DrfidTagImage {
-  uint32_t tag = 0;        // this tag's key (a copied image from another tag is foreign)
-  uint8_t counter = 0;     // C_k: incremented after each managed write
-  std::vector<DrfidEntry> entries;   // managed first is not required; `managed` says which are
-  std::vector<bool> managed;         // parallel to entries
+  uint32_t tag = 0;                 // this tag's key (a copied image from another tag is foreign)
+  uint8_t counter = 0;              // C_k: incremented after each managed write
+  std::vector<DrfidEntry> entries;  // managed first is not required; `managed` says which are
+  std::vector<bool> managed;        // parallel to entries
 };
 
 // Binary layout (little endian), version 1:
@@ -94,8 +94,8 @@ void northAlign(double heading_from, const Eigen::Vector3d& d, const Eigen::Matr
 // with `anchor` (the agent's start) fixed at anchor_position; a position-only least-squares problem (repeated
 // entries of one edge simply add information). initial_guess may give positions (the agent's own dead reckoning);
 // vertices not connected to the anchor are left out. Returns vertex -> position (m, map).
-std::map<uint32_t, Eigen::Vector2d> drfidCorrectPositions(const DrfidGraph& graph, uint32_t anchor,
-                                                          const Eigen::Vector2d& anchor_position,
-                                                          const std::map<uint32_t, Eigen::Vector2d>& initial_guess = {});
+std::map<uint32_t, Eigen::Vector2d> drfidCorrectPositions(
+    const DrfidGraph& graph, uint32_t anchor, const Eigen::Vector2d& anchor_position,
+    const std::map<uint32_t, Eigen::Vector2d>& initial_guess = {});
 
 }  // namespace rescue_slam

@@ -23,27 +23,27 @@
 namespace rescue_slam {
 
 struct DrfidAgentOptions {
-  std::string agent;                  // the agent's name: its start is the vertex "start/<agent>"
+  std::string agent;                                // the agent's name: its start is the vertex "start/<agent>"
   Eigen::Vector3d start = Eigen::Vector3d::Zero();  // the agent's start in the map (m, m, rad)
-  int tag_memory_bytes = 256;         // user memory per tag
-  double give_up_after = 3.0;         // s after the tag was reached before a write that keeps failing is given up
-  bool north_aligned = true;          // write edges in map axes (needed to join agents' edges and to correct)
-  bool tag_memory = true;             // read and write the tags' memory; false: own edges go straight into the
-                                      // graph and only the radio shares them (to test or to spare the tags)
+  int tag_memory_bytes = 256;                       // user memory per tag
+  double give_up_after = 3.0;  // s after the tag was reached before a write that keeps failing is given up
+  bool north_aligned = true;   // write edges in map axes (needed to join agents' edges and to correct)
+  bool tag_memory = true;      // read and write the tags' memory; false: own edges go straight into the
+                               // graph and only the radio shares them (to test or to spare the tags)
 };
 
 // An edge of the agent's own estimator: from its previous tag (or start) to the tag just reached.
 struct DrfidOwnEdge {
   std::string from_uid, to_uid;
-  double t_to = 0.0;                  // s, when the tag was reached
+  double t_to = 0.0;                            // s, when the tag was reached
   Eigen::Vector3d d = Eigen::Vector3d::Zero();  // pose of to in the frame of from (m, m, rad)
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };
 
 struct DrfidAgentStats {
-  unsigned long writes = 0, rejected_images = 0, read_retries = 0, write_retries = 0, given_up = 0,
-                radio_entries = 0, corrections = 0, foreign_skipped = 0;
-  double last_shift = 0.0;            // m the last local correction moved the tag just written
+  unsigned long writes = 0, rejected_images = 0, read_retries = 0, write_retries = 0, given_up = 0, radio_entries = 0,
+                corrections = 0, foreign_skipped = 0;
+  double last_shift = 0.0;  // m the last local correction moved the tag just written
 };
 
 class DrfidAgent {
@@ -60,8 +60,8 @@ class DrfidAgent {
 
   struct Visit {
     std::string uid;
-    int read_length = 0;              // bytes to read from offset 0
-    uint64_t token = 0;               // pairs the steps of one visit
+    int read_length = 0;  // bytes to read from offset 0
+    uint64_t token = 0;   // pairs the steps of one visit
   };
   // Nothing if no edge of uid waits, or a visit of uid is already under way.
   std::optional<Visit> beginVisit(const std::string& uid);

@@ -67,8 +67,8 @@ rescue_common::ParameterSet<RfidEdgeEstimatorNodeOptions> rfidEdgeEstimatorParam
 
 struct RfidSlamStationNodeOptions {
   RfidSlamGraphOptions graph;
-  std::string optimizer = "lm";     // lm: Levenberg-Marquardt (Gauss-Newton steps until one fails), gn: Gauss-Newton
-  std::string team_file;            // the agents and their entry poses (rescue_common/team.h; required)
+  std::string optimizer = "lm";  // lm: Levenberg-Marquardt (Gauss-Newton steps until one fails), gn: Gauss-Newton
+  std::string team_file;         // the agents and their entry poses (rescue_common/team.h; required)
   std::string map_frame = "map";
   std::string odom_frame = "odom";  // the agents' odometry frames are <agent>/odom
   double path_period = 2.0;         // s between corrected-path updates when no edge arrives
@@ -77,16 +77,16 @@ struct RfidSlamStationNodeOptions {
 rescue_common::ParameterSet<RfidSlamStationNodeOptions> rfidSlamStationParameters();
 
 struct DrfidAgentNodeOptions {
-  int tag_memory_bytes = 256;   // user memory per tag (2048 bit, thesis)
-  double give_up_after = 3.0;   // s after its read before an edge whose tag could not be written is given up
-  bool radio_exchange = true;   // exchange entries with agents in radio range
-  double exchange_period = 2.0; // s between broadcasts of the agent's entries (only when it learned something)
+  int tag_memory_bytes = 256;    // user memory per tag (2048 bit, thesis)
+  double give_up_after = 3.0;    // s after its read before an edge whose tag could not be written is given up
+  bool radio_exchange = true;    // exchange entries with agents in radio range
+  double exchange_period = 2.0;  // s between broadcasts of the agent's entries (only when it learned something)
   std::string exchange_topic = "/drfid/exchange";
   std::string radio_links_topic = "/sim/radio";
   std::vector<double> start_pose{0.0, 0.0, 0.0};  // the agent's start in the map (m, m, rad) without a team file
-  std::string team_file;        // a team file whose entry for this agent gives its start (overrides start_pose)
-  bool north_aligned = true;    // write edges in map axes, so that agents' edges join at shared tags
-  bool tag_memory = true;       // read and write the tags' memory (false: the radio alone shares entries)
+  std::string team_file;      // a team file whose entry for this agent gives its start (overrides start_pose)
+  bool north_aligned = true;  // write edges in map axes, so that agents' edges join at shared tags
+  bool tag_memory = true;     // read and write the tags' memory (false: the radio alone shares entries)
   std::string map_frame = "map";
 };
 rescue_common::ParameterSet<DrfidAgentNodeOptions> drfidAgentParameters();

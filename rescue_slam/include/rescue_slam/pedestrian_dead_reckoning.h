@@ -10,15 +10,15 @@ namespace rescue_slam {
 
 struct PdrOptions {
   StepDetectorOptions steps;
-  double step_length = 0.7;                    // m, until calibrated (e.g. from GNSS distance)
-  double sigma_d2_per_m = 0.0025;              // m^2 per m: (0.05 m)^2 d (thesis)
-  double sigma_theta = 15.0 * M_PI / 180.0;    // rad (thesis)
+  double step_length = 0.7;                  // m, until calibrated (e.g. from GNSS distance)
+  double sigma_d2_per_m = 0.0025;            // m^2 per m: (0.05 m)^2 d (thesis)
+  double sigma_theta = 15.0 * M_PI / 180.0;  // rad (thesis)
 };
 
 struct PdrStep {
-  double stamp = 0.0;     // s, time of the foot impact
-  double d = 0.0;         // m
-  double heading = 0.0;   // rad, absolute (IMU/compass) at the impact
+  double stamp = 0.0;                                    // s, time of the foot impact
+  double d = 0.0;                                        // m
+  double heading = 0.0;                                  // rad, absolute (IMU/compass) at the impact
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // of (d, heading)
 };
 

@@ -24,7 +24,7 @@ struct PoseGraphEdge {
 struct PoseGraph2D {
   std::map<int, Eigen::Vector3d> vertices;  // id -> (x, y, theta) in the world frame
   std::vector<PoseGraphEdge> edges;
-  std::vector<int> fixed;                   // ids held constant (gauge); empty = the smallest id
+  std::vector<int> fixed;  // ids held constant (gauge); empty = the smallest id
 };
 
 // g2o text format: VERTEX_SE2 id x y theta, EDGE_SE2 i j dx dy dtheta I11 I12 I13 I22 I23 I33, FIX id.
@@ -62,11 +62,11 @@ class SparseSpdSolver {
   // Returns false if H is not (numerically) positive definite.
   virtual bool solve(const Eigen::SparseMatrix<double>& h, const Eigen::VectorXd& b, Eigen::VectorXd* x) = 0;
 };
-std::unique_ptr<SparseSpdSolver> makeCholmodLdltSolver();   // simplicial LDL^T (SuiteSparse CHOLMOD; the default)
-std::unique_ptr<SparseSpdSolver> makeCholmodAutoSolver();   // CHOLMOD picks simplicial or supernodal LL^T
-std::unique_ptr<SparseSpdSolver> makeCholmodSolver();       // supernodal LL^T (SuiteSparse CHOLMOD)
+std::unique_ptr<SparseSpdSolver> makeCholmodLdltSolver();        // simplicial LDL^T (SuiteSparse CHOLMOD; the default)
+std::unique_ptr<SparseSpdSolver> makeCholmodAutoSolver();        // CHOLMOD picks simplicial or supernodal LL^T
+std::unique_ptr<SparseSpdSolver> makeCholmodSolver();            // supernodal LL^T (SuiteSparse CHOLMOD)
 std::unique_ptr<SparseSpdSolver> makeCholmodSimplicialSolver();  // simplicial LL^T (SuiteSparse CHOLMOD)
-std::unique_ptr<SparseSpdSolver> makeEigenLdltSolver();     // Eigen's simplicial LDL^T, for comparison
+std::unique_ptr<SparseSpdSolver> makeEigenLdltSolver();          // Eigen's simplicial LDL^T, for comparison
 
 struct PoseGraphOptimizerOptions {
   enum Method { GAUSS_NEWTON, LEVENBERG_MARQUARDT } method = LEVENBERG_MARQUARDT;
@@ -77,18 +77,18 @@ struct PoseGraphOptimizerOptions {
   // at the first step that does not decrease chi2 (at damping_on_rejection) and off again when it has decayed.
   double initial_lambda = 0.0;
   double damping_on_rejection = 1e-4;
-  bool linear_initialization = true;      // start from linearInitialization() (orientations, then positions)
-  bool local_parametrisation = true;      // increments in the vertex's own frame (as g2o), else in the world frame
-  int max_rejected_steps = 20;            // LM: give up after this many rejected steps in a row
+  bool linear_initialization = true;  // start from linearInitialization() (orientations, then positions)
+  bool local_parametrisation = true;  // increments in the vertex's own frame (as g2o), else in the world frame
+  int max_rejected_steps = 20;        // LM: give up after this many rejected steps in a row
 };
 
 struct PoseGraphOptimizerResult {
   double initial_chi2 = 0.0, final_chi2 = 0.0;
-  int iterations = 0;          // linear solves
+  int iterations = 0;  // linear solves
   int accepted_steps = 0;
   bool converged = false;
   std::string message;
-  std::string error;           // non-empty: the graph was not optimised (poseGraphProblems, a singular system)
+  std::string error;  // non-empty: the graph was not optimised (poseGraphProblems, a singular system)
 };
 
 // Replaces the vertex estimates by the two-step linear solution: first the orientations, from the weighted linear

@@ -19,7 +19,7 @@ struct RfidEdgeEstimate {
   std::string from_uid, to_uid;
   Eigen::Vector3d displacement = Eigen::Vector3d::Zero();  // pose of to_uid in the frame of from_uid (m, m, rad)
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  double t_from = 0.0, t_to = 0.0;                         // s
+  double t_from = 0.0, t_to = 0.0;  // s
 };
 
 struct RfidEdgeEstimatorOptions {
@@ -78,9 +78,9 @@ class TimeAlignedEdgeEstimator {
 
   RfidEdgeEstimator estimator_;
   double max_wait_;
-  double t_last_ = -std::numeric_limits<double>::infinity();  // end of the last increment
+  double t_last_ = -std::numeric_limits<double>::infinity();        // end of the last increment
   double heading_last_ = std::numeric_limits<double>::quiet_NaN();  // its absolute heading, if absolute
-  std::deque<std::pair<double, std::string>> waiting_;  // reads by time
+  std::deque<std::pair<double, std::string>> waiting_;              // reads by time
   unsigned long late_ = 0;
 };
 
@@ -88,7 +88,7 @@ class TimeAlignedEdgeEstimator {
 // uncorrected (x) and corrected (r) poses at the two detections, the nearer detection weighing more; before the
 // first and after the last detection the single nearest offset applies.
 struct TrajectoryAnchor {
-  size_t index;        // index into the trajectory of the pose at the detection
+  size_t index;               // index into the trajectory of the pose at the detection
   Eigen::Vector3d corrected;  // r: the tag's corrected pose (x, y, theta)
 };
 enum class InterpolationWeight { EUCLIDEAN, ARC_LENGTH };

@@ -22,8 +22,8 @@ struct RfidSlamGraphOptions {
   // Heading std of a loop edge. A tag has no heading: the edge's heading difference can only be the estimate's own
   // at the time it is built, so any real weight on it pins the dead-reckoned heading error in place. SPEC A16
   // suggests 10 and 15 degrees; at the lowest noise level of bench/rfid_slam_sweep they leave twice the error.
-  double loop_sigma_theta_robot = 3.0;   // rad
-  double loop_sigma_theta_human = 3.0;   // rad
+  double loop_sigma_theta_robot = 3.0;  // rad
+  double loop_sigma_theta_human = 3.0;  // rad
   // Start each optimisation from the linear solution (orientations by least squares on a spanning tree, then
   // positions; thesis eq 4.24) rather than from the last estimate: with heading drifts of tens of degrees the
   // dead-reckoned chain is too far for Gauss-Newton (bench/rfid_slam_sweep, level 0.1: 1.4 vs 4.3 m after).
@@ -37,9 +37,9 @@ struct RfidSlamGraphOptions {
 
 struct RfidVertex {
   int id = 0;
-  std::string uid;     // tag UID, or "start/<agent>"
+  std::string uid;  // tag UID, or "start/<agent>"
   std::string agent;
-  double t = 0.0;      // s
+  double t = 0.0;  // s
   bool start = false;
 };
 
@@ -85,7 +85,7 @@ class RfidSlamGraph {
   std::vector<RfidVertex> vertices_;
   std::map<int, Eigen::Vector3d> dead_reckoned_;
   std::map<std::string, Agent> agents_;
-  std::map<std::string, int> first_observation_;  // uid -> vertex
+  std::map<std::string, int> first_observation_;    // uid -> vertex
   size_t edges_at_solve_ = 0, loops_at_solve_ = 0;  // graph size at the last optimisation
   size_t loop_edges_ = 0;
   bool optimized_ = false;

@@ -27,37 +27,37 @@ struct LaserScan2D {
 };
 
 struct ScanMatcherOptions {
-  int local_map_scans = 20;          // n keyframe scans in the local map (SPEC 3.3: n = 20)
+  int local_map_scans = 20;  // n keyframe scans in the local map (SPEC 3.3: n = 20)
   // Revisits: older keyframes within revisit_radius of the current pose join the local map (at most
   // revisit_keyframes of them, nearest first), so a robot back in an area it mapped earlier matches against that map
   // and does not accumulate drift there. 0 disables (a purely incremental matcher over the last n scans).
-  double revisit_radius = 8.0;       // m
+  double revisit_radius = 8.0;  // m
   int revisit_keyframes = 30;
-  double archive_spacing = 0.5;      // m between keyframes kept for revisits
-  double keyframe_distance = 0.20;   // m travelled since the last keyframe before a scan becomes one
-  double keyframe_angle = 0.0873;    // rad (5 deg) turned since the last keyframe before a scan becomes one
-  double cell_size = 0.025;          // m, fine likelihood-field cell (SPEC 3.3: 2.5 cm)
-  double hit_sigma = 0.04;           // m, std of the fine likelihood field around map points
-  double coarse_cell_size = 0.05;    // m, cell of the coarse field used by the correlative search
-  double coarse_hit_sigma = 0.10;    // m, std of the coarse field
-  double max_usable_range = 20.0;    // m; longer readings count as far readings
-  double point_spacing = 0.04;       // m, minimum spacing of the scan points used for matching
-  double join_distance = 0.15;       // m, map points of one scan closer than this are joined into wall segments
-  double search_xy = 0.20;           // m, half-width of the correlative search window (SPEC 3.3: +-0.2 m)
-  double search_theta = 0.1745;      // rad, half-width of the window in heading (SPEC 3.3: +-10 deg)
-  double search_step_theta = 0.0175; // rad (1 deg) between headings tried
+  double archive_spacing = 0.5;       // m between keyframes kept for revisits
+  double keyframe_distance = 0.20;    // m travelled since the last keyframe before a scan becomes one
+  double keyframe_angle = 0.0873;     // rad (5 deg) turned since the last keyframe before a scan becomes one
+  double cell_size = 0.025;           // m, fine likelihood-field cell (SPEC 3.3: 2.5 cm)
+  double hit_sigma = 0.04;            // m, std of the fine likelihood field around map points
+  double coarse_cell_size = 0.05;     // m, cell of the coarse field used by the correlative search
+  double coarse_hit_sigma = 0.10;     // m, std of the coarse field
+  double max_usable_range = 20.0;     // m; longer readings count as far readings
+  double point_spacing = 0.04;        // m, minimum spacing of the scan points used for matching
+  double join_distance = 0.15;        // m, map points of one scan closer than this are joined into wall segments
+  double search_xy = 0.20;            // m, half-width of the correlative search window (SPEC 3.3: +-0.2 m)
+  double search_theta = 0.1745;       // rad, half-width of the window in heading (SPEC 3.3: +-10 deg)
+  double search_step_theta = 0.0175;  // rad (1 deg) between headings tried
   // The heading window grows with the odometry's turn since the last scan: odometry on a fast-turning skid-steer or
   // differential robot errs by a good fraction of the turn (CSAIL: 46 deg reported for a 22 deg turn).
   double search_theta_per_turn = 0.5;  // rad of window per rad turned
   // A match that fits worse than retry_score is searched again over +-search_theta_wide: IMU yaw jumps where
   // magnetic fields disturb the compass (steel, cables) can put the prediction 20 degrees off at once.
-  double retry_score = 0.6;          // mean field value (0..1)
-  double search_theta_wide = 0.6;    // rad (34 deg)
+  double retry_score = 0.6;        // mean field value (0..1)
+  double search_theta_wide = 0.6;  // rad (34 deg)
   int gauss_newton_iterations = 10;
-  double max_far_fraction = 0.6;     // reject a scan with more far readings than this (SPEC 3.3)
-  int min_points = 20;               // reject a scan with fewer usable points
-  double min_score = 0.25;           // reject a match whose mean field value (0..1) at the points is lower
-  double min_hessian_eigenvalue = 1.0;  // reject a match whose Gauss-Newton Hessian is this close to singular
+  double max_far_fraction = 0.6;            // reject a scan with more far readings than this (SPEC 3.3)
+  int min_points = 20;                      // reject a scan with fewer usable points
+  double min_score = 0.25;                  // reject a match whose mean field value (0..1) at the points is lower
+  double min_hessian_eigenvalue = 1.0;      // reject a match whose Gauss-Newton Hessian is this close to singular
   double match_sigma_xy_floor = 0.005;      // m, lower bound on the match's position std
   double match_sigma_theta_floor = 0.0017;  // rad (0.1 deg), lower bound on the match's heading std
   double match_covariance_scale = 1.0;      // multiplies the inverse-Hessian covariance of a match
@@ -75,16 +75,16 @@ const char* toString(ScanMatchStatus status);
 
 struct ScanMatchResult {
   ScanMatchStatus status = ScanMatchStatus::FIRST_SCAN;
-  Pose2D pose;                                 // fused pose of the base in the matcher's (odom) frame
+  Pose2D pose;                                           // fused pose of the base in the matcher's (odom) frame
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // of pose, accumulated like dead reckoning
   Eigen::Vector3d increment = Eigen::Vector3d::Zero();   // fused motion since the previous scan, in its base frame
   Eigen::Matrix3d increment_covariance = Eigen::Matrix3d::Zero();
   Eigen::Vector3d match_correction = Eigen::Vector3d::Zero();  // match minus odometry prediction (m, m, rad)
-  double score = 0.0;                          // mean fine-field value at the scan points (0..1)
-  double far_fraction = 0.0;                   // share of readings with no return
-  int points = 0;                              // scan points used
-  bool keyframe = false;                       // the scan joined the local map
-  bool wide_search = false;                    // the match came from the wide heading search
+  double score = 0.0;                                          // mean fine-field value at the scan points (0..1)
+  double far_fraction = 0.0;                                   // share of readings with no return
+  int points = 0;                                              // scan points used
+  bool keyframe = false;                                       // the scan joined the local map
+  bool wide_search = false;                                    // the match came from the wide heading search
 };
 
 // A likelihood field: exp(-d^2 / (2 sigma^2)) of the distance d to the nearest map point, truncated at 3 sigma.
@@ -110,8 +110,7 @@ class LikelihoodField {
 
 class ScanMatcher {
  public:
-  explicit ScanMatcher(const ScanMatcherOptions& options = ScanMatcherOptions(),
-                       const Pose2D& start = Pose2D());
+  explicit ScanMatcher(const ScanMatcherOptions& options = ScanMatcherOptions(), const Pose2D& start = Pose2D());
 
   // One scan, with the odometry increment since the previous scan (in the previous base frame) and its covariance.
   ScanMatchResult update(const LaserScan2D& scan, const Eigen::Vector3d& odometry_increment,
@@ -146,9 +145,9 @@ class ScanMatcher {
   Pose2D pose_;
   Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
   std::deque<Keyframe> keyframes_;
-  std::vector<Keyframe> archive_;        // older keyframes, archive_spacing apart, for revisits
-  size_t archived_upto_ = 0;             // keyframes pushed so far (archive bookkeeping)
-  std::vector<size_t> revisit_set_;      // archive indices in the current fields
+  std::vector<Keyframe> archive_;    // older keyframes, archive_spacing apart, for revisits
+  size_t archived_upto_ = 0;         // keyframes pushed so far (archive bookkeeping)
+  std::vector<size_t> revisit_set_;  // archive indices in the current fields
   void selectRevisits(const Eigen::Vector3d& pose);
   LikelihoodField fine_, coarse_;
   bool fields_stale_ = true;

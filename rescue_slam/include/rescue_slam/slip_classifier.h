@@ -23,7 +23,7 @@ class DecisionTree {
     int feature = -1;        // -1: leaf
     double threshold = 0.0;  // go left if feature <= threshold
     int left = -1, right = -1;
-    int label = 0;           // class of a leaf (0 = normal, 1 = slip)
+    int label = 0;  // class of a leaf (0 = normal, 1 = slip)
   };
   // Throws std::runtime_error naming the file and the problem (missing keys, child out of range, cycles).
   static DecisionTree loadYaml(const std::string& path);
@@ -38,8 +38,8 @@ class DecisionTree {
 };
 
 struct SlipClassifierOptions {
-  int speed_window = 5;   // encoder samples averaged before the features (250 ms at 20 Hz)
-  int vote_window = 5;    // majority filter: slip if at least vote_needed of the last vote_window samples say so
+  int speed_window = 5;  // encoder samples averaged before the features (250 ms at 20 Hz)
+  int vote_window = 5;   // majority filter: slip if at least vote_needed of the last vote_window samples say so
   int vote_needed = 3;
 };
 

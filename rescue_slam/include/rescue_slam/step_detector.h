@@ -11,14 +11,14 @@
 namespace rescue_slam {
 
 struct StepDetectorOptions {
-  double sample_rate = 100.0;          // Hz, nominal; the filter is designed for it
-  double cutoff = 3.0;                 // Hz, 4th-order Butterworth low-pass (SPEC 3.5 suggestion)
-  double min_step_interval = 0.3;      // s between two steps of one person (about 3.3 steps/s at most)
-  double threshold_factor = 0.6;       // a peak must rise this many standard deviations above the window mean
-  double min_peak = 0.5;               // m/s^2 above the window mean, whatever the deviation
-  double window = 2.0;                 // s, window of the mean and deviation
-  double standing_variance = 0.15;     // (m/s^2)^2: below this variance the person stands still
-  double standing_window = 1.0;        // s, window of that variance (SPEC 3.5: 1 s)
+  double sample_rate = 100.0;       // Hz, nominal; the filter is designed for it
+  double cutoff = 3.0;              // Hz, 4th-order Butterworth low-pass (SPEC 3.5 suggestion)
+  double min_step_interval = 0.3;   // s between two steps of one person (about 3.3 steps/s at most)
+  double threshold_factor = 0.6;    // a peak must rise this many standard deviations above the window mean
+  double min_peak = 0.5;            // m/s^2 above the window mean, whatever the deviation
+  double window = 2.0;              // s, window of the mean and deviation
+  double standing_variance = 0.15;  // (m/s^2)^2: below this variance the person stands still
+  double standing_window = 1.0;     // s, window of that variance (SPEC 3.5: 1 s)
 };
 
 // Butterworth low-pass of order 4 as two cascaded biquads (bilinear transform). Hand-written: no packaged library
@@ -30,7 +30,10 @@ class LowPass4 {
   void reset(double value);
 
  private:
-  struct Biquad { double b0, b1, b2, a1, a2, z1 = 0, z2 = 0; double step(double x); };
+  struct Biquad {
+    double b0, b1, b2, a1, a2, z1 = 0, z2 = 0;
+    double step(double x);
+  };
   Biquad s1_, s2_;
   bool primed_ = false;
 };
@@ -62,7 +65,7 @@ class StepDetector {
  private:
   StepDetectorOptions o_;
   LowPass4 lp_;
-  SlidingStats window_;    // of the filtered magnitude, for the peak threshold
+  SlidingStats window_;          // of the filtered magnitude, for the peak threshold
   SlidingStats standing_stats_;  // over standing_window, for the standing test
   double prev2_ = 0.0, prev1_ = 0.0, t1_ = 0.0;
   int seen_ = 0;

@@ -28,10 +28,10 @@ struct Tracking {
 // Each tile holds P(c) for the three classes; the per-tile update w <- w + (p - w) / m makes the sum over the m
 // active tiles a normalised probability.
 struct TileCodingOptions {
-  int tilings = 8;            // m
-  int bins = 6;               // tiles per dimension per tiling
-  double max_length = 60.0;   // px; longer vectors fall into the last length tile
-  uint32_t seed = 7;          // tiling offsets
+  int tilings = 8;           // m
+  int bins = 6;              // tiles per dimension per tiling
+  double max_length = 60.0;  // px; longer vectors fall into the last length tile
+  uint32_t seed = 7;         // tiling offsets
 };
 
 class TileCodingClassifier {
@@ -56,10 +56,10 @@ class TileCodingClassifier {
 };
 
 struct RotationFilterOptions {
-  int samples = 200;             // n random pairs (SPEC 3.4 suggestion)
-  double bin_size = 8.0;         // px, histogram of rotation centres
-  double min_determinant = 1e-3; // skip near-parallel bisectors (unit directions)
-  int min_centres = 10;          // lambda (thesis): fewer centres found -> no correction
+  int samples = 200;               // n random pairs (SPEC 3.4 suggestion)
+  double bin_size = 8.0;           // px, histogram of rotation centres
+  double min_determinant = 1e-3;   // skip near-parallel bisectors (unit directions)
+  int min_centres = 10;            // lambda (thesis): fewer centres found -> no correction
   double min_vector_length = 2.0;  // px; shorter trackings have no direction to speak of
 };
 
@@ -77,20 +77,20 @@ RotationEstimate estimateRotation(const std::vector<Tracking>& trackings, const 
 void derotate(const RotationEstimate& r, std::vector<Tracking>* trackings);
 
 struct VisualOdometryOptions {
-  int max_features = 150;        // goodFeaturesToTrack corners kept
-  int min_features = 60;         // re-detect when fewer are tracked
+  int max_features = 150;  // goodFeaturesToTrack corners kept
+  int min_features = 60;   // re-detect when fewer are tracked
   double feature_quality = 0.01;
   double feature_min_distance = 8.0;  // px
-  int lk_window = 21;            // px, pyramidal Lucas-Kanade window
+  int lk_window = 21;                 // px, pyramidal Lucas-Kanade window
   int lk_levels = 3;
-  double max_lk_error = 30.0;    // drop a feature whose LK residual is larger
+  double max_lk_error = 30.0;  // drop a feature whose LK residual is larger
   // A tracking restarts after this many frames: long enough to average jitter out, short enough that a stop shows
   // within 0.4 s at 10 Hz (8 frames: 90.6 % of frames right on bench/visual_odometry, 4: 94.3 %, 2: 89.0 %).
   int max_track_frames = 4;
   bool rotation_filter = true;
   RotationFilterOptions rotation;
-  double sigma_d = 0.15;         // m/sqrt(m): distance noise (SPEC 4.3: VO errs 13-22 cm/m in 3D, Table 3.2)
-  MotionNoiseOptions noise;      // heading noise of the IMU increments
+  double sigma_d = 0.15;     // m/sqrt(m): distance noise (SPEC 4.3: VO errs 13-22 cm/m in 3D, Table 3.2)
+  MotionNoiseOptions noise;  // heading noise of the IMU increments
 };
 
 struct VisualOdometryFrame {
@@ -98,14 +98,15 @@ struct VisualOdometryFrame {
   std::array<double, 3> votes{};  // weighted votes NONE, FORWARD, BACKWARD (eq 3.15)
   int trackings = 0;
   RotationEstimate rotation;
-  double d = 0.0;                 // m, eq 3.16
-  double alpha = 0.0;             // rad, IMU yaw increment
-  Pose2D pose;                    // eq 3.17
+  double d = 0.0;      // m, eq 3.16
+  double alpha = 0.0;  // rad, IMU yaw increment
+  Pose2D pose;         // eq 3.17
 };
 
 class VisualOdometry {
  public:
-  VisualOdometry(const TileCodingClassifier& classifier, const VisualOdometryOptions& options = VisualOdometryOptions());
+  VisualOdometry(const TileCodingClassifier& classifier,
+                 const VisualOdometryOptions& options = VisualOdometryOptions());
   // One grey frame at stamp (s); speed is the commanded translational speed v_T (m/s, magnitude); yaw the IMU's
   // absolute yaw (rad) or NaN when there is none.
   VisualOdometryFrame update(const cv::Mat& grey, double stamp, double speed, double yaw);

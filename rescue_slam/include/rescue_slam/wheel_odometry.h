@@ -16,22 +16,22 @@
 namespace rescue_slam {
 
 struct WheelOdometryOptions {
-  double wheel_base = 0.36;       // m, distance between the left and right wheels (Zerg)
-  double imu_timeout = 0.2;       // s: an IMU yaw older than this is stale and the wheels give the rotation
-  double max_wheel_speed = 3.0;   // m/s: a larger tick jump between two samples is a corrupt frame and is rejected
+  double wheel_base = 0.36;      // m, distance between the left and right wheels (Zerg)
+  double imu_timeout = 0.2;      // s: an IMU yaw older than this is stale and the wheels give the rotation
+  double max_wheel_speed = 3.0;  // m/s: a larger tick jump between two samples is a corrupt frame and is rejected
   double wheel_rotation_variance_factor = 25.0;  // variance of a wheel-derived rotation relative to eq 3.5's IMU one
-  MotionNoiseOptions noise;       // sigma_d 0.816 cm/m on normal ground (thesis 3.3)
-  double sigma_d_slip = 0.2472;   // m/sqrt(m): distance noise while slipping (thesis 3.3, 24.72 cm/m)
+  MotionNoiseOptions noise;                      // sigma_d 0.816 cm/m on normal ground (thesis 3.3)
+  double sigma_d_slip = 0.2472;                  // m/sqrt(m): distance noise while slipping (thesis 3.3, 24.72 cm/m)
 };
 
 struct WheelIncrement {
-  double d = 0.0;            // m
-  double alpha = 0.0;        // rad
+  double d = 0.0;      // m
+  double alpha = 0.0;  // rad
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
   double wheel_travel[4] = {0, 0, 0, 0};  // m per wheel over the increment (LF, RF, LR, RR)
   bool rotation_from_imu = false;
-  bool slip = false;                      // the classifier's (filtered) decision for this increment
-  std::array<double, 4> wheel_speed{};    // m/s per wheel over the increment
+  bool slip = false;                    // the classifier's (filtered) decision for this increment
+  std::array<double, 4> wheel_speed{};  // m/s per wheel over the increment
 };
 
 class WheelOdometry {

@@ -40,7 +40,8 @@ class DeadReckoningNodelet : public nodelet::Nodelet {
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(prefix.empty() ? "dead_reckoning" : prefix);
     diagnostics_->add("dead reckoning", this, &DeadReckoningNodelet::diagnose);
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    diag_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
     NODELET_INFO("dead_reckoning: integrating %s into %s -> %s", sub_.getTopic().c_str(), odom_frame_.c_str(),
                  base_frame_.c_str());
   }
@@ -83,8 +84,8 @@ class DeadReckoningNodelet : public nodelet::Nodelet {
 
   void publish(const ros::Time& stamp) {
     const Pose2D& p = filter_.pose();
-    const nav_msgs::OdometryPtr odom = rescue_common::toOdometry(stamp, odom_frame_, base_frame_,
-                                                                 Eigen::Vector3d(p.x, p.y, p.theta), filter_.covariance());
+    const nav_msgs::OdometryPtr odom = rescue_common::toOdometry(
+        stamp, odom_frame_, base_frame_, Eigen::Vector3d(p.x, p.y, p.theta), filter_.covariance());
     odom_pub_.publish(odom);
     if (options_.publish_tf) tf_.sendTransform(rescue_common::toTransform(*odom));
   }

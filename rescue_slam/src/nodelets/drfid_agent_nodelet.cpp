@@ -66,8 +66,8 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
       exchange_pub_ = nh.advertise<rescue_msgs::RfidGraph>(o_.exchange_topic, 10);
       exchange_sub_ = nh.subscribe(o_.exchange_topic, 20, &DrfidAgentNodelet::onExchange, this);
       links_sub_ = nh.subscribe(o_.radio_links_topic, 5, &DrfidAgentNodelet::onLinks, this);
-      exchange_timer_ =
-          nh.createWallTimer(ros::WallDuration(o_.exchange_period), [this](const ros::WallTimerEvent&) { broadcast(); });
+      exchange_timer_ = nh.createWallTimer(ros::WallDuration(o_.exchange_period),
+                                           [this](const ros::WallTimerEvent&) { broadcast(); });
     }
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(ao.agent.empty() ? "drfid_agent" : ao.agent);
@@ -101,7 +101,8 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> l(mutex_);
       go = agent_->detected(d->uid, d->header.stamp.toSec(), &given_up);
     }
-    for (const auto& g : given_up) NODELET_WARN("drfid: gave up writing tag %s (out of reach since the read)", g.c_str());
+    for (const auto& g : given_up)
+      NODELET_WARN("drfid: gave up writing tag %s (out of reach since the read)", g.c_str());
     if (go) attempt(d->uid);
     pace_.processed(d->header.stamp);
   }
@@ -146,8 +147,10 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> l(mutex_);
       bytes = agent_->afterRead(*visit, read_ok, rd.response.memory.data, &why);
     }
-    if (read_ok && !bytes) NODELET_WARN("drfid: tag %s holds no valid DRFID image (%s); left as it is", uid.c_str(), why.c_str());
-    else if (read_ok && !why.empty()) NODELET_WARN("drfid: tag %s: %s; rewritten", uid.c_str(), why.c_str());
+    if (read_ok && !bytes)
+      NODELET_WARN("drfid: tag %s holds no valid DRFID image (%s); left as it is", uid.c_str(), why.c_str());
+    else if (read_ok && !why.empty())
+      NODELET_WARN("drfid: tag %s: %s; rewritten", uid.c_str(), why.c_str());
     if (!bytes) return;
     rescue_msgs::WriteTag wr;
     wr.request.uid = uid;
@@ -276,10 +279,14 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
     const DrfidAgentStats& st = agent_->stats();
-    if (service_failures_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no tag reader service");
-    else if (st.given_up > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some tags could not be written in passing");
-    else if (st.rejected_images > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "tags with invalid images seen");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
+    if (service_failures_ > 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no tag reader service");
+    else if (st.given_up > 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "some tags could not be written in passing");
+    else if (st.rejected_images > 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "tags with invalid images seen");
+    else
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
     s.add("tags written", st.writes);
     s.add("entries known", agent_->graph().entries().size());
     s.add("invalid tag images (not merged)", st.rejected_images);

@@ -86,9 +86,12 @@ class PdrNodelet : public nodelet::Nodelet {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (last_t_ <= 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no IMU data yet");
-    else if (bad_ + out_of_order_ + gaps_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "bad or missing IMU data");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, pdr_->detector().standing() ? "standing" : "walking");
+    if (last_t_ <= 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no IMU data yet");
+    else if (bad_ + out_of_order_ + gaps_ > 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "bad or missing IMU data");
+    else
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, pdr_->detector().standing() ? "standing" : "walking");
     s.add("steps", steps_);
     s.add("step length (m)", pdr_->stepLength());
     s.add("step frequency (Hz)", pdr_->detector().stepFrequency());

@@ -58,7 +58,8 @@ class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
     }
     start(m->header.stamp.toSec());
     Eigen::Matrix2d cov = Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(m->covariance.data());
-    if (!cov.allFinite() || cov.cwiseAbs().sum() == 0.0) cov = motionCovariance(m->d, m->absolute_heading ? 0.0 : m->alpha, noise_);
+    if (!cov.allFinite() || cov.cwiseAbs().sum() == 0.0)
+      cov = motionCovariance(m->d, m->absolute_heading ? 0.0 : m->alpha, noise_);
     publish(estimator_->increment(m->header.stamp.toSec(), m->d, m->alpha, cov, m->absolute_heading));
   }
 
@@ -103,8 +104,10 @@ class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (!started_) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no pose-tracking increments yet");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "integrating since " + estimator_->estimator().currentTag());
+    if (!started_)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no pose-tracking increments yet");
+    else
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, "integrating since " + estimator_->estimator().currentTag());
     s.add("edges published", edges_);
     s.add("tag reads", detections_);
     s.add("reads waiting for their increment", estimator_->waiting());

@@ -35,9 +35,9 @@
 namespace rescue_slam {
 
 using rescue_common::composePose;
-using rescue_common::relativePose;
 using rescue_common::interpolatePose;
 using rescue_common::inversePose;
+using rescue_common::relativePose;
 using rescue_common::yawQuaternion;
 
 class RfidSlamStationNodelet : public nodelet::Nodelet {
@@ -51,11 +51,12 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     path_period_ = o.path_period;
     tf_rate_ = o.tf_rate;
     graph_.reset(new RfidSlamGraph(o.graph));
-    optimizer_.method = o.optimizer == "gn" ? PoseGraphOptimizerOptions::GAUSS_NEWTON
-                                            : PoseGraphOptimizerOptions::LEVENBERG_MARQUARDT;
+    optimizer_.method =
+        o.optimizer == "gn" ? PoseGraphOptimizerOptions::GAUSS_NEWTON : PoseGraphOptimizerOptions::LEVENBERG_MARQUARDT;
     // The team: who is out and where each entered (a rescue_sim scenario file is one). Without it the station
     // cannot anchor anyone's graph: refuse to start.
-    if (o.team_file.empty()) throw std::runtime_error("rfid_slam_station: ~team_file (the agents and their entry poses) is required");
+    if (o.team_file.empty())
+      throw std::runtime_error("rfid_slam_station: ~team_file (the agents and their entry poses) is required");
     for (const rescue_common::TeamMember& a : rescue_common::loadTeamFile(o.team_file)) {
       const std::string name = a.name;
       graph_->addAgent(name, a.start, !a.isRobot());
@@ -72,7 +73,8 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID("station");
     diagnostics_->add("rfid slam", this, &RfidSlamStationNodelet::diagnose);
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    diag_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
     tf_timer_ = nh.createTimer(ros::Duration(1.0 / tf_rate_), [this](const ros::TimerEvent&) { publishTf(); });
     path_timer_ = nh.createTimer(ros::Duration(path_period_), [this](const ros::TimerEvent&) { publishPaths(); });
     NODELET_INFO("rfid_slam_station: %zu agents", tracks_.size());
@@ -143,8 +145,10 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     if (k > 0 && (k == tr.t.size() || std::abs(tr.t[k - 1] - t) < std::abs(tr.t[best] - t))) best = k - 1;
     if (std::abs(tr.t[best] - t) > 0.5) return false;
     *index = best;
-    if (k == 0 || k == tr.t.size()) *pose = tr.odom[best];
-    else *pose = interpolatePose(tr.odom[k - 1], tr.odom[k], (t - tr.t[k - 1]) / (tr.t[k] - tr.t[k - 1]));
+    if (k == 0 || k == tr.t.size())
+      *pose = tr.odom[best];
+    else
+      *pose = interpolatePose(tr.odom[k - 1], tr.odom[k], (t - tr.t[k - 1]) / (tr.t[k] - tr.t[k - 1]));
     return true;
   }
 
@@ -197,7 +201,8 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
         Eigen::Vector3d at_read;
         // The corrected pose at the read, carried by odometry to the nearest kept sample.
         if (odomAt(tr, a.first, &at_read, &k))
-          anchors.push_back(TrajectoryAnchor{k, composePose(graph_->pose(a.second), relativePose(at_read, tr.odom[k]))});
+          anchors.push_back(
+              TrajectoryAnchor{k, composePose(graph_->pose(a.second), relativePose(at_read, tr.odom[k]))});
       }
       const auto y = interpolateTrajectory(x, anchors, InterpolationWeight::ARC_LENGTH);
       nav_msgs::PathPtr path(new nav_msgs::Path);
@@ -271,7 +276,8 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
       m.agent = graph_->vertices()[ed.to].agent;
       m.from_uid = graph_->vertices()[ed.from].uid;
       m.to_uid = graph_->vertices()[ed.to].uid;
-      m.displacement.x = ed.measurement.x(), m.displacement.y = ed.measurement.y(), m.displacement.theta = ed.measurement.z();
+      m.displacement.x = ed.measurement.x(), m.displacement.y = ed.measurement.y(),
+      m.displacement.theta = ed.measurement.z();
       const Eigen::Matrix3d cov = ed.information.inverse();
       for (int i = 0; i < 9; ++i) m.covariance[i] = cov(i / 3, i % 3);
       m.kind = m.from_uid == m.to_uid ? rescue_msgs::RfidEdge::LOOP : rescue_msgs::RfidEdge::ODOMETRY;
@@ -284,9 +290,12 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (tracks_.empty()) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no agents configured");
-    else if (edges_ == 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no RFID edge yet");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "optimising");
+    if (tracks_.empty())
+      s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no agents configured");
+    else if (edges_ == 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no RFID edge yet");
+    else
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, "optimising");
     s.add("agents", tracks_.size());
     s.add("edges", edges_);
     s.add("loop edges", graph_ ? graph_->loopEdges() : 0);

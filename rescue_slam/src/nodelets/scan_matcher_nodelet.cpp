@@ -60,7 +60,8 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(prefix_.empty() ? "scan_matcher" : prefix_);
     diagnostics_->add("scan matcher", this, &ScanMatcherNodelet::diagnose);
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    diag_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
     NODELET_INFO("scan_matcher: %s + %s -> %s -> %s", scan_sub_.getTopic().c_str(), disp_sub_.getTopic().c_str(),
                  odom_frame_.c_str(), base_frame_.c_str());
   }
@@ -113,15 +114,15 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!pending_.empty() && msg->header.stamp <= pending_.back()->header.stamp) {
       ++dropped_out_of_order_;
-      NODELET_WARN_THROTTLE(5.0, "scan_matcher: dropped a scan not newer than the last (%lu so far)", dropped_out_of_order_);
+      NODELET_WARN_THROTTLE(5.0, "scan_matcher: dropped a scan not newer than the last (%lu so far)",
+                            dropped_out_of_order_);
       return;
     }
     pending_.push_back(msg);
     // Odometry already past this scan: match now. Odometry silent for max_odometry_wait: match on what there is
     // (a zero increment if the wheels have stopped reporting), so a dead odometry does not stall the matcher.
-    while (!pending_.empty() &&
-           (pending_.front()->header.stamp <= last_displacement_stamp_ ||
-            (msg->header.stamp - pending_.front()->header.stamp).toSec() > max_odometry_wait_)) {
+    while (!pending_.empty() && (pending_.front()->header.stamp <= last_displacement_stamp_ ||
+                                 (msg->header.stamp - pending_.front()->header.stamp).toSec() > max_odometry_wait_)) {
       if (pending_.front()->header.stamp > last_displacement_stamp_) ++matched_without_odometry_;
       process(*pending_.front());
       pending_.pop_front();
@@ -144,7 +145,8 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     }
     if (have_stamp_ && msg->header.stamp <= last_stamp_) {
       ++dropped_out_of_order_;
-      NODELET_WARN_THROTTLE(5.0, "scan_matcher: dropped a scan not newer than the last (%lu so far)", dropped_out_of_order_);
+      NODELET_WARN_THROTTLE(5.0, "scan_matcher: dropped a scan not newer than the last (%lu so far)",
+                            dropped_out_of_order_);
       return;
     }
     if (!laserPose(scan_msg)) return;
@@ -172,8 +174,8 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
   }
 
   void publish(const ros::Time& stamp, const ScanMatchResult& r) {
-    const nav_msgs::OdometryPtr odom =
-        rescue_common::toOdometry(stamp, odom_frame_, base_frame_, Eigen::Vector3d(r.pose.x, r.pose.y, r.pose.theta), r.covariance);
+    const nav_msgs::OdometryPtr odom = rescue_common::toOdometry(
+        stamp, odom_frame_, base_frame_, Eigen::Vector3d(r.pose.x, r.pose.y, r.pose.theta), r.covariance);
     odom_pub_.publish(odom);
     if (publish_tf_) tf_.sendTransform(rescue_common::toTransform(*odom));
     // The fused increment in the (d, alpha) form of Displacement2D: the chord length with the sign of the forward
@@ -194,7 +196,8 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const unsigned long scans = status_counts_[0] + status_counts_[1] + status_counts_[2] + status_counts_[3] + status_counts_[4];
+    const unsigned long scans =
+        status_counts_[0] + status_counts_[1] + status_counts_[2] + status_counts_[3] + status_counts_[4];
     if (scans == 0)
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no scan matched yet");
     else if (last_status_ != ScanMatchStatus::MATCHED && last_status_ != ScanMatchStatus::FIRST_SCAN)
@@ -203,7 +206,8 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "matching; some input was dropped");
     else
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "matching");
-    for (int s = 0; s < 5; ++s) stat.add(std::string("scans: ") + toString(static_cast<ScanMatchStatus>(s)), status_counts_[s]);
+    for (int s = 0; s < 5; ++s)
+      stat.add(std::string("scans: ") + toString(static_cast<ScanMatchStatus>(s)), status_counts_[s]);
     stat.add("last match score", last_score_);
     stat.add("last far-reading fraction", last_far_);
     stat.add("displacements integrated", displacements_);

@@ -141,7 +141,7 @@ class VisualOdometryNodelet : public nodelet::Nodelet {
     rescue_msgs::VisualOdometryPtr v(new rescue_msgs::VisualOdometry);
     v->header.stamp = m->header.stamp;
     v->header.frame_id = base_frame_;
-    v->motion = r.motion == Motion::FORWARD ? rescue_msgs::VisualOdometry::FORWARD
+    v->motion = r.motion == Motion::FORWARD    ? rescue_msgs::VisualOdometry::FORWARD
                 : r.motion == Motion::BACKWARD ? rescue_msgs::VisualOdometry::BACKWARD
                                                : rescue_msgs::VisualOdometry::NONE;
     std::array<double, 3> votes = r.votes;
@@ -167,11 +167,16 @@ class VisualOdometryNodelet : public nodelet::Nodelet {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (!model_error_.empty()) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no classifier: " + model_error_);
-    else if (frames_ == 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no image yet");
-    else if (last_tracks_ == 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no features tracked (blank or dark image?)");
-    else if (without_imu_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "frames without a fresh IMU yaw");
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "tracking");
+    if (!model_error_.empty())
+      s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no classifier: " + model_error_);
+    else if (frames_ == 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no image yet");
+    else if (last_tracks_ == 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no features tracked (blank or dark image?)");
+    else if (without_imu_ > 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "frames without a fresh IMU yaw");
+    else
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, "tracking");
     s.add("frames", frames_);
     s.add("frames forward", motion_counts_[1]);
     s.add("frames backward", motion_counts_[2]);
@@ -185,8 +190,8 @@ class VisualOdometryNodelet : public nodelet::Nodelet {
   std::unique_ptr<VisualOdometry> vo_;
   VisualOdometryOptions options_;
   std::string model_error_, agent_, base_frame_;
-  double speed_ = 0.25;       // m/s, v_T: the Lurker's relay speed
-  double imu_timeout_ = 0.2;  // s
+  double speed_ = 0.25;                               // m/s, v_T: the Lurker's relay speed
+  double imu_timeout_ = 0.2;                          // s
   std::deque<std::pair<double, double>> yaws_;        // (s, rad): the IMU yaw of the last two seconds
   std::deque<sensor_msgs::Image::ConstPtr> pending_;  // images waiting for the IMU to reach their stamp
   ros::Time last_stamp_;

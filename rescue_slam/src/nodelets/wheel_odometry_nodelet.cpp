@@ -128,11 +128,16 @@ class WheelOdometryNodelet : public nodelet::Nodelet {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (accepted_ == 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no encoder data yet");
-    else if (without_imu_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "IMU missing: rotation from wheels");
-    else if (rejected_jump_ + rejected_time_ + bad_imu_ > 0) s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "bad samples dropped");
-    else if (!slip_model_error_.empty()) s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "slip model not loaded: " + slip_model_error_);
-    else s.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
+    if (accepted_ == 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no encoder data yet");
+    else if (without_imu_ > 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "IMU missing: rotation from wheels");
+    else if (rejected_jump_ + rejected_time_ + bad_imu_ > 0)
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "bad samples dropped");
+    else if (!slip_model_error_.empty())
+      s.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "slip model not loaded: " + slip_model_error_);
+    else
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
     s.add("slip detection", slip_enabled_ ? "on" : "off");
     s.add("increments classified as slip", slip_increments_);
     s.add("increments", accepted_);

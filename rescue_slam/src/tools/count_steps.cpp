@@ -19,14 +19,24 @@ int main(int argc, char** argv) {
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     const double v = std::atof(argv[i + 1]);
-    if (k == "--rate") o.sample_rate = v;
-    else if (k == "--cutoff") o.cutoff = v;
-    else if (k == "--threshold") o.threshold_factor = v;
-    else if (k == "--min-interval") o.min_step_interval = v;
-    else { std::cerr << "count_steps: unknown option " << k << "\n"; return 2; }
+    if (k == "--rate")
+      o.sample_rate = v;
+    else if (k == "--cutoff")
+      o.cutoff = v;
+    else if (k == "--threshold")
+      o.threshold_factor = v;
+    else if (k == "--min-interval")
+      o.min_step_interval = v;
+    else {
+      std::cerr << "count_steps: unknown option " << k << "\n";
+      return 2;
+    }
   }
   std::ifstream f(argv[1]);
-  if (!f) { std::cerr << "count_steps: cannot open " << argv[1] << "\n"; return 1; }
+  if (!f) {
+    std::cerr << "count_steps: cannot open " << argv[1] << "\n";
+    return 1;
+  }
   rescue_slam::StepDetector d(o);
   std::string line;
   long truth = -1, reference = -1, rows = 0, bad = 0;
@@ -42,7 +52,10 @@ int main(int argc, char** argv) {
       if (end == cell.c_str()) break;
       ++n;
     }
-    if (n < 4) { ++bad; continue; }
+    if (n < 4) {
+      ++bad;
+      continue;
+    }
     t = v[0] * 1e-9;
     if (t0 < 0) t0 = t;
     d.add(t, v[1], v[2], v[3]);
@@ -52,8 +65,9 @@ int main(int argc, char** argv) {
   }
   d.add(t + 10.0, 0, 0, 9.81);  // flush: confirm a last pending step
   const long counted = static_cast<long>(d.steps().size());
-  std::printf("{\"file\": \"%s\", \"samples\": %ld, \"bad_lines\": %ld, \"duration_s\": %.1f, \"steps\": %ld, \"truth\": %ld, "
-              "\"reference_algo\": %ld}\n",
-              argv[1], rows, bad, t - t0, counted, truth, reference);
+  std::printf(
+      "{\"file\": \"%s\", \"samples\": %ld, \"bad_lines\": %ld, \"duration_s\": %.1f, \"steps\": %ld, \"truth\": %ld, "
+      "\"reference_algo\": %ld}\n",
+      argv[1], rows, bad, t - t0, counted, truth, reference);
   return 0;
 }

@@ -55,8 +55,9 @@ bool parseFlaser(const std::string& line, double fov, LogScan* out) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: match_laser_log LOG|- [--out TRAJ.txt] [--fov RAD] [--max-range M] [--sigma-d S] [--sigma-theta S]\n"
-                 "       [--sigma-theta-floor S] [--scans N] [--cell M] [--odometry-only]\n";
+    std::cerr
+        << "usage: match_laser_log LOG|- [--out TRAJ.txt] [--fov RAD] [--max-range M] [--sigma-d S] [--sigma-theta S]\n"
+           "       [--sigma-theta-floor S] [--scans N] [--cell M] [--odometry-only]\n";
     return 2;
   }
   std::string path = argv[1], out_path;
@@ -67,30 +68,53 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     const std::string k = argv[i];
     auto next = [&]() -> double {
-      if (i + 1 >= argc) { std::cerr << k << " needs a value\n"; std::exit(2); }
+      if (i + 1 >= argc) {
+        std::cerr << k << " needs a value\n";
+        std::exit(2);
+      }
       return std::atof(argv[++i]);
     };
-    if (k == "--out") out_path = argv[++i];
-    else if (k == "--fov") fov = next();
-    else if (k == "--max-range") o.max_usable_range = next();
-    else if (k == "--sensor-max") sensor_max = next();
-    else if (k == "--sigma-d") sigma_d = next();
-    else if (k == "--sigma-theta") sigma_theta = next();
-    else if (k == "--sigma-theta-floor") sigma_theta_floor = next();
-    else if (k == "--scans") o.local_map_scans = static_cast<int>(next());
-    else if (k == "--cell") o.cell_size = next();
-    else if (k == "--keyframe-distance") o.keyframe_distance = next();
-    else if (k == "--revisit-radius") o.revisit_radius = next();
-    else if (k == "--covariance-scale") o.match_covariance_scale = next();
-    else if (k == "--laser-x") o.laser_pose.x() = next();
-    else if (k == "--odometry-only") odometry_only = true;
-    else { std::cerr << "unknown option " << k << "\n"; return 2; }
+    if (k == "--out")
+      out_path = argv[++i];
+    else if (k == "--fov")
+      fov = next();
+    else if (k == "--max-range")
+      o.max_usable_range = next();
+    else if (k == "--sensor-max")
+      sensor_max = next();
+    else if (k == "--sigma-d")
+      sigma_d = next();
+    else if (k == "--sigma-theta")
+      sigma_theta = next();
+    else if (k == "--sigma-theta-floor")
+      sigma_theta_floor = next();
+    else if (k == "--scans")
+      o.local_map_scans = static_cast<int>(next());
+    else if (k == "--cell")
+      o.cell_size = next();
+    else if (k == "--keyframe-distance")
+      o.keyframe_distance = next();
+    else if (k == "--revisit-radius")
+      o.revisit_radius = next();
+    else if (k == "--covariance-scale")
+      o.match_covariance_scale = next();
+    else if (k == "--laser-x")
+      o.laser_pose.x() = next();
+    else if (k == "--odometry-only")
+      odometry_only = true;
+    else {
+      std::cerr << "unknown option " << k << "\n";
+      return 2;
+    }
   }
   std::ifstream file;
   std::istream* in = &std::cin;
   if (path != "-") {
     file.open(path);
-    if (!file) { std::cerr << "match_laser_log: cannot open " << path << "\n"; return 1; }
+    if (!file) {
+      std::cerr << "match_laser_log: cannot open " << path << "\n";
+      return 1;
+    }
     in = &file;
   }
   std::vector<LogScan> scans;
@@ -106,7 +130,10 @@ int main(int argc, char** argv) {
       ++malformed;
     }
   }
-  if (scans.empty()) { std::cerr << "match_laser_log: no FLASER lines in " << path << "\n"; return 1; }
+  if (scans.empty()) {
+    std::cerr << "match_laser_log: no FLASER lines in " << path << "\n";
+    return 1;
+  }
 
   std::ofstream out;
   if (!out_path.empty()) out.open(out_path);

@@ -32,7 +32,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::ifstream in(argv[1]);
-  if (!in) { std::cerr << "slip_odometry_eval: cannot open " << argv[1] << "\n"; return 1; }
+  if (!in) {
+    std::cerr << "slip_odometry_eval: cannot open " << argv[1] << "\n";
+    return 1;
+  }
   rescue_slam::DecisionTree tree;
   try {
     tree = rescue_slam::DecisionTree::loadYaml(argv[2]);
@@ -41,7 +44,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::ofstream out(argv[3]);
-  out << "run,situation,t,label,raw,slip,truth_x,truth_y,truth_distance,plain_x,plain_y,plain_var,slip_x,slip_y,slip_var\n";
+  out << "run,situation,t,label,raw,slip,truth_x,truth_y,truth_distance,plain_x,plain_y,plain_var,slip_x,slip_y,slip_"
+         "var\n";
   std::string line;
   std::getline(in, line);
   const auto header = split(line);

@@ -2,9 +2,10 @@
 //   visual_odometry_eval --train DIR [DIR...] --model OUT.model
 //   visual_odometry_eval --eval DIR --model MODEL [--no-rotation-filter] [--max-track-frames N]
 // Training labels each multi-frame tracking with the motion of its frame (thesis 3.4: automatic labels from mild
-// tele-operation, checked frame by frame; here the simulator's speed does the checking). Evaluation prints one JSON line: frames, per-vector and per-frame (voted) classification accuracy,
-// distance travelled by truth and by VO, relative distance error (cm per m) overall and over 2 m segments
-// (mean and std), and frames per second of the VO itself (image loading excluded).
+// tele-operation, checked frame by frame; here the simulator's speed does the checking). Evaluation prints one JSON
+// line: frames, per-vector and per-frame (voted) classification accuracy, distance travelled by truth and by VO,
+// relative distance error (cm per m) overall and over 2 m segments (mean and std), and frames per second of the VO
+// itself (image loading excluded).
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -45,7 +46,9 @@ std::vector<Frame> readFrames(const std::string& dir) {
 // The motion the frame shows: the drive command, corrected by what the robot really did (it takes a quarter second
 // to reach or leave its speed), as the thesis's labels were checked frame by frame.
 rescue_slam::Motion label(const Frame& f) {
-  return f.truth_v > 0.05 ? rescue_slam::Motion::FORWARD : f.truth_v < -0.05 ? rescue_slam::Motion::BACKWARD : rescue_slam::Motion::NONE;
+  return f.truth_v > 0.05    ? rescue_slam::Motion::FORWARD
+         : f.truth_v < -0.05 ? rescue_slam::Motion::BACKWARD
+                             : rescue_slam::Motion::NONE;
 }
 }  // namespace
 
@@ -58,11 +61,18 @@ int main(int argc, char** argv) {
     const std::string k = argv[i];
     if (k == "--train") {
       while (i + 1 < argc && argv[i + 1][0] != '-') train_dirs.push_back(argv[++i]);
-    } else if (k == "--eval" && i + 1 < argc) eval_dir = argv[++i];
-    else if (k == "--model" && i + 1 < argc) model = argv[++i];
-    else if (k == "--no-rotation-filter") rotation_filter = false;
-    else if (k == "--max-track-frames" && i + 1 < argc) max_track_frames = std::atoi(argv[++i]);
-    else { std::cerr << "usage: visual_odometry_eval (--train DIR... | --eval DIR) --model MODEL [--no-rotation-filter]\n"; return 2; }
+    } else if (k == "--eval" && i + 1 < argc)
+      eval_dir = argv[++i];
+    else if (k == "--model" && i + 1 < argc)
+      model = argv[++i];
+    else if (k == "--no-rotation-filter")
+      rotation_filter = false;
+    else if (k == "--max-track-frames" && i + 1 < argc)
+      max_track_frames = std::atoi(argv[++i]);
+    else {
+      std::cerr << "usage: visual_odometry_eval (--train DIR... | --eval DIR) --model MODEL [--no-rotation-filter]\n";
+      return 2;
+    }
   }
   if (model.empty() || (train_dirs.empty() == eval_dir.empty())) {
     std::cerr << "visual_odometry_eval: give --model and either --train DIR... or --eval DIR\n";
@@ -84,7 +94,8 @@ int main(int argc, char** argv) {
         }
       }
       classifier.save(model);
-      std::cout << "{\"trained_trackings\": " << classifier.trainedSamples() << ", \"model\": \"" << model << "\"}" << std::endl;
+      std::cout << "{\"trained_trackings\": " << classifier.trainedSamples() << ", \"model\": \"" << model << "\"}"
+                << std::endl;
       return 0;
     }
     const auto classifier = rescue_slam::TileCodingClassifier::load(model);
