@@ -48,6 +48,9 @@
   <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder1"/><arg name="agents_file" value="$(arg scenario)"/></include>
   <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder2"/><arg name="agents_file" value="$(arg scenario)"/></include>
 
-  <include if="$(arg record)" file="$(find rescue_launch)/record.launch"><arg name="bag" value="$(arg bag)"/></include>
+  <include if="$(arg record)" file="$(find rescue_launch)/record.launch">
+    <arg name="bag" value="$(arg bag)"/>
+    <arg name="topics" value="/sim/zerg1/ground_truth /sim/zerg2/ground_truth /sim/lurker1/ground_truth /sim/responder1/ground_truth /sim/responder2/ground_truth /sim/tag_drops"/>
+  </include>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find rescue_launch)/rviz/demo.rviz"/>
 </launch>

@@ -142,8 +142,8 @@ def rfid_section(L, rfid_rows, facts):
         L.append("The station published no corrected trajectory in this run.\n")
         return
     L.append("Every agent's RFID edges (displacement between consecutive tag reads, from its pose tracking) joined at "
-             "the station into one graph, loop edges wherever two reads hit the same tag (eq 4.46), optimised (%s, "
-             "sparse Cholesky by CHOLMOD), and each trajectory bent onto its corrected reads (eq 4.45, arc-length "
+             "the station into one graph, loop edges wherever two reads hit the same tag (eq 4.46), optimised by %s on "
+             "CHOLMOD's sparse Cholesky, and each trajectory bent onto its corrected reads (eq 4.45, arc-length "
              "weights). Position RMS error against ground truth (cf. thesis Table 4.1):\n" % facts.optimiser_text())
     L.append("| agent | type | tags read | odometry RMS (m) | RFID-SLAM RMS (m) | change |")
     L.append("|---|---|---:|---:|---:|---:|")

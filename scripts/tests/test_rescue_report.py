@@ -144,7 +144,7 @@ def test_configuration_in_the_text_comes_from_the_run(tmp_path):
     lines = []
     report.rfid_section(lines, [{"agent": "zerg1", "type": "zerg", "tags_read": 3, "before_rms_m": 1.0, "after_rms_m": 0.5,
                                  "before": np.array([1.0]), "after": np.array([0.5])}], facts)
-    assert "(Gauss-Newton, sparse" in "\n".join(lines)
+    assert "optimised by Gauss-Newton on CHOLMOD" in "\n".join(lines)
     os.makedirs(tmp_path / "maps")
     for name in ("global_grid.png", "lurker1_elevation_height.png"):
         (tmp_path / "maps" / name).write_bytes(b"")

@@ -75,19 +75,41 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
                             dropped_displacements_);
       return;
     }
-    // Scans up to this stamp have all their odometry now (displacements arrive in stamp order): match them first.
-    // Wheel odometry may lag the laser (it waits for the IMU); matching a scan against a lagging prediction would
-    // put it tens of degrees off in a turn.
-    while (!pending_.empty() && pending_.front()->header.stamp <= msg->header.stamp) {
+    Eigen::Matrix2d cov = Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(msg->covariance.data());
+    if (!cov.allFinite() || cov.cwiseAbs().sum() == 0.0) cov = motionCovariance(msg->d, msg->alpha, noise_);
+    increments_.push_back({msg->header.stamp.toSec(), msg->d, msg->alpha, cov});
+    last_displacement_stamp_ = msg->header.stamp;
+    ++displacements_;
+    // Scans up to this stamp have all their odometry now (displacements arrive in stamp order): match them. Wheel
+    // odometry may lag the laser (it waits for the IMU); matching a scan against a lagging prediction would put it
+    // tens of degrees off in a turn.
+    while (!pending_.empty() && pending_.front()->header.stamp <= last_displacement_stamp_) {
       process(*pending_.front());
       pending_.pop_front();
     }
-    Eigen::Matrix2d cov = Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(msg->covariance.data());
-    if (!cov.allFinite() || cov.cwiseAbs().sum() == 0.0) cov = motionCovariance(msg->d, msg->alpha, noise_);
-    // The increment since the last scan, integrated in the base frame at that scan.
-    since_scan_.predict(msg->d, msg->alpha, cov);
-    last_displacement_stamp_ = msg->header.stamp;
-    ++displacements_;
+  }
+
+  // The increments up to time t into since_scan_: whole ones that end by t, and the part of the next one up to t
+  // (in proportion to time), so that the prediction of a scan is the odometry at its stamp whichever of the two
+  // streams arrived first.
+  void integrateUpTo(double t) {
+    while (!increments_.empty()) {
+      Increment& i = increments_.front();
+      if (i.t <= t) {
+        since_scan_.predict(i.d, i.alpha, i.cov);
+        applied_until_ = i.t;
+        increments_.pop_front();
+        continue;
+      }
+      // (The first increment's start is unknown: a scan before its end gets none of it.)
+      if (applied_until_ > -1e299 && applied_until_ < t && i.t > applied_until_) {
+        const double w = (t - applied_until_) / (i.t - applied_until_);
+        since_scan_.predict(w * i.d, w * i.alpha, w * i.cov);
+        i.d *= 1.0 - w, i.alpha *= 1.0 - w, i.cov *= 1.0 - w;
+        applied_until_ = t;
+      }
+      break;
+    }
   }
 
   bool laserPose(const sensor_msgs::LaserScan& scan) {
@@ -160,6 +182,7 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     for (float r : scan.ranges) nan += std::isnan(r);
     nan_readings_ += nan;
 
+    integrateUpTo(msg->header.stamp.toSec());
     const Pose2D& p = since_scan_.pose();
     const Eigen::Vector3d inc(p.x, p.y, p.theta);
     const ScanMatchResult r = matcher_->update(scan, inc, since_scan_.covariance());
@@ -225,6 +248,13 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
   MotionNoiseOptions noise_;
   std::unique_ptr<ScanMatcher> matcher_;
   KalmanDeadReckoning since_scan_;
+  struct Increment {
+    double t;  // s, end of the increment (it starts where the previous one ended)
+    double d, alpha;
+    Eigen::Matrix2d cov;
+  };
+  std::deque<Increment> increments_;  // received, not yet integrated into since_scan_ (they end after its scan)
+  double applied_until_ = -1e300;     // s, end of what since_scan_ holds
   std::deque<sensor_msgs::LaserScan::ConstPtr> pending_;  // scans waiting for their odometry
   ros::Time last_displacement_stamp_;
   double max_odometry_wait_ = 1.0;  // s of scans to hold back for lagging odometry
