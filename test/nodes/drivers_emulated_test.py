@@ -87,9 +87,19 @@ class DriversEmulated(unittest.TestCase):
         # Every scan is one the simulator fed, at the URG's angles (within half a beam), to the millimetre, stamped within 1.5 ms of it: the emulated sensor's
         # millisecond clock is the simulator's, and the driver takes its stamps from it (device_clock_is_ros_time),
         # not from its own view of /clock, which lags under load.
+        # A driver's message stamped before the first fed one this test received came from a fed message published
+        # before this test's subscription connected: it has nothing to be compared with and is left out (at most 1 s).
+        def after_first_fed(driven, fed_msgs):
+            t0 = min(m.header.stamp.to_sec() for m in fed_msgs) - 0.0015
+            kept = [m for m in driven if m.header.stamp.to_sec() >= t0]
+            self.assertLess(driven[-1].header.stamp.to_sec() - driven[0].header.stamp.to_sec()
+                            - (kept[-1].header.stamp.to_sec() - kept[0].header.stamp.to_sec()), 1.0,
+                            "more than 1 s of driver messages before the first fed one")
+            return kept
+
         fed_scans = {round(m.header.stamp.to_sec(), 3): m for m in f["scan"]}
         worst_stamp = 0.0
-        for m in g["/zerg1/scan"]:
+        for m in after_first_fed(g["/zerg1/scan"], f["scan"]):
             self.assertEqual(m.header.frame_id, "zerg1/laser")
             self.assertEqual(len(m.ranges), 683)
             src = min(fed_scans.values(), key=lambda s: abs((s.header.stamp - m.header.stamp).to_sec()))
@@ -100,7 +110,7 @@ class DriversEmulated(unittest.TestCase):
                 j = int(round((m.angle_min + k * m.angle_increment - src.angle_min) / src.angle_increment))
                 b = src.ranges[j] if 0 <= j < len(src.ranges) else float("inf")
                 if src.range_min <= b <= src.range_max and math.isfinite(b):
-                    self.assertAlmostEqual(a, b, delta=0.0011, msg="beam %d differs from the fed scan" % k)
+                    self.assertAlmostEqual(a, b, delta=0.0011, msg="beam %d differs from the fed scan %.4f s from it" % (k, dt))
                 elif math.isnan(b):  # a failed beam (REP 117) stays one through the URG's error code
                     self.assertTrue(math.isnan(a), "beam %d: the fed scan's failed beam came out as %r" % (k, a))
                 else:
@@ -112,7 +122,7 @@ class DriversEmulated(unittest.TestCase):
         for m in f["enc"]:
             fed_enc.setdefault(tuple(m.ticks), []).append(m.header.stamp.to_sec())
         worst = 0.0
-        for m in g["/zerg1/wheel_encoders"]:
+        for m in after_first_fed(g["/zerg1/wheel_encoders"], f["enc"]):
             self.assertIn(tuple(m.ticks), fed_enc, "an encoder reading that was never fed: %s" % (m.ticks,))
             worst = max(worst, min(abs(t - m.header.stamp.to_sec()) for t in fed_enc[tuple(m.ticks)]))
             self.assertEqual(m.ticks_per_meter, 20000.0)
@@ -122,7 +132,7 @@ class DriversEmulated(unittest.TestCase):
         fed_imu = sorted((m.header.stamp.to_sec(), m) for m in f["imu"])
         fed_t = [t for t, _ in fed_imu]
         worst_imu = 0.0
-        for m in g["/zerg1/imu/data"]:
+        for m in after_first_fed(g["/zerg1/imu/data"], f["imu"]):
             self.assertEqual(m.header.frame_id, "zerg1/imu")
             t = m.header.stamp.to_sec()
             i = bisect.bisect_left(fed_t, t)
