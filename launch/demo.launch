@@ -26,6 +26,7 @@
     <!-- The recorder must hear the run from its first step. -->
     <arg name="wait_for_subscribers" value="$(eval '[/sim/zerg1/ground_truth, /sim/zerg2/ground_truth, /sim/lurker1/ground_truth, /sim/responder1/ground_truth, /sim/responder2/ground_truth, /sim/tag_drops]' if record else '[]')"/>
     <arg name="wait_for" value="[/zerg1/scan_matcher, /zerg2/scan_matcher, /lurker1/visual_odometry, /lurker1/elevation_mapper, /responder1/pdr, /responder2/pdr, /zerg1/rfid_edge_estimator, /zerg2/rfid_edge_estimator, /lurker1/rfid_edge_estimator, /responder1/rfid_edge_estimator, /responder2/rfid_edge_estimator, /zerg1/drfid_agent, /zerg2/drfid_agent, /lurker1/drfid_agent, /responder1/drfid_agent, /responder2/drfid_agent]"/>
+    <arg name="first_wait" value="60.0"/>  <!-- a cold start of 16 consumers on a loaded 2-core machine can take longer than 10 s -->
   </include>
 
   <!-- RFID-SLAM at the command post: the team and its entry poses are the scenario's agents list. -->

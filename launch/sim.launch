@@ -17,6 +17,10 @@
        nodes to hear from before the first step. -->
   <arg name="pace" default="false"/>
   <arg name="wait_for" default="[]"/>
+  <!-- Wall s to wait for those nodes before the first step, and that a consumer may hold a paced simulator before
+       it is no longer waited for (a test on a loaded machine trades liveness for repeatable results: longer). -->
+  <arg name="first_wait" default="10.0"/>
+  <arg name="pace_timeout" default="2.0"/>
   <!-- Topics that need a subscriber before the first step, e.g. a recorder's "[/sim/zerg1/ground_truth]". -->
   <arg name="wait_for_subscribers" default="[]"/>
   <param name="use_sim_time" value="true"/>
@@ -32,6 +36,8 @@
       <rosparam param="truth_odom_agents" subst_value="true">$(arg truth_odom_agents)</rosparam>
       <rosparam param="device_agents" subst_value="true">$(arg device_agents)</rosparam>
       <param name="pace" value="$(arg pace)"/>
+      <param name="first_wait" value="$(arg first_wait)"/>
+      <param name="pace_timeout" value="$(arg pace_timeout)"/>
       <rosparam param="wait_for" subst_value="true">$(arg wait_for)</rosparam>
       <rosparam param="wait_for_subscribers" subst_value="true">$(arg wait_for_subscribers)</rosparam>
     </node>

@@ -16,6 +16,7 @@ import unittest
 
 import rospy
 import rostest
+from rosgraph_msgs.msg import Log
 
 from rescue_msgs.msg import DrfidTagImage, PaceReport, RfidDetection, RfidGraph
 from rescue_msgs.srv import ReadTag
@@ -97,6 +98,16 @@ class DrfidSim(unittest.TestCase):
             read_back(agent, m.uid)
             pace.publish(PaceReport(header=m.header, node=rospy.get_name(), topic="/%s/rfid/detections" % agent, max_lead=0.0))
 
+        # Warnings of the nodes under test (a simulator that stopped waiting for a consumer, a write given up), to
+        # say in a failure what went on.
+        warnings = []
+
+        def on_log(m):
+            if m.level >= Log.WARN and m.name != rospy.get_name():
+                with lock:
+                    warnings.append("%s: %s" % (m.name, m.msg))
+
+        rospy.Subscriber("/rosout_agg", Log, on_log, queue_size=200)
         rospy.Subscriber("/sim/tag_drops", RfidDetection, on_drop, queue_size=20)
         for a in AGENTS:
             rospy.Subscriber("/%s/drfid/corrected_graph" % a, RfidGraph, lambda m, a=a: on_corrected(a, m), queue_size=5)
@@ -126,7 +137,7 @@ class DrfidSim(unittest.TestCase):
         for agent, t, m in images:
             self.assertLessEqual(len(m.entries), 8, "a 256-byte tag holds at most 8 entries")
             written.setdefault(m.uid, []).append((agent, t, m))
-        self.assertGreaterEqual(len(written), 4, "tags written: %s" % sorted(written))
+        self.assertGreaterEqual(len(written), 4, "tags written: %s; warnings: %s" % (sorted(written), warnings))
         verified, unread = 0, []
         for uid, writes in written.items():
             last_write = max(t for _, t, _ in writes)
@@ -162,7 +173,9 @@ class DrfidSim(unittest.TestCase):
                 self.assertLess(err, BOUND[a], "%s places tag %s at (%.2f, %.2f), truth (%.2f, %.2f); all: %s; truth: %s"
                                 % (a, uid, x, y, t[0], t[1], placed[a], truth))
             rospy.loginfo("drfid_sim: %s places %d known tags", a, checked)
-            self.assertGreaterEqual(checked, minimum[a], "%s placed %d tags: %s" % (a, checked, placed[a]))
+            with lock:
+                seen = list(warnings)
+            self.assertGreaterEqual(checked, minimum[a], "%s placed %d tags: %s; warnings: %s" % (a, checked, placed[a], seen))
 
 
 if __name__ == "__main__":
