@@ -2,8 +2,13 @@
 <package format="2">
   <name>rescue_explore</name>
   <version>0.1.0</version>
-  <description>RFID-coordinated multi-robot exploration: local exploration, tag deployment, topological map, global task assignment and multi-robot path planning.</description>
+  <description>RFID-coordinated multi-robot exploration (thesis ch. 6): local navigation and exploration with the
+    visited-pose memory on RFID tags, the tag deployment policy, the multi-robot topological map, and global task
+    assignment with multi-robot path planning. A ROS-free core library (rescue_explore_core).</description>
   <maintainer email="rescue-stack@example.org">Rescue stack maintainers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>eigen</build_depend>
+  <build_depend>boost</build_depend>
+  <test_depend>rosunit</test_depend>
 </package>

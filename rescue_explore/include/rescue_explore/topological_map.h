@@ -1,0 +1,65 @@
+// The multi-robot topological map (thesis 6.3, SPEC.md §5.4): RFID tags, robot starts and victims as vertices,
+// traversed connections as edges with a displacement and its covariance. Robots exchange their maps when in radio
+// range; each edge's displacement is the information-weighted mean of every measurement of it ([A27]):
+//   D_ij = C^-1 sum_k Sigma_k^-1 d_k,  C = sum_k Sigma_k^-1.
+// Measurements carry a key (who measured, which one), so exchanging maps again and again counts each once.
+// ROS-free: Eigen.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rescue_explore/graph.h"
+
+namespace rescue_explore {
+
+enum class VertexKind { TAG, START, VICTIM };
+
+struct EdgeMeasurement {
+  std::string from, to;                                      // vertex ids
+  Eigen::Vector2d displacement = Eigen::Vector2d::Zero();    // m, position of `to` minus `from`, map axes
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();  // m^2
+};
+
+struct MergedEdge {
+  std::string from, to;  // from < to
+  Eigen::Vector2d displacement = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  int measurements = 0;
+};
+
+class TopologicalMap {
+ public:
+  // Adds a vertex (or updates its kind). Ids are tag UIDs, "start/<agent>", "victim/<id>".
+  void addVertex(const std::string& id, VertexKind kind);
+  bool hasVertex(const std::string& id) const { return kinds_.count(id) != 0; }
+  // Adds one measurement under `key` (e.g. "<agent>/<sequence>"); a key already held is ignored (false). Both ends
+  // are added as tags if unknown. Refused (std::invalid_argument) if not finite, a self-edge, or the covariance is
+  // not symmetric positive definite.
+  bool addMeasurement(const std::string& key, const EdgeMeasurement& m);
+  // Takes every measurement and vertex of `other` it lacks; returns how many measurements were new.
+  int merge(const TopologicalMap& other);
+  // Drops a vertex with its measurements (a tag found unobservable).
+  void removeVertex(const std::string& id);
+
+  std::vector<MergedEdge> edges() const;
+  const std::map<std::string, VertexKind>& vertices() const { return kinds_; }
+  const std::map<std::string, EdgeMeasurement>& measurements() const { return measurements_; }
+
+  // The graph of merged edges with their lengths |D_ij| (for the planners); vertex ids as in this map.
+  WeightedGraph graph() const;
+  // Positions of the vertices connected to `root` (which is at `root_position`), chained along the shortest paths.
+  std::map<std::string, Eigen::Vector2d> positions(
+      const std::string& root, const Eigen::Vector2d& root_position = Eigen::Vector2d::Zero()) const;
+  // The vertex ids along the shortest path, empty if unreachable.
+  std::vector<std::string> shortestPath(const std::string& from, const std::string& to) const;
+
+ private:
+  std::map<std::string, VertexKind> kinds_;
+  std::map<std::string, EdgeMeasurement> measurements_;  // by key
+};
+
+}  // namespace rescue_explore

@@ -1,0 +1,75 @@
+// The topological map: information-weighted merging of edge measurements ([A27]), exchange between robots,
+// positions and shortest paths.
+#include <gtest/gtest.h>
+
+#include "rescue_explore/topological_map.h"
+
+using namespace rescue_explore;
+
+namespace {
+EdgeMeasurement edge(const std::string& a, const std::string& b, double dx, double dy, double var) {
+  EdgeMeasurement m;
+  m.from = a;
+  m.to = b;
+  m.displacement = {dx, dy};
+  m.covariance = var * Eigen::Matrix2d::Identity();
+  return m;
+}
+}  // namespace
+
+TEST(TopologicalMap, InformationWeightedMeanByHand) {
+  TopologicalMap map;
+  map.addVertex("start/zerg1", VertexKind::START);
+  EXPECT_TRUE(map.addMeasurement("zerg1/0", edge("start/zerg1", "A", 1.0, 0.0, 0.01)));
+  // The same edge measured the other way round by another robot, less precisely: d = -(1.2, 0), variance 0.04.
+  EXPECT_TRUE(map.addMeasurement("zerg2/0", edge("A", "start/zerg1", -1.2, 0.0, 0.04)));
+  const auto edges = map.edges();
+  ASSERT_EQ(edges.size(), 1u);
+  const auto& e = edges[0];
+  EXPECT_EQ(e.measurements, 2);
+  // Weights 100 and 25: (100 * 1.0 + 25 * 1.2) / 125 = 1.04, variance 1 / 125, oriented from "A" < "start/zerg1".
+  EXPECT_EQ(e.from, "A");
+  EXPECT_NEAR(e.displacement.x(), -1.04, 1e-12);
+  EXPECT_NEAR(e.covariance(0, 0), 0.008, 1e-12);
+  EXPECT_NEAR(map.graph().edgeLength(map.graph().index("A"), map.graph().index("start/zerg1")), 1.04, 1e-12);
+  EXPECT_EQ(map.vertices().at("start/zerg1"), VertexKind::START);
+  EXPECT_EQ(map.vertices().at("A"), VertexKind::TAG);
+}
+
+TEST(TopologicalMap, ExchangeCountsEachMeasurementOnce) {
+  TopologicalMap a, b;
+  a.addMeasurement("zerg1/0", edge("S1", "A", 1.0, 0.0, 0.01));
+  a.addMeasurement("zerg1/1", edge("A", "B", 0.0, 1.0, 0.01));
+  b.addMeasurement("zerg2/0", edge("S2", "B", -1.0, 0.0, 0.01));
+  b.addVertex("victim/1", VertexKind::VICTIM);
+  b.addMeasurement("zerg2/1", edge("B", "victim/1", 0.0, 0.5, 0.02));
+  EXPECT_EQ(a.merge(b), 2);
+  EXPECT_EQ(a.merge(b), 0);  // again: nothing new
+  EXPECT_EQ(b.merge(a), 2);
+  EXPECT_EQ(a.edges().size(), 4u);
+  EXPECT_EQ(b.edges().size(), 4u);
+  EXPECT_EQ(a.vertices().at("victim/1"), VertexKind::VICTIM);
+  const auto pos = a.positions("S1", {5.0, 5.0});
+  EXPECT_NEAR(pos.at("B").x(), 6.0, 1e-12);
+  EXPECT_NEAR(pos.at("B").y(), 6.0, 1e-12);
+  EXPECT_NEAR(pos.at("S2").x(), 7.0, 1e-12);
+  EXPECT_NEAR(pos.at("victim/1").y(), 6.5, 1e-12);
+  EXPECT_EQ(a.shortestPath("S1", "victim/1"), (std::vector<std::string>{"S1", "A", "B", "victim/1"}));
+  a.removeVertex("B");
+  EXPECT_TRUE(a.shortestPath("S1", "victim/1").empty());
+  EXPECT_EQ(a.edges().size(), 1u);
+}
+
+TEST(TopologicalMap, BadMeasurementsAreRefused) {
+  TopologicalMap map;
+  EXPECT_THROW(map.addMeasurement("k", edge("A", "A", 1, 0, 0.01)), std::invalid_argument);
+  EXPECT_THROW(map.addMeasurement("k", edge("A", "B", std::nan(""), 0, 0.01)), std::invalid_argument);
+  EXPECT_THROW(map.addMeasurement("k", edge("A", "B", 1, 0, -0.01)), std::invalid_argument);
+  auto skew = edge("A", "B", 1, 0, 0.01);
+  skew.covariance(0, 1) = 0.005;
+  EXPECT_THROW(map.addMeasurement("k", skew), std::invalid_argument);
+  EXPECT_TRUE(map.measurements().empty());
+  EXPECT_TRUE(map.addMeasurement("k", edge("A", "B", 1, 0, 0.01)));
+  EXPECT_FALSE(map.addMeasurement("k", edge("A", "B", 2, 0, 0.01)));  // a key already held
+  EXPECT_NEAR(map.edges()[0].displacement.x(), 1.0, 1e-12);
+}
