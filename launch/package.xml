@@ -12,6 +12,7 @@
   <exec_depend>rescue_sim</exec_depend>
   <exec_depend>rescue_drivers</exec_depend>
   <exec_depend>rescue_mapping</exec_depend>
+  <exec_depend>rescue_explore</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rviz</exec_depend>
   <test_depend>roslaunch</test_depend>

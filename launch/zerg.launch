@@ -23,6 +23,9 @@
   <arg name="scan_matching" default="true"/>
   <arg name="slip_detection" default="true"/>
   <arg name="mapping" default="true"/>  <!-- the local rolling occupancy grid (rescue_mapping) -->
+  <!-- The robot explores by itself (rescue_explore/LocalExplorer on local_costmap; needs mapping): cmd_vel, tag
+       releases and the tags' pose memory. In the simulator its scenario entry says mode: explore. -->
+  <arg name="explore" default="false"/>
   <group ns="$(arg agent)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="wheel_odometry" args="load rescue_slam/WheelOdometry $(arg manager)" output="screen">
@@ -48,6 +51,10 @@
     </node>
     <node if="$(arg mapping)" pkg="nodelet" type="nodelet" name="local_grid" args="load rescue_mapping/LocalGrid $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_mapping)/config/local_grid.yaml"/>
+    </node>
+    <node if="$(arg explore)" pkg="nodelet" type="nodelet" name="local_explorer" args="load rescue_explore/LocalExplorer $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_explore)/config/local_explorer.yaml"/>
+      <param if="$(eval agents_file != '')" name="team_file" value="$(arg agents_file)"/>
     </node>
     <!-- DRFID-SLAM: the graph shared through the tags' memory (needs the reader's rfid/read and rfid/write). In a
          process of its own: its service calls to the reader must never hold up the pose tracker. -->

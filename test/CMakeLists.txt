@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.10)
 project(rescue_test)
 
-find_package(catkin REQUIRED COMPONENTS rescue_sim rescue_slam rescue_mapping)
+find_package(catkin REQUIRED COMPONENTS rescue_sim rescue_slam rescue_mapping rescue_explore)
 find_package(Eigen3 REQUIRED)
 find_package(octomap REQUIRED)
 catkin_package()
@@ -17,6 +17,10 @@ target_link_libraries(drfid_orders ${catkin_LIBRARIES} Eigen3::Eigen)
 add_executable(elevation_bench src/elevation_bench.cpp)
 target_include_directories(elevation_bench PRIVATE ${catkin_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(elevation_bench ${catkin_LIBRARIES} ${OCTOMAP_LIBRARIES} Eigen3::Eigen)
+# The multi-robot planners on random and map-made tag graphs, with an optimal reference (bench/multirobot_planning).
+add_executable(multirobot_planning_bench src/multirobot_planning_bench.cpp)
+target_include_directories(multirobot_planning_bench PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(multirobot_planning_bench ${catkin_LIBRARIES})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -28,6 +32,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(tests/scan_matcher_nodelet.test DEPENDENCIES rescue_slam_nodelets)
   add_rostest(tests/drfid_sim.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets)
   add_rostest(tests/drfid_radio.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets)
+  add_rostest(tests/explore_sim.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets rescue_explore_nodelets)
   add_rostest(tests/drivers_emulated.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets rescue_drivers_nodelets)
 
   # 2. Bag replay: a bag generated at build time by a script of this package, played into a nodelet.

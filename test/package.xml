@@ -10,6 +10,7 @@
   <build_depend>rescue_sim</build_depend>
   <build_depend>rescue_slam</build_depend>
   <build_depend>rescue_mapping</build_depend>
+  <build_depend>rescue_explore</build_depend>
   <build_depend>octomap</build_depend>
   <build_depend>eigen</build_depend>
   <test_depend>rostest</test_depend>
@@ -24,6 +25,7 @@
   <test_depend>rescue_launch</test_depend>
   <test_depend>nav_msgs</test_depend>
   <test_depend>rescue_mapping</test_depend>
+  <test_depend>rescue_explore</test_depend>
   <test_depend>visualization_msgs</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
 </package>

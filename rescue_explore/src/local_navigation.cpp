@@ -135,18 +135,19 @@ std::vector<Frontier> findFrontiers(const PlanningGrid& grid, const FrontierOpti
     for (int i = 0; i < w; ++i)
       if (grid.unknown(i, j) && (freeCell(i + 1, j) || freeCell(i - 1, j) || freeCell(i, j + 1) || freeCell(i, j - 1)))
         frontier[size_t(j) * w + i] = 1;
+      else if (o.border_is_frontier && (i == 0 || j == 0 || i == w - 1 || j == hgt - 1) && freeCell(i, j))
+        frontier[size_t(j) * w + i] = 1;
   std::vector<uint8_t> seen(frontier.size(), 0);
   for (int j = 0; j < hgt; ++j)
     for (int i = 0; i < w; ++i) {
       const size_t c = size_t(j) * w + i;
       if (!frontier[c] || seen[c]) continue;
-      Frontier f;
-      std::vector<Cell> stack{{i, j}};
+      // Breadth first from this cell, so that consecutive cells are neighbours and a long cluster can be cut into
+      // connected pieces.
+      std::vector<Cell> cluster{{i, j}};
       seen[c] = 1;
-      while (!stack.empty()) {
-        const Cell cur = stack.back();
-        stack.pop_back();
-        f.cells.push_back(cur);
+      for (size_t head = 0; head < cluster.size(); ++head) {
+        const Cell cur = cluster[head];
         for (int dj = -1; dj <= 1; ++dj)
           for (int di = -1; di <= 1; ++di) {
             const int ni = cur.i + di, nj = cur.j + dj;
@@ -154,22 +155,30 @@ std::vector<Frontier> findFrontiers(const PlanningGrid& grid, const FrontierOpti
             const size_t nc = size_t(nj) * w + ni;
             if (frontier[nc] && !seen[nc]) {
               seen[nc] = 1;
-              stack.push_back({ni, nj});
+              cluster.push_back({ni, nj});
             }
           }
       }
-      if (static_cast<int>(f.cells.size()) < o.min_cluster_cells) continue;
-      for (const auto& cell : f.cells) f.centroid += grid.center(cell.i, cell.j);
-      f.centroid /= static_cast<double>(f.cells.size());
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto& cell : f.cells) {
-        const double d = (grid.center(cell.i, cell.j) - f.centroid).squaredNorm();
-        if (d < best) {
-          best = d;
-          f.target = grid.center(cell.i, cell.j);
+      if (static_cast<int>(cluster.size()) < o.min_cluster_cells) continue;
+      const size_t piece = static_cast<size_t>(std::max(o.min_cluster_cells, o.max_cluster_cells));
+      const size_t pieces = (cluster.size() + piece - 1) / piece;
+      for (size_t p = 0; p < pieces; ++p) {
+        Frontier f;
+        // Equal pieces (the last one is not a small remainder).
+        const size_t begin = p * cluster.size() / pieces, end = (p + 1) * cluster.size() / pieces;
+        f.cells.assign(cluster.begin() + begin, cluster.begin() + end);
+        for (const auto& cell : f.cells) f.centroid += grid.center(cell.i, cell.j);
+        f.centroid /= static_cast<double>(f.cells.size());
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto& cell : f.cells) {
+          const double d = (grid.center(cell.i, cell.j) - f.centroid).squaredNorm();
+          if (d < best) {
+            best = d;
+            f.target = grid.center(cell.i, cell.j);
+          }
         }
+        out.push_back(std::move(f));
       }
-      out.push_back(std::move(f));
     }
   return out;
 }

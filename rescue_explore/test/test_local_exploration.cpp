@@ -175,3 +175,57 @@ TEST(Deployment, FreeWidthAndPolicy) {
   EXPECT_NEAR(decideDeployment(robot, {{2.5, 0.6}}, w, 10, o).nearest_tag, 0.5, 1e-12);
   EXPECT_EQ(decideDeployment(robot, {}, open, 0, o).reason, "no tags left");
 }
+
+#include "rescue_explore/path_follower.h"
+
+namespace {
+// Integrates a unicycle under the follower's commands for `seconds`; returns the final pose.
+Eigen::Vector3d drive(PathFollower& f, Eigen::Vector3d pose, const PlanningGrid& grid, double seconds,
+                      FollowCommand* last, double t0 = 0.0, bool frozen = false) {
+  const double dt = 0.05;
+  for (double t = t0; t < t0 + seconds; t += dt) {
+    *last = f.update(t, pose, grid);
+    if (frozen) continue;  // wedged: commands have no effect
+    pose.x() += last->v * std::cos(pose.z()) * dt;
+    pose.y() += last->v * std::sin(pose.z()) * dt;
+    pose.z() += last->omega * dt;
+  }
+  return pose;
+}
+}  // namespace
+
+TEST(PathFollower, ReachesTheEndOfAnLShapedPath) {
+  const PlanningGrid g = uniform(40, 40, 0);
+  const auto plan = planGridPath(g, {0.25, 0.25}, {3.05, 2.05}, {}, GridPathOptions{});
+  ASSERT_TRUE(plan.found);
+  PathFollower f;
+  f.setPath(plan.points);
+  FollowCommand last;
+  const auto end = drive(f, {0.25, 0.25, M_PI}, g, 40.0, &last);  // starts facing away: turns on the spot first
+  EXPECT_EQ(last.state, FollowCommand::IDLE);                     // arrived, then idle
+  EXPECT_LT((end.head<2>() - Eigen::Vector2d(3.05, 2.05)).norm(), 0.2);
+}
+
+TEST(PathFollower, StopsForAnObstacleAndBacksOutWhenWedged) {
+  PlanningGrid g = uniform(40, 10, 0);
+  PathFollower f;
+  std::vector<Eigen::Vector2d> line;
+  for (int k = 0; k <= 30; ++k) line.push_back({0.25 + 0.1 * k, 0.45});
+  f.setPath(line);
+  set(g, 5, 4, 100);  // an obstacle 0.3 m ahead of the robot at x = 0.25, on the path
+  FollowCommand c = f.update(0.0, {0.25, 0.45, 0.0}, g);
+  EXPECT_EQ(c.state, FollowCommand::BLOCKED);
+  EXPECT_EQ(c.v, 0.0);
+  // Clear path, but the robot does not move (wedged): after stuck_time it backs out for backout_time.
+  set(g, 5, 4, 0);
+  FollowCommand last;
+  drive(f, {0.25, 0.45, 0.0}, g, 4.5, &last, 1.0, true);
+  EXPECT_EQ(last.state, FollowCommand::BACKING_OUT);
+  EXPECT_LT(last.v, 0.0);
+  EXPECT_TRUE(f.backingOut());
+  // After backing out it follows again.
+  drive(f, {0.25, 0.45, 0.0}, g, 2.0, &last, 5.5, false);
+  EXPECT_EQ(last.state, FollowCommand::FOLLOWING);
+  f.setPath({});
+  EXPECT_EQ(f.update(10.0, {0.25, 0.45, 0.0}, g).state, FollowCommand::IDLE);
+}

@@ -161,6 +161,7 @@ AgentSpec agent(const YAML::Node& a, const Reader& r, const std::string& w) {
          {"name",
           "type",
           "start",
+          "mode",
           "route",
           "loop_route",
           "speed",
@@ -202,6 +203,12 @@ AgentSpec agent(const YAML::Node& a, const Reader& r, const std::string& w) {
     as.route.emplace_back(xy[0], xy[1]);
   }
   r.get(a, "loop_route", &as.loop_route, w);
+  std::string mode = "route";
+  r.get(a, "mode", &mode, w);
+  if (mode == "explore")
+    as.mode = AgentSpec::EXPLORE;
+  else if (mode != "route")
+    r.fail(a["mode"], w + ".mode", "must be route or explore, not '" + mode + "'");
   r.number(a, "step_length", &as.step_length, w, 0.0, 3.0, true);
   r.number(a, "step_frequency", &as.step_frequency, w, 0.0, 5.0, true);
   r.number(a, "step_impact", &as.step_impact, w, 0.0);
@@ -211,6 +218,14 @@ AgentSpec agent(const YAML::Node& a, const Reader& r, const std::string& w) {
   r.number(a, "max_acceleration", &as.max_acceleration, w, 0.0, 100.0, true);
   r.integer(a, "tags", &as.tags_in_releaser, w, 0, 10000);
   r.number(a, "tag_drop_distance", &as.tag_drop_distance, w, 0.0);
+  // An exploring agent is driven by its explorer through cmd_vel and releases tags by its own policy.
+  if (as.mode == AgentSpec::EXPLORE && !as.route.empty())
+    r.fail(a["route"], w + ".route", "an agent with mode: explore has no route (its explorer drives it)");
+  if (as.mode == AgentSpec::EXPLORE && as.tag_drop_distance > 0.0)
+    r.fail(a["tag_drop_distance"], w + ".tag_drop_distance",
+           "an agent with mode: explore releases tags by its explorer's policy (deploy_tag), not by distance");
+  if (as.mode == AgentSpec::EXPLORE && as.type == AgentSpec::PEDESTRIAN)
+    r.fail(a["mode"], w + ".mode", "responders follow their routes; only robots explore");
   r.number(a, "radius", &as.radius, w, 0.0, 5.0, true);
   r.number(a, "planning_clearance", &as.planning_clearance, w, 0.0, 5.0, true);
   r.number(a, "corner_tolerance", &as.corner_tolerance, w, 0.0, 2.0, true);

@@ -103,6 +103,13 @@ TEST(ShippedScenarios, MalformedScenariosFailWithAReason) {
                 "agents[0].lasers[0].beams: must be in [2");
   expectFailure("map: m.yaml\nradio: {max_range: .inf}\nagents: [{name: a}]\n",
                 "radio.max_range: must be a finite number");
+  // An exploring robot has neither a route nor distance drops; responders do not explore.
+  expectFailure("map: m.yaml\nagents:\n  - {name: a, mode: wander}\n", "agents[0].mode: must be route or explore");
+  expectFailure("map: m.yaml\nagents:\n  - {name: a, mode: explore, route: [[1, 2]]}\n",
+                "agents[0].route: an agent with mode: explore has no route");
+  expectFailure("map: m.yaml\nagents:\n  - {name: a, mode: explore, tag_drop_distance: 2}\n",
+                "agents[0].tag_drop_distance: an agent with mode: explore releases tags");
+  expectFailure("map: m.yaml\nagents:\n  - {name: a, type: pedestrian, mode: explore}\n", "only robots explore");
 }
 
 TEST(ShippedScenarios, AgentsReadAsTheTeamFileReadsThem) {

@@ -1,5 +1,6 @@
 # Parameters of the drfid_agent nodelet (rescue_slam/DrfidAgent).
-tag_memory_bytes: 256    # user memory per tag (2048 bit, thesis); 8 entries of 27 bytes after the 16-byte header
+tag_memory_bytes: 180    # bytes 0..179 of a 256-byte tag (rescue_common/tag_layout.h): 6 entries of 27 bytes after
+                         # the 16-byte header; bytes 180..255 hold the explorers' pose memory
 give_up_after: 3.0        # s after its read before an edge whose tag could not be written is given up
 radio_exchange: true     # exchange entries with agents in radio range (union by key, as through a tag)
 exchange_period: 2.0     # s between broadcasts of the agent's entries (sent only when it learned something)

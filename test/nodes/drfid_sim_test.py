@@ -135,7 +135,7 @@ class DrfidSim(unittest.TestCase):
         # Every tag written holds a valid image with the writer's managed entry (read back from the tag itself).
         written = {}
         for agent, t, m in images:
-            self.assertLessEqual(len(m.entries), 8, "a 256-byte tag holds at most 8 entries")
+            self.assertLessEqual(len(m.entries), 6, "the DRFID section of a tag (180 bytes) holds at most 6 entries")
             written.setdefault(m.uid, []).append((agent, t, m))
         self.assertGreaterEqual(len(written), 4, "tags written: %s; warnings: %s" % (sorted(written), warnings))
         verified, unread = 0, []

@@ -61,8 +61,12 @@ GridPath planGridPath(const PlanningGrid& grid, const Eigen::Vector2d& start, co
                       const std::vector<Eigen::Vector2d>& teammates, const GridPathOptions& options);
 
 struct FrontierOptions {
-  double free_threshold = 0.3;  // observed cells below this occupancy are free
-  int min_cluster_cells = 3;    // smaller clusters are noise
+  double free_threshold = 0.3;      // observed cells below this occupancy are free
+  int min_cluster_cells = 3;        // smaller clusters are noise
+  int max_cluster_cells = 25;       // a longer frontier is split into pieces of at most this many cells (a room's
+                                    // whole open side would otherwise be one target at its middle)
+  bool border_is_frontier = false;  // observed free cells on the grid's border count too: on a rolling local grid
+                                    // what lies beyond its border is unknown to the robot
 };
 
 struct Frontier {
@@ -71,7 +75,8 @@ struct Frontier {
   Eigen::Vector2d target = Eigen::Vector2d::Zero();    // m, the cluster's cell nearest its centroid (reachable)
 };
 
-// Never-observed cells next to an observed free cell (4-neighbourhood), clustered 8-connected.
+// Never-observed cells next to an observed free cell (4-neighbourhood), and with border_is_frontier the free cells
+// on the grid's border, clustered 8-connected.
 std::vector<Frontier> findFrontiers(const PlanningGrid& grid, const FrontierOptions& options);
 
 // A visited pose remembered by a tag, with its visit count (thesis 6.2.2).

@@ -73,6 +73,7 @@ struct AgentSpec {
   enum Type { ZERG, LURKER, PEDESTRIAN } type = ZERG;
   std::string name;
   double x = 0, y = 0, theta = 0;                // m, rad: start pose in map
+  enum Mode { ROUTE, EXPLORE } mode = ROUTE;     // explore: no route, driven by cmd_vel (rescue_explore)
   std::vector<std::pair<double, double>> route;  // waypoints, m
   bool loop_route = false;                       // start over at the first waypoint after the last
   double speed = 0.3;                            // m/s cruise (pedestrian: step_length x step_frequency)

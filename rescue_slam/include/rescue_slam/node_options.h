@@ -77,7 +77,7 @@ struct RfidSlamStationNodeOptions {
 rescue_common::ParameterSet<RfidSlamStationNodeOptions> rfidSlamStationParameters();
 
 struct DrfidAgentNodeOptions {
-  int tag_memory_bytes = 256;    // user memory per tag (2048 bit, thesis)
+  int tag_memory_bytes = 180;    // bytes of the tag's DRFID section (rescue_common/tag_layout.h: 6 entries)
   double give_up_after = 3.0;    // s after its read before an edge whose tag could not be written is given up
   bool radio_exchange = true;    // exchange entries with agents in radio range
   double exchange_period = 2.0;  // s between broadcasts of the agent's entries (only when it learned something)

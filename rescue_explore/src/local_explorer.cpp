@@ -1,0 +1,233 @@
+#include "rescue_explore/local_explorer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+namespace rescue_explore {
+
+const char* explorerModeName(ExplorerStatus::Mode m) {
+  switch (m) {
+    case ExplorerStatus::WAITING: return "waiting for a grid";
+    case ExplorerStatus::EXPLORING: return "exploring";
+    case ExplorerStatus::GLOBAL_TASK: return "global task";
+    case ExplorerStatus::RETURNING: return "returning to the start";
+    case ExplorerStatus::DONE: return "done";
+  }
+  return "?";
+}
+
+LocalExplorer::LocalExplorer(const LocalExplorerOptions& options) : o_(options), follower_(options.follow) {
+  if (!(o_.target_period > 0.0) || !(o_.replan_period > 0.0))
+    throw std::invalid_argument("LocalExplorerOptions: target_period and replan_period must be positive");
+  if (!(o_.trail_spacing > 0.0)) throw std::invalid_argument("LocalExplorerOptions: trail_spacing must be positive");
+}
+
+void LocalExplorer::setGrid(const PlanningGrid& grid) {
+  if (!grid.valid()) return;
+  grid_ = grid;
+  have_grid_ = true;
+}
+
+Eigen::Vector2d LocalExplorer::toNorth(const Eigen::Vector2d& v) const {
+  const double c = std::cos(o_.odom_heading), s = std::sin(o_.odom_heading);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+Eigen::Vector2d LocalExplorer::fromNorth(const Eigen::Vector2d& v) const {
+  const double c = std::cos(o_.odom_heading), s = std::sin(o_.odom_heading);
+  return {c * v.x() + s * v.y(), -s * v.x() + c * v.y()};
+}
+
+bool LocalExplorer::tagRead(const std::string& uid, double t, const Eigen::Vector3d& pose) {
+  const Eigen::Vector2d xy = pose.head<2>();
+  auto it = lrs_.find(uid);
+  if (it == lrs_.end()) {
+    LrsTag tag;
+    tag.uid = uid;
+    tag.position = xy;
+    tag.memory = PoseMemory(o_.memory);
+    tag.last_read = t;
+    tag.last_read_position = xy;
+    lrs_.emplace(uid, std::move(tag));
+    return true;
+  }
+  // Far from where it was last read: the robot left and came back.
+  const bool visit = (it->second.last_read_position - xy).norm() > o_.revisit_distance;
+  it->second.last_read = t;
+  it->second.last_read_position = xy;
+  return visit;
+}
+
+std::optional<PoseMemory> LocalExplorer::memoryForVisit(const std::string& uid,
+                                                        const std::optional<PoseMemory>& on_tag) {
+  auto it = lrs_.find(uid);
+  if (it == lrs_.end()) return std::nullopt;
+  PoseMemory merged(o_.memory);
+  if (on_tag) merged.merge(*on_tag);  // a memory of another resolution is not merged (foreign layout)
+  std::set<std::pair<long, long>> cells;
+  for (const auto& p : trail_) {
+    const Eigen::Vector2d north = toNorth(p - it->second.position);
+    if (north.norm() > o_.memory.radius) continue;
+    cells.insert({std::lround(north.x() / o_.memory.resolution), std::lround(north.y() / o_.memory.resolution)});
+  }
+  for (const auto& c : cells)
+    merged.addVisit(Eigen::Vector2d::Zero(),
+                    Eigen::Vector2d(c.first * o_.memory.resolution, c.second * o_.memory.resolution));
+  it->second.memory = merged;
+  return merged;
+}
+
+std::vector<VisitedPose> LocalExplorer::visitedPoses() const {
+  std::vector<VisitedPose> out;
+  for (const auto& [uid, tag] : lrs_)
+    for (const auto& [cell, count] : tag.memory.cells())
+      out.push_back({tag.position + fromNorth(Eigen::Vector2d(cell.first, cell.second) * o_.memory.resolution), count});
+  return out;
+}
+
+void LocalExplorer::setGlobalGoal(const std::optional<Eigen::Vector2d>& goal) {
+  global_goal_ = goal;
+  global_reached_ = false;
+  last_choice_ = -1e300;  // choose at the next step
+  if (!goal && status_.mode == ExplorerStatus::GLOBAL_TASK) status_.mode = ExplorerStatus::EXPLORING;
+}
+
+void LocalExplorer::pruneLrs(const Eigen::Vector2d& position) {
+  // LRS: the tags within the local grid's bounds (thesis 6.2.2); the grid is centred on the robot.
+  const double half = 0.5 * std::max(grid_.width, grid_.height) * grid_.resolution;
+  for (auto it = lrs_.begin(); it != lrs_.end();) {
+    const Eigen::Vector2d d = it->second.position - position;
+    it = (std::fabs(d.x()) > half || std::fabs(d.y()) > half) ? lrs_.erase(it) : std::next(it);
+  }
+}
+
+void LocalExplorer::chooseTarget(double t, const Eigen::Vector3d& pose) {
+  last_choice_ = t;
+  last_replan_ = t;
+  ++status_.choices;
+  if (global_goal_) {
+    status_.mode = ExplorerStatus::GLOBAL_TASK;
+    status_.target = *global_goal_;
+    if (!replan(pose)) status_.note = "global goal: " + status_.note;
+    return;
+  }
+  if (status_.mode == ExplorerStatus::RETURNING) {
+    // Back along the trail: the earliest trail point still within the grid's reach of the robot.
+    const double reach = 0.4 * std::min(grid_.width, grid_.height) * grid_.resolution;
+    for (size_t k = 0; k < home_index_; ++k)  // the earliest one: loops of the trail are cut short
+      if ((trail_[k] - pose.head<2>()).norm() < reach) {
+        home_index_ = k;
+        break;
+      }
+    status_.target = trail_.empty() ? Eigen::Vector2d::Zero() : trail_[home_index_];
+    replan(pose);
+    return;
+  }
+  status_.mode = ExplorerStatus::EXPLORING;
+  status_.frontiers = findFrontiers(grid_, o_.frontier);
+  // Frontiers under the robot are no target, nor those where the robot's own trail has been before (beyond the
+  // rolling grid's memory: seen then, so not unknown).
+  const size_t old_trail = trail_.size() > recent_trail_points() ? trail_.size() - recent_trail_points() : 0;
+  status_.frontiers.erase(std::remove_if(status_.frontiers.begin(), status_.frontiers.end(),
+                                         [&](const Frontier& f) {
+                                           if ((f.target - pose.head<2>()).norm() < 2.0 * o_.follow.goal_tolerance)
+                                             return true;
+                                           for (size_t k = 0; k < old_trail; ++k)
+                                             if ((trail_[k] - f.target).norm() < o_.trail_seen_radius) return true;
+                                           return false;
+                                         }),
+                          status_.frontiers.end());
+  const auto choice = chooseFrontier(grid_, pose, status_.frontiers, visitedPoses(), teammates_, o_.utility, o_.path);
+  if (choice.found) {
+    no_frontier_since_ = -1.0;
+    status_.target = status_.frontiers[choice.frontier].target;
+    status_.path = choice.path.points;
+    status_.note.clear();
+    follower_.setPath(status_.path);
+    return;
+  }
+  status_.note = choice.reason;
+  status_.target.reset();
+  status_.path.clear();
+  follower_.setPath({});
+  if (no_frontier_since_ < 0.0) no_frontier_since_ = t;
+  if (t - no_frontier_since_ >= o_.done_after) {
+    status_.mode = ExplorerStatus::RETURNING;
+    status_.note = "no frontier left: returning to the start";
+    home_index_ = trail_.empty() ? 0 : trail_.size() - 1;
+  }
+}
+
+bool LocalExplorer::replan(const Eigen::Vector3d& pose) {
+  ++status_.replans;
+  if (!status_.target) return false;
+  const GridPath p = planGridPath(grid_, pose.head<2>(), *status_.target, teammates_, o_.path);
+  if (!p.found) {
+    ++status_.plan_failures;
+    status_.note = p.reason;
+    status_.path.clear();
+    follower_.setPath({});
+    return false;
+  }
+  status_.path = p.points;
+  follower_.setPath(p.points);
+  return true;
+}
+
+FollowCommand LocalExplorer::step(double t, const Eigen::Vector3d& pose) {
+  FollowCommand stop;
+  if (!have_grid_ || !pose.allFinite()) {
+    status_.mode = have_grid_ ? status_.mode : ExplorerStatus::WAITING;
+    status_.command = stop;
+    return stop;
+  }
+  if (status_.mode == ExplorerStatus::WAITING) status_.mode = ExplorerStatus::EXPLORING;
+  const Eigen::Vector2d xy = pose.head<2>();
+  if (status_.mode != ExplorerStatus::RETURNING && (trail_.empty() || (trail_.back() - xy).norm() >= o_.trail_spacing))
+    trail_.push_back(xy);
+  pruneLrs(xy);
+  if (status_.mode == ExplorerStatus::DONE) {
+    status_.command = stop;
+    return stop;
+  }
+  if (status_.mode == ExplorerStatus::RETURNING && !trail_.empty() &&
+      (trail_.front() - xy).norm() <= o_.home_tolerance) {
+    status_.mode = ExplorerStatus::DONE;
+    status_.note = "explored and back at the start";
+    follower_.setPath({});
+    status_.command = stop;
+    return stop;
+  }
+  // A new choice every target_period, or at once when the plan was used up (a path, no more), but without a
+  // reachable frontier at most every target_period (each choice tries A* to every frontier).
+  if (t - last_choice_ >= o_.target_period || (status_.target && follower_.path().empty()))
+    chooseTarget(t, pose);
+  else if (t - last_replan_ >= o_.replan_period) {
+    last_replan_ = t;
+    if (!replan(pose)) chooseTarget(t, pose);
+  }
+  const bool was_backing_out = follower_.backingOut();
+  FollowCommand c = follower_.update(t, pose, grid_);
+  if (was_backing_out && !follower_.backingOut()) last_choice_ = -1e300;  // out again: choose anew
+  if (c.state == FollowCommand::ARRIVED) {
+    if (global_goal_) global_reached_ = true;
+    status_.target.reset();
+    last_choice_ = -1e300;  // the next step chooses anew
+  }
+  status_.command = c;
+  return c;
+}
+
+std::optional<DeploymentDecision> LocalExplorer::deployment(double t, const Eigen::Vector3d& pose,
+                                                            const std::vector<Eigen::Vector2d>& other_tags,
+                                                            int tags_left) {
+  if (!have_grid_ || t - last_deploy_ < o_.deploy_period) return std::nullopt;
+  last_deploy_ = t;
+  std::vector<Eigen::Vector2d> known = other_tags;
+  for (const auto& [uid, tag] : lrs_) known.push_back(tag.position);
+  return decideDeployment(pose.head<2>(), known, freeWidth(grid_, pose, o_.deploy), tags_left, o_.deploy);
+}
+
+}  // namespace rescue_explore
