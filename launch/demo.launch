@@ -37,8 +37,8 @@
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
        PDR on the responders. -->
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/></include>
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/></include>
   <include file="$(find rescue_launch)/lurker.launch">
     <arg name="agent" value="lurker1"/>
     <arg name="agents_file" value="$(arg scenario)"/>

@@ -12,7 +12,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from rescue_report import exporters, metrics, readers, report  # noqa: E402
+from rescue_report import coverage, exporters, metrics, readers, report  # noqa: E402
 
 
 def main():
@@ -86,6 +86,21 @@ def main():
     exporters.write_gpx(os.path.join(a.out, "trajectories.gpx"), geo, tracks, wpts)
     exporters.write_kml(os.path.join(a.out, "trajectories.kml"), geo, tracks, wpts)
 
+    # Exploration: what the robots' lasers saw of the true map, over time.
+    exploration = None
+    robots = {ag["name"]: ag.get("mode", "route") for ag in sc["agents"] if ag.get("type", "zerg") != "pedestrian"}
+    if any(m == "explore" for m in robots.values()):
+        world = coverage.load_map(os.path.join(os.path.dirname(a.scenario), sc["map"]))
+        curves, seen = coverage.coverage_over_time(world, {r: run.truth.get(r, []) for r in robots})
+        os.makedirs(os.path.join(a.out, "maps"), exist_ok=True)
+        exporters.plot_exploration(os.path.join(a.out, "exploration.png"), os.path.join(a.out, "maps", "explored.png"),
+                                   sc, world, curves, seen)
+        tags = {}
+        for _, agent, _, _, _ in run.drops:
+            tags[agent] = tags.get(agent, 0) + 1
+        exploration = {"robots": robots, "curves": curves, "tags": {r: tags.get(r, 0) for r in robots},
+                       "free_m2": coverage.area_m2(world, world[0])}
+
     # The report.
     summary = {"scenario": sc.get("name"), "sim_seconds": max(tr[-1][0] for tr in run.truth.values()) - t0,
                "agents": rows, "rfid_slam": [{k: v for k, v in r.items() if k not in ("before", "after")} for r in rfid_rows],
@@ -95,7 +110,7 @@ def main():
     report.write_report(os.path.join(a.out, "report.md"), {
         "scenario": sc, "scenario_path": a.scenario, "agents": agents, "run": run, "summary": summary, "rows": rows,
         "rfid_rows": rfid_rows, "drivers": drivers, "emulated": emulated, "facts": facts, "height": height,
-        "geo": geo, "out": a.out})
+        "geo": geo, "out": a.out, "exploration": exploration})
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)
     print("demo_report: wrote %s" % os.path.join(a.out, "report.md"))

@@ -18,6 +18,10 @@ add_executable(elevation_bench src/elevation_bench.cpp)
 target_include_directories(elevation_bench PRIVATE ${catkin_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(elevation_bench ${catkin_LIBRARIES} ${OCTOMAP_LIBRARIES} Eigen3::Eigen)
 # The multi-robot planners on random and map-made tag graphs, with an optimal reference (bench/multirobot_planning).
+# Headless multi-robot exploration with the shipped grid, explorer and planner cores (bench/exploration).
+add_executable(exploration_bench src/exploration_bench.cpp)
+target_include_directories(exploration_bench PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(exploration_bench ${catkin_LIBRARIES})
 add_executable(multirobot_planning_bench src/multirobot_planning_bench.cpp)
 target_include_directories(multirobot_planning_bench PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(multirobot_planning_bench ${catkin_LIBRARIES})

@@ -7,7 +7,8 @@ teammate_cost: 10.0       # m per step added within teammate_radius of a teammat
 teammate_radius: 0.6      # m
 max_expansions: 200000    # cells expanded at most per A* search
 # Frontiers and their utility U = gamma1 F_a - gamma2 F_v (eqs 6.2-6.4)
-free_threshold: 0.3       # observed cells below this occupancy are free
+free_threshold: 0.5       # observed cells below this (inflated) occupancy are free: a narrow corridor
+                          # stays above 0.3 in the planning copy
 min_cluster_cells: 3      # smaller frontier clusters are noise
 max_cluster_cells: 25     # longer frontiers are split into pieces of at most this many cells
 border_is_frontier: true  # the free border of the rolling grid is a frontier (the unknown lies beyond)
@@ -37,6 +38,7 @@ width_occupied_threshold: 0.65  # occupancy of an obstacle for the free width
 width_max_probe: 3.0      # m searched to each side for the free width
 # The explorer
 target_period: 1.0        # s between frontier choices (thesis: 1 Hz)
+commitment: 0.3           # utility added to the frontier at the current target (no turning back and forth)
 replan_period: 0.2        # s between A* re-plans (thesis: 5 Hz)
 trail_spacing: 0.25       # m between recorded poses of the robot's trail
 trail_seen_radius: 1.0    # m: a frontier this close to the robot's older trail was seen already

@@ -139,7 +139,18 @@ void LocalExplorer::chooseTarget(double t, const Eigen::Vector3d& pose) {
                                            return false;
                                          }),
                           status_.frontiers.end());
-  const auto choice = chooseFrontier(grid_, pose, status_.frontiers, visitedPoses(), teammates_, o_.utility, o_.path);
+  std::vector<double> bonus(status_.frontiers.size(), 0.0);
+  if (status_.target) {
+    int current = -1;
+    double nearest = 0.5;
+    for (size_t k = 0; k < status_.frontiers.size(); ++k) {
+      const double d = (status_.frontiers[k].target - *status_.target).norm();
+      if (d < nearest) nearest = d, current = static_cast<int>(k);
+    }
+    if (current >= 0) bonus[current] = o_.commitment;
+  }
+  const auto choice =
+      chooseFrontier(grid_, pose, status_.frontiers, visitedPoses(), teammates_, o_.utility, o_.path, &bonus);
   if (choice.found) {
     no_frontier_since_ = -1.0;
     status_.target = status_.frontiers[choice.frontier].target;
@@ -211,6 +222,12 @@ FollowCommand LocalExplorer::step(double t, const Eigen::Vector3d& pose) {
   const bool was_backing_out = follower_.backingOut();
   FollowCommand c = follower_.update(t, pose, grid_);
   if (was_backing_out && !follower_.backingOut()) last_choice_ = -1e300;  // out again: choose anew
+  if (c.state == FollowCommand::ARRIVED && status_.mode == ExplorerStatus::RETURNING && home_index_ == 0) {
+    status_.mode = ExplorerStatus::DONE;  // at the start's cell (within the follower's tolerance)
+    status_.note = "explored and back at the start";
+    status_.command = stop;
+    return stop;
+  }
   if (c.state == FollowCommand::ARRIVED) {
     if (global_goal_) global_reached_ = true;
     status_.target.reset();

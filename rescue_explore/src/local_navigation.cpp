@@ -203,14 +203,16 @@ double frontierUtility(const Eigen::Vector3d& robot, const Eigen::Vector2d& fron
 ExplorationChoice chooseFrontier(const PlanningGrid& grid, const Eigen::Vector3d& robot,
                                  const std::vector<Frontier>& frontiers, const std::vector<VisitedPose>& visited,
                                  const std::vector<Eigen::Vector2d>& teammates, const UtilityOptions& utility,
-                                 const GridPathOptions& path) {
+                                 const GridPathOptions& path, const std::vector<double>* bonus) {
   ExplorationChoice out;
   if (frontiers.empty()) {
     out.reason = "no frontier left";
     return out;
   }
   std::vector<double> u(frontiers.size());
-  for (size_t k = 0; k < frontiers.size(); ++k) u[k] = frontierUtility(robot, frontiers[k].target, visited, utility);
+  for (size_t k = 0; k < frontiers.size(); ++k)
+    u[k] = frontierUtility(robot, frontiers[k].target, visited, utility) +
+           (bonus && k < bonus->size() ? (*bonus)[k] : 0.0);
   std::vector<int> order(frontiers.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return u[a] > u[b]; });

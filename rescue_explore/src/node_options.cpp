@@ -73,6 +73,7 @@ rescue_common::ParameterSet<LocalExplorerNodeOptions> localExplorerParameters() 
   p.add<double>("width_max_probe", deploy(&D::max_probe)).positive().unit("m");
   // The explorer.
   p.add<double>("target_period", e(&L::target_period)).positive().unit("s");
+  p.add<double>("commitment", e(&L::commitment)).min(0.0);
   p.add<double>("replan_period", e(&L::replan_period)).positive().unit("s");
   p.add<double>("trail_spacing", e(&L::trail_spacing)).positive().unit("m");
   p.add<double>("trail_seen_radius", e(&L::trail_seen_radius)).min(0.0).unit("m");

@@ -5,6 +5,6 @@ p_occupied: 0.8         # inverse sensor model at the beam end (eq 5.2)
 p_free: 0.2             # before the end
 log_odds_clamp: 5.0
 inflation_sigma: 0.2    # m, Gaussian of the planning copy local_costmap (about half the robot's width)
-publish_period: 0.5     # s
+publish_period: 0.5     # s (ROS time) between local_grid / local_costmap messages
 max_tf_wait: 1.0        # s a scan waits for the odometry at its stamp
 odom_frame: odom

@@ -191,4 +191,17 @@ std::vector<float> inflatedProbabilities(const OccupancyGrid& grid, double sigma
   return dilate(dilate(p, true), false);
 }
 
+std::vector<int8_t> planningValues(const OccupancyGrid& grid, double sigma, double truncate_sigmas) {
+  const float unknown = 0.5f;
+  const auto p = inflatedProbabilities(grid, sigma, truncate_sigmas, unknown);
+  std::vector<int8_t> v(p.size());
+  for (int j = 0; j < grid.height(); ++j)
+    for (int i = 0; i < grid.width(); ++i) {
+      const size_t k = static_cast<size_t>(j) * grid.width() + i;
+      const bool known = grid.explored(i, j) || p[k] > unknown + 0.005f;
+      v[k] = known ? static_cast<int8_t>(std::lround(100.0 * p[k])) : static_cast<int8_t>(-1);
+    }
+  return v;
+}
+
 }  // namespace rescue_mapping

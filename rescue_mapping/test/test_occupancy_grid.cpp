@@ -97,6 +97,19 @@ TEST(OccupancyGrid, InflationKeepsWallsAndSpreadsAGaussian) {
   EXPECT_GT(p[10 * 20 + 9], p[10 * 20 + 2]);
 }
 
+TEST(OccupancyGrid, PlanningValuesKeepUnknownApart) {
+  OccupancyGrid g(small());
+  for (int k = 0; k < 3; ++k) g.insertRay(0.05, 1.05, 1.05, 1.05, true);  // row j = 10: free, then a wall at i = 10
+  const auto v = planningValues(g, 0.2);
+  const auto p = inflatedProbabilities(g, 0.2, 3.0, 0.5f);
+  EXPECT_EQ(v[10 * 20 + 2], static_cast<int8_t>(std::lround(100 * p[10 * 20 + 2])));  // observed free: its cost
+  EXPECT_LT(v[10 * 20 + 2], 50);   // free, though unknown cells beside it spread some cost into it
+  EXPECT_GE(v[10 * 20 + 10], 65);  // the wall
+  EXPECT_EQ(v[0], -1);             // far from everything, never observed
+  EXPECT_GT(v[11 * 20 + 10], 50);  // never observed but beside the wall: costlier than unknown
+  EXPECT_EQ(v[15 * 20 + 2], -1);   // never observed, nothing near
+}
+
 TEST(OccupancyGrid, WritesMapServerFiles) {
   OccupancyGrid g(small(), Eigen::Vector2d(-1.0, 2.0));
   g.insertRay(-0.95, 2.05, 0.05, 2.05, true);

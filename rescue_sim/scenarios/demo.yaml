@@ -44,22 +44,20 @@ fakes:
   - {type: motion, x: 20.3, y: 9.0}                      # a curtain in the draught
 
 agents:
+  # The Zergs explore by themselves (rescue_explore/LocalExplorer drives them through their MCU's cmd_vel and
+  # releases their tags, one per metre and in narrow passages).
   - name: zerg1
     type: zerg
+    mode: explore
     start: [12.28, 17.32, 0.0]
-    route: [[19.52, 17.32], [27.02, 17.32], [35.27, 17.32], [35.27, 12.03], [34.02, 6.23], [27.02, 6.23],
-            [19.52, 6.23], [18.72, 12.08], [19.52, 17.32]]
     speed: 0.3
-    tags: 12
-    tag_drop_distance: 6.0
+    tags: 50
   - name: zerg2
     type: zerg
+    mode: explore
     start: [14.03, 6.13, 0.0]
-    route: [[19.52, 6.23], [27.02, 6.23], [34.02, 6.23], [35.27, 12.03], [35.27, 17.32], [42.02, 15.03],
-            [45.02, 8.03], [51.02, 12.03]]
     speed: 0.3
-    tags: 12
-    tag_drop_distance: 6.0
+    tags: 50
   - name: lurker1
     type: lurker
     start: [9.63, 28.52, -1.5708]

@@ -163,3 +163,41 @@ def plot_errors(path, agents, errors, t0):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def plot_exploration(path_curves, path_map, scenario, world, curves, seen):
+    """The area seen over time (per robot and for the team) and the map with each robot's seen cells in its colour."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    names = [ag["name"] for ag in scenario["agents"]]
+    fig, ax = plt.subplots(figsize=(10, 4))
+    for k, name in enumerate(names):
+        if name in curves:
+            ax.plot([c[0] for c in curves[name]], [c[1] for c in curves[name]], color=COLOURS[k % len(COLOURS)], label=name)
+    if "team" in curves:
+        ax.plot([c[0] for c in curves["team"]], [c[1] for c in curves["team"]], "k-", lw=2.5, label="team")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("area seen (m$^2$)")
+    ax.set_title("Free area of the true map seen by the robots' lasers (4 m, line of sight)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path_curves, dpi=110)
+    plt.close(fig)
+    free, _, res, (ox, oy) = world
+    h, w = free.shape
+    rgb = np.ones((h, w, 3))
+    rgb[~free] = 0.25
+    for k, name in enumerate(names):
+        if name in seen:
+            c = matplotlib.colors.to_rgb(COLOURS[k % len(COLOURS)])
+            rgb[seen[name]] = 0.55 * np.array(c) + 0.45
+    fig, ax = plt.subplots(figsize=(12, 10))
+    ax.imshow(rgb[::-1], extent=[ox, ox + w * res, oy, oy + h * res], origin="upper")
+    ax.set_xlabel("x (m, east)")
+    ax.set_ylabel("y (m, north)")
+    ax.set_title("Explored: the free cells each robot saw (its colour; white: unseen, grey: walls and unknown)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path_map, dpi=110)
+    plt.close(fig)

@@ -201,6 +201,36 @@ def maps_section(L, out, facts, height, summary):
                  % (os.path.getsize(os.path.join(maps, "lurker1_octomap.bt")) / 2**20))
 
 
+def exploration_section(L, exploration, summary):
+    """exploration: None, or dict(robots {name: mode}, curves, tags {agent: n}, free_m2, plans)."""
+    L.append("## Exploration\n")
+    if not exploration:
+        L.append("No robot explored in this run (every agent followed its scenario route).\n")
+        return
+    modes, curves, tags = exploration["robots"], exploration["curves"], exploration["tags"]
+    explorers = sorted(a for a, m in modes.items() if m == "explore")
+    L.append("Robots exploring by themselves (rescue_explore/LocalExplorer: frontiers on the local grid, the visits "
+             "remembered by the tags, A* and path following, tag releases by the deployment policy): %s. The area is "
+             "scored against the true map (free cells within 4 m and line of sight of the ground truth), which no "
+             "explorer sees.\n" % (", ".join(explorers) or "none"))
+    L.append("| robot | mode | area seen (m²) | tags released | area per tag (m²) |")
+    L.append("|---|---|---:|---:|---:|")
+    for a in sorted(modes):
+        area = curves[a][-1][1] if a in curves else 0.0
+        n = tags.get(a, 0)
+        L.append("| %s | %s | %.1f | %d | %s |" % (a, modes[a], area, n, "%.1f" % (area / n) if n else "-"))
+    team = curves["team"][-1][1] if "team" in curves else 0.0
+    free = exploration["free_m2"]
+    L.append("| team | | %.1f of %.0f (%.0f %%) | %d | |\n" % (team, free, 100.0 * team / free, sum(tags.values())))
+    L.append("![area over time](exploration.png)\n")
+    L.append("![explored area](maps/explored.png)\n")
+    L.append("The global monitoring agent (multi-robot plans over the tag graph, thesis 6.4) is not in this run yet: "
+             "plans issued 0.\n")
+    summary["exploration"] = {"team_area_m2": team, "free_area_m2": exploration["free_m2"],
+                              "robots": {a: {"mode": modes[a], "area_m2": curves[a][-1][1] if a in curves else 0.0,
+                                             "tags_released": tags.get(a, 0)} for a in modes}}
+
+
 def write_report(path, ctx):
     """ctx: scenario, scenario_path, agents {name: type}, run, summary, rows, rfid_rows, drivers, emulated, facts,
     height, geo, out."""
@@ -216,6 +246,7 @@ def write_report(path, ctx):
     tracking_table(L, ctx["rows"])
     drivers_section(L, ctx["drivers"], ctx["emulated"], facts, summary)
     rfid_section(L, ctx["rfid_rows"], facts)
+    exploration_section(L, ctx.get("exploration"), summary)
     maps_section(L, ctx["out"], facts, ctx["height"], summary)
     geo = ctx["geo"]
     L.append("## Files\n")
@@ -226,6 +257,7 @@ def write_report(path, ctx):
     L.append("- `summary.json`: the figures of this report; `params.yaml`: the parameters the stack ran with")
     L.append("- `demo.bag`: the recorded run (all topics but images), replayable with `rosbag play --clock`\n")
     L.append("## Not in this run yet\n")
-    L.append("Components still to come and so absent here: exploration, victim detection and the operator GUIs.")
+    L.append("Components still to come and so absent here: the global monitoring agent, victim detection and the "
+             "operator GUIs.")
     with open(path, "w") as f:
         f.write("\n".join(L) + "\n")

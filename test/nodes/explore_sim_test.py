@@ -4,6 +4,8 @@ must come from its explorer (rescue_explore/LocalExplorer in its manager), no re
 the simulator's ground truth (/sim/*), and against the truth (scored here only) it must see a stated area, keep
 clear of the walls, release tags by its policy and read them back, and write its visits into the tags' memory."""
 import math
+import os
+import sys
 import threading
 import time
 import unittest
@@ -15,7 +17,9 @@ from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from rescue_msgs.msg import RfidDetection
 
-import area_seen  # beside this script
+# The scorer the demo report uses (scripts/rescue_report/coverage.py; this file is test/nodes/ in the repository).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "scripts"))
+from rescue_report import coverage as area_seen  # noqa: E402
 
 SIM_EPOCH = 1767225600.0
 

@@ -92,7 +92,8 @@ class ThermalEyeReplay(unittest.TestCase):
         self.assertTrue(all(i.header.stamp in image_stamps for i in info), "a camera_info without its image")
         self.assertAlmostEqual(info[0].K[0], 171.561, places=3)
         self.assertAlmostEqual(info[0].K[4], 179.321, places=3)
-        self.assertEqual(info[0].header.stamp, got[0][1].header.stamp)
+        # The two subscriptions connect separately: the first camera_info belongs to one of the first images.
+        self.assertIn(info[0].header.stamp, [m.header.stamp for _, m in got[:3]])
         self.assertGreaterEqual(int(d.get("frames dropped: no signal", 0)), 5, d)
         self.assertGreaterEqual(int(d.get("source lost", 0)) + int(d.get("source opened", 0)), 3, d)
         self.assertEqual(d.get("calibration"), rospy.get_param("/thermaleye/calibration_file"), d)

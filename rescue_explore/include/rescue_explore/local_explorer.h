@@ -23,12 +23,15 @@ namespace rescue_explore {
 
 struct LocalExplorerOptions {
   GridPathOptions path;
-  FrontierOptions frontier{0.3, 3, 25, true};  // on the rolling grid, its free border is a frontier too
+  FrontierOptions frontier{0.5, 3, 25, true};  // free: below 0.5 in the inflated planning copy; the
+                                               // free border of the rolling grid is a frontier too
   UtilityOptions utility;
   PathFollowerOptions follow;
   PoseMemoryOptions memory;
   DeploymentOptions deploy;
   double target_period = 1.0;      // s between frontier choices (thesis: targets at 1 Hz)
+  double commitment = 0.3;         // utility added to the frontier at the current target (within 0.5 m), so that
+                                   // two near-equal frontiers do not make the robot turn back and forth
   double replan_period = 0.2;      // s between A* re-plans (5 Hz)
   double trail_spacing = 0.25;     // m between two recorded poses of the robot's own trail
   double trail_seen_radius = 1.0;  // m: a frontier this close to the robot's older trail was seen already

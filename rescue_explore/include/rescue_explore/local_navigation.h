@@ -108,10 +108,11 @@ struct ExplorationChoice {
   int tried = 0;  // frontiers whose path was searched
 };
 
-// Orders the frontiers by utility and takes the best one that A* reaches (thesis 6.2.2, step 3).
+// Orders the frontiers by utility (plus bonus[k] if given: the explorer's commitment to its current target) and
+// takes the best one that A* reaches (thesis 6.2.2, step 3).
 ExplorationChoice chooseFrontier(const PlanningGrid& grid, const Eigen::Vector3d& robot,
                                  const std::vector<Frontier>& frontiers, const std::vector<VisitedPose>& visited,
                                  const std::vector<Eigen::Vector2d>& teammates, const UtilityOptions& utility,
-                                 const GridPathOptions& path);
+                                 const GridPathOptions& path, const std::vector<double>* bonus = nullptr);
 
 }  // namespace rescue_explore

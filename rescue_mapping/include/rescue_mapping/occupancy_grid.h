@@ -81,4 +81,8 @@ class OccupancyGrid {
 std::vector<float> inflatedProbabilities(const OccupancyGrid& grid, double sigma, double truncate_sigmas = 3.0,
                                          float unknown_value = 0.5f);
 
+// The planning copy as nav_msgs/OccupancyGrid values: 0..100, and -1 where the cell was never observed and no wall
+// nearby makes it costlier than the unknown value (planners and frontier searches must tell unknown from free).
+std::vector<int8_t> planningValues(const OccupancyGrid& grid, double sigma, double truncate_sigmas = 3.0);
+
 }  // namespace rescue_mapping

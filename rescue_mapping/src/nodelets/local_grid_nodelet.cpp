@@ -1,7 +1,7 @@
 // The local rolling occupancy grid of a robot (thesis 6.2.1, SPEC 4.2; rescue_mapping/occupancy_grid.h): every
 // "scan" (sensor_msgs/LaserScan) is inserted at the laser's pose in the odometry frame (tf2, at the scan's stamp);
 // the grid (4 m at 40 mm by default) follows the robot by whole cells. Out: "local_grid" (nav_msgs/OccupancyGrid,
-// odom frame) and its Gaussian-inflated planning copy "local_costmap" (same layout, 0..100).
+// odom frame) and its Gaussian-inflated planning copy "local_costmap" (same layout, 0..100, -1 never observed).
 #include <cmath>
 #include <deque>
 #include <memory>
@@ -47,8 +47,8 @@ class LocalGridNodelet : public nodelet::Nodelet {
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(prefix_.empty() ? "local_grid" : prefix_);
     diagnostics_->add("local grid", this, &LocalGridNodelet::diagnose);
-    publish_timer_ =
-        nh.createWallTimer(ros::WallDuration(publish_period_), [this](const ros::WallTimerEvent&) { publish(); });
+    // On ROS time: in a simulation or a bag replay the grids then follow the data, not the machine's load.
+    publish_timer_ = nh.createTimer(ros::Duration(publish_period_), [this](const ros::TimerEvent&) { publish(); });
     drain_timer_ = nh.createWallTimer(ros::WallDuration(0.02), [this](const ros::WallTimerEvent&) { drain(); });
     diag_timer_ =
         nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
@@ -132,12 +132,7 @@ class LocalGridNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> l(mutex_);
     if (!grid_) return;
     grid_pub_.publish(toMsg(grid_->occupancyValues()));
-    if (cost_pub_.getNumSubscribers()) {
-      const auto p = inflatedProbabilities(*grid_, inflation_sigma_);
-      std::vector<int8_t> v(p.size());
-      for (size_t k = 0; k < p.size(); ++k) v[k] = static_cast<int8_t>(std::lround(100.0 * p[k]));
-      cost_pub_.publish(toMsg(v));
-    }
+    if (cost_pub_.getNumSubscribers()) { cost_pub_.publish(toMsg(planningValues(*grid_, inflation_sigma_))); }
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
@@ -168,7 +163,8 @@ class LocalGridNodelet : public nodelet::Nodelet {
   ros::Publisher grid_pub_, cost_pub_;
   ros::Subscriber scan_sub_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
-  ros::WallTimer publish_timer_, diag_timer_, drain_timer_;
+  ros::Timer publish_timer_;
+  ros::WallTimer diag_timer_, drain_timer_;
   std::deque<sensor_msgs::LaserScan::ConstPtr> queue_;
 };
 

@@ -1,6 +1,6 @@
-"""The area an agent has seen: free cells of the true map (map_server YAML + PGM; unknown cells solid) within a
-laser's range and line of sight of the points of its ground-truth trajectory. Used by the exploration tests to
-score an explorer against the truth (the explorer itself never sees it)."""
+"""The area agents have seen: free cells of the true map (map_server YAML + PGM or PNG; unknown cells solid, as
+rescue_sim treats them) within a laser's range and line of sight of the points of their ground-truth trajectories.
+Scores exploration against the truth, which no explorer sees: the demo report, explore_sim.test, bench/exploration."""
 import math
 import os
 
@@ -86,3 +86,41 @@ def min_clearance(world, points):
             d = np.hypot(ox + (ii + i0 + 0.5) * res - x, oy + (jj + j0 + 0.5) * res - y).min() - res / 2.0
             best = min(best, float(d))
     return best
+
+
+def trajectory_points(samples, spacing=0.25):
+    """(x, y) every `spacing` m along [(t, x, y, ...)] samples, with the time of each: [(t, x, y)]."""
+    out = []
+    for s in samples:
+        if not out or math.hypot(s[1] - out[-1][1], s[2] - out[-1][2]) >= spacing:
+            out.append((s[0], s[1], s[2]))
+    return out
+
+
+def coverage_over_time(world, trajectories, period=10.0, max_range=4.0):
+    """{agent: [(t, m^2 seen by it so far)], "team": [(t, m^2 seen by anyone)]}, and each agent's final seen grid."""
+    pts = {a: trajectory_points(tr) for a, tr in trajectories.items() if tr}
+    if not pts:
+        return {}, {}
+    t0 = min(p[0][0] for p in pts.values())
+    t1 = max(p[-1][0] for p in pts.values())
+    seen = {a: np.zeros_like(world[0]) for a in pts}
+    curves = {a: [] for a in pts}
+    curves["team"] = []
+    done = {a: 0 for a in pts}
+    t = t0
+    while True:
+        for a, p in pts.items():
+            new = [(x, y) for (tt, x, y) in p[done[a]:] if tt <= t]
+            if new:
+                seen[a] |= seen_cells(world, new, max_range)
+                done[a] += len(new)
+            curves[a].append((t - t0, area_m2(world, seen[a])))
+        team = np.zeros_like(world[0])
+        for g in seen.values():
+            team |= g
+        curves["team"].append((t - t0, area_m2(world, team)))
+        if t >= t1:
+            break
+        t = min(t + period, t1)
+    return curves, seen
