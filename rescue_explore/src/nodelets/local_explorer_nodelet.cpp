@@ -83,6 +83,16 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     diagnostics_->setHardwareID(agent_);
     diagnostics_->add("local explorer", this, &LocalExplorerNodelet::diagnose);
     control_timer_ = nh.createTimer(ros::Duration(o_.control_period), [this](const ros::TimerEvent&) { control(); });
+    // The MCU's watchdog counts wall time; a simulator that waits for its slowest consumer stops the ROS clock, and
+    // with it the control loop. While the clock stands still the last command is still current: repeat it. Once the
+    // clock moves on, only a new control step sends commands (a stuck loop lets the watchdog stop the motors).
+    keepalive_timer_ = nh.createWallTimer(ros::WallDuration(o_.control_period), [this](const ros::WallTimerEvent&) {
+      std::lock_guard<std::mutex> l(cmd_mutex_);
+      if (!have_cmd_ || (ros::Time::now() - last_cmd_stamp_).toSec() >= o_.control_period) return;
+      if ((ros::WallTime::now() - last_cmd_wall_).toSec() < o_.control_period) return;
+      cmd_pub_.publish(last_cmd_);
+      last_cmd_wall_ = ros::WallTime::now();
+    });
     marker_timer_ = nh.createWallTimer(ros::WallDuration(o_.marker_period), [this](const ros::WallTimerEvent&) {
       publishMarkers();
       diagnostics_->update();
@@ -151,6 +161,13 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     cmd.linear.x = c.v;
     cmd.angular.z = c.omega;
     cmd_pub_.publish(cmd);
+    {
+      std::lock_guard<std::mutex> l(cmd_mutex_);
+      last_cmd_ = cmd;
+      last_cmd_stamp_ = now;
+      last_cmd_wall_ = ros::WallTime::now();
+      have_cmd_ = true;
+    }
     if (deploy && deploy->deploy) {
       {
         std::lock_guard<std::mutex> l(mutex_);
@@ -420,7 +437,12 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
   ros::Subscriber grid_sub_, det_sub_;
   ros::ServiceClient read_, write_, deploy_;
   ros::Timer control_timer_;
-  ros::WallTimer marker_timer_;
+  ros::WallTimer marker_timer_, keepalive_timer_;
+  std::mutex cmd_mutex_;
+  geometry_msgs::Twist last_cmd_;
+  ros::Time last_cmd_stamp_;
+  ros::WallTime last_cmd_wall_;
+  bool have_cmd_ = false;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   std::mutex mutex_;
   Eigen::Vector3d last_pose_ = Eigen::Vector3d::Zero();
