@@ -48,6 +48,7 @@ home_tolerance: 0.3       # m from the start at which the return ends
 revisit_distance: 1.5     # m the robot must have left a tag before a read is a new visit
 odom_heading: 0.0         # rad, heading of the odom x axis in the map when no team_file gives the start
 deploy_period: 0.5        # s between deployment decisions
+give_way_distance: 0.8    # m: a higher-priority teammate this close ahead stops the robot (when teammates are known)
 # The node
 control_period: 0.1       # s (ROS time) between control steps
 marker_period: 0.5        # s between markers and state diagnostics

@@ -222,6 +222,19 @@ FollowCommand LocalExplorer::step(double t, const Eigen::Vector3d& pose) {
   const bool was_backing_out = follower_.backingOut();
   FollowCommand c = follower_.update(t, pose, grid_);
   if (was_backing_out && !follower_.backingOut()) last_choice_ = -1e300;  // out again: choose anew
+  // Give way: a higher-priority teammate close ahead stops the forward motion (turning on the spot stays allowed).
+  if (c.v > 0.0)
+    for (size_t k = 0; k < teammates_.size() && k < gives_way_to_.size(); ++k) {
+      if (!gives_way_to_[k]) continue;
+      const Eigen::Vector2d d = teammates_[k] - xy;
+      const double bearing = std::remainder(std::atan2(d.y(), d.x()) - pose.z(), 2.0 * M_PI);
+      if (d.norm() < o_.give_way_distance && std::fabs(bearing) < 75.0 * M_PI / 180.0) {
+        c.v = 0.0;
+        c.state = FollowCommand::BLOCKED;
+        c.note = "giving way to a teammate";
+        break;
+      }
+    }
   if (c.state == FollowCommand::ARRIVED && status_.mode == ExplorerStatus::RETURNING && home_index_ == 0) {
     status_.mode = ExplorerStatus::DONE;  // at the start's cell (within the follower's tolerance)
     status_.note = "explored and back at the start";

@@ -210,9 +210,10 @@ namespace {
 // A GA over permutations of 0..size-1 (population, elitism of one, binary tournaments, one-point crossover with
 // permutation repair, swap mutation with probability 1/size per position, a cache of evaluated keys), stopped by
 // the time limit, the evaluation limit, or when every distinct key has been evaluated.
+// start_time: when the solve began (the time limit covers the pre-computation too).
 template <class Evaluate>
-PlanningResult permutationGa(int size, int key_length, const PlannerOptions& options, Evaluate evaluate) {
-  const auto start_time = std::chrono::steady_clock::now();
+PlanningResult permutationGa(int size, int key_length, const PlannerOptions& options, Evaluate evaluate,
+                             std::chrono::steady_clock::time_point start_time) {
   std::mt19937 rng(options.seed);
   std::map<std::vector<int>, PlanEvaluation> cache;
   PlanningResult best;
@@ -222,16 +223,20 @@ PlanningResult permutationGa(int size, int key_length, const PlannerOptions& opt
   for (int k = 0; k < key_length; ++k) distinct = std::min(distinct * (size - k), 1e12);
 
   auto keyOf = [key_length](const std::vector<int>& p) { return std::vector<int>(p.begin(), p.begin() + key_length); };
+  // The budget holds for the whole solve: an evaluation is not started if the slowest one so far would overrun it.
+  double slowest = 0.0;
   auto limitReached = [&]() {
     if (options.max_evaluations > 0 && static_cast<int>(cache.size()) >= options.max_evaluations) return true;
     if (static_cast<double>(cache.size()) >= distinct) return true;
-    return secondsSince(start_time) > options.time_limit_s;
+    return secondsSince(start_time) + slowest > options.time_limit_s;
   };
   auto fitness = [&](const std::vector<int>& p) -> PlanEvaluation {
     const auto key = keyOf(p);
     const auto it = cache.find(key);
     if (it != cache.end()) return it->second;
+    const auto t0 = std::chrono::steady_clock::now();
     PlanningResult r = evaluate(p);
+    slowest = std::max(slowest, secondsSince(t0));
     cache.emplace(key, r.evaluation);
     if (!have_best || r.evaluation.betterThan(best.evaluation)) {
       best = std::move(r);
@@ -311,7 +316,7 @@ PlanningResult MultiRobotPlanner::assignmentGa(const PlanningProblem& problem) c
     r.evaluation.unassigned = static_cast<int>(std::count(r.goal.begin(), r.goal.end(), -1));
     return r;
   };
-  PlanningResult r = m == 0 ? evaluate({}) : permutationGa(m, std::min(n, m), options_, evaluate);
+  PlanningResult r = m == 0 ? evaluate({}) : permutationGa(m, std::min(n, m), options_, evaluate, start_time);
   r.time_s = secondsSince(start_time);
   return r;
 }
@@ -350,7 +355,7 @@ PlanningResult MultiRobotPlanner::sequentialGa(const PlanningProblem& problem) c
   const auto from_goals = fromGoals(problem.goals);
   const int n = static_cast<int>(problem.starts.size());
   auto evaluate = [&](const std::vector<int>& order) { return sequentialPlan(problem, order, from_goals); };
-  PlanningResult r = n == 0 ? evaluate({}) : permutationGa(n, n, options_, evaluate);
+  PlanningResult r = n == 0 ? evaluate({}) : permutationGa(n, n, options_, evaluate, start_time);
   r.time_s = secondsSince(start_time);
   return r;
 }

@@ -83,6 +83,7 @@ rescue_common::ParameterSet<LocalExplorerNodeOptions> localExplorerParameters() 
   p.add<double>("revisit_distance", e(&L::revisit_distance)).min(0.0).unit("m");
   p.add<double>("odom_heading", e(&L::odom_heading)).unit("rad");
   p.add<double>("deploy_period", e(&L::deploy_period)).positive().unit("s");
+  p.add<double>("give_way_distance", e(&L::give_way_distance)).min(0.0).unit("m");
   // The node.
   p.add("control_period", &O::control_period).positive().unit("s");
   p.add("marker_period", &O::marker_period).positive().unit("s");

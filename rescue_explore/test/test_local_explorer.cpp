@@ -213,3 +213,63 @@ TEST(LocalExplorer, NoFrontierMeansDoneAfterReturningHome) {
   EXPECT_EQ(fresh.step(0.0, pose).v, 0.0);
   EXPECT_EQ(fresh.status().mode, ExplorerStatus::WAITING);
 }
+
+TEST(LocalExplorer, AnAllUnknownGridMovesNothing) {
+  // A grid that was never observed (a laser that has not reported yet, or a broken one): no free cell, so no
+  // frontier; the robot stays where it is and says why, and after done_after it is done where it started.
+  LocalExplorerOptions o;
+  o.done_after = 2.0;
+  LocalExplorer e(o);
+  PlanningGrid g;
+  g.width = g.height = 40;
+  g.resolution = 0.1;
+  g.origin = Eigen::Vector2d(-2.0, -2.0);
+  g.values.assign(1600, -1);
+  e.setGrid(g);
+  for (double t = 0.0; t < 5.0; t += 0.1) {
+    const auto c = e.step(t, Eigen::Vector3d(0.0, 0.0, 0.0));
+    EXPECT_EQ(c.v, 0.0);
+    EXPECT_EQ(c.omega, 0.0);
+  }
+  EXPECT_EQ(e.status().mode, ExplorerStatus::DONE);
+  EXPECT_TRUE(e.status().frontiers.empty());
+  // A malformed grid is ignored (the last good one stays).
+  PlanningGrid bad = g;
+  bad.values.resize(10);
+  e.setGrid(bad);
+  EXPECT_EQ(e.step(6.0, Eigen::Vector3d(0.0, 0.0, 0.0)).v, 0.0);
+  // A pose that is not finite stops the robot.
+  LocalExplorer f(o);
+  f.setGrid(g);
+  EXPECT_EQ(f.step(0.0, Eigen::Vector3d(std::nan(""), 0.0, 0.0)).v, 0.0);
+}
+
+TEST(LocalExplorer, GivesWayToAHigherPriorityTeammateAhead) {
+  LocalExplorerOptions o;
+  PlanningGrid g;
+  g.width = g.height = 40;
+  g.resolution = 0.1;
+  g.origin = Eigen::Vector2d(-2.0, -2.0);
+  // A corridor along x (rows 17..22 free, the rest walls): its only frontiers are its east and west ends.
+  g.values.assign(1600, 100);
+  for (int j = 17; j <= 22; ++j)
+    for (int i = 0; i < 40; ++i) g.values[j * 40 + i] = 0;
+  auto firstCommand = [&](const std::vector<Eigen::Vector2d>& mates, const std::vector<bool>& higher) {
+    LocalExplorer e(o);
+    e.setGrid(g);
+    e.setTeammates(mates, higher);
+    FollowCommand c;
+    for (double t = 0.0; t < 3.0; t += 0.1) {
+      c = e.step(t, Eigen::Vector3d(0.0, 0.0, 0.0));  // facing east, along the corridor
+      if (c.v > 0.0 || c.state == FollowCommand::BLOCKED) break;
+    }
+    return c;
+  };
+  // Alone, the robot drives off; a higher-priority teammate 0.5 m ahead stops it; a lower-priority one does not.
+  EXPECT_GT(firstCommand({}, {}).v, 0.0);
+  const auto blocked = firstCommand({{0.5, 0.0}}, {true});
+  EXPECT_EQ(blocked.v, 0.0);
+  EXPECT_EQ(blocked.note, "giving way to a teammate");
+  EXPECT_NE(firstCommand({{0.5, 0.0}}, {false}).note, "giving way to a teammate");
+  EXPECT_NE(firstCommand({{-0.5, 0.0}}, {true}).note, "giving way to a teammate");  // behind: no reason to stop
+}

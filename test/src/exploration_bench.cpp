@@ -333,10 +333,12 @@ int main(int argc, char** argv) {
       if (R.planning.values.empty()) continue;
       FollowCommand cmd;
       if (R.explorer) {
+        // Teammates over the radio (every robot in range here); priorities by index, robot 0 highest.
         std::vector<Eigen::Vector2d> mates;
+        std::vector<bool> higher;
         for (size_t q = 0; q < robots.size(); ++q)
-          if (q != r) mates.push_back(robots[q].pose.head<2>());
-        R.explorer->setTeammates(mates);
+          if (q != r) mates.push_back(robots[q].pose.head<2>()), higher.push_back(q < r);
+        R.explorer->setTeammates(mates, higher);
         // Tags under the antenna (0.25 m): a visit reads the pose memory, merges the robot's visits, writes it.
         for (auto& tag : tags)
           if ((tag.position - R.pose.head<2>()).norm() < 0.25 && R.explorer->tagRead(tag.uid, t, R.pose)) {

@@ -41,6 +41,7 @@ struct LocalExplorerOptions {
   double revisit_distance = 1.5;   // m the robot must have left a tag before a read counts as a new visit
   double odom_heading = 0.0;       // rad, heading of the odometry frame's x axis in the map (north-aligned tags)
   double deploy_period = 0.5;      // s between deployment decisions
+  double give_way_distance = 0.8;  // m: a higher-priority teammate this close ahead (within 75 deg) stops the robot
 };
 
 struct LrsTag {
@@ -68,7 +69,12 @@ class LocalExplorer {
 
   const LocalExplorerOptions& options() const { return o_; }
   void setGrid(const PlanningGrid& grid);
-  void setTeammates(const std::vector<Eigen::Vector2d>& positions) { teammates_ = positions; }
+  // Teammates' positions (odom frame) for the planner's teammate cost; those flagged in `gives_way_to` have a higher
+  // priority: the robot stops for them when they are close ahead (thesis 6.2.1).
+  void setTeammates(const std::vector<Eigen::Vector2d>& positions, const std::vector<bool>& gives_way_to = {}) {
+    teammates_ = positions;
+    gives_way_to_ = gives_way_to;
+  }
 
   // The robot read tag `uid` at time t with its pose: true if this read is a visit (the first read, or after the
   // robot had left the tag by revisit_distance), after which the nodelet reads the tag's memory and writes back
@@ -108,6 +114,7 @@ class LocalExplorer {
   PlanningGrid grid_;
   bool have_grid_ = false;
   std::vector<Eigen::Vector2d> teammates_;
+  std::vector<bool> gives_way_to_;
   std::map<std::string, LrsTag> lrs_;
   std::vector<Eigen::Vector2d> trail_;
   PathFollower follower_;
