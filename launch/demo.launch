@@ -33,12 +33,14 @@
   <include file="$(find rescue_launch)/station.launch">
     <arg name="agents_file" value="$(arg scenario)"/>
     <arg name="global_map_prefix" value="$(arg map_dir)/global_grid"/>
+    <arg name="monitoring" value="true"/>
+    <arg name="monitored_robots" value="[zerg1, zerg2]"/>
   </include>
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
        PDR on the responders. -->
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/></include>
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2]"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2]"/></include>
   <include file="$(find rescue_launch)/lurker.launch">
     <arg name="agent" value="lurker1"/>
     <arg name="agents_file" value="$(arg scenario)"/>

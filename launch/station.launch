@@ -6,6 +6,10 @@
   <!-- default: the demo scenario's team (for a try in the simulator) -->
   <arg name="agents_file" default="$(find rescue_sim)/scenarios/demo.yaml"/>
   <arg name="global_map_prefix" default=""/>  <!-- PGM + YAML + PNG of the global grid, e.g. /tmp/global_grid -->
+  <!-- The monitoring agent (rescue_explore/MonitoringAgent): sends exploring robots out of local minima with a
+       multi-robot plan over the tag graph. monitored_robots: a YAML list of their namespaces, e.g. "[zerg1, zerg2]". -->
+  <arg name="monitoring" default="false"/>
+  <arg name="monitored_robots" default="[]"/>
   <group ns="station">
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="rfid_slam_station" args="load rescue_slam/RfidSlamStation manager" output="screen">
@@ -17,6 +21,10 @@
       <rosparam command="load" file="$(find rescue_mapping)/config/global_grid.yaml"/>
       <param name="team_file" value="$(arg agents_file)"/>
       <param name="save_prefix" value="$(arg global_map_prefix)"/>
+    </node>
+    <node if="$(arg monitoring)" pkg="nodelet" type="nodelet" name="monitoring_agent" args="load rescue_explore/MonitoringAgent manager" output="screen">
+      <rosparam command="load" file="$(find rescue_explore)/config/monitoring_agent.yaml"/>
+      <rosparam param="robots" subst_value="true">$(arg monitored_robots)</rosparam>
     </node>
   </group>
 </launch>

@@ -26,6 +26,9 @@
   <!-- The robot explores by itself (rescue_explore/LocalExplorer on local_costmap; needs mapping): cmd_vel, tag
        releases and the tags' pose memory. In the simulator its scenario entry says mode: explore. -->
   <arg name="explore" default="false"/>
+  <!-- With explore: the robot's topological map (rescue_explore/TopoMap) merges these teammates' maps, e.g.
+       "[zerg1, zerg2]" (itself is skipped). -->
+  <arg name="teammates" default="[]"/>
   <group ns="$(arg agent)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="wheel_odometry" args="load rescue_slam/WheelOdometry $(arg manager)" output="screen">
@@ -54,6 +57,11 @@
     </node>
     <node if="$(arg explore)" pkg="nodelet" type="nodelet" name="local_explorer" args="load rescue_explore/LocalExplorer $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_explore)/config/local_explorer.yaml"/>
+      <param if="$(eval agents_file != '')" name="team_file" value="$(arg agents_file)"/>
+    </node>
+    <node if="$(arg explore)" pkg="nodelet" type="nodelet" name="topo_map" args="load rescue_explore/TopoMap $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_explore)/config/topo_map.yaml"/>
+      <rosparam param="teammates" subst_value="true">$(arg teammates)</rosparam>
       <param if="$(eval agents_file != '')" name="team_file" value="$(arg agents_file)"/>
     </node>
     <!-- DRFID-SLAM: the graph shared through the tags' memory (needs the reader's rfid/read and rfid/write). In a

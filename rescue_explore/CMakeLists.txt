@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs rescue_common nav_msgs geometry_msgs
-  visualization_msgs tf2 tf2_ros diagnostic_updater)
+  visualization_msgs tf2 tf2_ros diagnostic_updater actionlib)
 find_package(Eigen3 REQUIRED)
 find_package(Boost REQUIRED)  # Boost.CRC (header only) for the tag sections' CRC
 
@@ -24,7 +24,8 @@ add_library(rescue_explore_core
   src/deployment.cpp
   src/topological_map.cpp
   src/path_follower.cpp
-  src/local_explorer.cpp)
+  src/local_explorer.cpp
+  src/monitoring_agent.cpp)
 target_include_directories(rescue_explore_core PUBLIC include ${Boost_INCLUDE_DIRS})
 target_link_libraries(rescue_explore_core PUBLIC Eigen3::Eigen)
 target_compile_options(rescue_explore_core PRIVATE -fPIC)
@@ -36,7 +37,8 @@ target_link_libraries(rescue_explore_node_options PUBLIC rescue_explore_core ${c
 target_compile_options(rescue_explore_node_options PRIVATE -fPIC)
 
 # Nodelets: thin glue between messages, parameters and the core.
-add_library(rescue_explore_nodelets src/nodelets/local_explorer_nodelet.cpp)
+add_library(rescue_explore_nodelets src/nodelets/local_explorer_nodelet.cpp src/nodelets/topo_map_nodelet.cpp
+  src/nodelets/monitoring_agent_nodelet.cpp)
 target_include_directories(rescue_explore_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(rescue_explore_nodelets rescue_explore_core rescue_explore_node_options ${catkin_LIBRARIES})
 add_dependencies(rescue_explore_nodelets ${catkin_EXPORTED_TARGETS})
@@ -51,7 +53,7 @@ install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_explore_core test/gtest_main.cpp test/test_multi_robot_planning.cpp
     test/test_local_exploration.cpp test/test_pose_memory.cpp test/test_topological_map.cpp
-    test/test_local_explorer.cpp)
+    test/test_local_explorer.cpp test/test_monitoring_agent.cpp)
   target_link_libraries(test_explore_core rescue_explore_core)
   catkin_add_gtest(test_explore_node_options test/gtest_main.cpp test/test_node_options.cpp)
   target_link_libraries(test_explore_node_options rescue_explore_node_options)

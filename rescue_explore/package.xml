@@ -19,6 +19,7 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>diagnostic_updater</depend>
+  <depend>actionlib</depend>
   <build_depend>eigen</build_depend>
   <build_depend>boost</build_depend>
   <test_depend>rosunit</test_depend>

@@ -99,7 +99,8 @@ def main():
         for _, agent, _, _, _ in run.drops:
             tags[agent] = tags.get(agent, 0) + 1
         exploration = {"robots": robots, "curves": curves, "tags": {r: tags.get(r, 0) for r in robots},
-                       "free_m2": coverage.area_m2(world, world[0])}
+                       "free_m2": coverage.area_m2(world, world[0]), "monitor": run.monitor_cmds,
+                       "monitor_conflicts": run.monitor_conflicts}
 
     # The report.
     summary = {"scenario": sc.get("name"), "sim_seconds": max(tr[-1][0] for tr in run.truth.values()) - t0,

@@ -37,6 +37,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(tests/drfid_sim.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets)
   add_rostest(tests/drfid_radio.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets)
   add_rostest(tests/explore_sim.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets rescue_explore_nodelets)
+  add_rostest(tests/monitoring_agent.test DEPENDENCIES rescue_explore_nodelets)
   add_rostest(tests/drivers_emulated.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets rescue_drivers_nodelets)
 
   # 2. Bag replay: a bag generated at build time by a script of this package, played into a nodelet.

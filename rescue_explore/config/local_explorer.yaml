@@ -49,6 +49,7 @@ revisit_distance: 1.5     # m the robot must have left a tag before a read is a 
 odom_heading: 0.0         # rad, heading of the odom x axis in the map when no team_file gives the start
 deploy_period: 0.5        # s between deployment decisions
 give_way_distance: 0.8    # m: a higher-priority teammate this close ahead stops the robot (when teammates are known)
+global_goal_tolerance: 0.5  # m from a GotoRfid tag at which the step is accomplished
 # The node
 control_period: 0.1       # s (ROS time) between control steps
 marker_period: 0.5        # s between markers and state diagnostics
@@ -58,4 +59,8 @@ tag_memory: true          # read and write the pose-memory section of visited ta
 deploy: true              # release tags through deploy_tag by the deployment policy
 deploy_verify_time: 2.0   # s for a released tag's UID to be read back
 max_pose_age: 0.5         # s: an older pose (tf) stops the robot
+# Global tasks (GotoRfid action explore/goto_rfid) and the frontier-tag reports (explore/frontier_tags, 1 Hz)
+goto_fail_time: 10.0      # s without a path to the tag before the step fails (FAILURE)
+frontier_radius: 2.0      # m: a tag with an unvisited frontier this close is a frontier tag
+frontier_report_distance: 1.5  # m: the LRS tags this close to the robot are reported
 # team_file: a team file (a rescue_sim scenario is one) whose entry for this agent gives its start heading

@@ -91,7 +91,47 @@ void LocalExplorer::setGlobalGoal(const std::optional<Eigen::Vector2d>& goal) {
   global_goal_ = goal;
   global_reached_ = false;
   last_choice_ = -1e300;  // choose at the next step
-  if (!goal && status_.mode == ExplorerStatus::GLOBAL_TASK) status_.mode = ExplorerStatus::EXPLORING;
+  // Back from a global task the robot explores again, also if it had counted itself done before it was sent.
+  if (!goal && status_.mode != ExplorerStatus::WAITING) {
+    status_.mode = ExplorerStatus::EXPLORING;
+    no_frontier_since_ = -1.0;
+  }
+}
+
+std::optional<bool> LocalExplorer::tagBordersFrontier(const std::string& uid, double radius) const {
+  if (status_.mode != ExplorerStatus::EXPLORING) return std::nullopt;
+  const auto it = lrs_.find(uid);
+  if (it == lrs_.end()) return std::nullopt;
+  const auto visited = visitedPoses();
+  for (const auto& f : status_.frontiers) {
+    if ((f.target - it->second.position).norm() > radius) continue;
+    bool seen = false;
+    for (const auto& v : visited) seen |= (v.position - f.target).norm() < o_.trail_seen_radius;
+    if (!seen) return true;
+  }
+  return false;
+}
+
+Eigen::Vector2d LocalExplorer::localAim(const Eigen::Vector2d& from, const Eigen::Vector2d& goal) const {
+  // A tag beyond the rolling grid: aim at the point toward it well inside the grid (the grid rolls along).
+  const double reach = 0.4 * std::min(grid_.width, grid_.height) * grid_.resolution;
+  Eigen::Vector2d aim = goal;
+  if ((goal - from).norm() > reach) aim = from + reach * (goal - from).normalized();
+  // A tag lies where a robot stood, but its cell may be inflated now: the nearest enterable cell within 0.5 m.
+  int gi, gj;
+  if (!grid_.cellOf(aim, &gi, &gj) || grid_.occupancy(gi, gj, o_.path.unknown_occupancy) < o_.path.occ_block)
+    return aim;
+  const int r = static_cast<int>(std::ceil(0.5 / grid_.resolution));
+  double best = 1e300;
+  Eigen::Vector2d out = aim;
+  for (int dj = -r; dj <= r; ++dj)
+    for (int di = -r; di <= r; ++di) {
+      const int i = gi + di, j = gj + dj;
+      if (!grid_.inside(i, j) || grid_.occupancy(i, j, o_.path.unknown_occupancy) >= o_.path.occ_block) continue;
+      const double d = (grid_.center(i, j) - aim).squaredNorm();
+      if (d < best) best = d, out = grid_.center(i, j);
+    }
+  return out;
 }
 
 void LocalExplorer::pruneLrs(const Eigen::Vector2d& position) {
@@ -109,7 +149,7 @@ void LocalExplorer::chooseTarget(double t, const Eigen::Vector3d& pose) {
   ++status_.choices;
   if (global_goal_) {
     status_.mode = ExplorerStatus::GLOBAL_TASK;
-    status_.target = *global_goal_;
+    status_.target = localAim(pose.head<2>(), *global_goal_);
     if (!replan(pose)) status_.note = "global goal: " + status_.note;
     return;
   }
@@ -121,8 +161,10 @@ void LocalExplorer::chooseTarget(double t, const Eigen::Vector3d& pose) {
         home_index_ = k;
         break;
       }
-    status_.target = trail_.empty() ? Eigen::Vector2d::Zero() : trail_[home_index_];
-    replan(pose);
+    // A trail point may lie in a cell inflated since: aim at the nearest enterable cell; if even that fails, the
+    // next earlier trail point at the next choice (the return must not stall on one point).
+    status_.target = trail_.empty() ? Eigen::Vector2d::Zero() : localAim(pose.head<2>(), trail_[home_index_]);
+    if (!replan(pose) && home_index_ > 0) --home_index_;
     return;
   }
   status_.mode = ExplorerStatus::EXPLORING;
@@ -196,10 +238,11 @@ FollowCommand LocalExplorer::step(double t, const Eigen::Vector3d& pose) {
   }
   if (status_.mode == ExplorerStatus::WAITING) status_.mode = ExplorerStatus::EXPLORING;
   const Eigen::Vector2d xy = pose.head<2>();
+  if (global_goal_ && status_.mode != ExplorerStatus::GLOBAL_TASK) last_choice_ = -1e300;  // sent while done
   if (status_.mode != ExplorerStatus::RETURNING && (trail_.empty() || (trail_.back() - xy).norm() >= o_.trail_spacing))
     trail_.push_back(xy);
   pruneLrs(xy);
-  if (status_.mode == ExplorerStatus::DONE) {
+  if (status_.mode == ExplorerStatus::DONE && !global_goal_) {
     status_.command = stop;
     return stop;
   }
@@ -218,6 +261,24 @@ FollowCommand LocalExplorer::step(double t, const Eigen::Vector3d& pose) {
   else if (t - last_replan_ >= o_.replan_period) {
     last_replan_ = t;
     if (!replan(pose)) chooseTarget(t, pose);
+  }
+  // Wedged without any path (the robot stands in cells inflated around it): back out for a while, then choose anew.
+  if (!status_.target || !follower_.path().empty()) {
+    no_path_since_ = -1.0;
+  } else if (no_path_since_ < 0.0) {
+    no_path_since_ = t;
+  } else if (t - no_path_since_ > o_.follow.stuck_time && t >= free_backout_until_) {
+    free_backout_until_ = t + o_.follow.backout_time;
+    no_path_since_ = -1.0;
+  }
+  if (t < free_backout_until_) {
+    FollowCommand back;
+    back.v = -o_.follow.backout_speed;
+    back.state = FollowCommand::BACKING_OUT;
+    back.note = "no path from here: backing out";
+    if (t + 1e-9 >= free_backout_until_ - 0.5 * o_.replan_period) last_choice_ = -1e300;
+    status_.command = back;
+    return back;
   }
   const bool was_backing_out = follower_.backingOut();
   FollowCommand c = follower_.update(t, pose, grid_);
@@ -241,8 +302,11 @@ FollowCommand LocalExplorer::step(double t, const Eigen::Vector3d& pose) {
     status_.command = stop;
     return stop;
   }
+  if (global_goal_ && (*global_goal_ - xy).norm() <= o_.global_goal_tolerance) global_reached_ = true;
   if (c.state == FollowCommand::ARRIVED) {
-    if (global_goal_) global_reached_ = true;
+    // At an aim short of a far tag, or at the enterable cell next to a blocked one: reached if close enough.
+    if (global_goal_ && status_.target && (*global_goal_ - *status_.target).norm() <= o_.global_goal_tolerance)
+      global_reached_ = true;
     status_.target.reset();
     last_choice_ = -1e300;  // the next step chooses anew
   }

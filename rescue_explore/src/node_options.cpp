@@ -84,6 +84,7 @@ rescue_common::ParameterSet<LocalExplorerNodeOptions> localExplorerParameters() 
   p.add<double>("odom_heading", e(&L::odom_heading)).unit("rad");
   p.add<double>("deploy_period", e(&L::deploy_period)).positive().unit("s");
   p.add<double>("give_way_distance", e(&L::give_way_distance)).min(0.0).unit("m");
+  p.add<double>("global_goal_tolerance", e(&L::global_goal_tolerance)).min(0.0).unit("m");
   // The node.
   p.add("control_period", &O::control_period).positive().unit("s");
   p.add("marker_period", &O::marker_period).positive().unit("s");
@@ -94,6 +95,51 @@ rescue_common::ParameterSet<LocalExplorerNodeOptions> localExplorerParameters() 
   p.add("deploy", &O::deploy);
   p.add("deploy_verify_time", &O::deploy_verify_time).positive().unit("s");
   p.add("max_pose_age", &O::max_pose_age).positive().unit("s");
+  p.add("goto_fail_time", &O::goto_fail_time).positive().unit("s");
+  p.add("frontier_radius", &O::frontier_radius).positive().unit("m");
+  p.add("frontier_report_distance", &O::frontier_report_distance).positive().unit("m");
+  return p;
+}
+
+rescue_common::ParameterSet<TopoMapNodeOptions> topoMapParameters() {
+  using O = TopoMapNodeOptions;
+  using R = RobotTopoMapOptions;
+  rescue_common::ParameterSet<O> p("topo_map");
+  p.add("sigma_base", &O::map, &R::sigma_base).positive().unit("m");
+  p.add("sigma_per_sqrt_m", &O::map, &R::sigma_per_sqrt_m).min(0.0).unit("m/sqrt(m)");
+  p.add("odom_heading", &O::map, &R::odom_heading).unit("rad");
+  p.add("publish_period", &O::publish_period).positive().unit("s");
+  p.add("teammates", &O::teammates);
+  p.add("radio_links_topic", &O::radio_links_topic);
+  p.add("odom_frame", &O::odom_frame);
+  p.add("base_frame", &O::base_frame);
+  p.add("team_file", &O::team_file).optional();
+  return p;
+}
+
+rescue_common::ParameterSet<MonitoringAgentNodeOptions> monitoringAgentParameters() {
+  using O = MonitoringAgentNodeOptions;
+  rescue_common::ParameterSet<O> p("monitoring_agent");
+  auto m = [](auto member) {
+    return [member](O & o) -> auto& { return o.monitor.*member; };
+  };
+  auto planner = [](auto member) {
+    return [member](O & o) -> auto& { return o.monitor.planner.*member; };
+  };
+  using M = MonitoringOptions;
+  using P = PlannerOptions;
+  p.add("solver", &O::solver).oneOf({"greedy", "assignment_ga", "sequential_ga"});
+  p.add<double>("ga_time_limit", planner(&P::time_limit_s)).positive().unit("s");
+  p.add<int>("ga_population", planner(&P::population)).min(2);
+  p.add<bool>("detect_swaps", planner(&P::detect_swaps));
+  p.add<double>("period", m(&M::period)).positive().unit("s");
+  p.add<int>("hop_threshold", m(&M::hop_threshold)).min(0).unit("hops");
+  p.add<double>("lost_timeout", m(&M::lost_timeout)).positive().unit("s");
+  p.add<double>("step_timeout", m(&M::step_timeout)).positive().unit("s");
+  p.add<double>("default_length", m(&M::default_length)).positive().unit("m");
+  p.add("robots", &O::robots);
+  p.add("update_period", &O::update_period).positive().unit("s");
+  p.add("radio_links_topic", &O::radio_links_topic);
   return p;
 }
 

@@ -1,5 +1,6 @@
 #include "rescue_explore/topological_map.h"
 
+#include <cmath>
 #include <queue>
 #include <stdexcept>
 
@@ -117,6 +118,69 @@ std::vector<std::string> TopologicalMap::shortestPath(const std::string& from, c
   std::vector<std::string> out;
   if (a < 0 || b < 0) return out;
   for (int v : g.dijkstra(b).pathToSource(a)) out.push_back(g.id(v));
+  return out;
+}
+
+RobotTopoMap::RobotTopoMap(const std::string& agent, const RobotTopoMapOptions& options)
+    : agent_(agent), start_id_("start/" + agent), o_(options) {
+  if (agent.empty()) throw std::invalid_argument("RobotTopoMap: the agent needs a name");
+  if (!(o_.sigma_base > 0.0) || !(o_.sigma_per_sqrt_m >= 0.0))
+    throw std::invalid_argument("RobotTopoMap: sigma_base must be positive and sigma_per_sqrt_m >= 0");
+}
+
+Eigen::Vector2d RobotTopoMap::toNorth(const Eigen::Vector2d& v) const {
+  const double c = std::cos(o_.odom_heading), s = std::sin(o_.odom_heading);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+Eigen::Vector2d RobotTopoMap::fromNorth(const Eigen::Vector2d& v) const {
+  const double c = std::cos(o_.odom_heading), s = std::sin(o_.odom_heading);
+  return {c * v.x() + s * v.y(), -s * v.x() + c * v.y()};
+}
+
+void RobotTopoMap::setStart(const Eigen::Vector2d& odom_xy) {
+  if (start_ || !odom_xy.allFinite()) return;
+  start_ = odom_xy;
+  map_.addVertex(start_id_, VertexKind::START);
+  if (at_.empty()) at_xy_ = odom_xy;
+}
+
+bool RobotTopoMap::read(const std::string& uid, const Eigen::Vector2d& odom_xy) {
+  if (uid.empty() || !odom_xy.allFinite() || uid == at_) return false;
+  std::string from = at_;
+  Eigen::Vector2d from_xy = at_xy_;
+  if (from.empty() && start_) from = start_id_, from_xy = *start_;
+  if (!own_.count(uid)) own_[uid] = odom_xy;
+  map_.addVertex(uid, VertexKind::TAG);
+  if (!from.empty()) {
+    EdgeMeasurement m;
+    m.from = from;
+    m.to = uid;
+    const Eigen::Vector2d d = odom_xy - from_xy;
+    m.displacement = toNorth(d);
+    const double var = o_.sigma_base * o_.sigma_base + o_.sigma_per_sqrt_m * o_.sigma_per_sqrt_m * d.norm();
+    m.covariance = var * Eigen::Matrix2d::Identity();
+    map_.addMeasurement(agent_ + "/" + std::to_string(serial_++), m);
+  }
+  at_ = uid;
+  at_xy_ = odom_xy;
+  return true;
+}
+
+std::map<std::string, Eigen::Vector2d> RobotTopoMap::positions() const {
+  std::map<std::string, Eigen::Vector2d> out;
+  std::string root;
+  Eigen::Vector2d root_xy = Eigen::Vector2d::Zero();
+  if (start_) {
+    root = start_id_, root_xy = *start_;
+  } else if (!own_.empty()) {
+    root = own_.begin()->first, root_xy = own_.begin()->second;
+  } else {
+    return out;
+  }
+  for (const auto& [id, north] : map_.positions(root, Eigen::Vector2d::Zero())) out[id] = root_xy + fromNorth(north);
+  for (const auto& [id, xy] : own_) out[id] = xy;  // where this robot read them
+  if (start_) out[start_id_] = *start_;
   return out;
 }
 

@@ -181,6 +181,9 @@ TEST(LocalExplorer, WritesItsVisitsAndAvoidsWhatTagsRemember) {
   e.step(10.0, Eigen::Vector3d(0.0, 0.0, 0.0));
   ASSERT_TRUE(e.status().target);
   EXPECT_LT(e.status().target->x(), 1.0);
+  // For the monitoring agent: T1 borders unexplored space (the grid's free border, 2 m away, not remembered).
+  EXPECT_EQ(e.tagBordersFrontier("T1", 2.5), std::optional<bool>(true));
+  EXPECT_EQ(e.tagBordersFrontier("T1", 0.5), std::optional<bool>(false));
 }
 
 TEST(LocalExplorer, NoFrontierMeansDoneAfterReturningHome) {
@@ -208,6 +211,24 @@ TEST(LocalExplorer, NoFrontierMeansDoneAfterReturningHome) {
   EXPECT_EQ(e.status().mode, ExplorerStatus::DONE);
   EXPECT_LT((pose.head<2>() - Eigen::Vector2d(1.0, 1.0)).norm(), 0.35);
   EXPECT_EQ(e.step(t + 1.0, pose).v, 0.0);
+  // Sent out by the monitoring agent while done: the global goal drives it, and it is reached.
+  e.setGlobalGoal(Eigen::Vector2d(2.5, 2.5));
+  ASSERT_TRUE(e.hasGlobalGoal());
+  for (t += 1.0; t < 120.0 && !e.globalGoalReached(); t += 0.1) {
+    const auto c = e.step(t, pose);
+    EXPECT_EQ(e.status().mode, ExplorerStatus::GLOBAL_TASK);
+    pose.z() += c.omega * 0.1;
+    pose.x() += c.v * std::cos(pose.z()) * 0.1;
+    pose.y() += c.v * std::sin(pose.z()) * 0.1;
+  }
+  EXPECT_TRUE(e.globalGoalReached());
+  EXPECT_LE((pose.head<2>() - Eigen::Vector2d(2.5, 2.5)).norm(), o.global_goal_tolerance + 1e-9);
+  // GLOBAL_PLAN_TERMINATION: it explores locally again (and, the room being closed, counts itself done anew).
+  e.setGlobalGoal(std::nullopt);
+  EXPECT_EQ(e.status().mode, ExplorerStatus::EXPLORING);
+  e.step(t, pose);
+  EXPECT_EQ(e.status().mode, ExplorerStatus::EXPLORING);
+  EXPECT_FALSE(e.tagBordersFrontier("nothing", 2.0).has_value());
   // Before any grid: waiting, no motion.
   LocalExplorer fresh(o);
   EXPECT_EQ(fresh.step(0.0, pose).v, 0.0);

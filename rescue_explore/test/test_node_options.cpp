@@ -18,3 +18,17 @@ TEST(NodeOptions, TheTagLayoutLeavesRoomForThePoseMemory) {
   EXPECT_EQ(rescue_common::kPoseMemorySectionBytes, 76);
   EXPECT_EQ(rescue_explore::PoseMemory::capacity(rescue_common::kPoseMemorySectionBytes), 34);
 }
+
+TEST(NodeOptions, ShippedTopoMapAndMonitoringConfigsEqualTheDefaults) {
+  for (const auto& diff :
+       {rescue_common::compareWithDefaults(std::string(RESCUE_EXPLORE_CONFIG_DIR) + "/topo_map.yaml",
+                                           rescue_explore::topoMapParameters()),
+        rescue_common::compareWithDefaults(std::string(RESCUE_EXPLORE_CONFIG_DIR) + "/monitoring_agent.yaml",
+                                           rescue_explore::monitoringAgentParameters())}) {
+    std::string all;
+    for (const auto& d : diff) all += "\n  " + d;
+    EXPECT_TRUE(diff.empty()) << all;
+  }
+  // The solver name is checked against the planners' own list.
+  EXPECT_NO_THROW(rescue_explore::solverFromName(rescue_explore::MonitoringAgentNodeOptions{}.solver));
+}

@@ -2,6 +2,8 @@
 // positions and shortest paths.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "rescue_explore/topological_map.h"
 
 using namespace rescue_explore;
@@ -72,4 +74,37 @@ TEST(TopologicalMap, BadMeasurementsAreRefused) {
   EXPECT_TRUE(map.addMeasurement("k", edge("A", "B", 1, 0, 0.01)));
   EXPECT_FALSE(map.addMeasurement("k", edge("A", "B", 2, 0, 0.01)));  // a key already held
   EXPECT_NEAR(map.edges()[0].displacement.x(), 1.0, 1e-12);
+}
+
+TEST(RobotTopoMap, OwnReadsAndATeammatesMapInTheRobotsOdomFrame) {
+  // zerg1's odom x axis points north-east (45 deg); zerg2's is north-aligned.
+  RobotTopoMapOptions o1;
+  o1.odom_heading = M_PI / 4;
+  RobotTopoMap z1("zerg1", o1), z2("zerg2", RobotTopoMapOptions{});
+  z1.setStart({0.0, 0.0});
+  EXPECT_TRUE(z1.read("A", {1.0, 0.0}));
+  EXPECT_FALSE(z1.read("A", {1.1, 0.0}));  // still at A: no edge
+  EXPECT_TRUE(z1.read("B", {2.0, 0.0}));
+  EXPECT_EQ(z1.at(), "B");
+  ASSERT_EQ(z1.map().edges().size(), 2u);  // start-A, A-B
+  // A-B measured 1 m along zerg1's x axis = (cos 45, sin 45) in north axes; variance 0.05^2 + 0.05^2 * 1.
+  for (const auto& e : z1.map().edges())
+    if (e.from == "A" && e.to == "B") {
+      EXPECT_NEAR(e.displacement.x(), std::sqrt(0.5), 1e-12);
+      EXPECT_NEAR(e.displacement.y(), std::sqrt(0.5), 1e-12);
+      EXPECT_NEAR(e.covariance(0, 0), 0.005, 1e-12);
+    }
+  // zerg2 came from B and went 1 m north (its +y) to C.
+  z2.read("B", {5.0, 5.0});
+  z2.read("C", {5.0, 6.0});
+  EXPECT_EQ(z1.merge(z2.map()), 1);
+  const auto p = z1.positions();
+  EXPECT_NEAR(p.at("B").x(), 2.0, 1e-12);  // own tags where zerg1 read them
+  EXPECT_NEAR(p.at("start/zerg1").norm(), 0.0, 1e-12);
+  // C: 1 m north of B; north (0, 1) in zerg1's odom axes (rotated by -45 deg) is (sin 45, cos 45).
+  EXPECT_NEAR(p.at("C").x(), 2.0 + std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(p.at("C").y(), std::sqrt(0.5), 1e-9);
+  EXPECT_FALSE(z1.read("", {0.0, 0.0}));
+  EXPECT_FALSE(z1.read("D", {NAN, 0.0}));
+  EXPECT_THROW(RobotTopoMap("", RobotTopoMapOptions{}), std::invalid_argument);
 }

@@ -23,9 +23,14 @@ class Run:
     corrected: dict = field(default_factory=dict)    # agent -> the station's last corrected path [(t, x, y, yaw)]
     heights: dict = field(default_factory=dict)      # agent -> ([(t, true z)], [(t, estimated z)])
     tilts: dict = field(default_factory=dict)        # agent -> pitch of its tilted laser (rad, down positive)
+    monitor_cmds: list = field(default_factory=list)  # (t, robot, type, uid): the monitoring agent's orders
+    monitor_conflicts: int = 0                        # conflicts left in the plans it issued (its last count)
 
 
 WHEEL_ONLY = " (wheel odometry alone)"  # suffix of the Zergs' baseline estimate (<agent>/wheel_odom)
+
+
+MISC_TOPICS = ("/sim/tag_drops", "/sim/radio", "/tf_static", "/station/monitor_cmd", "/station/monitor/plan")
 
 
 def read_bag(path):
@@ -34,7 +39,7 @@ def read_bag(path):
     with rosbag.Bag(path) as bag:
         topics = bag.get_type_and_topic_info().topics
         wanted = [t for t in topics if t.endswith(("/ground_truth", "/odom", "/wheel_odom", "/rfid/detections", "/pose3d")) or
-                  (t.startswith("/station/") and t.endswith("/corrected_path")) or t in ("/sim/tag_drops", "/sim/radio", "/tf_static")]
+                  (t.startswith("/station/") and t.endswith("/corrected_path")) or t in MISC_TOPICS]
         for topic, m, _ in bag.read_messages(topics=wanted):
             if topic.endswith("/ground_truth"):
                 a = topic.split("/")[2]
@@ -55,6 +60,10 @@ def read_bag(path):
                 run.drops.append((m.header.stamp.to_sec(), m.agent, m.uid, m.pose.pose.position.x, m.pose.pose.position.y))
             elif topic == "/sim/radio":
                 run.radio.append((m.header.stamp.to_sec(), [(k.a, k.b, k.connected) for k in m.links]))
+            elif topic == "/station/monitor_cmd":
+                run.monitor_cmds.append((m.header.stamp.to_sec(), m.robot, m.type, m.target_uid))
+            elif topic == "/station/monitor/plan":
+                run.monitor_conflicts = max(run.monitor_conflicts, m.conflicts)
             elif topic.endswith("/rfid/detections"):
                 run.detections.setdefault(m.agent, set()).add(m.uid)
             elif topic == "/tf_static":

@@ -224,9 +224,33 @@ def exploration_section(L, exploration, summary):
     L.append("| team | | %.1f of %.0f (%.0f %%) | %d | |\n" % (team, free, 100.0 * team / free, sum(tags.values())))
     L.append("![area over time](exploration.png)\n")
     L.append("![explored area](maps/explored.png)\n")
-    L.append("The global monitoring agent (multi-robot plans over the tag graph, thesis 6.4) is not in this run yet: "
-             "plans issued 0.\n")
+    # The monitoring agent's orders: GOTO_RFID = 0, STOP = 1, GLOBAL_PLAN_TERMINATION = 2 (rescue_msgs/MonitorCommand).
+    cmds = exploration.get("monitor", [])
+    tasks, steps, ends, busy = {}, {}, {}, set()
+    for _, robot, kind, _ in sorted(cmds):
+        if kind == 0:
+            steps[robot] = steps.get(robot, 0) + 1
+            if robot not in busy:
+                tasks[robot] = tasks.get(robot, 0) + 1
+                busy.add(robot)
+        elif kind == 2:
+            ends[robot] = ends.get(robot, 0) + 1
+            busy.discard(robot)
+    L.append("The monitoring agent at the station (rescue_explore/MonitoringAgent, thesis 6.4.3) watches each robot's hop "
+             "distance to the frontier tags every 30 s and sends robots more than 5 hops away (or out of frontiers) "
+             "along a conflict-free multi-robot plan over the tag graph (sequential GA), tag by tag with GotoRfid.\n")
+    if cmds:
+        L.append("| robot | global tasks | tag steps ordered | returns to local exploration |")
+        L.append("|---|---:|---:|---:|")
+        for r in sorted(set(steps) | set(ends)):
+            L.append("| %s | %d | %d | %d |" % (r, tasks.get(r, 0), steps.get(r, 0), ends.get(r, 0)))
+        L.append("\nConflicts left in the issued plans: %d.\n" % exploration.get("monitor_conflicts", 0))
+    else:
+        L.append("It issued no plan in this run: no robot was in a local minimum (more than 5 hops from every "
+                 "frontier tag) at an evaluation.\n")
     summary["exploration"] = {"team_area_m2": team, "free_area_m2": exploration["free_m2"],
+                              "monitor_global_tasks": sum(tasks.values()), "monitor_steps": sum(steps.values()),
+                              "monitor_conflicts": exploration.get("monitor_conflicts", 0),
                               "robots": {a: {"mode": modes[a], "area_m2": curves[a][-1][1] if a in curves else 0.0,
                                              "tags_released": tags.get(a, 0)} for a in modes}}
 

@@ -22,6 +22,7 @@
 
 #include "rescue_common/tag_layout.h"
 #include "rescue_explore/local_explorer.h"
+#include "rescue_explore/monitoring_agent.h"
 #include "rescue_mapping/occupancy_grid.h"
 #include "rescue_sim/map.h"
 
@@ -69,6 +70,7 @@ struct Options {
   double cell = 0.4;              // m per cell of a Moving AI map
   double grid_resolution = 0.05;  // m, the robots' local grids (the shipped default is 0.04)
   int tags = 200;                 // per robot
+  bool global = false;            // the monitoring agent (policy rfid only)
 };
 
 // explore_lite's frontier choice (explore/src/frontier_search.cpp, explore.cpp: cost = potential_scale * distance
@@ -128,6 +130,11 @@ struct Robot {
   bool in_deadlock = false;
   bool was_blocked = false;
   std::vector<uint8_t> seen;  // per map cell, for the area per robot
+  // The global layer: the tag the robot last perceived, and the tag of its global step.
+  std::string at, goal_uid;
+  Eigen::Vector2d at_position = Eigen::Vector2d::Zero();
+  int edge_serial = 0;
+  double goal_since = 0.0, goal_blocked_since = -1.0, last_frontier_report = -1e300;
 };
 
 struct Tag {
@@ -165,15 +172,26 @@ int main(int argc, char** argv) {
       o.grid_resolution = std::stod(next());
     else if (a == "--tags")
       o.tags = std::stoi(next());
-    else {
+    else if (a == "--global") {
+      const std::string v = next();
+      if (v != "on" && v != "off") {
+        std::cerr << "exploration_bench: --global takes on or off\n";
+        return 2;
+      }
+      o.global = v == "on";
+    } else {
       std::cerr
           << "usage: exploration_bench --map M(.yaml|.map) [--robots N] [--minutes T] [--policy rfid|nearest_frontier] "
-             "[--seed S] [--cell m] [--grid-resolution m] [--tags n]\n";
+             "[--global on|off] [--seed S] [--cell m] [--grid-resolution m] [--tags n]\n";
       return 2;
     }
   }
   if (o.map.empty() || o.robots < 1 || !(o.minutes > 0) || (o.policy != "rfid" && o.policy != "nearest_frontier")) {
     std::cerr << "exploration_bench: needs --map, --robots >= 1, --minutes > 0, --policy rfid or nearest_frontier\n";
+    return 2;
+  }
+  if (o.global && o.policy != "rfid") {
+    std::cerr << "exploration_bench: --global on needs --policy rfid (the baseline has no tags)\n";
     return 2;
   }
   rescue_sim::OccupancyMap world;
@@ -298,6 +316,26 @@ int main(int argc, char** argv) {
     if (!team_seen[k]) team_seen[k] = 1, team_area += res * res;
   };
   int tag_serial = 0;
+  // The monitoring agent at the station; every robot is in radio range of it here (the bench has no radio model).
+  MonitoringOptions mo;  // the shipped defaults (config/monitoring_agent.yaml)
+  MonitoringAgent monitor(mo);
+  TopologicalMap topo;
+  std::map<std::string, Eigen::Vector2d> tag_position;
+  auto name = [](size_t r) { return "robot" + std::to_string(r); };
+  auto apply = [&](const std::vector<MonitorOrder>& orders, double t) {
+    for (const auto& order : orders) {
+      Robot& R = robots[std::stoul(order.robot.substr(5))];
+      if (order.type == MonitorOrder::GOTO_RFID && tag_position.count(order.uid)) {
+        R.goal_uid = order.uid;
+        R.goal_since = t;
+        R.goal_blocked_since = -1.0;
+        R.explorer->setGlobalGoal(tag_position.at(order.uid));
+      } else if (order.type == MonitorOrder::GLOBAL_PLAN_TERMINATION) {
+        R.goal_uid.clear();
+        R.explorer->setGlobalGoal(std::nullopt);
+      }
+    }
+  };
   for (int step = 0; step * dt < sim_end; ++step) {
     const double t = step * dt;
     for (size_t r = 0; r < robots.size(); ++r) {
@@ -346,6 +384,59 @@ int main(int argc, char** argv) {
             if (const auto merged = R.explorer->memoryForVisit(tag.uid, on_tag))
               tag.memory = merged->encode(rescue_common::kPoseMemorySectionBytes);
           }
+        if (o.global) {
+          // The nearest tag within 0.5 m is the robot's RFID position; each change is an edge of the topological
+          // map (displacement between the tags; the bench's robots know their pose).
+          const Tag* nearest = nullptr;
+          for (const auto& tag : tags)
+            if ((tag.position - R.pose.head<2>()).norm() < 0.5 &&
+                (!nearest || (tag.position - R.pose.head<2>()).norm() < (nearest->position - R.pose.head<2>()).norm()))
+              nearest = &tag;
+          if (nearest && nearest->uid != R.at) {
+            if (!R.at.empty()) {
+              EdgeMeasurement m;
+              m.from = R.at;
+              m.to = nearest->uid;
+              m.displacement = nearest->position - R.at_position;
+              m.covariance = 0.01 * Eigen::Matrix2d::Identity();
+              topo.addMeasurement(name(r) + "/" + std::to_string(R.edge_serial++), m);
+            }
+            R.at = nearest->uid;
+            R.at_position = nearest->position;
+          }
+          if (!R.at.empty()) monitor.robotAt(name(r), R.at, t);
+          // Frontier tags: every second, the robot's LRS tags within 1.5 m that still border unexplored space.
+          if (t - R.last_frontier_report >= 1.0) {
+            R.last_frontier_report = t;
+            const auto mode = R.explorer->status().mode;
+            monitor.setExhausted(name(r), mode == ExplorerStatus::RETURNING || mode == ExplorerStatus::DONE);
+            const bool exhausted = mode == ExplorerStatus::RETURNING || mode == ExplorerStatus::DONE;
+            for (const auto& [uid, lrs] : R.explorer->lrs())
+              if ((lrs.position - R.pose.head<2>()).norm() < 1.5) {
+                if (exhausted)
+                  monitor.setFrontier(uid, false);  // nothing left around here
+                else if (const auto f = R.explorer->tagBordersFrontier(uid, 2.0))
+                  monitor.setFrontier(uid, *f);
+              }
+          }
+          if (!R.goal_uid.empty()) {
+            if (R.explorer->globalGoalReached()) {
+              const std::string uid = R.goal_uid;
+              R.goal_uid.clear();
+              R.explorer->setGlobalGoal(std::nullopt);
+              apply(monitor.taskStatus(name(r), uid, true, t), t);
+            } else if (!R.explorer->status().path.empty()) {
+              R.goal_blocked_since = -1.0;
+            } else if (R.goal_blocked_since < 0) {
+              R.goal_blocked_since = t;
+            } else if (t - R.goal_blocked_since > 10.0) {  // no path to the tag for 10 s: FAILURE
+              const std::string uid = R.goal_uid;
+              R.goal_uid.clear();
+              R.explorer->setGlobalGoal(std::nullopt);
+              apply(monitor.taskStatus(name(r), uid, false, t), t);
+            }
+          }
+        }
         cmd = R.explorer->step(t, R.pose);
         std::vector<Eigen::Vector2d> others;
         for (const auto& tag : tags) others.push_back(tag.position);
@@ -353,6 +444,7 @@ int main(int argc, char** argv) {
           char uid[17];
           std::snprintf(uid, sizeof uid, "E0070009%08X", ++tag_serial);
           tags.push_back({uid, R.pose.head<2>(), std::vector<uint8_t>(rescue_common::kPoseMemorySectionBytes, 0)});
+          tag_position[uid] = R.pose.head<2>();
           --R.tags_left;
           ++R.deployed;
         }
@@ -382,6 +474,9 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, " mode %s frontiers %zu note %s target %.2f %.2f path %zu", explorerModeName(st.mode),
                        st.frontiers.size(), st.note.c_str(), st.target ? st.target->x() : NAN,
                        st.target ? st.target->y() : NAN, st.path.size());
+          if (o.global)
+            std::fprintf(stderr, " U %zu hops %d task %s plans %d", monitor.frontierTags().size(),
+                         monitor.hopsToFrontier(name(r)), R.goal_uid.c_str(), monitor.stats().plans);
         }
         std::fprintf(stderr, "\n");
       }
@@ -417,6 +512,10 @@ int main(int argc, char** argv) {
         ++deadlocks;
       }
     }
+    if (o.global && step % 10 == 0) {  // the station at 1 Hz
+      monitor.setMap(topo);
+      apply(monitor.update(t), t);
+    }
     if ((step + 1) % 600 == 0) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       std::printf("{\"minute\": %d, \"area_m2\": %.1f, \"wall_s\": %.2f}\n", (step + 1) / 600, team_area, wall);
@@ -438,9 +537,12 @@ int main(int argc, char** argv) {
       "\"free_area_m2\": %.1f, \"area_m2\": %.1f, \"area_per_robot_m2\": %.1f, \"robot_area_sum_m2\": %.1f, "
       "\"path_m\": %.1f, \"area_per_path_m\": %.3f, \"tags_deployed\": %d, \"collisions\": %d, "
       "\"wall_contacts\": %d, \"deadlocks\": %d, \"unresolved_deadlocks\": %d, \"wall_s\": %.2f, "
-      "\"realtime_factor\": %.2f}\n",
+      "\"realtime_factor\": %.2f, \"global\": %s, \"monitor_plans\": %d, \"monitor_robots_sent\": %d, "
+      "\"monitor_conflicts\": %d, \"monitor_steps_done\": %d, \"monitor_failures\": %d, \"monitor_timeouts\": %d}\n",
       o.map.c_str(), o.policy.c_str(), o.robots, o.minutes, o.seed, free_area, team_area, team_area / o.robots,
       per_robot, path, path > 0 ? team_area / path : 0.0, deployed, collisions, contacts - collisions, deadlocks,
-      unresolved, wall, sim_end / std::max(wall, 1e-9));
+      unresolved, wall, sim_end / std::max(wall, 1e-9), o.global ? "true" : "false", monitor.stats().plans,
+      monitor.stats().robots_planned, monitor.stats().conflicts, monitor.stats().accomplished, monitor.stats().failures,
+      monitor.stats().timeouts);
   return 0;
 }

@@ -29,19 +29,20 @@ struct LocalExplorerOptions {
   PathFollowerOptions follow;
   PoseMemoryOptions memory;
   DeploymentOptions deploy;
-  double target_period = 1.0;      // s between frontier choices (thesis: targets at 1 Hz)
-  double commitment = 0.3;         // utility added to the frontier at the current target (within 0.5 m), so that
-                                   // two near-equal frontiers do not make the robot turn back and forth
-  double replan_period = 0.2;      // s between A* re-plans (5 Hz)
-  double trail_spacing = 0.25;     // m between two recorded poses of the robot's own trail
-  double trail_seen_radius = 1.0;  // m: a frontier this close to the robot's older trail was seen already
-  double trail_recent = 3.0;       // m of the latest trail not counted as "older" (the robot's surroundings)
-  double done_after = 10.0;        // s without any reachable frontier before the robot counts itself done
-  double home_tolerance = 0.3;     // m from the start at which the return ends
-  double revisit_distance = 1.5;   // m the robot must have left a tag before a read counts as a new visit
-  double odom_heading = 0.0;       // rad, heading of the odometry frame's x axis in the map (north-aligned tags)
-  double deploy_period = 0.5;      // s between deployment decisions
-  double give_way_distance = 0.8;  // m: a higher-priority teammate this close ahead (within 75 deg) stops the robot
+  double target_period = 1.0;          // s between frontier choices (thesis: targets at 1 Hz)
+  double commitment = 0.3;             // utility added to the frontier at the current target (within 0.5 m), so that
+                                       // two near-equal frontiers do not make the robot turn back and forth
+  double replan_period = 0.2;          // s between A* re-plans (5 Hz)
+  double trail_spacing = 0.25;         // m between two recorded poses of the robot's own trail
+  double trail_seen_radius = 1.0;      // m: a frontier this close to the robot's older trail was seen already
+  double trail_recent = 3.0;           // m of the latest trail not counted as "older" (the robot's surroundings)
+  double done_after = 10.0;            // s without any reachable frontier before the robot counts itself done
+  double home_tolerance = 0.3;         // m from the start at which the return ends
+  double revisit_distance = 1.5;       // m the robot must have left a tag before a read counts as a new visit
+  double odom_heading = 0.0;           // rad, heading of the odometry frame's x axis in the map (north-aligned tags)
+  double deploy_period = 0.5;          // s between deployment decisions
+  double give_way_distance = 0.8;      // m: a higher-priority teammate this close ahead (within 75 deg) stops the robot
+  double global_goal_tolerance = 0.5;  // m from a global task's tag at which it is reached (in antenna range)
 };
 
 struct LrsTag {
@@ -89,6 +90,12 @@ class LocalExplorer {
   // A global task: drive to this point (odom frame); clear with std::nullopt (back to local exploration).
   void setGlobalGoal(const std::optional<Eigen::Vector2d>& goal);
   bool globalGoalReached() const { return global_reached_; }
+  bool hasGlobalGoal() const { return global_goal_.has_value(); }
+
+  // Whether the tag `uid` of the LRS borders unexplored space, for the monitoring agent's frontier tags: a frontier
+  // of the last choice lies within `radius` of it and no remembered visit lies within trail_seen_radius of that
+  // frontier. Nothing unless the robot is exploring (its frontiers are current) or if the tag is not in the LRS.
+  std::optional<bool> tagBordersFrontier(const std::string& uid, double radius) const;
 
   // One control step: returns the command and keeps the status.
   FollowCommand step(double t, const Eigen::Vector3d& pose);
@@ -106,6 +113,7 @@ class LocalExplorer {
   Eigen::Vector2d toNorth(const Eigen::Vector2d& odom_offset) const;
   Eigen::Vector2d fromNorth(const Eigen::Vector2d& north_offset) const;
   void chooseTarget(double t, const Eigen::Vector3d& pose);
+  Eigen::Vector2d localAim(const Eigen::Vector2d& from, const Eigen::Vector2d& goal) const;
   bool replan(const Eigen::Vector3d& pose);
   void pruneLrs(const Eigen::Vector2d& position);
   size_t recent_trail_points() const { return static_cast<size_t>(o_.trail_recent / o_.trail_spacing); }
@@ -123,6 +131,7 @@ class LocalExplorer {
   bool global_reached_ = false;
   double last_choice_ = -1e300, last_replan_ = -1e300, last_deploy_ = -1e300, no_frontier_since_ = -1.0;
   size_t home_index_ = 0;  // trail index aimed at on the way home
+  double no_path_since_ = -1.0, free_backout_until_ = -1e300;
 };
 
 }  // namespace rescue_explore

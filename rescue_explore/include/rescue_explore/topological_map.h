@@ -7,6 +7,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,42 @@ class TopologicalMap {
  private:
   std::map<std::string, VertexKind> kinds_;
   std::map<std::string, EdgeMeasurement> measurements_;  // by key
+};
+
+// One robot's own share of the topological map (SPEC.md §5.6: "on a change r_i -> r_i+1 ... E <- E u {(r_i, r_i+1)}"):
+// each change of the tag it perceives adds the measured displacement between the two reads, in north-aligned axes
+// (the tags' frame, as for the pose memory), with a drift covariance growing with the distance driven. Teammates'
+// maps are merged in; positions come out in the robot's odometry frame (its own tags where it read them).
+struct RobotTopoMapOptions {
+  double odom_heading = 0.0;       // rad, heading of the odometry frame's x axis in the map (north)
+  double sigma_base = 0.05;        // m, standard deviation of a displacement at zero distance
+  double sigma_per_sqrt_m = 0.05;  // m/sqrt(m): variance grows by sigma_per_sqrt_m^2 per metre driven
+};
+
+class RobotTopoMap {
+ public:
+  RobotTopoMap(const std::string& agent, const RobotTopoMapOptions& options);
+  // The robot's start (a START vertex "start/<agent>"), odom frame; its first tag is joined to it.
+  void setStart(const Eigen::Vector2d& odom_xy);
+  // A read of tag `uid` with the robot at odom_xy: true if it is another tag than the current one (an edge added).
+  bool read(const std::string& uid, const Eigen::Vector2d& odom_xy);
+  int merge(const TopologicalMap& other) { return map_.merge(other); }
+  const TopologicalMap& map() const { return map_; }
+  const std::string& at() const { return at_; }
+  const std::string& startId() const { return start_id_; }
+  // Positions of every vertex connected to this robot's start or first tag, odom frame.
+  std::map<std::string, Eigen::Vector2d> positions() const;
+
+ private:
+  Eigen::Vector2d toNorth(const Eigen::Vector2d& v) const;
+  Eigen::Vector2d fromNorth(const Eigen::Vector2d& v) const;
+  std::string agent_, start_id_, at_;
+  RobotTopoMapOptions o_;
+  TopologicalMap map_;
+  std::optional<Eigen::Vector2d> start_;
+  Eigen::Vector2d at_xy_ = Eigen::Vector2d::Zero();
+  std::map<std::string, Eigen::Vector2d> own_;  // first read position of each own tag, odom frame
+  long serial_ = 0;
 };
 
 }  // namespace rescue_explore

@@ -13,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include <actionlib/server/simple_action_server.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -27,6 +28,9 @@
 
 #include <rescue_msgs/DeployTag.h>
 #include <rescue_msgs/ExplorationTarget.h>
+#include <rescue_msgs/FrontierTags.h>
+#include <rescue_msgs/GotoRfidAction.h>
+#include <rescue_msgs/RfidGraph.h>
 #include <rescue_msgs/ReadTag.h>
 #include <rescue_msgs/RfidDetection.h>
 #include <rescue_msgs/WriteTag.h>
@@ -75,6 +79,15 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("explore/markers", 2);
     grid_sub_ = nh.subscribe("local_costmap", 2, &LocalExplorerNodelet::onGrid, this);
     det_sub_ = nh.subscribe("rfid/detections", 50, &LocalExplorerNodelet::onDetection, this);
+    topo_sub_ = nh.subscribe("topo_graph", 2, &LocalExplorerNodelet::onTopoGraph, this);
+    frontier_pub_ = nh.advertise<rescue_msgs::FrontierTags>("explore/frontier_tags", 5);
+    goto_.reset(new GotoServer(nh, "explore/goto_rfid", false));
+    goto_->registerGoalCallback([this] { onGotoGoal(); });
+    goto_->registerPreemptCallback([this] {
+      std::lock_guard<std::mutex> l(mutex_);
+      endGoto(std::nullopt, "cancelled");
+    });
+    goto_->start();
     read_ = nh.serviceClient<rescue_msgs::ReadTag>("rfid/read");
     write_ = nh.serviceClient<rescue_msgs::WriteTag>("rfid/write");
     deploy_ = nh.serviceClient<rescue_msgs::DeployTag>("deploy_tag");
@@ -93,6 +106,7 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
       cmd_pub_.publish(last_cmd_);
       last_cmd_wall_ = ros::WallTime::now();
     });
+    report_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { reportFrontierTags(); });
     marker_timer_ = nh.createWallTimer(ros::WallDuration(o_.marker_period), [this](const ros::WallTimerEvent&) {
       publishMarkers();
       diagnostics_->update();
@@ -126,6 +140,103 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     ++grids_;
   }
 
+  // Tag positions (this robot's odom frame) from its topological map, for GotoRfid.
+  void onTopoGraph(const rescue_msgs::RfidGraph::ConstPtr& g) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (g->header.frame_id != odom_frame_) {
+      ++bad_graphs_;
+      return;
+    }
+    for (const auto& n : g->nodes)
+      if (std::isfinite(n.pose.x) && std::isfinite(n.pose.y))
+        tag_positions_[n.uid] = Eigen::Vector2d(n.pose.x, n.pose.y);
+  }
+
+  void onGotoGoal() {
+    const auto goal = goto_->acceptNewGoal();
+    std::lock_guard<std::mutex> l(mutex_);
+    if (!goal || goal->uid.empty()) {
+      endGoto(false, "a GotoRfid goal needs a tag uid");
+      return;
+    }
+    std::optional<Eigen::Vector2d> at;
+    if (const auto it = explorer_->lrs().find(goal->uid); it != explorer_->lrs().end()) at = it->second.position;
+    if (!at)
+      if (const auto it = tag_positions_.find(goal->uid); it != tag_positions_.end()) at = it->second;
+    goto_uid_ = goal->uid;
+    if (!at) {
+      endGoto(false, "tag " + goal->uid + " is not in the topological map");
+      return;
+    }
+    explorer_->setGlobalGoal(*at);
+    goto_goal_ = *at;
+    goto_no_path_since_ = -1.0;
+    ++goto_received_;
+    NODELET_INFO("local_explorer: global task: tag %s at (%.2f, %.2f)", goal->uid.c_str(), at->x(), at->y());
+  }
+
+  // Ends the current GotoRfid step: accomplished (true), failed (false) or cancelled (nothing). Under mutex_.
+  void endGoto(std::optional<bool> accomplished, const std::string& reason) {
+    rescue_msgs::GotoRfidResult r;
+    r.reason = reason;
+    if (accomplished && *accomplished) {
+      r.status = rescue_msgs::GotoRfidResult::ACCOMPLISHED;
+      if (goto_->isActive()) goto_->setSucceeded(r, reason);
+      ++goto_accomplished_;
+    } else if (accomplished) {
+      r.status = rescue_msgs::GotoRfidResult::FAILURE;
+      if (goto_->isActive()) goto_->setAborted(r, reason);
+      ++goto_failed_;
+      NODELET_WARN("local_explorer: global task %s failed: %s", goto_uid_.c_str(), reason.c_str());
+    } else {
+      r.status = rescue_msgs::GotoRfidResult::FAILURE;
+      if (goto_->isActive()) goto_->setPreempted(r, reason);
+    }
+    goto_goal_.reset();
+    explorer_->setGlobalGoal(std::nullopt);  // back to local exploration until the next step arrives
+  }
+
+  // Under mutex_, once per control step.
+  void checkGoto(double t, const Eigen::Vector3d& p) {
+    if (!goto_goal_) return;
+    if (explorer_->globalGoalReached()) {
+      endGoto(true, "at tag " + goto_uid_);
+      return;
+    }
+    if (!explorer_->status().path.empty()) {
+      goto_no_path_since_ = -1.0;
+    } else if (goto_no_path_since_ < 0.0) {
+      goto_no_path_since_ = t;
+    } else if (t - goto_no_path_since_ > o_.goto_fail_time) {
+      endGoto(false, "no path to tag " + goto_uid_ + ": " + explorer_->status().note);
+      return;
+    }
+    rescue_msgs::GotoRfidFeedback f;
+    f.distance = static_cast<float>((*goto_goal_ - p.head<2>()).norm());
+    goto_->publishFeedback(f);
+  }
+
+  void reportFrontierTags() {
+    rescue_msgs::FrontierTags f;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      const auto mode = explorer_->status().mode;
+      if (mode == ExplorerStatus::WAITING) return;
+      f.exhausted = mode == ExplorerStatus::RETURNING || mode == ExplorerStatus::DONE;
+      for (const auto& [uid, tag] : explorer_->lrs()) {
+        if ((tag.position - last_pose_.head<2>()).norm() > o_.frontier_report_distance) continue;
+        const auto b =
+            f.exhausted ? std::optional<bool>(false) : explorer_->tagBordersFrontier(uid, o_.frontier_radius);
+        if (!b) continue;
+        f.uids.push_back(uid);
+        f.frontier.push_back(*b);
+      }
+    }
+    f.header.stamp = ros::Time::now();
+    f.robot = agent_;
+    frontier_pub_.publish(f);
+  }
+
   bool pose(Eigen::Vector3d* p, ros::Time* stamp) {
     try {
       const auto t = tf_buffer_->lookupTransform(odom_frame_, base_frame_, ros::Time(0));
@@ -153,6 +264,7 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     std::optional<DeploymentDecision> deploy;
     {
       std::lock_guard<std::mutex> l(mutex_);
+      checkGoto(now.toSec(), p);
       c = explorer_->step(now.toSec(), p);
       if (o_.deploy && !deploy_pending_ && tags_left_ > 0)
         deploy = explorer_->deployment(now.toSec(), p, released_positions_, tags_left_);
@@ -258,6 +370,7 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> l(mutex_);
       if (awaiting_.erase(d->uid)) ++verified_;
       visit = explorer_->tagRead(d->uid, d->header.stamp.toSec(), p);
+      if (goto_goal_ && d->uid == goto_uid_) endGoto(true, "read tag " + goto_uid_);
     }
     if (visit && o_.tag_memory) enqueue([this, uid = d->uid] { visitTag(uid); });
   }
@@ -426,10 +539,24 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     d.add("bad detections dropped", bad_detections_);
     d.add("tags left behind before their write", left_before_write_);
     d.add("service jobs dropped (queue full)", jobs_dropped_);
+    d.add("global tasks received", goto_received_);
+    d.add("global tasks accomplished", goto_accomplished_);
+    d.add("global tasks failed", goto_failed_);
+    d.add("topological maps in a foreign frame (dropped)", bad_graphs_);
   }
 
+  using GotoServer = actionlib::SimpleActionServer<rescue_msgs::GotoRfidAction>;
   LocalExplorerNodeOptions o_;
   std::string prefix_, agent_, odom_frame_, base_frame_;
+  std::unique_ptr<GotoServer> goto_;
+  std::map<std::string, Eigen::Vector2d> tag_positions_;
+  std::optional<Eigen::Vector2d> goto_goal_;
+  std::string goto_uid_;
+  double goto_no_path_since_ = -1.0;
+  long goto_received_ = 0, goto_accomplished_ = 0, goto_failed_ = 0, bad_graphs_ = 0;
+  ros::Subscriber topo_sub_;
+  ros::Publisher frontier_pub_;
+  ros::Timer report_timer_;
   std::unique_ptr<LocalExplorer> explorer_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;

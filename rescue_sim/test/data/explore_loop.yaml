@@ -2,7 +2,7 @@
 # route, driven by its explorer (rescue_explore) through cmd_vel, releasing its own tags. Used by explore_sim.test.
 name: explore_loop
 seed: 11
-duration: 90.0
+duration: 400.0   # s: explore_sim scores the first 90 s; explore_goto needs the rest
 map: ../../maps/willow_small.yaml
 agents:
   - name: zerg1
