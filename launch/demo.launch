@@ -13,6 +13,8 @@
   <arg name="emulated_drivers" default="false"/>
   <!-- The simulator waits for the stack (pacing): the same scenario gives the same report, loaded machine or not. -->
   <arg name="pace" default="true"/>
+  <!-- The Lurker explores (lurker1's mode in the scenario must say the same: explore, or route with false). -->
+  <arg name="lurker_explore" default="true"/>
 
   <include file="$(find rescue_launch)/sim.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -34,19 +36,21 @@
     <arg name="agents_file" value="$(arg scenario)"/>
     <arg name="global_map_prefix" value="$(arg map_dir)/global_grid"/>
     <arg name="monitoring" value="true"/>
-    <arg name="monitored_robots" value="[zerg1, zerg2]"/>
+    <arg name="monitored_robots" value="[zerg1, zerg2, lurker1]"/>
   </include>
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
        PDR on the responders. -->
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2]"/></include>
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2]"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2, lurker1]"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2, lurker1]"/></include>
   <include file="$(find rescue_launch)/lurker.launch">
     <arg name="agent" value="lurker1"/>
     <arg name="agents_file" value="$(arg scenario)"/>
     <arg name="emulate" value="$(arg emulated_drivers)"/>
     <arg name="elevation_image_prefix" value="$(arg map_dir)/lurker1_elevation"/>
     <arg name="octomap_bt" value="$(arg map_dir)/lurker1_octomap.bt"/>
+    <arg name="explore" value="$(arg lurker_explore)"/>
+    <arg name="teammates" value="[zerg1, zerg2, lurker1]"/>
   </include>
   <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder1"/><arg name="agents_file" value="$(arg scenario)"/></include>
   <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder2"/><arg name="agents_file" value="$(arg scenario)"/></include>

@@ -24,6 +24,10 @@
   <arg name="mapping" default="true"/>
   <arg name="elevation_image_prefix" default=""/>  <!-- PNGs of the elevation maps, e.g. /tmp/lurker1_elevation -->
   <arg name="octomap_bt" default=""/>              <!-- .bt file of the OctoMap -->
+  <!-- The Lurker explores by itself (rescue_explore/LocalExplorer on local_costmap, track relays on lurker_cmd; needs
+       mapping) with its topological map (rescue_explore/TopoMap) merging these teammates' maps, e.g. "[zerg1, zerg2]". -->
+  <arg name="explore" default="false"/>
+  <arg name="teammates" default="[]"/>
   <group ns="$(arg agent)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="visual_odometry" args="load rescue_slam/VisualOdometry $(arg manager)" output="screen">
@@ -48,6 +52,16 @@
     <node if="$(arg mapping)" pkg="nodelet" type="nodelet" name="octomap_builder" args="load rescue_mapping/OctomapBuilder $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_mapping)/config/octomap_builder.yaml"/>
       <param name="bt_path" value="$(arg octomap_bt)"/>
+    </node>
+    <node if="$(arg explore)" pkg="nodelet" type="nodelet" name="local_explorer" args="load rescue_explore/LocalExplorer $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_explore)/config/local_explorer.yaml"/>
+      <param name="drive" value="lurker_cmd"/>
+      <param if="$(eval agents_file != '')" name="team_file" value="$(arg agents_file)"/>
+    </node>
+    <node if="$(arg explore)" pkg="nodelet" type="nodelet" name="topo_map" args="load rescue_explore/TopoMap $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_explore)/config/topo_map.yaml"/>
+      <rosparam param="teammates" subst_value="true">$(arg teammates)</rosparam>
+      <param if="$(eval agents_file != '')" name="team_file" value="$(arg agents_file)"/>
     </node>
     <!-- DRFID-SLAM: the graph shared through the tags' memory (needs the reader's rfid/read and rfid/write). In a
          process of its own: its service calls to the reader must never hold up the pose tracker. -->

@@ -50,6 +50,8 @@ odom_heading: 0.0         # rad, heading of the odom x axis in the map when no t
 deploy_period: 0.5        # s between deployment decisions
 give_way_distance: 0.8    # m: a higher-priority teammate this close ahead stops the robot (when teammates are known)
 global_goal_tolerance: 0.5  # m from a GotoRfid tag at which the step is accomplished
+priority_shuffle_time: 10.0  # s of giving way after which the robot takes precedence (thesis: shuffle after 10 s)
+precedence_time: 10.0     # s the robot then ignores the give-way rule (teammate costs still apply)
 # The node
 control_period: 0.1       # s (ROS time) between control steps
 marker_period: 0.5        # s between markers and state diagnostics
@@ -63,4 +65,7 @@ max_pose_age: 0.5         # s: an older pose (tf) stops the robot
 goto_fail_time: 10.0      # s without a path to the tag before the step fails (FAILURE)
 frontier_radius: 2.0      # m: a tag with an unvisited frontier this close is a frontier tag
 frontier_report_distance: 1.5  # m: the LRS tags this close to the robot are reported
+drive: cmd_vel            # cmd_vel (Twist: the Zerg's MCU) | lurker_cmd (track relays: the Lurker's MCU)
+spin_rate: 0.4            # rad/s: with lurker_cmd, turn rates at least this high spin the Lurker on the spot
+teammate_timeout: 3.0     # s: a teammate pose (teammates, from topo_map through a shared tag) older than this is forgotten
 # team_file: a team file (a rescue_sim scenario is one) whose entry for this agent gives its start heading

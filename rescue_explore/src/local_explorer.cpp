@@ -283,8 +283,10 @@ FollowCommand LocalExplorer::step(double t, const Eigen::Vector3d& pose) {
   const bool was_backing_out = follower_.backingOut();
   FollowCommand c = follower_.update(t, pose, grid_);
   if (was_backing_out && !follower_.backingOut()) last_choice_ = -1e300;  // out again: choose anew
-  // Give way: a higher-priority teammate close ahead stops the forward motion (turning on the spot stays allowed).
-  if (c.v > 0.0)
+  // Give way: a higher-priority teammate close ahead stops the forward motion (turning on the spot stays allowed),
+  // until the robot has waited priority_shuffle_time: then it takes precedence for precedence_time.
+  bool gave_way = false;
+  if (c.v > 0.0 && t >= precedence_until_)
     for (size_t k = 0; k < teammates_.size() && k < gives_way_to_.size(); ++k) {
       if (!gives_way_to_[k]) continue;
       const Eigen::Vector2d d = teammates_[k] - xy;
@@ -293,9 +295,19 @@ FollowCommand LocalExplorer::step(double t, const Eigen::Vector3d& pose) {
         c.v = 0.0;
         c.state = FollowCommand::BLOCKED;
         c.note = "giving way to a teammate";
+        gave_way = true;
         break;
       }
     }
+  if (!gave_way && c.state != FollowCommand::BACKING_OUT) {  // backing out while held up still counts as held up
+    giving_way_since_ = -1.0;
+  } else if (giving_way_since_ < 0.0) {
+    giving_way_since_ = t;
+  } else if (t - giving_way_since_ >= o_.priority_shuffle_time) {
+    precedence_until_ = t + o_.precedence_time;
+    giving_way_since_ = -1.0;
+    ++shuffles_;
+  }
   if (c.state == FollowCommand::ARRIVED && status_.mode == ExplorerStatus::RETURNING && home_index_ == 0) {
     status_.mode = ExplorerStatus::DONE;  // at the start's cell (within the follower's tolerance)
     status_.note = "explored and back at the start";

@@ -85,6 +85,8 @@ rescue_common::ParameterSet<LocalExplorerNodeOptions> localExplorerParameters() 
   p.add<double>("deploy_period", e(&L::deploy_period)).positive().unit("s");
   p.add<double>("give_way_distance", e(&L::give_way_distance)).min(0.0).unit("m");
   p.add<double>("global_goal_tolerance", e(&L::global_goal_tolerance)).min(0.0).unit("m");
+  p.add<double>("priority_shuffle_time", e(&L::priority_shuffle_time)).positive().unit("s");
+  p.add<double>("precedence_time", e(&L::precedence_time)).min(0.0).unit("s");
   // The node.
   p.add("control_period", &O::control_period).positive().unit("s");
   p.add("marker_period", &O::marker_period).positive().unit("s");
@@ -98,6 +100,9 @@ rescue_common::ParameterSet<LocalExplorerNodeOptions> localExplorerParameters() 
   p.add("goto_fail_time", &O::goto_fail_time).positive().unit("s");
   p.add("frontier_radius", &O::frontier_radius).positive().unit("m");
   p.add("frontier_report_distance", &O::frontier_report_distance).positive().unit("m");
+  p.add("teammate_timeout", &O::teammate_timeout).positive().unit("s");
+  p.add("drive", &O::drive).oneOf({"cmd_vel", "lurker_cmd"});
+  p.add("spin_rate", &O::spin_rate).positive().unit("rad/s");
   return p;
 }
 

@@ -5,6 +5,15 @@
 
 namespace rescue_explore {
 
+TrackCommand trackCommandFor(const FollowCommand& c, double spin_rate) {
+  constexpr double kEps = 1e-3;
+  if (c.v < -kEps) return {-1, -1};
+  const bool turn = std::fabs(c.omega) >= spin_rate || (c.v <= kEps && std::fabs(c.omega) > kEps);
+  if (turn) return c.omega > 0.0 ? TrackCommand{-1, 1} : TrackCommand{1, -1};
+  if (c.v > kEps) return {1, 1};
+  return {};
+}
+
 const char* followStateName(FollowCommand::State s) {
   switch (s) {
     case FollowCommand::IDLE: return "idle";

@@ -184,4 +184,13 @@ std::map<std::string, Eigen::Vector2d> RobotTopoMap::positions() const {
   return out;
 }
 
+std::optional<Eigen::Vector2d> RobotTopoMap::placeTeammate(const std::string& uid,
+                                                           const Eigen::Vector2d& north_displacement) const {
+  if (!north_displacement.allFinite()) return std::nullopt;
+  const auto p = positions();
+  const auto it = p.find(uid);
+  if (it == p.end()) return std::nullopt;
+  return it->second + fromNorth(north_displacement);
+}
+
 }  // namespace rescue_explore

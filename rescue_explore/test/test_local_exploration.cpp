@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "rescue_explore/deployment.h"
+#include "rescue_explore/local_explorer.h"
 #include "rescue_explore/local_navigation.h"
 
 using namespace rescue_explore;
@@ -228,4 +229,42 @@ TEST(PathFollower, StopsForAnObstacleAndBacksOutWhenWedged) {
   EXPECT_EQ(last.state, FollowCommand::FOLLOWING);
   f.setPath({});
   EXPECT_EQ(f.update(10.0, {0.25, 0.45, 0.0}, g).state, FollowCommand::IDLE);
+}
+
+TEST(PathFollower, LurkerTrackRelays) {
+  auto cmd = [](double v, double omega) {
+    FollowCommand c;
+    c.v = v;
+    c.omega = omega;
+    return trackCommandFor(c, 0.4);
+  };
+  auto is = [](TrackCommand t, int l, int r) { return t.left == l && t.right == r; };
+  EXPECT_TRUE(is(cmd(0.3, 0.1), 1, 1));     // forward, small correction: straight on
+  EXPECT_TRUE(is(cmd(0.3, 0.5), -1, 1));    // sharp left: spin counter-clockwise
+  EXPECT_TRUE(is(cmd(0.0, -0.2), 1, -1));   // turning on the spot, right
+  EXPECT_TRUE(is(cmd(-0.1, 0.0), -1, -1));  // backing out
+  EXPECT_TRUE(is(cmd(0.0, 0.0), 0, 0));
+}
+
+TEST(GridPath, AGoalBehindAClosedDoorHasNoPath) {
+  GridPathOptions o;
+  PlanningGrid g = uniform(20, 20, 0);
+  for (int j = 0; j < 20; ++j) set(g, 10, j, 100);  // a wall at x = 1.0 .. 1.1, its door closed
+  const auto p = planGridPath(g, {0.55, 1.05}, {1.55, 1.05}, {}, o);
+  EXPECT_FALSE(p.found);
+  EXPECT_EQ(p.reason, "no path: the goal is not connected to the start through free cells");
+  // The explorer sent there (a GotoRfid tag behind it) keeps no path: the nodelet fails the step after
+  // goto_fail_time and the monitoring agent removes the tag.
+  LocalExplorerOptions eo;
+  LocalExplorer e(eo);
+  e.setGrid(g);
+  e.setGlobalGoal(Eigen::Vector2d(1.55, 1.05));
+  for (double t = 0.0; t < 3.0; t += 0.1) {
+    const auto c = e.step(t, Eigen::Vector3d(0.55, 1.05, 0.0));
+    EXPECT_LE(c.v, 0.0);  // never forward into the wall
+  }
+  EXPECT_EQ(e.status().mode, ExplorerStatus::GLOBAL_TASK);
+  EXPECT_TRUE(e.status().path.empty());
+  EXPECT_FALSE(e.globalGoalReached());
+  EXPECT_NE(e.status().note.find("no path"), std::string::npos) << e.status().note;
 }

@@ -293,4 +293,14 @@ TEST(LocalExplorer, GivesWayToAHigherPriorityTeammateAhead) {
   EXPECT_EQ(blocked.note, "giving way to a teammate");
   EXPECT_NE(firstCommand({{0.5, 0.0}}, {false}).note, "giving way to a teammate");
   EXPECT_NE(firstCommand({{-0.5, 0.0}}, {true}).note, "giving way to a teammate");  // behind: no reason to stop
+  // A higher-priority teammate standing still ahead: after 10 s of giving way the robot takes precedence and moves.
+  LocalExplorer e(o);
+  e.setGrid(g);
+  e.setTeammates({{0.6, 0.0}}, {true});
+  double moved_at = -1.0;
+  for (double t = 0.0; t < 15.0 && moved_at < 0.0; t += 0.1)
+    if (e.step(t, Eigen::Vector3d(0.0, 0.0, 0.0)).v > 0.0) moved_at = t;
+  EXPECT_GE(moved_at, o.priority_shuffle_time);
+  EXPECT_LT(moved_at, o.priority_shuffle_time + 1.0);
+  EXPECT_EQ(e.priorityShuffles(), 1);
 }

@@ -104,6 +104,14 @@ TEST(RobotTopoMap, OwnReadsAndATeammatesMapInTheRobotsOdomFrame) {
   // C: 1 m north of B; north (0, 1) in zerg1's odom axes (rotated by -45 deg) is (sin 45, cos 45).
   EXPECT_NEAR(p.at("C").x(), 2.0 + std::sqrt(0.5), 1e-9);
   EXPECT_NEAR(p.at("C").y(), std::sqrt(0.5), 1e-9);
+  // [A25]: zerg2 is 0.5 m north of its last tag C; zerg1 places it through its own position of C.
+  const Eigen::Vector2d d2 = z2.displacementSinceRead({5.0, 6.5});
+  EXPECT_NEAR(d2.y(), 0.5, 1e-12);
+  const auto placed = z1.placeTeammate(z2.at(), d2);
+  ASSERT_TRUE(placed.has_value());
+  EXPECT_NEAR(placed->x(), 2.0 + 1.5 * std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(placed->y(), 1.5 * std::sqrt(0.5), 1e-9);
+  EXPECT_FALSE(z1.placeTeammate("unknown", d2).has_value());
   EXPECT_FALSE(z1.read("", {0.0, 0.0}));
   EXPECT_FALSE(z1.read("D", {NAN, 0.0}));
   EXPECT_THROW(RobotTopoMap("", RobotTopoMapOptions{}), std::invalid_argument);

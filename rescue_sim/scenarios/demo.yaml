@@ -60,11 +60,10 @@ agents:
     tags: 50
   - name: lurker1
     type: lurker
+    mode: explore          # its explorer drives the tracks through lurker_cmd (demo.launch lurker_explore)
     start: [9.63, 28.52, -1.5708]
-    route: [[12.28, 17.32], [19.52, 17.32], [27.02, 17.32], [35.27, 17.32]]
     speed: 0.25
-    tags: 8
-    tag_drop_distance: 6.0
+    tags: 40
   - name: responder1
     type: pedestrian
     start: [18.72, 12.08, 1.5708]

@@ -43,6 +43,10 @@ struct LocalExplorerOptions {
   double deploy_period = 0.5;          // s between deployment decisions
   double give_way_distance = 0.8;      // m: a higher-priority teammate this close ahead (within 75 deg) stops the robot
   double global_goal_tolerance = 0.5;  // m from a global task's tag at which it is reached (in antenna range)
+  double priority_shuffle_time = 10.0;  // s of giving way after which the robot takes precedence (thesis: the
+                                        // priorities are shuffled after 10 s blocked; a teammate standing still
+                                        // on the path would otherwise hold it for ever)
+  double precedence_time = 10.0;        // s the robot then ignores the give-way rule (teammate costs still apply)
 };
 
 struct LrsTag {
@@ -100,6 +104,8 @@ class LocalExplorer {
   // One control step: returns the command and keeps the status.
   FollowCommand step(double t, const Eigen::Vector3d& pose);
   const ExplorerStatus& status() const { return status_; }
+  // How often the robot took precedence after giving way for priority_shuffle_time.
+  int priorityShuffles() const { return shuffles_; }
 
   // The deployment decision at this step (every deploy_period), given the tags the robot knows beyond its LRS
   // (e.g. from the topological map, odom frame) and how many it carries.
@@ -132,6 +138,8 @@ class LocalExplorer {
   double last_choice_ = -1e300, last_replan_ = -1e300, last_deploy_ = -1e300, no_frontier_since_ = -1.0;
   size_t home_index_ = 0;  // trail index aimed at on the way home
   double no_path_since_ = -1.0, free_backout_until_ = -1e300;
+  double giving_way_since_ = -1.0, precedence_until_ = -1e300;
+  int shuffles_ = 0;
 };
 
 }  // namespace rescue_explore

@@ -26,6 +26,9 @@ struct LocalExplorerNodeOptions {
   double goto_fail_time = 10.0;     // s without a path to a GotoRfid tag before the step fails
   double frontier_radius = 2.0;     // m: a tag with an unvisited frontier this close is a frontier tag
   double frontier_report_distance = 1.5;  // m: the LRS tags this close to the robot are reported (1 Hz)
+  double teammate_timeout = 3.0;  // s: a teammate pose ("teammates", from topo_map) older than this is forgotten
+  std::string drive = "cmd_vel";  // cmd_vel (geometry_msgs/Twist: Zerg) | lurker_cmd (track relays: Lurker)
+  double spin_rate = 0.4;         // rad/s: lurker_cmd spins on the spot for turn rates at least this high
 };
 rescue_common::ParameterSet<LocalExplorerNodeOptions> localExplorerParameters();
 

@@ -34,6 +34,13 @@ struct FollowCommand {
 };
 const char* followStateName(FollowCommand::State s);
 
+// The Lurker's tracks are relays (rescue_msgs/LurkerCommand: each -1, 0 or +1): a command becomes forward, backward,
+// a spin on the spot (turn rates of at least spin_rate, or a turn without forward speed) or a stop.
+struct TrackCommand {
+  int left = 0, right = 0;
+};
+TrackCommand trackCommandFor(const FollowCommand& c, double spin_rate);
+
 class PathFollower {
  public:
   explicit PathFollower(const PathFollowerOptions& options = PathFollowerOptions()) : o_(options) {}

@@ -86,6 +86,11 @@ class RobotTopoMap {
   const std::string& startId() const { return start_id_; }
   // Positions of every vertex connected to this robot's start or first tag, odom frame.
   std::map<std::string, Eigen::Vector2d> positions() const;
+  // [A25]: this robot's displacement since its last read (north-aligned axes), for its teammates ...
+  Eigen::Vector2d displacementSinceRead(const Eigen::Vector2d& odom_xy) const { return toNorth(odom_xy - at_xy_); }
+  // ... and a teammate placed in this robot's odom frame from its last tag and its displacement since: nothing if
+  // that tag is not connected to this robot's map.
+  std::optional<Eigen::Vector2d> placeTeammate(const std::string& uid, const Eigen::Vector2d& north_displacement) const;
 
  private:
   Eigen::Vector2d toNorth(const Eigen::Vector2d& v) const;

@@ -29,8 +29,10 @@
 #include <rescue_msgs/DeployTag.h>
 #include <rescue_msgs/ExplorationTarget.h>
 #include <rescue_msgs/FrontierTags.h>
+#include <rescue_msgs/LurkerCommand.h>
 #include <rescue_msgs/GotoRfidAction.h>
 #include <rescue_msgs/RfidGraph.h>
+#include <rescue_msgs/TeammatePose.h>
 #include <rescue_msgs/ReadTag.h>
 #include <rescue_msgs/RfidDetection.h>
 #include <rescue_msgs/WriteTag.h>
@@ -73,13 +75,26 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     explorer_.reset(new LocalExplorer(eo));
     tf_buffer_.reset(new tf2_ros::Buffer);
     tf_listener_.reset(new tf2_ros::TransformListener(*tf_buffer_));
-    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
+    if (o_.drive == "lurker_cmd")
+      cmd_pub_ = nh.advertise<rescue_msgs::LurkerCommand>("lurker_cmd", 5);
+    else
+      cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
     path_pub_ = nh.advertise<nav_msgs::Path>("explore/path", 2);
     target_pub_ = nh.advertise<rescue_msgs::ExplorationTarget>("explore/target", 2);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("explore/markers", 2);
     grid_sub_ = nh.subscribe("local_costmap", 2, &LocalExplorerNodelet::onGrid, this);
     det_sub_ = nh.subscribe("rfid/detections", 50, &LocalExplorerNodelet::onDetection, this);
     topo_sub_ = nh.subscribe("topo_graph", 2, &LocalExplorerNodelet::onTopoGraph, this);
+    mates_sub_ =
+        nh.subscribe<rescue_msgs::TeammatePose>("teammates", 20, [this](const rescue_msgs::TeammatePose::ConstPtr& m) {
+          std::lock_guard<std::mutex> l(mutex_);
+          const Eigen::Vector2d xy(m->pose_in_my_frame.x, m->pose_in_my_frame.y);
+          if (m->header.frame_id != odom_frame_ || !xy.allFinite() || m->robot == agent_) {
+            ++bad_teammates_;
+            return;
+          }
+          teammates_[m->robot] = {xy, ros::Time::now()};
+        });
     frontier_pub_ = nh.advertise<rescue_msgs::FrontierTags>("explore/frontier_tags", 5);
     goto_.reset(new GotoServer(nh, "explore/goto_rfid", false));
     goto_->registerGoalCallback([this] { onGotoGoal(); });
@@ -103,7 +118,7 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> l(cmd_mutex_);
       if (!have_cmd_ || (ros::Time::now() - last_cmd_stamp_).toSec() >= o_.control_period) return;
       if ((ros::WallTime::now() - last_cmd_wall_).toSec() < o_.control_period) return;
-      cmd_pub_.publish(last_cmd_);
+      send(last_cmd_);
       last_cmd_wall_ = ros::WallTime::now();
     });
     report_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { reportFrontierTags(); });
@@ -138,6 +153,23 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     }
     explorer_->setGrid(g);
     ++grids_;
+  }
+
+  // The drive command: a Twist for the Zerg's MCU, track relays for the Lurker's.
+  void send(const geometry_msgs::Twist& cmd) {
+    if (o_.drive != "lurker_cmd") {
+      cmd_pub_.publish(cmd);
+      return;
+    }
+    FollowCommand c;
+    c.v = cmd.linear.x;
+    c.omega = cmd.angular.z;
+    const TrackCommand t = trackCommandFor(c, o_.spin_rate);
+    rescue_msgs::LurkerCommand m;
+    m.header.stamp = ros::Time::now();
+    m.left_track = static_cast<int8_t>(t.left);
+    m.right_track = static_cast<int8_t>(t.right);
+    cmd_pub_.publish(m);
   }
 
   // Tag positions (this robot's odom frame) from its topological map, for GotoRfid.
@@ -257,7 +289,7 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     const ros::Time now = ros::Time::now();
     if (!pose(&p, &stamp) || (now - stamp).toSec() > o_.max_pose_age) {
       ++stale_poses_;
-      cmd_pub_.publish(cmd);  // stop: no fresh pose
+      send(cmd);  // stop: no fresh pose
       return;
     }
     FollowCommand c;
@@ -265,6 +297,14 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     {
       std::lock_guard<std::mutex> l(mutex_);
       checkGoto(now.toSec(), p);
+      // Teammates heard recently; priorities by name (the alphabetically first has the highest), the same order on
+      // every robot without an exchange.
+      std::vector<Eigen::Vector2d> mates;
+      std::vector<bool> higher;
+      for (const auto& [name, mate] : teammates_)
+        if ((now - mate.second).toSec() <= o_.teammate_timeout)
+          mates.push_back(mate.first), higher.push_back(name < agent_);
+      explorer_->setTeammates(mates, higher);
       c = explorer_->step(now.toSec(), p);
       if (o_.deploy && !deploy_pending_ && tags_left_ > 0)
         deploy = explorer_->deployment(now.toSec(), p, released_positions_, tags_left_);
@@ -272,7 +312,7 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     }
     cmd.linear.x = c.v;
     cmd.angular.z = c.omega;
-    cmd_pub_.publish(cmd);
+    send(cmd);
     {
       std::lock_guard<std::mutex> l(cmd_mutex_);
       last_cmd_ = cmd;
@@ -543,6 +583,9 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     d.add("global tasks accomplished", goto_accomplished_);
     d.add("global tasks failed", goto_failed_);
     d.add("topological maps in a foreign frame (dropped)", bad_graphs_);
+    d.add("teammates known", teammates_.size());
+    d.add("teammate poses dropped (frame, NaN)", bad_teammates_);
+    d.add("priority shuffles (took precedence)", explorer_->priorityShuffles());
   }
 
   using GotoServer = actionlib::SimpleActionServer<rescue_msgs::GotoRfidAction>;
@@ -553,8 +596,9 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
   std::optional<Eigen::Vector2d> goto_goal_;
   std::string goto_uid_;
   double goto_no_path_since_ = -1.0;
-  long goto_received_ = 0, goto_accomplished_ = 0, goto_failed_ = 0, bad_graphs_ = 0;
-  ros::Subscriber topo_sub_;
+  long goto_received_ = 0, goto_accomplished_ = 0, goto_failed_ = 0, bad_graphs_ = 0, bad_teammates_ = 0;
+  std::map<std::string, std::pair<Eigen::Vector2d, ros::Time>> teammates_;
+  ros::Subscriber topo_sub_, mates_sub_;
   ros::Publisher frontier_pub_;
   ros::Timer report_timer_;
   std::unique_ptr<LocalExplorer> explorer_;

@@ -2,7 +2,9 @@
 // the robot reads ("rfid/detections") adds an edge; teammates' maps ("/<mate>/topo_graph") are merged while the radio
 // links them. Out: "topo_graph" (rescue_msgs/RfidGraph, latched, frame: this robot's odom; edges: one per
 // measurement, displacement in north-aligned axes), "robot_rfid_position" (the tag the robot is at, for the
-// monitoring agent), "topo_graph/markers" for rviz.
+// monitoring agent), "topo_graph/markers" for rviz. Teammates without a shared map frame ([A25]): the robot publishes
+// "tag_relative_pose" (its last tag and its displacement since) and places each teammate's through its own position of
+// that tag, out on "teammates" (rescue_msgs/TeammatePose, this robot's odom frame) for the explorer.
 #include <memory>
 #include <mutex>
 
@@ -19,6 +21,8 @@
 #include <rescue_msgs/RfidDetection.h>
 #include <rescue_msgs/RfidGraph.h>
 #include <rescue_msgs/RobotRfidPosition.h>
+#include <rescue_msgs/TagRelativePose.h>
+#include <rescue_msgs/TeammatePose.h>
 
 #include "rescue_common/ros_frames.h"
 #include "rescue_common/ros_parameters.h"
@@ -52,12 +56,17 @@ class TopoMapNodelet : public nodelet::Nodelet {
     graph_pub_ = nh.advertise<rescue_msgs::RfidGraph>("topo_graph", 2, true);
     position_pub_ = nh.advertise<rescue_msgs::RobotRfidPosition>("robot_rfid_position", 10);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("topo_graph/markers", 2);
+    relative_pub_ = nh.advertise<rescue_msgs::TagRelativePose>("tag_relative_pose", 5);
+    teammates_pub_ = nh.advertise<rescue_msgs::TeammatePose>("teammates", 10);
     det_sub_ = nh.subscribe("rfid/detections", 50, &TopoMapNodelet::onDetection, this);
     for (const auto& mate : o_.teammates) {
       if (mate == agent_) continue;
       mate_subs_.push_back(nh.subscribe<rescue_msgs::RfidGraph>(
           "/" + mate + "/topo_graph", 2,
           [this, mate](const rescue_msgs::RfidGraph::ConstPtr& g) { onTeammate(mate, *g); }));
+      mate_subs_.push_back(nh.subscribe<rescue_msgs::TagRelativePose>(
+          "/" + mate + "/tag_relative_pose", 5,
+          [this, mate](const rescue_msgs::TagRelativePose::ConstPtr& m) { onTeammatePose(mate, *m); }));
     }
     if (!o_.radio_links_topic.empty())
       radio_sub_ = nh.subscribe(o_.radio_links_topic, 5, &TopoMapNodelet::onRadio, this);
@@ -136,7 +145,31 @@ class TopoMapNodelet : public nodelet::Nodelet {
     if (added > 0) changed_ = true;
   }
 
+  void onTeammatePose(const std::string& mate, const rescue_msgs::TagRelativePose& m) {
+    rescue_msgs::TeammatePose out;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      if (!o_.radio_links_topic.empty() && (!have_radio_ || !linked_.count(mate))) return;
+      const auto at = map_->placeTeammate(m.uid, Eigen::Vector2d(m.displacement.x, m.displacement.y));
+      if (!at) {
+        ++unplaced_;  // its last tag is not (yet) in this robot's map
+        return;
+      }
+      ++placed_;
+      out.header.stamp = m.header.stamp;
+      out.header.frame_id = odom_frame_;
+      out.robot = mate;
+      out.pose_in_my_frame.x = at->x();
+      out.pose_in_my_frame.y = at->y();
+      out.displacement = m.displacement;
+    }
+    teammates_pub_.publish(out);
+  }
+
   void publish() {
+    rescue_msgs::TagRelativePose relative;
+    Eigen::Vector2d now_xy;
+    const bool have_pose = poseAt(ros::Time(0), &now_xy);
     rescue_msgs::RfidGraph g;
     visualization_msgs::MarkerArray ma;
     rescue_msgs::RobotRfidPosition at;
@@ -208,7 +241,16 @@ class TopoMapNodelet : public nodelet::Nodelet {
       at.robot = agent_;
       at.uid = map_->at();
       changed_ = false;
+      if (have_pose && !at.uid.empty()) {
+        const Eigen::Vector2d d = map_->displacementSinceRead(now_xy);
+        relative.header.stamp = g.header.stamp;
+        relative.robot = agent_;
+        relative.uid = at.uid;
+        relative.displacement.x = d.x();
+        relative.displacement.y = d.y();
+      }
     }
+    if (!relative.uid.empty()) relative_pub_.publish(relative);
     graph_pub_.publish(g);
     marker_pub_.publish(ma);
     if (!at.uid.empty()) position_pub_.publish(at);  // also while it stays: the monitoring agent hears it alive
@@ -226,6 +268,8 @@ class TopoMapNodelet : public nodelet::Nodelet {
     d.add("teammate maps ignored (no radio link)", out_of_range_);
     d.add("teammate edges refused (malformed)", refused_edges_);
     d.add("detections without a pose (dropped)", bad_detections_);
+    d.add("teammates placed through a shared tag", placed_);
+    d.add("teammate poses on a tag not in this map", unplaced_);
   }
 
   TopoMapNodeOptions o_;
@@ -233,7 +277,7 @@ class TopoMapNodelet : public nodelet::Nodelet {
   std::unique_ptr<RobotTopoMap> map_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
-  ros::Publisher graph_pub_, position_pub_, marker_pub_;
+  ros::Publisher graph_pub_, position_pub_, marker_pub_, relative_pub_, teammates_pub_;
   ros::Subscriber det_sub_, radio_sub_;
   std::vector<ros::Subscriber> mate_subs_;
   ros::WallTimer timer_;
@@ -241,7 +285,7 @@ class TopoMapNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   std::set<std::string> linked_;
   bool have_radio_ = false, started_ = false, changed_ = false;
-  long bad_detections_ = 0, refused_edges_ = 0, out_of_range_ = 0, merged_ = 0;
+  long bad_detections_ = 0, refused_edges_ = 0, out_of_range_ = 0, merged_ = 0, placed_ = 0, unplaced_ = 0;
 };
 
 }  // namespace rescue_explore
