@@ -52,6 +52,7 @@ give_way_distance: 0.8    # m: a higher-priority teammate this close ahead stops
 global_goal_tolerance: 0.5  # m from a GotoRfid tag at which the step is accomplished
 priority_shuffle_time: 10.0  # s of giving way after which the robot takes precedence (thesis: shuffle after 10 s)
 precedence_time: 10.0     # s the robot then ignores the give-way rule (teammate costs still apply)
+safety_distance: 0.5      # m: never a motion toward any teammate closer than this, whatever the priorities
 # The node
 control_period: 0.1       # s (ROS time) between control steps
 marker_period: 0.5        # s between markers and state diagnostics

@@ -277,6 +277,7 @@ FollowCommand LocalExplorer::step(double t, const Eigen::Vector3d& pose) {
     back.state = FollowCommand::BACKING_OUT;
     back.note = "no path from here: backing out";
     if (t + 1e-9 >= free_backout_until_ - 0.5 * o_.replan_period) last_choice_ = -1e300;
+    safetyStop(pose, &back);
     status_.command = back;
     return back;
   }
@@ -322,8 +323,26 @@ FollowCommand LocalExplorer::step(double t, const Eigen::Vector3d& pose) {
     status_.target.reset();
     last_choice_ = -1e300;  // the next step chooses anew
   }
+  safetyStop(pose, &c);
   status_.command = c;
   return c;
+}
+
+void LocalExplorer::safetyStop(const Eigen::Vector3d& pose, FollowCommand* c) const {
+  // Whatever the priorities: no motion toward a teammate closer than safety_distance (ahead when driving forward,
+  // behind when backing out). Turning on the spot stays allowed, so a wedged pair still turns apart.
+  if (std::fabs(c->v) < 1e-9) return;
+  for (const auto& mate : teammates_) {
+    const Eigen::Vector2d d = mate - pose.head<2>();
+    if (d.norm() >= o_.safety_distance) continue;
+    const double bearing = std::fabs(std::remainder(std::atan2(d.y(), d.x()) - pose.z(), 2.0 * M_PI));
+    if ((c->v > 0.0 && bearing < M_PI / 2) || (c->v < 0.0 && bearing > M_PI / 2)) {
+      c->v = 0.0;
+      c->state = FollowCommand::BLOCKED;
+      c->note = "a teammate too close";
+      return;
+    }
+  }
 }
 
 std::optional<DeploymentDecision> LocalExplorer::deployment(double t, const Eigen::Vector3d& pose,

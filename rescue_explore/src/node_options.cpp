@@ -87,6 +87,7 @@ rescue_common::ParameterSet<LocalExplorerNodeOptions> localExplorerParameters() 
   p.add<double>("global_goal_tolerance", e(&L::global_goal_tolerance)).min(0.0).unit("m");
   p.add<double>("priority_shuffle_time", e(&L::priority_shuffle_time)).positive().unit("s");
   p.add<double>("precedence_time", e(&L::precedence_time)).min(0.0).unit("s");
+  p.add<double>("safety_distance", e(&L::safety_distance)).min(0.0).unit("m");
   // The node.
   p.add("control_period", &O::control_period).positive().unit("s");
   p.add("marker_period", &O::marker_period).positive().unit("s");

@@ -293,6 +293,10 @@ TEST(LocalExplorer, GivesWayToAHigherPriorityTeammateAhead) {
   EXPECT_EQ(blocked.note, "giving way to a teammate");
   EXPECT_NE(firstCommand({{0.5, 0.0}}, {false}).note, "giving way to a teammate");
   EXPECT_NE(firstCommand({{-0.5, 0.0}}, {true}).note, "giving way to a teammate");  // behind: no reason to stop
+  // Any teammate, of any priority, closer than safety_distance ahead: no forward motion.
+  const auto close = firstCommand({{0.35, 0.0}}, {false});
+  EXPECT_EQ(close.v, 0.0);
+  EXPECT_EQ(close.note, "a teammate too close");
   // A higher-priority teammate standing still ahead: after 10 s of giving way the robot takes precedence and moves.
   LocalExplorer e(o);
   e.setGrid(g);

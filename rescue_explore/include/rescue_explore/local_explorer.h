@@ -47,6 +47,8 @@ struct LocalExplorerOptions {
                                         // priorities are shuffled after 10 s blocked; a teammate standing still
                                         // on the path would otherwise hold it for ever)
   double precedence_time = 10.0;        // s the robot then ignores the give-way rule (teammate costs still apply)
+  double safety_distance = 0.5;         // m: never a motion toward any teammate closer than this (two footprints
+                                        // of 0.2 m and a margin)
 };
 
 struct LrsTag {
@@ -120,6 +122,7 @@ class LocalExplorer {
   Eigen::Vector2d fromNorth(const Eigen::Vector2d& north_offset) const;
   void chooseTarget(double t, const Eigen::Vector3d& pose);
   Eigen::Vector2d localAim(const Eigen::Vector2d& from, const Eigen::Vector2d& goal) const;
+  void safetyStop(const Eigen::Vector3d& pose, FollowCommand* c) const;
   bool replan(const Eigen::Vector3d& pose);
   void pruneLrs(const Eigen::Vector2d& position);
   size_t recent_trail_points() const { return static_cast<size_t>(o_.trail_recent / o_.trail_spacing); }
