@@ -32,7 +32,15 @@ void MonitoringAgent::robotAt(const std::string& robot, const std::string& uid, 
 }
 
 void MonitoringAgent::setMap(const TopologicalMap& map) {
-  for (const auto& e : map.edges()) addEdge(e.from, e.to, std::max(e.displacement.norm(), 1e-3));
+  // Tags only: an edge to a START vertex is no way a robot can be sent (two starts are joined by a straight line
+  // through whatever lies between them).
+  for (const auto& e : map.edges()) {
+    const auto a = map.vertices().find(e.from), b = map.vertices().find(e.to);
+    if ((a != map.vertices().end() && a->second != VertexKind::TAG) ||
+        (b != map.vertices().end() && b->second != VertexKind::TAG))
+      continue;
+    addEdge(e.from, e.to, std::max(e.displacement.norm(), 1e-3));
+  }
 }
 
 void MonitoringAgent::setFrontier(const std::string& uid, bool frontier) {

@@ -145,6 +145,21 @@ void RobotTopoMap::setStart(const Eigen::Vector2d& odom_xy) {
   if (at_.empty()) at_xy_ = odom_xy;
 }
 
+void RobotTopoMap::addTeammateStart(const std::string& mate, const Eigen::Vector2d& north_offset) {
+  if (mate.empty() || mate == agent_ || !north_offset.allFinite()) return;
+  const std::string other = "start/" + mate;
+  map_.addVertex(start_id_, VertexKind::START);
+  map_.addVertex(other, VertexKind::START);
+  EdgeMeasurement m;
+  const bool mine_first = start_id_ < other;
+  m.from = mine_first ? start_id_ : other;
+  m.to = mine_first ? other : start_id_;
+  m.displacement = mine_first ? north_offset : Eigen::Vector2d(-north_offset);
+  m.covariance = 0.01 * Eigen::Matrix2d::Identity();  // surveyed entry points: 0.1 m
+  // "<source>/<serial>" like every other key (the RfidGraph message carries them as agent and counter).
+  map_.addMeasurement("team:" + m.from + ":" + m.to + "/0", m);
+}
+
 bool RobotTopoMap::read(const std::string& uid, const Eigen::Vector2d& odom_xy) {
   if (uid.empty() || !odom_xy.allFinite() || uid == at_) return false;
   std::string from = at_;

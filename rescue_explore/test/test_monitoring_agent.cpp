@@ -169,6 +169,15 @@ TEST(MonitoringAgent, MapEdgesGiveTheLengths) {
   map.addMeasurement("r1/0", m);
   ma.setMap(map);
   EXPECT_NEAR(ma.graph().edgeLength(ma.graph().index("A"), ma.graph().index("B")), 5.0, 1e-12);
+  // Edges to START vertices (a robot's start, the team file's join of two starts) are no way to send a robot.
+  TopologicalMap starts;
+  starts.addVertex("start/r1", VertexKind::START);
+  EdgeMeasurement s;
+  s.from = "start/r1";
+  s.to = "A";
+  starts.addMeasurement("r1/1", s);
+  ma.setMap(starts);
+  EXPECT_EQ(ma.graph().index("start/r1"), -1);
   // A traversal the map does not hold: the nominal tag spacing; a known one keeps the map's length.
   ma.robotAt("r1", "B", 0.0);
   ma.robotAt("r1", "C", 0.0);

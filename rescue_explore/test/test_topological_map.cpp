@@ -116,3 +116,30 @@ TEST(RobotTopoMap, OwnReadsAndATeammatesMapInTheRobotsOdomFrame) {
   EXPECT_FALSE(z1.read("D", {NAN, 0.0}));
   EXPECT_THROW(RobotTopoMap("", RobotTopoMapOptions{}), std::invalid_argument);
 }
+
+TEST(RobotTopoMap, TeamStartsJoinTheMapsBeforeAnySharedTag) {
+  // zerg1 starts at (0, 0) facing north (odom x = north-aligned y), zerg2 5 m east of it; they share no tag.
+  RobotTopoMapOptions o1;
+  o1.odom_heading = M_PI / 2;
+  RobotTopoMap z1("zerg1", o1), z2("zerg2", RobotTopoMapOptions{});
+  z1.setStart({0.0, 0.0});
+  z2.setStart({0.0, 0.0});
+  z1.addTeammateStart("zerg2", {5.0, 0.0});
+  z2.addTeammateStart("zerg1", {-5.0, 0.0});
+  z2.read("B", {1.0, 0.0});          // zerg2's first tag, 1 m east of its start
+  EXPECT_EQ(z1.merge(z2.map()), 1);  // its start-B edge; the start-start edge has one key for both robots
+  // Every key is "<source>/<serial>" (the RfidGraph message carries them as agent and counter).
+  for (const auto& [key, m] : z1.map().measurements()) {
+    const auto slash = key.rfind('/');
+    ASSERT_NE(slash, std::string::npos) << key;
+    EXPECT_EQ(key.substr(slash + 1).find_first_not_of("0123456789"), std::string::npos) << key;
+  }
+  const auto p = z1.positions();
+  // B is 6 m east of zerg1's start: in zerg1's odom frame (x north, y west) that is (0, -6).
+  EXPECT_NEAR(p.at("B").x(), 0.0, 1e-9);
+  EXPECT_NEAR(p.at("B").y(), -6.0, 1e-9);
+  const auto placed = z1.placeTeammate("B", {0.0, 1.0});  // zerg2 1 m north of B
+  ASSERT_TRUE(placed.has_value());
+  EXPECT_NEAR(placed->x(), 1.0, 1e-9);
+  EXPECT_NEAR(placed->y(), -6.0, 1e-9);
+}

@@ -75,9 +75,10 @@ class JoystickEmulated(unittest.TestCase):
         with lock:
             self.assertEqual([m for t, m in cmds if t > t_unplug][-1].linear.x, 0.0, "driving again while the pad is away")
         time.sleep(max(0.0, t_unplug + 4.0 - time.time()))  # back at +3 s, reopened within the 0.5 s back-off
-        # Driving again within a few seconds (a loaded machine delays the reopening, not the outcome).
+        # Driving again within a few seconds (a loaded machine delays the reopening, not the outcome: 5 s failed once
+        # in CI with the other tests running beside it).
         late = []
-        until = time.time() + 5.0
+        until = time.time() + 12.0
         while time.time() < until and not (late and late[-1].linear.x > 0.3):
             press(axes, buttons, 0.5)
             with lock:

@@ -78,6 +78,10 @@ class RobotTopoMap {
   RobotTopoMap(const std::string& agent, const RobotTopoMapOptions& options);
   // The robot's start (a START vertex "start/<agent>"), odom frame; its first tag is joined to it.
   void setStart(const Eigen::Vector2d& odom_xy);
+  // A teammate's start, known from the team file as an offset from this robot's start (north-aligned axes, m): the
+  // edge between the two START vertices joins the robots' maps before they share a tag. Both robots add the same
+  // measurement (one key per pair), so an exchange counts it once.
+  void addTeammateStart(const std::string& mate, const Eigen::Vector2d& north_offset);
   // A read of tag `uid` with the robot at odom_xy: true if it is another tag than the current one (an edge added).
   bool read(const std::string& uid, const Eigen::Vector2d& odom_xy);
   int merge(const TopologicalMap& other) { return map_.merge(other); }

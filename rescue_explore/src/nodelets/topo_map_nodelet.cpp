@@ -51,6 +51,14 @@ class TopoMapNodelet : public nodelet::Nodelet {
       mo.odom_heading = me->start.z();
     }
     map_.reset(new RobotTopoMap(agent_, mo));
+    if (!o_.team_file.empty()) {
+      // The teammates' starts (the team file's entry points): their maps join this one before any shared tag.
+      const auto team = rescue_common::loadTeamFile(o_.team_file);
+      const auto* me = rescue_common::findMember(team, agent_);
+      for (const auto& mate : o_.teammates)
+        if (const auto* m = rescue_common::findMember(team, mate); m && mate != agent_)
+          map_->addTeammateStart(mate, Eigen::Vector2d(m->start.x() - me->start.x(), m->start.y() - me->start.y()));
+    }
     tf_buffer_.reset(new tf2_ros::Buffer);
     tf_listener_.reset(new tf2_ros::TransformListener(*tf_buffer_));
     graph_pub_ = nh.advertise<rescue_msgs::RfidGraph>("topo_graph", 2, true);
@@ -195,9 +203,12 @@ class TopoMapNodelet : public nodelet::Nodelet {
       }
       for (const auto& [key, m] : map_->map().measurements()) {
         rescue_msgs::RfidEdge e;
+        // Keys are "<source>/<serial>": the source goes out as the agent, the serial as the counter.
         const auto slash = key.rfind('/');
+        const std::string serial = slash == std::string::npos ? "" : key.substr(slash + 1);
+        if (serial.empty() || serial.find_first_not_of("0123456789") != std::string::npos) continue;
         e.agent = key.substr(0, slash);
-        e.counter = static_cast<uint32_t>(std::stoul(key.substr(slash + 1)));
+        e.counter = static_cast<uint32_t>(std::stoul(serial));
         e.from_uid = m.from;
         e.to_uid = m.to;
         e.displacement.x = m.displacement.x();
@@ -228,6 +239,7 @@ class TopoMapNodelet : public nodelet::Nodelet {
         nodes.colors.push_back(c);
       }
       for (const auto& e : map_->map().edges()) {
+        if (e.from.rfind("start/", 0) == 0 && e.to.rfind("start/", 0) == 0) continue;  // the team file's join
         const auto a = positions.find(e.from), b = positions.find(e.to);
         if (a == positions.end() || b == positions.end()) continue;
         for (const auto* p : {&a->second, &b->second}) {
