@@ -6,7 +6,9 @@ a GotoRfid server each), with stated expected outcomes:
   this order, one step after each ACCOMPLISHED, then GLOBAL_PLAN_TERMINATION;
 - robot_b stands at S0 of the chain S0..S7 (frontier S7) and reports FAILURE at S2 (obstructed): S2 leaves the graph,
   no other way exists, so robot_b gets GLOBAL_PLAN_TERMINATION and is never sent beyond S2;
-- robot_b then falls silent: after lost_timeout the agent's diagnostics count it lost.
+- robot_b then falls silent: after lost_timeout the agent's diagnostics count it lost;
+- bad input first: a frontier report whose lists differ in length, a graph with a nameless vertex and a NaN edge:
+  dropped and counted in the diagnostics, and everything above still happens.
 """
 import sys
 import threading
@@ -66,7 +68,7 @@ class ScriptedRobot:
 
 class MonitoringAgentTest(unittest.TestCase):
     def test_orders(self):
-        cmds, lost = [], [0]
+        cmds, lost, malformed = [], [0], {}
         lock = threading.Lock()
 
         def on_cmd(m):
@@ -79,10 +81,25 @@ class MonitoringAgentTest(unittest.TestCase):
                     for kv in s.values:
                         if kv.key == "robots lost":
                             lost[0] = int(kv.value)
+                        if kv.key.startswith("malformed"):
+                            malformed[kv.key] = int(kv.value)
         rospy.Subscriber("/station/monitor_cmd", MonitorCommand, on_cmd, queue_size=50)
         rospy.Subscriber("/diagnostics", DiagnosticArray, on_diag, queue_size=10)
         a = ScriptedRobot("robot_a", ["T%d" % k for k in range(9)], "T8")
         b = ScriptedRobot("robot_b", ["S%d" % k for k in range(8)], "S7", fail_at="S2")
+        # Bad input from robot_b first.
+        bad = RfidGraph()
+        bad.header.frame_id = "robot_b/odom"
+        bad.nodes.append(RfidNode(uid="", type=RfidNode.RFID))
+        e = RfidEdge(agent="robot_b", from_uid="X1", to_uid="X2", counter=99, kind=RfidEdge.ODOMETRY)
+        e.displacement.x = float("nan")
+        e.covariance = [0.01, 0, 0, 0, 0.01, 0, 0, 0, 1.0]
+        bad.edges.append(e)
+        rospy.sleep(1.0)  # the agent's subscriptions
+        b.graph_pub.publish(bad)
+        for _ in range(5):  # not latched: repeated until the agent's subscription has surely connected
+            b.frontier_pub.publish(FrontierTags(robot="robot_b", uids=["S1", "S2"], frontier=[True]))
+            rospy.sleep(0.2)
         end = rospy.Time.now() + rospy.Duration(40.0)
         while not rospy.is_shutdown() and rospy.Time.now() < end:
             for r in (a, b):
@@ -104,6 +121,8 @@ class MonitoringAgentTest(unittest.TestCase):
             a.report()
             rospy.sleep(0.5)
         self.assertGreaterEqual(lost[0], 1, "the silent robot was not dropped")
+        self.assertGreaterEqual(malformed.get("malformed frontier reports", 0), 1, str(malformed))
+        self.assertGreaterEqual(malformed.get("malformed edges dropped", 0), 2, str(malformed))
 
 
 if __name__ == "__main__":

@@ -13,10 +13,15 @@ namespace rescue_explore {
 // The map's measurements as RfidGraph edges (agent "<agent>", counter = its serial) and back.
 inline TopologicalMap fromGraphMessage(const rescue_msgs::RfidGraph& g, long* refused) {
   TopologicalMap map;
-  for (const auto& n : g.nodes)
+  for (const auto& n : g.nodes) {
+    if (n.uid.empty()) {
+      ++*refused;  // a vertex without a name: dropped alone
+      continue;
+    }
     map.addVertex(n.uid, n.type == rescue_msgs::RfidNode::START
                              ? VertexKind::START
                              : (n.type == rescue_msgs::RfidNode::VICTIM ? VertexKind::VICTIM : VertexKind::TAG));
+  }
   for (const auto& e : g.edges) {
     EdgeMeasurement m;
     m.from = e.from_uid;
