@@ -41,10 +41,11 @@
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
        PDR on the responders. -->
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2, lurker1]"/></include>
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2, lurker1]"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="radio_links_topic" value="/sim/radio"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2, lurker1]"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="radio_links_topic" value="/sim/radio"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2, lurker1]"/></include>
   <include file="$(find rescue_launch)/lurker.launch">
     <arg name="agent" value="lurker1"/>
+    <arg name="radio_links_topic" value="/sim/radio"/>
     <arg name="agents_file" value="$(arg scenario)"/>
     <arg name="emulate" value="$(arg emulated_drivers)"/>
     <arg name="elevation_image_prefix" value="$(arg map_dir)/lurker1_elevation"/>
@@ -52,8 +53,8 @@
     <arg name="explore" value="$(arg lurker_explore)"/>
     <arg name="teammates" value="[zerg1, zerg2, lurker1]"/>
   </include>
-  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder1"/><arg name="agents_file" value="$(arg scenario)"/></include>
-  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder2"/><arg name="agents_file" value="$(arg scenario)"/></include>
+  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder1"/><arg name="radio_links_topic" value="/sim/radio"/><arg name="agents_file" value="$(arg scenario)"/></include>
+  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder2"/><arg name="radio_links_topic" value="/sim/radio"/><arg name="agents_file" value="$(arg scenario)"/></include>
 
   <include if="$(arg record)" file="$(find rescue_launch)/record.launch">
     <arg name="bag" value="$(arg bag)"/>

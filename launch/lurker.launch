@@ -3,6 +3,9 @@
      Its sensor topics come from the robot's drivers or from rescue_sim.
      roslaunch rescue_launch lurker.launch agent:=lurker1 -->
 <launch>
+  <!-- The radio's link report for the DRFID agent's exchange (rescue_msgs/RadioLinks; /sim/radio in the simulator).
+       Empty: every agent counts as linked. -->
+  <arg name="radio_links_topic" default=""/>
   <arg name="agent" default="lurker1"/>
   <arg name="manager" default="manager"/>
   <!-- Device drivers (launch/drivers.launch): drivers:=false when the sensor topics come from rescue_sim or a bag;
@@ -67,6 +70,7 @@
          process of its own: its service calls to the reader must never hold up the pose tracker. -->
     <node if="$(arg drfid)" pkg="nodelet" type="nodelet" name="drfid_agent" args="standalone rescue_slam/DrfidAgent" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/drfid_agent.yaml"/>
+      <param name="radio_links_topic" value="$(arg radio_links_topic)"/>
       <param if="$(eval agents_file != '')" name="team_file" value="$(arg agents_file)"/>
     </node>
   </group>

@@ -24,6 +24,8 @@
   <!-- Topics that need a subscriber before the first step, e.g. a recorder's "[/sim/zerg1/ground_truth]". -->
   <arg name="wait_for_subscribers" default="[]"/>
   <param name="use_sim_time" value="true"/>
+  <!-- Where the stack's nodes report their progress (rescue_common/ros_pace.h): set only in a paced simulation. -->
+  <param if="$(arg pace)" name="/pace_topic" value="/sim/pace"/>
   <group ns="sim">
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="$(arg shutdown_when_finished)"/>
     <node pkg="nodelet" type="nodelet" name="simulator" args="load rescue_sim/Simulator manager" output="screen">

@@ -5,8 +5,8 @@ give_up_after: 3.0        # s after its read before an edge whose tag could not 
 radio_exchange: true     # exchange entries with agents in radio range (union by key, as through a tag)
 exchange_period: 2.0     # s between broadcasts of the agent's entries (sent only when it learned something)
 exchange_topic: /drfid/exchange   # shared by all agents
-radio_links_topic: /sim/radio     # rescue_msgs/RadioLinks: who is connected to whom (the simulator's; a real
-                                  # deployment remaps it to its mesh radio's link report)
+radio_links_topic: ""     # rescue_msgs/RadioLinks: who is connected to whom (the mesh radio's link report; the
+                          # launch files pass /sim/radio in the simulator); empty: entries accepted from every agent
 start_pose: [0.0, 0.0, 0.0]   # the agent's start in the map (x m, y m, yaw rad) when no team file is given
 # team_file: a team file (a rescue_sim scenario is one) whose entry for this agent gives its start; the launch
 #   files set it from their agents_file argument

@@ -1,7 +1,9 @@
 // Reports to a pacing simulator (rescue_sim's ~pace) how far a node has processed one of its inputs, so that the
 // simulator never runs ahead of its slowest consumer by more than a lead and no consumer drops or delays data under
 // load: the same scenario then gives the same results however loaded the machine is. Publishes
-// rescue_msgs/PaceReport on /sim/pace, only while someone listens (no cost on a robot or in a bag replay). ROS side.
+// rescue_msgs/PaceReport on the topic of the global parameter /pace_topic, which only a paced simulation sets
+// (sim.launch pace:=true); without it, and while nobody listens, nothing is published (a robot, a bag replay).
+// ROS side.
 #pragma once
 
 #include <string>
@@ -17,7 +19,9 @@ class PaceReporter {
   // input: the subscriber whose messages are reported; max_lead (s): how far the simulator may run ahead of this
   // input (0: lock-step; negative: the simulator's default).
   void init(ros::NodeHandle& nh, const std::string& node, const ros::Subscriber& input, double max_lead = -1.0) {
-    pub_ = nh.advertise<rescue_msgs::PaceReport>("/sim/pace", 100);
+    std::string topic;
+    if (!ros::param::get("/pace_topic", topic) || topic.empty()) return;  // not in a paced simulation
+    pub_ = nh.advertise<rescue_msgs::PaceReport>(topic, 100);
     msg_.node = node;
     msg_.topic = input.getTopic();
     msg_.max_lead = max_lead;

@@ -5,7 +5,7 @@
 // (rescue_msgs/DrfidTagImage on "drfid/tag_image") and its local correction, the positions of all tags it knows with
 // its start fixed ("drfid/corrected_graph", nodes in the map frame). When agents meet in radio range they exchange
 // the same entries (union by key) over a shared topic ("/drfid/exchange"), accepted only from agents the radio links
-// ("/sim/radio" in the simulator) say are connected. The state machine is rescue_slam::DrfidAgent; this nodelet
+// (parameter radio_links_topic; without one, every agent counts as connected) say are connected. The state machine is rescue_slam::DrfidAgent; this nodelet
 // moves messages and calls the reader's services, never while holding its lock (a call waits for the reader).
 #include <memory>
 #include <mutex>
@@ -65,7 +65,8 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     if (o_.radio_exchange) {
       exchange_pub_ = nh.advertise<rescue_msgs::RfidGraph>(o_.exchange_topic, 10);
       exchange_sub_ = nh.subscribe(o_.exchange_topic, 20, &DrfidAgentNodelet::onExchange, this);
-      links_sub_ = nh.subscribe(o_.radio_links_topic, 5, &DrfidAgentNodelet::onLinks, this);
+      if (!o_.radio_links_topic.empty())
+        links_sub_ = nh.subscribe(o_.radio_links_topic, 5, &DrfidAgentNodelet::onLinks, this);
       exchange_timer_ = nh.createWallTimer(ros::WallDuration(o_.exchange_period),
                                            [this](const ros::WallTimerEvent&) { broadcast(); });
     }
