@@ -156,9 +156,14 @@ def plot_errors(path, agents, errors, t0):
         ax.plot(e.timestamps - t0, e.position, color=col, label=name + " position error")
         if e.sigma is not None:
             ax.plot(e.timestamps - t0, 2 * e.sigma, ":", color=col, label=name + " 2 sigma")
+    _save_time_plot(plt, fig, ax, path, "m", "Odometry error against ground truth, and the estimator's own 2-sigma bound")
+
+
+def _save_time_plot(plt, fig, ax, path, ylabel, title):
+    """Labels, legend and file of a plot over time (seconds on x)."""
     ax.set_xlabel("t (s)")
-    ax.set_ylabel("m")
-    ax.set_title("Odometry error against ground truth, and the estimator's own 2-sigma bound")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -178,13 +183,8 @@ def plot_exploration(path_curves, path_map, scenario, world, curves, seen):
             ax.plot([c[0] for c in curves[name]], [c[1] for c in curves[name]], color=COLOURS[k % len(COLOURS)], label=name)
     if "team" in curves:
         ax.plot([c[0] for c in curves["team"]], [c[1] for c in curves["team"]], "k-", lw=2.5, label="team")
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("area seen (m$^2$)")
-    ax.set_title("Free area of the true map seen by the robots' lasers (4 m, line of sight)")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path_curves, dpi=110)
-    plt.close(fig)
+    _save_time_plot(plt, fig, ax, path_curves, "area seen (m$^2$)",
+                    "Free area of the true map seen by the robots' lasers (4 m, line of sight)")
     free, _, res, (ox, oy) = world
     h, w = free.shape
     rgb = np.ones((h, w, 3))
