@@ -82,7 +82,7 @@ struct DrfidAgentNodeOptions {
   bool radio_exchange = true;    // exchange entries with agents in radio range
   double exchange_period = 2.0;  // s between broadcasts of the agent's entries (only when it learned something)
   std::string exchange_topic = "/drfid/exchange";
-  std::string radio_links_topic;  // rescue_msgs/RadioLinks; empty: every agent counts as linked
+  std::string radio_links_topic;                  // rescue_msgs/RadioLinks; empty: every agent counts as linked
   std::vector<double> start_pose{0.0, 0.0, 0.0};  // the agent's start in the map (m, m, rad) without a team file
   std::string team_file;      // a team file whose entry for this agent gives its start (overrides start_pose)
   bool north_aligned = true;  // write edges in map axes, so that agents' edges join at shared tags

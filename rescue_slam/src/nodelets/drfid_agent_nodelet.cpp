@@ -5,8 +5,9 @@
 // (rescue_msgs/DrfidTagImage on "drfid/tag_image") and its local correction, the positions of all tags it knows with
 // its start fixed ("drfid/corrected_graph", nodes in the map frame). When agents meet in radio range they exchange
 // the same entries (union by key) over a shared topic ("/drfid/exchange"), accepted only from agents the radio links
-// (parameter radio_links_topic; without one, every agent counts as connected) say are connected. The state machine is rescue_slam::DrfidAgent; this nodelet
-// moves messages and calls the reader's services, never while holding its lock (a call waits for the reader).
+// (parameter radio_links_topic; without one, every agent counts as connected) say are connected. The state machine
+// is rescue_slam::DrfidAgent; this nodelet moves messages and calls the reader's services, never while holding its
+// lock (a call waits for the reader).
 #include <memory>
 #include <mutex>
 #include <set>
