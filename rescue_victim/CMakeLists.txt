@@ -1,4 +1,47 @@
 cmake_minimum_required(VERSION 3.10)
 project(rescue_victim)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
 find_package(catkin REQUIRED)
-catkin_package()
+find_package(Eigen3 REQUIRED)
+find_package(Boost REQUIRED)  # Boost.Graph's Boykov-Kolmogorov max-flow (header only)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect ml)
+find_package(yaml-cpp REQUIRED)
+# GLPK (Debian libglpk-dev) ships no CMake config.
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+find_library(GLPK_LIBRARY glpk REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES rescue_victim_core
+  DEPENDS EIGEN3)
+
+# ROS-free core: OpenCV, Eigen, GLPK, Boost.Graph, yaml-cpp. Nothing in src/ outside src/nodelets includes a ROS header.
+add_library(rescue_victim_core src/evidence.cpp src/mrf.cpp src/learning.cpp)
+target_include_directories(rescue_victim_core PUBLIC include ${Boost_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${GLPK_INCLUDE_DIR})
+target_link_libraries(rescue_victim_core PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp ${GLPK_LIBRARY})
+target_compile_options(rescue_victim_core PRIVATE -fPIC)
+
+# Offline tools (SPEC.md 6.5): weights by max-margin learning, edge types by the genetic model selection, and the
+# benches' evaluation of MRF, SVM and HOG on a labelled data set.
+foreach(tool mrf_train mrf_model_select victim_eval)
+  add_executable(${tool} src/tools/${tool}.cpp)
+  target_link_libraries(${tool} rescue_victim_core)
+endforeach()
+
+install(TARGETS rescue_victim_core mrf_train mrf_model_select victim_eval
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_victim_core test/gtest_main.cpp test/test_evidence.cpp test/test_mrf.cpp test/test_learning.cpp
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/test)
+  target_link_libraries(test_victim_core rescue_victim_core)
+  target_compile_definitions(test_victim_core PRIVATE RESCUE_VICTIM_DIR="${PROJECT_SOURCE_DIR}"
+    FACE_CASCADE="/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml")
+endif()

@@ -2,8 +2,16 @@
 <package format="2">
   <name>rescue_victim</name>
   <version>0.1.0</version>
-  <description>Victim detection: colour, thermal, motion and face evidence fused in a Markov random field.</description>
+  <description>Victim detection: colour, thermal, motion and face evidence fused in a Markov random field whose
+    edge types are selected by a genetic algorithm (thesis ch. 7).</description>
   <maintainer email="rescue-stack@example.org">Rescue stack maintainers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>eigen</depend>
+  <depend>libopencv-dev</depend>
+  <depend>yaml-cpp</depend>
+  <depend>boost</depend>
+  <depend>glpk</depend>
+  <exec_depend>opencv-data</exec_depend>
+  <test_depend>rosunit</test_depend>
 </package>
