@@ -18,6 +18,7 @@ catkin_package(
 add_library(rescue_sim_core src/map.cpp src/scenario.cpp src/planner.cpp src/simulator.cpp src/render.cpp src/node_options.cpp)
 target_include_directories(rescue_sim_core PUBLIC include)
 target_link_libraries(rescue_sim_core PUBLIC ${OpenCV_LIBS} yaml-cpp rescue_common_core)
+target_compile_definitions(rescue_sim_core PRIVATE RESCUE_SIM_TEXTURE_DIR="${PROJECT_SOURCE_DIR}/textures")
 
 # ROS bridge: core outputs -> messages, shared by the nodelet and the bag recorder.
 add_library(rescue_sim_ros src/ros/ros_bridge.cpp)
@@ -44,12 +45,16 @@ target_link_libraries(slip_dataset rescue_sim_core)
 add_executable(vo_dataset src/tools/vo_dataset.cpp)
 target_link_libraries(vo_dataset rescue_sim_core)
 
-install(TARGETS rescue_sim_core rescue_sim_ros rescue_sim_nodelets record_scenario sim_speed slip_dataset vo_dataset
+# Labelled colour/thermal scenes of victims and fakes (rescue_victim's training data and bench/victim_detection).
+add_executable(victim_dataset src/tools/victim_dataset.cpp)
+target_link_libraries(victim_dataset rescue_sim_core)
+
+install(TARGETS rescue_sim_core rescue_sim_ros rescue_sim_nodelets record_scenario sim_speed slip_dataset vo_dataset victim_dataset
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(DIRECTORY config scenarios maps launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config scenarios maps launch rviz textures DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -44,4 +44,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_victim_core rescue_victim_core)
   target_compile_definitions(test_victim_core PRIVATE RESCUE_VICTIM_DIR="${PROJECT_SOURCE_DIR}"
     FACE_CASCADE="/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml")
+  # Detection on simulator-rendered scenes, MRF against the SVM on held-out folds.
+  catkin_run_tests_target("pytest" rendered_scenes "pytest-rendered_scenes.xml"
+    COMMAND "env VICTIM_DATASET=${CATKIN_DEVEL_PREFIX}/lib/rescue_sim/victim_dataset VICTIM_EVAL=$<TARGET_FILE:victim_eval> VICTIM_MODEL=${PROJECT_SOURCE_DIR}/config/victim_model.yaml ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-rendered_scenes.xml ${PROJECT_SOURCE_DIR}/test/test_rendered_scenes.py"
+    DEPENDENCIES victim_eval victim_dataset)
 endif()

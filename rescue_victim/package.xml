@@ -14,4 +14,6 @@
   <depend>glpk</depend>
   <exec_depend>opencv-data</exec_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>rescue_sim</test_depend>
+  <test_depend>python3-pytest</test_depend>
 </package>

@@ -1,26 +1,199 @@
 // Column-based rendering of the colour and thermal cameras: walls from 2D ray casting, victims and fake evidence as
-// upright elliptical sprites. Simple, but it has what the detectors look for: skin colour, face features, heat,
-// motion between frames, and textured walls that give features to track.
+// billboards facing the camera (people sitting or lying, with photographed faces, skin, clothing, rubble in front;
+// radiators, posters, curtains, blankets, power supplies, wood, cups), then blur and sensor noise. It has what the
+// detectors look for: skin colour, real faces, heat, motion between frames, and textured walls to track.
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
+#include <mutex>
 
 #include "rescue_sim/simulator.h"
 
 namespace rescue_sim {
 namespace {
 
+uint8_t thermalValue(double celsius) {  // 10..50 deg C -> 0..255
+  return static_cast<uint8_t>(std::max(0.0, std::min(255.0, (celsius - 10.0) * 255.0 / 40.0)));
+}
+
+// Photographs the victims and fakes are textured with (textures/SOURCE.md), loaded once per directory.
+struct Textures {
+  std::vector<cv::Mat> faces;  // BGR, square
+  cv::Mat coffee;              // BGR
+};
+const Textures& texturesIn(const std::string& configured) {
+  static std::mutex mutex;
+  static std::map<std::string, Textures> cache;
+  const std::string dir = configured.empty() ? std::string(RESCUE_SIM_TEXTURE_DIR) : configured;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(dir);
+  if (it != cache.end()) return it->second;
+  Textures t;
+  std::vector<cv::String> files;
+  cv::glob(dir + "/faces/*.png", files, false);
+  std::sort(files.begin(), files.end());
+  for (const cv::String& f : files) {
+    cv::Mat m = cv::imread(f, cv::IMREAD_COLOR);
+    if (!m.empty()) t.faces.push_back(m);
+  }
+  t.coffee = cv::imread(dir + "/coffee.png", cv::IMREAD_COLOR);
+  return cache.emplace(dir, t).first->second;
+}
+
+uint32_t hash3(uint32_t a, uint32_t b, uint32_t c) {
+  uint32_t h = a * 374761393u + b * 668265263u + c * 2246822519u;
+  h = (h ^ (h >> 13)) * 1274126177u;
+  return h ^ (h >> 16);
+}
+double hashUnit(uint32_t a, uint32_t b, uint32_t c) { return (hash3(a, b, c) & 0xffffff) / double(0xffffff); }
+
+// What a sprite shows at one point of its plane: colour, temperature, truth label (LABEL_*).
+struct Shade {
+  bool hit = false;
+  uint8_t bgr[3] = {0, 0, 0};
+  double celsius = 20.0;
+  uint8_t label = LABEL_BACKGROUND;
+};
+
 struct Sprite {
-  double x, y;            // m, map
-  double z_center, w, h;  // m: centre height above ground, width, height
-  uint8_t bgr[3];
-  bool face;
-  double temperature;  // deg C
+  double x, y;             // m, map
+  double z_center, w, h;   // m: centre height above ground, extent across and up (before the roll)
+  double angle = 0.0;      // rad, roll in the image plane
+  double occlusion = 0.0;  // share of the lower extent behind rubble
+  const VictimSpec* victim = nullptr;
+  const FakeSpec* fake = nullptr;
+  double t = 0.0;  // s, for the motion
   double dist = 0.0;
 };
 
-uint8_t thermalValue(double celsius) {  // 10..50 deg C -> 0..255
-  return static_cast<uint8_t>(std::max(0.0, std::min(255.0, (celsius - 10.0) * 255.0 / 40.0)));
+void setColor(Shade* s, int b, int g, int r) {
+  s->bgr[0] = static_cast<uint8_t>(std::max(0, std::min(255, b)));
+  s->bgr[1] = static_cast<uint8_t>(std::max(0, std::min(255, g)));
+  s->bgr[2] = static_cast<uint8_t>(std::max(0, std::min(255, r)));
+}
+
+bool inEllipse(double x, double y, double cx, double cy, double ax, double ay) {
+  const double u = (x - cx) / ax, v = (y - cy) / ay;
+  return u * u + v * v <= 1.0;
+}
+
+// Texture lookup: (u, v) in [0, 1]^2, nearest pixel.
+void sample(const cv::Mat& tex, double u, double v, Shade* s) {
+  const int c = std::max(0, std::min(tex.cols - 1, static_cast<int>(u * tex.cols)));
+  const int r = std::max(0, std::min(tex.rows - 1, static_cast<int>(v * tex.rows)));
+  const cv::Vec3b p = tex.at<cv::Vec3b>(r, c);
+  setColor(s, p[0], p[1], p[2]);
+}
+
+// A person sitting (upright) or lying, in the sprite frame (m, x right, y up, origin at the centre): head with a
+// photographed face, torso, arms and hands, legs. Skin where the spec says skin is visible; the waving hand moves.
+Shade shadeVictim(const VictimSpec& v, const Textures& tex, double x, double y, double t) {
+  Shade s;
+  const uint32_t id = v.id;
+  const int tone = static_cast<int>(hash3(id, 1, 2) % 3);  // skin tones under indoor light
+  static const int skin_bgr[3][3] = {{120, 160, 220}, {95, 135, 190}, {70, 100, 150}};
+  static const int cloth_bgr[5][3] = {{60, 60, 160}, {140, 90, 40}, {50, 110, 60}, {150, 150, 150}, {40, 40, 40}};
+  const int* cloth = cloth_bgr[hash3(id, 3, 4) % 5];
+  const int* trousers = cloth_bgr[hash3(id, 5, 6) % 5];
+  const double wave = v.motion ? 0.09 * std::sin(2.0 * M_PI * 0.7 * t + id) : 0.0;
+  const double body = v.temperature, cloth_t = 20.0 + 0.55 * (v.temperature - 20.0);
+  auto skin = [&](double temperature) {
+    setColor(&s, skin_bgr[tone][0], skin_bgr[tone][1], skin_bgr[tone][2]);
+    s.celsius = temperature;
+  };
+  auto clothing = [&](const int* c, double fold) {
+    const double shade = 0.85 + 0.15 * std::sin(40.0 * x + 13.0 * y + fold);
+    setColor(&s, int(c[0] * shade), int(c[1] * shade), int(c[2] * shade));
+    s.celsius = cloth_t;
+  };
+  s.hit = true;
+  s.label = LABEL_HUMAN;
+  if (inEllipse(x, y, 0.0, 0.42, 0.12, 0.13)) {  // head
+    if (v.face && !tex.faces.empty()) {
+      sample(tex.faces[id % tex.faces.size()], (x + 0.12) / 0.24, (0.55 - y) / 0.26, &s);
+      s.celsius = body;
+    } else {
+      setColor(&s, 30, 40, 60);  // hair, hood or dust: the face turned away, still warm
+      s.celsius = body - 2.0;
+    }
+  } else if (inEllipse(x, y, 0.27, -0.2 + wave, 0.06, 0.07) || inEllipse(x, y, -0.27, -0.2, 0.06, 0.07)) {
+    if (v.skin)
+      skin(body - 1.5);  // hands
+    else
+      clothing(cloth, 1.0);
+  } else if (inEllipse(x, y, 0.25, 0.05 + 0.5 * wave, 0.07, 0.25) || inEllipse(x, y, -0.25, 0.05, 0.07, 0.25)) {
+    if (v.skin && hash3(id, 7, 8) % 2)
+      skin(body - 2.0);  // bare arms
+    else
+      clothing(cloth, 2.0);
+  } else if (inEllipse(x, y, 0.0, 0.22, 0.05, 0.06)) {
+    if (v.skin)
+      skin(body - 1.0);  // neck
+    else
+      clothing(cloth, 0.5);
+  } else if (inEllipse(x, y, 0.0, 0.02, 0.2, 0.26)) {
+    clothing(cloth, 0.0);
+  } else if (inEllipse(x, y, 0.1, -0.36, 0.09, 0.2) || inEllipse(x, y, -0.1, -0.36, 0.09, 0.2)) {
+    clothing(trousers, 3.0);
+    s.celsius = 20.0 + 0.45 * (body - 20.0);
+  } else {
+    s.hit = false;
+  }
+  return s;
+}
+
+Shade shadeFake(const FakeSpec& f, size_t index, const Textures& tex, double x, double y, double w, double h) {
+  Shade s;
+  if (std::abs(x) > 0.5 * w || std::abs(y) > 0.5 * h) return s;
+  s.hit = true;
+  s.label = LABEL_FAKE;
+  s.celsius = f.temperature >= 0.0 ? f.temperature : defaultFakeTemperature(f.type);
+  const double u = x / w + 0.5, v = 0.5 - y / h;
+  switch (f.type) {
+    case FakeSpec::HEAT: {  // radiator: white ribs, warmest in the middle
+      const bool gap = std::fmod(x + 10.0, 0.06) < 0.012;
+      setColor(&s, gap ? 150 : 215, gap ? 150 : 215, gap ? 150 : 220);
+      s.celsius = 20.0 + (s.celsius - 20.0) * (gap ? 0.7 : 1.0);
+      break;
+    }
+    case FakeSpec::FACE:  // printed portrait on a white sheet
+      if (!tex.faces.empty() && u > 0.1 && u < 0.9 && v > 0.1 && v < 0.75) {
+        sample(tex.faces[(index + 1) % tex.faces.size()], (u - 0.1) / 0.8, (v - 0.1) / 0.65, &s);
+      } else {
+        setColor(&s, 235, 235, 235);
+      }
+      break;
+    case FakeSpec::MOTION: {  // curtain: folds in a colour of its own
+      static const int c[3][3] = {{50, 120, 40}, {40, 40, 150}, {150, 60, 60}};
+      const int* k = c[index % 3];
+      const double fold = 0.7 + 0.3 * std::sin(60.0 * x);
+      setColor(&s, int(k[0] * fold), int(k[1] * fold), int(k[2] * fold));
+      break;
+    }
+    case FakeSpec::BLANKET: {  // gold rescue blanket, crumpled
+      const double c = 0.75 + 0.25 * std::sin(37.0 * x + 23.0 * y) * std::sin(19.0 * x - 41.0 * y);
+      setColor(&s, int(60 * c), int(170 * c), int(215 * c));
+      s.celsius -= 3.0 * (1.0 - c);
+      break;
+    }
+    case FakeSpec::POWER_SUPPLY: setColor(&s, 25, 25, 28); break;
+    case FakeSpec::WOOD: {  // a plank in skin tones: the colour segmenter's classic false positive
+      const double grain = 0.9 + 0.1 * std::sin(90.0 * y + 6.0 * std::sin(7.0 * x));
+      setColor(&s, int(110 * grain), int(155 * grain), int(210 * grain));
+      break;
+    }
+    case FakeSpec::CUP:
+      if (!tex.coffee.empty())
+        sample(tex.coffee, u, v, &s);
+      else
+        setColor(&s, 40, 70, 110);
+      break;
+  }
+  return s;
 }
 
 }  // namespace
@@ -28,35 +201,30 @@ uint8_t thermalValue(double celsius) {  // 10..50 deg C -> 0..255
 static std::vector<Sprite> sprites(const Scenario& s, double t) {
   std::vector<Sprite> out;
   for (const VictimSpec& v : s.victims) {
-    Sprite sp{v.x, v.y, 0.35, 0.45, 0.55, {40, 60, 160}, v.face, v.temperature};
-    if (v.skin) {
-      sp.bgr[0] = 120;
-      sp.bgr[1] = 165;
-      sp.bgr[2] = 225;
-    }
-    if (v.motion) sp.x += 0.08 * std::sin(2.0 * M_PI * 0.7 * t + v.id);  // waving
+    Sprite sp;
+    sp.x = v.x, sp.y = v.y, sp.w = 0.7, sp.h = 1.1;
+    sp.angle = v.angle;
+    sp.z_center = std::abs(std::sin(v.angle)) > 0.5 ? 0.3 : 0.55;  // lying on the floor or sitting
+    sp.occlusion = v.occlusion;
+    sp.victim = &v;
+    sp.t = t;
+    if (v.motion) sp.x += 0.02 * std::sin(2.0 * M_PI * 0.3 * t + v.id);  // sways a little
     out.push_back(sp);
   }
   for (const FakeSpec& f : s.fakes) {
-    Sprite sp{f.x, f.y, 0.3, 0.4, 0.4, {90, 90, 90}, false, 20.0};
-    if (f.type == FakeSpec::HEAT) {
-      sp.temperature = f.temperature;
-      sp.bgr[0] = 40;
-      sp.bgr[1] = 40;
-      sp.bgr[2] = 40;
-    }
-    if (f.type == FakeSpec::FACE) {
-      sp.face = true;
-      sp.bgr[0] = 120;
-      sp.bgr[1] = 165;
-      sp.bgr[2] = 225;
-      sp.z_center = 1.2;
-    }
-    if (f.type == FakeSpec::MOTION) {
-      sp.x += 0.15 * std::sin(2.0 * M_PI * 0.5 * t);
-      sp.bgr[0] = 30;
-      sp.bgr[1] = 120;
-      sp.bgr[2] = 30;
+    Sprite sp;
+    sp.x = f.x, sp.y = f.y, sp.angle = f.angle, sp.fake = &f, sp.t = t;
+    switch (f.type) {
+      case FakeSpec::HEAT: sp.w = 0.8, sp.h = 0.5, sp.z_center = 0.4; break;
+      case FakeSpec::FACE: sp.w = 0.32, sp.h = 0.45, sp.z_center = 1.2; break;
+      case FakeSpec::MOTION:
+        sp.w = 0.6, sp.h = 1.2, sp.z_center = 0.8;
+        sp.x += 0.15 * std::sin(2.0 * M_PI * 0.5 * t);
+        break;
+      case FakeSpec::BLANKET: sp.w = 1.2, sp.h = 0.5, sp.z_center = 0.25; break;
+      case FakeSpec::POWER_SUPPLY: sp.w = 0.16, sp.h = 0.07, sp.z_center = 0.05; break;
+      case FakeSpec::WOOD: sp.w = 0.9, sp.h = 0.25, sp.z_center = 0.3; break;
+      case FakeSpec::CUP: sp.w = 0.12, sp.h = 0.09, sp.z_center = 0.5; break;
     }
     out.push_back(sp);
   }
@@ -82,6 +250,7 @@ static void renderColumns(const Simulator& sim, size_t agent, int width, int hei
     for (int v = 0; v < height; ++v)
       wall(u, v, v >= top && v <= bottom && r < c.max_range, v < top, hx, hy, perp, top, bottom);
   }
+  const Textures& tex = texturesIn(c.texture_dir);
   std::vector<Sprite> sp = sprites(sim.scenario(), sim.elapsed());
   for (Sprite& s : sp) s.dist = std::hypot(s.x - cam_x, s.y - cam_y);
   std::sort(sp.begin(), sp.end(), [](const Sprite& a, const Sprite& b) { return a.dist > b.dist; });
@@ -89,14 +258,30 @@ static void renderColumns(const Simulator& sim, size_t agent, int width, int hei
     const double dx = s.x - cam_x, dy = s.y - cam_y;
     const double fwd = dx * std::cos(p.yaw) + dy * std::sin(p.yaw), left = -dx * std::sin(p.yaw) + dy * std::cos(p.yaw);
     if (fwd < 0.2 || fwd > c.max_range) continue;
-    const double uc = cx - f * left / fwd, vc = cy - f * (s.z_center - c.height) / fwd;
-    const double ru = 0.5 * f * s.w / fwd, rv = 0.5 * f * s.h / fwd;
-    for (int u = std::max(0, int(uc - ru)); u < std::min(width, int(uc + ru) + 1); ++u) {
+    const double scale = f / fwd;  // px per m in the sprite's plane
+    const double uc = cx - scale * left, vc = cy - scale * (s.z_center - c.height);
+    const double ca = std::cos(s.angle), sa = std::sin(s.angle);
+    const double half_w = 0.5 * (std::abs(ca) * s.w + std::abs(sa) * s.h),
+                 half_h = 0.5 * (std::abs(sa) * s.w + std::abs(ca) * s.h);
+    const double rubble_top = -half_h + 2.0 * half_h * s.occlusion;  // m, in the plane, from the centre upwards
+    const size_t fake_index = s.fake ? static_cast<size_t>(s.fake - sim.scenario().fakes.data()) : 0;
+    for (int u = std::max(0, int(uc - scale * half_w)); u < std::min(width, int(uc + scale * half_w) + 1); ++u) {
       if (depth[u] < fwd) continue;  // behind a wall
-      for (int v = std::max(0, int(vc - rv)); v < std::min(height, int(vc + rv) + 1); ++v) {
-        const double nu = (u - uc) / ru, nv = (v - vc) / rv;
-        if (nu * nu + nv * nv > 1.0) continue;
-        sprite(u, v, s, nu, nv);
+      for (int v = std::max(0, int(vc - scale * half_h)); v < std::min(height, int(vc + scale * half_h) + 1); ++v) {
+        const double lx = (u + 0.5 - uc) / scale, ly = (vc - v - 0.5) / scale;
+        Shade sh;
+        if (ly < rubble_top && std::abs(lx) <= half_w) {
+          // Rubble in front of the victim: grey slabs, room temperature.
+          const uint8_t g = static_cast<uint8_t>(90 + 60 * hashUnit(int((lx + 9) * 12), int((ly + 9) * 12), 7));
+          sh.hit = true;
+          sh.bgr[0] = sh.bgr[1] = sh.bgr[2] = g;
+        } else {
+          // Into the sprite's frame: undo the roll.
+          const double sx = ca * lx + sa * ly, sy = -sa * lx + ca * ly;
+          sh = s.victim ? shadeVictim(*s.victim, tex, sx, sy, s.t)
+                        : shadeFake(*s.fake, fake_index, tex, sx, sy, s.w, s.h);
+        }
+        if (sh.hit) sprite(u, v, sh);
       }
     }
   }
@@ -115,9 +300,24 @@ static ImageOut blankImage(const std::string& agent, const char* camera, double 
   return img;
 }
 
-ImageOut Simulator::renderColor(size_t agent) const {
+// Optics and sensor: a Gaussian blur and noise, the same for the same frame (hash of pixel and time).
+static void degrade(ImageOut* img, double blur, double noise, uint32_t frame) {
+  cv::Mat m(img->height, img->width, img->channels == 3 ? CV_8UC3 : CV_8UC1, img->data.data());
+  if (blur > 0.0) cv::GaussianBlur(m, m, cv::Size(0, 0), blur);
+  if (noise <= 0.0) return;
+  for (size_t k = 0; k < img->data.size(); ++k) {
+    // Sum of two uniforms: a triangular distribution with the requested standard deviation (sqrt(6) sigma wide).
+    const double n =
+        (hashUnit(static_cast<uint32_t>(k), frame, 1) + hashUnit(static_cast<uint32_t>(k), frame, 2) - 1.0) * noise *
+        std::sqrt(6.0);
+    img->data[k] = static_cast<uint8_t>(std::max(0.0, std::min(255.0, img->data[k] + n)));
+  }
+}
+
+ImageOut Simulator::renderColor(size_t agent, std::vector<uint8_t>* labels) const {
   ImageOut img = blankImage(agentSpec(agent).name, "camera_color", time(), scenario_.camera.color_width,
                             scenario_.camera.color_height, 3);
+  if (labels) labels->assign(static_cast<size_t>(img.width) * img.height, LABEL_BACKGROUND);
   auto px = [&](int u, int v) { return &img.data[(static_cast<size_t>(v) * img.width + u) * 3]; };
   renderColumns(
       *this, agent, img.width, img.height,
@@ -142,36 +342,30 @@ ImageOut Simulator::renderColor(size_t agent) const {
           q[2] = static_cast<uint8_t>(g + 20);
         }
       },
-      [&](int u, int v, const Sprite& s, double nu, double nv) {
+      [&](int u, int v, const Shade& s) {
         uint8_t* q = px(u, v);
         for (int k = 0; k < 3; ++k) q[k] = s.bgr[k];
-        if (s.face) {
-          const bool eye = (std::pow((nu + 0.35) / 0.15, 2) + std::pow((nv + 0.25) / 0.12, 2) < 1.0) ||
-                           (std::pow((nu - 0.35) / 0.15, 2) + std::pow((nv + 0.25) / 0.12, 2) < 1.0);
-          const bool mouth = std::abs(nu) < 0.35 && std::abs(nv - 0.4) < 0.07;
-          if (eye || mouth) {
-            q[0] = 30;
-            q[1] = 30;
-            q[2] = 50;
-          }
-        }
+        if (labels) (*labels)[static_cast<size_t>(v) * img.width + u] = s.label;
       });
+  degrade(&img, scenario_.camera.blur, scenario_.camera.color_noise, static_cast<uint32_t>(elapsed() * 1000.0) * 2u);
   return img;
 }
 
-ImageOut Simulator::renderThermal(size_t agent) const {
+ImageOut Simulator::renderThermal(size_t agent, std::vector<uint8_t>* labels) const {
   ImageOut img = blankImage(agentSpec(agent).name, "camera_thermal", time(), scenario_.camera.thermal_width,
                             scenario_.camera.thermal_height, 1);
+  if (labels) labels->assign(static_cast<size_t>(img.width) * img.height, LABEL_BACKGROUND);
   renderColumns(
       *this, agent, img.width, img.height,
       [&](int u, int v, bool is_wall, bool above, double, double, double, int, int) {
         img.data[static_cast<size_t>(v) * img.width + u] = thermalValue(is_wall ? 20.0 : above ? 19.0 : 18.0);
       },
-      [&](int u, int v, const Sprite& s, double nu, double nv) {
-        // Warmest at the centre of the body, cooler at the edges (clothing).
-        const double falloff = 1.0 - 0.25 * (nu * nu + nv * nv);
-        img.data[static_cast<size_t>(v) * img.width + u] = thermalValue(20.0 + (s.temperature - 20.0) * falloff);
+      [&](int u, int v, const Shade& s) {
+        img.data[static_cast<size_t>(v) * img.width + u] = thermalValue(s.celsius);
+        if (labels) (*labels)[static_cast<size_t>(v) * img.width + u] = s.label;
       });
+  degrade(&img, scenario_.camera.blur * 1.5, scenario_.camera.thermal_noise,
+          static_cast<uint32_t>(elapsed() * 1000.0) * 2u + 1u);
   return img;
 }
 

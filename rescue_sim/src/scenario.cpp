@@ -11,6 +11,21 @@
 #include "rescue_common/team.h"
 
 namespace rescue_sim {
+
+const char* fakeTypeName(FakeSpec::Type type) {
+  static const char* names[] = {"heat", "face", "motion", "blanket", "power_supply", "wood", "cup"};
+  return names[type];
+}
+
+double defaultFakeTemperature(FakeSpec::Type type) {
+  switch (type) {
+    case FakeSpec::HEAT: return 60.0;
+    case FakeSpec::BLANKET: return 33.0;
+    case FakeSpec::POWER_SUPPLY: return 45.0;
+    case FakeSpec::CUP: return 55.0;
+    default: return 20.0;  // room temperature
+  }
+}
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -422,7 +437,8 @@ Scenario loadScenario(const std::string& yaml_path) {
   if (const YAML::Node n = y["camera"]) {
     r.keys(n, "camera",
            {"enabled", "color_width", "color_height", "thermal_width", "thermal_height", "fov", "height", "wall_height",
-            "max_range", "side_enabled", "side_width", "side_height", "side_fov", "side_mount_height", "side_pitch"});
+            "max_range", "side_enabled", "side_width", "side_height", "side_fov", "side_mount_height", "side_pitch",
+            "texture_dir", "color_noise", "thermal_noise", "blur"});
     r.get(n, "enabled", &s.camera.enabled, "camera");
     r.integer(n, "color_width", &s.camera.color_width, "camera", 1, 10000);
     r.integer(n, "color_height", &s.camera.color_height, "camera", 1, 10000);
@@ -433,6 +449,10 @@ Scenario loadScenario(const std::string& yaml_path) {
     r.number(n, "wall_height", &s.camera.wall_height, "camera", 0.0, 100.0, true);
     r.number(n, "max_range", &s.camera.max_range, "camera", 0.0, kInf, true);
     r.get(n, "side_enabled", &s.camera.side_enabled, "camera");
+    r.get(n, "texture_dir", &s.camera.texture_dir, "camera");
+    r.number(n, "color_noise", &s.camera.color_noise, "camera", 0.0, 100.0);
+    r.number(n, "thermal_noise", &s.camera.thermal_noise, "camera", 0.0, 100.0);
+    r.number(n, "blur", &s.camera.blur, "camera", 0.0, 10.0);
     r.integer(n, "side_width", &s.camera.side_width, "camera", 1, 10000);
     r.integer(n, "side_height", &s.camera.side_height, "camera", 1, 10000);
     r.number(n, "side_fov", &s.camera.side_fov, "camera", 0.0, M_PI, true);
@@ -457,7 +477,7 @@ Scenario loadScenario(const std::string& yaml_path) {
   k = 0;
   for (const YAML::Node& v : r.sequence(y["victims"], "victims")) {
     const std::string w = "victims[" + std::to_string(k) + "]";
-    r.keys(v, w, {"id", "x", "y", "temperature", "skin", "face", "motion", "sound"});
+    r.keys(v, w, {"id", "x", "y", "temperature", "skin", "face", "motion", "sound", "lying", "angle", "occlusion"});
     VictimSpec vs;
     vs.id = static_cast<uint32_t>(k++ + 1);
     r.get(v, "id", &vs.id, w);
@@ -469,23 +489,25 @@ Scenario loadScenario(const std::string& yaml_path) {
     r.get(v, "face", &vs.face, w);
     r.get(v, "motion", &vs.motion, w);
     r.get(v, "sound", &vs.sound, w);
+    r.get(v, "lying", &vs.lying, w);
+    if (vs.lying) vs.angle = M_PI / 2;
+    r.number(v, "angle", &vs.angle, w, -2.0 * M_PI, 2.0 * M_PI);
+    r.number(v, "occlusion", &vs.occlusion, w, 0.0, 0.9);
     s.victims.push_back(vs);
   }
   k = 0;
   for (const YAML::Node& f : r.sequence(y["fakes"], "fakes")) {
     const std::string w = "fakes[" + std::to_string(k++) + "]";
-    r.keys(f, w, {"type", "x", "y", "temperature"});
+    r.keys(f, w, {"type", "x", "y", "temperature", "angle"});
     FakeSpec fs;
     std::string type = "heat";
     r.get(f, "type", &type, w);
-    if (type == "heat")
-      fs.type = FakeSpec::HEAT;
-    else if (type == "face")
-      fs.type = FakeSpec::FACE;
-    else if (type == "motion")
-      fs.type = FakeSpec::MOTION;
-    else
-      r.fail(f["type"], w + ".type", "'" + type + "' is not heat, face or motion");
+    bool known = false;
+    for (int t = FakeSpec::HEAT; t <= FakeSpec::CUP; ++t)
+      if (type == fakeTypeName(static_cast<FakeSpec::Type>(t))) fs.type = static_cast<FakeSpec::Type>(t), known = true;
+    if (!known)
+      r.fail(f["type"], w + ".type", "'" + type + "' is not heat, face, motion, blanket, power_supply, wood or cup");
+    r.number(f, "angle", &fs.angle, w, -2.0 * M_PI, 2.0 * M_PI);
     if (!f["x"] || !f["y"]) r.fail(f, w, "needs x and y");
     r.number(f, "x", &fs.x, w);
     r.number(f, "y", &fs.y, w);

@@ -90,6 +90,10 @@ TEST(ShippedScenarios, MalformedScenariosFailWithAReason) {
   expectFailure("map: m.yaml\nvictims:\n  - {x: .nan, y: 2}\nagents: [{name: a}]\n",
                 "bad_scenario.yaml:3: victims[0].x: must be a finite number");
   expectFailure("map: m.yaml\nvictims:\n  - {x: 1}\nagents: [{name: a}]\n", "victims[0]: needs x and y");
+  expectFailure("map: m.yaml\nvictims:\n  - {x: 1, y: 2, occlusion: 1.5}\nagents: [{name: a}]\n",
+                "victims[0].occlusion");
+  expectFailure("map: m.yaml\nfakes:\n  - {type: toaster, x: 1, y: 2}\nagents: [{name: a}]\n",
+                "'toaster' is not heat, face, motion, blanket, power_supply, wood or cup");
   expectFailure("map: m.yaml\nagents:\n  - {name: a, sped: 0.3}\n",
                 "agents[0].sped: unknown key (did you mean 'speed'?)");
   expectFailure("map: m.yaml\nduraton: 30\nagents: [{name: a}]\n",

@@ -379,26 +379,91 @@ TEST(Camera, VictimIsHotAndSkinColouredUnlessBehindAWall) {
   Scenario s = base(0.1);
   s.camera.enabled = true;
   VictimSpec v;
-  v.x = 4.0;
+  v.x = 3.0;
   v.y = 2.5;
   v.motion = false;
   s.victims.push_back(v);
   s.agents.push_back(agent("zerg1", AgentSpec::ZERG, 1.0, 2.5, 0.0));
   OccupancyMap m = room(10.0, 5.0);
   Simulator sim(s, m);
-  const ImageOut th = sim.renderThermal(0);
+  std::vector<uint8_t> tl, cl;
+  const ImageOut th = sim.renderThermal(0, &tl);
   ASSERT_EQ(th.data.size(), 160u * 120u);
+  ASSERT_EQ(tl.size(), th.data.size());
   const int hot = std::count_if(th.data.begin(), th.data.end(), [](uint8_t p) { return p > 150; });  // > 33.5 C
   EXPECT_GT(hot, 50);
-  const ImageOut col = sim.renderColor(0);
-  int skin = 0;
-  for (size_t k = 0; k < col.data.size(); k += 3)
-    skin += col.data[k] == 120 && col.data[k + 1] == 165 && col.data[k + 2] == 225;
+  int hot_off_body = 0;
+  for (size_t k = 0; k < th.data.size(); ++k) hot_off_body += th.data[k] > 150 && tl[k] != LABEL_HUMAN;
+  EXPECT_LT(hot_off_body, hot / 5);  // the heat is on the body (blur spills a little)
+  const ImageOut col = sim.renderColor(0, &cl);
+  int skin = 0, human = 0;
+  for (size_t k = 0; k < cl.size(); ++k) {
+    const uint8_t* p = &col.data[3 * k];
+    human += cl[k] == LABEL_HUMAN;
+    skin += cl[k] == LABEL_HUMAN && p[2] > p[1] && p[1] > p[0] && p[2] - p[0] > 60;  // R > G > B: skin tones
+  }
+  EXPECT_GT(human, 2000);
   EXPECT_GT(skin, 100);
-  for (int j = 0; j < m.height(); ++j) m.setCell(50, j, OccupancyMap::OCCUPIED);  // a wall at x = 2.5 hides it
+  for (int j = 0; j < m.height(); ++j) m.setCell(40, j, OccupancyMap::OCCUPIED);  // a wall at x = 2 m hides it
   Simulator hidden(s, m);
-  const ImageOut th2 = hidden.renderThermal(0);
+  std::vector<uint8_t> hl;
+  const ImageOut th2 = hidden.renderThermal(0, &hl);
   EXPECT_EQ(std::count_if(th2.data.begin(), th2.data.end(), [](uint8_t p) { return p > 150; }), 0);
+  EXPECT_EQ(std::count(hl.begin(), hl.end(), LABEL_HUMAN), 0);
+}
+
+TEST(Camera, LyingOccludedVictimAndFakesAreLabelled) {
+  Scenario s = base(0.1);
+  s.camera.enabled = true;
+  s.agents.push_back(agent("zerg1", AgentSpec::ZERG, 1.0, 2.5, 0.0));
+  OccupancyMap m = room(10.0, 5.0);
+  // Extent of the human pixels in the colour image.
+  auto humanBox = [&](const Scenario& sc, int* w, int* h, int* n) {
+    Simulator sim(sc, m);
+    std::vector<uint8_t> l;
+    const ImageOut c = sim.renderColor(0, &l);
+    int u0 = c.width, u1 = -1, v0 = c.height, v1 = -1;
+    *n = 0;
+    for (int v = 0; v < c.height; ++v)
+      for (int u = 0; u < c.width; ++u)
+        if (l[v * c.width + u] == LABEL_HUMAN)
+          u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v), ++*n;
+    *w = u1 - u0 + 1, *h = v1 - v0 + 1;
+  };
+  VictimSpec v;
+  v.x = 3.5, v.y = 2.5;
+  s.victims = {v};
+  int w_up, h_up, n_up, w_ly, h_ly, n_ly, w_oc, h_oc, n_oc;
+  humanBox(s, &w_up, &h_up, &n_up);
+  s.victims[0].angle = M_PI / 2;  // lying
+  humanBox(s, &w_ly, &h_ly, &n_ly);
+  s.victims[0].occlusion = 0.5;
+  humanBox(s, &w_oc, &h_oc, &n_oc);
+  EXPECT_GT(h_up, w_up);  // sitting: taller than wide
+  EXPECT_GT(w_ly, h_ly);  // lying: wider than tall
+  EXPECT_NEAR(n_ly, n_up, 0.1 * n_up);
+  EXPECT_LT(n_oc, 0.75 * n_ly);  // half the height behind rubble
+  EXPECT_GT(n_oc, 0.2 * n_ly);
+  // A printed face: labelled fake, cold. A radiator: labelled fake, hot.
+  s.victims.clear();
+  FakeSpec poster;
+  poster.type = FakeSpec::FACE;
+  poster.x = 3.0, poster.y = 2.2;
+  FakeSpec radiator;
+  radiator.type = FakeSpec::HEAT;
+  radiator.x = 3.0, radiator.y = 2.9;
+  s.fakes = {poster};
+  Simulator sp(s, m);
+  std::vector<uint8_t> lc, lt;
+  sp.renderColor(0, &lc);
+  const ImageOut tp = sp.renderThermal(0, &lt);
+  EXPECT_GT(std::count(lc.begin(), lc.end(), LABEL_FAKE), 200);
+  EXPECT_EQ(std::count(lc.begin(), lc.end(), LABEL_HUMAN), 0);
+  EXPECT_EQ(std::count_if(tp.data.begin(), tp.data.end(), [](uint8_t p) { return p > 140; }), 0);
+  s.fakes = {radiator};
+  Simulator sr(s, m);
+  const ImageOut tr = sr.renderThermal(0, &lt);
+  EXPECT_GT(std::count_if(tr.data.begin(), tr.data.end(), [](uint8_t p) { return p > 200; }), 50);  // > 41 C
 }
 
 TEST(Lurker, RelayCommandsDriveTracksAndFlippers) {

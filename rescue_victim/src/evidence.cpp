@@ -9,7 +9,7 @@
 namespace rescue_victim {
 
 namespace {
-const char* const kTypeNames[kEvidenceTypes] = {"IR_HEAT", "IR_MOTION", "IR_FACE",
+const char* const kTypeNames[kEvidenceTypes] = {"IR_HEAT",    "IR_MOTION",    "IR_FACE",
                                                 "COLOR_SKIN", "COLOR_MOTION", "COLOR_FACE"};
 
 int findRoot(std::vector<int>& parent, int i) {
@@ -209,17 +209,27 @@ std::vector<Evidence> EvidenceExtractor::extract(const cv::Mat& bgr, const cv::M
                                                  std::string* warning) {
   std::vector<Evidence> out;
   std::string warn;
-  auto add = [&](int type, const std::vector<Blob>& blobs) {
-    for (const Blob& b : blobs) out.push_back({type, b.box, b.pixels, b.box, {}, {}});
+  cv::Mat gray;
+  auto add = [&](int type, const std::vector<Blob>& blobs, const cv::Mat& channel) {
+    for (const Blob& b : blobs) {
+      Evidence e;
+      e.type = type, e.box = e.box_color = b.box, e.pixels = b.pixels;
+      e.mean_value = cv::mean(channel(b.box))[0];
+      out.push_back(e);
+    }
+  };
+  auto addFaces = [&](int type, const std::vector<cv::Rect>& faces, const cv::Mat& channel) {
+    std::vector<Blob> blobs;
+    for (const cv::Rect& r : faces) blobs.push_back({r, r.area()});
+    add(type, blobs, channel);
   };
   if (bgr.empty() || bgr.type() != CV_8UC3) {
     warn += "colour image missing or not 8-bit BGR; ";
   } else {
-    add(COLOR_SKIN, runLengthBlobs(classifyYuv(bgr, options_.skin), options_.min_blob_pixels));
-    cv::Mat gray;
     cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
-    add(COLOR_MOTION, runLengthBlobs(color_motion_.update(gray, camera_moving), options_.min_blob_pixels));
-    for (const cv::Rect& r : faces_.detect(gray)) out.push_back({COLOR_FACE, r, r.area(), r, {}, {}});
+    add(COLOR_SKIN, runLengthBlobs(classifyYuv(bgr, options_.skin), options_.min_blob_pixels), gray);
+    add(COLOR_MOTION, runLengthBlobs(color_motion_.update(gray, camera_moving), options_.min_blob_pixels), gray);
+    addFaces(COLOR_FACE, faces_.detect(gray), gray);
   }
   if (!thermal.empty()) {
     if (thermal.type() != CV_8UC1) {
@@ -233,11 +243,10 @@ std::vector<Evidence> EvidenceExtractor::extract(const cv::Mat& bgr, const cv::M
       } else {
         cv::Mat heat;
         cv::inRange(thermal, options_.heat_min, options_.heat_max, heat);
-        add(IR_HEAT, runLengthBlobs(heat, options_.min_thermal_blob_pixels));
-        add(IR_MOTION,
-            runLengthBlobs(thermal_motion_.update(thermal, camera_moving), options_.min_thermal_blob_pixels));
-        if (options_.faces_on_thermal)
-          for (const cv::Rect& r : faces_.detect(thermal)) out.push_back({IR_FACE, r, r.area(), r, {}, {}});
+        add(IR_HEAT, runLengthBlobs(heat, options_.min_thermal_blob_pixels), thermal);
+        add(IR_MOTION, runLengthBlobs(thermal_motion_.update(thermal, camera_moving), options_.min_thermal_blob_pixels),
+            thermal);
+        if (options_.faces_on_thermal) addFaces(IR_FACE, faces_.detect(thermal), thermal);
       }
     }
   }
@@ -245,8 +254,17 @@ std::vector<Evidence> EvidenceExtractor::extract(const cv::Mat& bgr, const cv::M
   return out;
 }
 
-void EvidenceExtractor::place(std::vector<Evidence>* frames, const PinholeCamera& color,
-                              const PinholeCamera& thermal, const std::vector<Eigen::Vector3d>& scan_points) const {
+void EvidenceExtractor::observe(const cv::Mat& bgr, const cv::Mat& thermal, bool camera_moving) {
+  if (!bgr.empty() && bgr.type() == CV_8UC3) {
+    cv::Mat gray;
+    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+    color_motion_.update(gray, camera_moving);
+  }
+  if (!thermal.empty() && thermal.type() == CV_8UC1) thermal_motion_.update(thermal, camera_moving);
+}
+
+void EvidenceExtractor::place(std::vector<Evidence>* frames, const PinholeCamera& color, const PinholeCamera& thermal,
+                              const std::vector<Eigen::Vector3d>& scan_points) const {
   for (Evidence& e : *frames) {
     const PinholeCamera& cam = isThermalType(e.type) ? thermal : color;
     if (isThermalType(e.type)) {
@@ -257,14 +275,19 @@ void EvidenceExtractor::place(std::vector<Evidence>* frames, const PinholeCamera
         return cv::Point2d(color.cx + color.fx * d.x() / d.z(), color.cy + color.fy * d.y() / d.z());
       };
       const cv::Point2d a = toColor(e.box.x, e.box.y), b = toColor(e.box.x + e.box.width, e.box.y + e.box.height);
-      cv::Rect r(cv::Point(static_cast<int>(std::floor(std::min(a.x, b.x))), static_cast<int>(std::floor(std::min(a.y, b.y)))),
-                 cv::Point(static_cast<int>(std::ceil(std::max(a.x, b.x))), static_cast<int>(std::ceil(std::max(a.y, b.y)))));
+      cv::Rect r(
+          cv::Point(static_cast<int>(std::floor(std::min(a.x, b.x))), static_cast<int>(std::floor(std::min(a.y, b.y)))),
+          cv::Point(static_cast<int>(std::ceil(std::max(a.x, b.x))), static_cast<int>(std::ceil(std::max(a.y, b.y)))));
       e.box_color = r & cv::Rect(0, 0, color.width, color.height);
     } else {
       e.box_color = e.box;
     }
     e.center = registerPixel(cam, e.box.x + 0.5 * e.box.width, e.box.y + 0.5 * e.box.height, scan_points);
     e.range = e.center.norm();
+    if (e.placed()) {
+      e.width_m = e.box_color.width * e.range / color.fx;
+      e.height_m = e.box_color.height * e.range / color.fy;
+    }
   }
 }
 

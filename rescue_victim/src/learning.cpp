@@ -104,14 +104,19 @@ MrfWeights trainMaxMargin(const std::vector<MrfGraph>& graphs, const std::vector
     Eigen::VectorXd prev = alpha;
     alpha = Eigen::VectorXd::Zero(m);
     if (prev.size()) alpha.head(prev.size()) = prev;
+    // Accelerated projected gradient (FISTA; the gradient is Lipschitz with L <= ||A||_F^2), warm-started.
     const double L = std::max(1e-12, A.squaredNorm());
-    for (int it = 0; it < 4000; ++it) {
-      const Eigen::VectorXd wv = clampEdges(A * alpha, edge_begin);
-      const Eigen::VectorXd grad = bv - A.transpose() * wv;
-      const Eigen::VectorXd next = projectCappedSimplex(alpha + grad / L, o.C);
+    Eigen::VectorXd z = alpha;
+    double tk = 1.0;
+    for (int it = 0; it < 1500; ++it) {
+      const Eigen::VectorXd wv = clampEdges(A * z, edge_begin);
+      const Eigen::VectorXd next = projectCappedSimplex(z + (bv - A.transpose() * wv) / L, o.C);
+      const double tn = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * tk * tk));
+      z = next + ((tk - 1.0) / tn) * (next - alpha);
       const double change = (next - alpha).lpNorm<Eigen::Infinity>();
       alpha = next;
-      if (change < 1e-10) break;
+      tk = tn;
+      if (change < 1e-9 * std::max(1.0, o.C)) break;
     }
     w = clampEdges(A * alpha, edge_begin);
     r.slack = 0.0;
@@ -243,8 +248,8 @@ GaResult geneticSelect(const std::function<double(uint32_t)>& score, const GaOpt
   for (int i = 0; i < o.population; ++i) pop[i] = any(rng), fit[i] = eval(pop[i]);
   int stale = 0;
   double best_seen = r.best_score;
-  for (r.generations = 0; r.generations < o.max_generations && !stopped && r.evaluations < o.max_evaluations &&
-                          stale < o.patience;
+  for (r.generations = 0;
+       r.generations < o.max_generations && !stopped && r.evaluations < o.max_evaluations && stale < o.patience;
        ++r.generations) {
     auto tournament = [&]() {
       std::uniform_int_distribution<int> pick(0, o.population - 1);
@@ -264,8 +269,10 @@ GaResult geneticSelect(const std::function<double(uint32_t)>& score, const GaOpt
     }
     pop = next;
     for (int i = 0; i < o.population; ++i) fit[i] = eval(pop[i]);
-    if (r.best_score > best_seen) best_seen = r.best_score, stale = 0;
-    else ++stale;
+    if (r.best_score > best_seen)
+      best_seen = r.best_score, stale = 0;
+    else
+      ++stale;
   }
   return r;
 }
@@ -354,9 +361,7 @@ bool loadDataset(const std::string& dir, const DatasetOptions& options, std::vec
     img.scene = scene;
     try {
       img.fold = std::stoi(fold);
-    } catch (...) {
-      return fail("scenes.csv: bad fold in line '" + line + "'");
-    }
+    } catch (...) { return fail("scenes.csv: bad fold in line '" + line + "'"); }
     img.set = imageSetFromName(set);
     if (img.set < 0) return fail("scenes.csv: unknown image set '" + set + "' (human, faked, both, empty)");
     const std::string sd = dir + "/" + scene;
@@ -367,9 +372,7 @@ bool loadDataset(const std::string& dir, const DatasetOptions& options, std::vec
       if (!readCamera(cam["color"], &color) || !readCamera(cam["thermal"], &thermal))
         return fail(sd + "/camera.yaml: color and thermal need width, height and fov");
       if (cam["frames"]) sequence = std::max(1, cam["frames"].as<int>());
-    } catch (const YAML::Exception& e) {
-      return fail(sd + "/camera.yaml: " + e.what());
-    }
+    } catch (const YAML::Exception& e) { return fail(sd + "/camera.yaml: " + e.what()); }
     extractor.resetMotion();
     cv::Mat bgr, ir;
     for (int k = 0; k < sequence; ++k) {
@@ -378,9 +381,13 @@ bool loadDataset(const std::string& dir, const DatasetOptions& options, std::vec
       bgr = cv::imread(sd + "/color" + name, cv::IMREAD_COLOR);
       ir = cv::imread(sd + "/thermal" + name, cv::IMREAD_GRAYSCALE);
       if (bgr.empty()) return fail("cannot read " + sd + "/color" + name);
-      if (k + 1 < sequence) extractor.extract(bgr, ir, false);
+      if (k + 1 < sequence) extractor.observe(bgr, ir, false);
     }
     img.width = bgr.cols, img.height = bgr.rows;
+    char last[32];
+    std::snprintf(last, sizeof last, "_%03d.png", sequence - 1);
+    img.color_path = sd + "/color" + last;
+    img.thermal_path = sd + "/thermal" + last;
     img.frames = extractor.extract(bgr, ir, false);
     std::vector<Eigen::Vector3d> scan;
     std::ifstream sc(sd + "/scan.csv");
@@ -396,7 +403,8 @@ bool loadDataset(const std::string& dir, const DatasetOptions& options, std::vec
     if (lc.empty()) return fail("cannot read " + sd + "/label_color.png");
     for (const Evidence& e : img.frames) {
       const cv::Mat& label = isThermalType(e.type) && !lt.empty() ? lt : lc;
-      const cv::Rect b = (isThermalType(e.type) && lt.empty() ? e.box_color : e.box) & cv::Rect(0, 0, label.cols, label.rows);
+      const cv::Rect b =
+          (isThermalType(e.type) && lt.empty() ? e.box_color : e.box) & cv::Rect(0, 0, label.cols, label.rows);
       const double on_human = b.area() > 0 ? cv::countNonZero(label(b) == 1) / double(b.area()) : 0.0;
       img.labels.push_back(on_human >= options.positive_overlap ? 1 : 0);
     }

@@ -38,11 +38,15 @@ EdgeVocabulary EdgeVocabulary::defaults() {
     return out;
   };
   EdgeVocabulary v;
-  v.concepts = {{"heat-skin", cross(heat, skin)},     {"heat-motion", cross(heat, motion)},
-                {"heat-face", cross(heat, face)},     {"motion-face", cross(motion, face)},
-                {"motion-skin", cross(motion, skin)}, {"skin-face", cross(skin, face)},
+  v.concepts = {{"heat-skin", cross(heat, skin)},
+                {"heat-motion", cross(heat, motion)},
+                {"heat-face", cross(heat, face)},
+                {"motion-face", cross(motion, face)},
+                {"motion-skin", cross(motion, skin)},
+                {"skin-face", cross(skin, face)},
                 {"same-heat-skin", {{IR_HEAT, IR_HEAT}, {COLOR_SKIN, COLOR_SKIN}}},
-                {"same-motion", cross(motion, motion)}, {"same-face", cross(face, face)}};
+                {"same-motion", cross(motion, motion)},
+                {"same-face", cross(face, face)}};
   return v;
 }
 
@@ -50,12 +54,17 @@ Eigen::VectorXd nodeFeatures(const Evidence& e, int image_width, int image_heigh
   Eigen::VectorXd x = Eigen::VectorXd::Zero(kNodeFeatures);
   const double image_area = std::max(1, image_width * image_height);
   const cv::Rect& b = e.box_color.area() > 0 ? e.box_color : e.box;
-  x[0] = 1.0;
-  x[1] = std::sqrt(std::min(1.0, b.area() / image_area));
-  x[2] = e.box.area() > 0 ? std::min(1.0, double(e.pixels) / e.box.area()) : 0.0;
-  x[3] = e.placed() ? std::min(2.0, e.range / 4.0) : 0.0;
-  x[4] = e.placed() ? 0.0 : 1.0;
-  if (e.type >= 0 && e.type < kEvidenceTypes) x[5 + e.type] = 1.0;
+  if (e.type < 0 || e.type >= kEvidenceTypes) return x;
+  const int o = e.type * kFeaturesPerType;
+  x[o + 0] = 1.0;
+  x[o + 1] = std::sqrt(std::min(1.0, b.area() / image_area));
+  x[o + 2] = e.box.area() > 0 ? std::min(1.0, double(e.pixels) / e.box.area()) : 0.0;
+  x[o + 3] = e.placed() ? std::min(2.0, e.range / 4.0) : 0.0;
+  x[o + 4] = e.placed() ? 0.0 : 1.0;
+  x[o + 5] = std::min(3.0, e.width_m);
+  x[o + 6] = std::min(3.0, e.height_m);
+  x[o + 7] = e.mean_value / 255.0;
+  for (int k = 0; k < 3; ++k) x[o + 8 + k] = x[o + 5 + k] * x[o + 5 + k];
   return x;
 }
 
@@ -144,11 +153,11 @@ std::vector<int> minCut(const MrfGraph& graph, const Potentials& p, int clamp_no
   using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
   using Graph = boost::adjacency_list<
       boost::vecS, boost::vecS, boost::directedS,
-      boost::property<boost::vertex_index_t, long,
-                      boost::property<boost::vertex_color_t, boost::default_color_type,
-                                      boost::property<boost::vertex_distance_t, long,
-                                                      boost::property<boost::vertex_predecessor_t,
-                                                                      Traits::edge_descriptor>>>>,
+      boost::property<
+          boost::vertex_index_t, long,
+          boost::property<boost::vertex_color_t, boost::default_color_type,
+                          boost::property<boost::vertex_distance_t, long,
+                                          boost::property<boost::vertex_predecessor_t, Traits::edge_descriptor>>>>,
       boost::property<boost::edge_capacity_t, double,
                       boost::property<boost::edge_residual_capacity_t, double,
                                       boost::property<boost::edge_reverse_t, Traits::edge_descriptor>>>>;
@@ -178,8 +187,10 @@ std::vector<int> minCut(const MrfGraph& graph, const Potentials& p, int clamp_no
   for (size_t i = 0; i < n; ++i) {
     double ci = c[i];
     if (static_cast<int>(i) == clamp_node) ci = clamp_label == 1 ? -big : big;
-    if (ci > 0.0) addEdge(s, i, ci);       // paid when i is on the sink side (y = 1)
-    else if (ci < 0.0) addEdge(i, t, -ci);  // paid when i is on the source side (y = 0)
+    if (ci > 0.0)
+      addEdge(s, i, ci);  // paid when i is on the sink side (y = 1)
+    else if (ci < 0.0)
+      addEdge(i, t, -ci);  // paid when i is on the source side (y = 0)
   }
   boost::boykov_kolmogorov_max_flow(g, s, t);
   auto color = boost::get(boost::vertex_color, g);
@@ -276,9 +287,7 @@ bool modelFromYaml(const std::string& text, MrfModel* out, std::string* error) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    return fail(std::string("model does not parse: ") + e.what());
-  }
+  } catch (const YAML::Exception& e) { return fail(std::string("model does not parse: ") + e.what()); }
   if (!root.IsMap()) return fail("model is not a YAML map");
   MrfModel m;
   try {
@@ -292,7 +301,8 @@ bool modelFromYaml(const std::string& text, MrfModel* out, std::string* error) {
           std::array<int, 2> tp;
           for (int k = 0; k < 2; ++k) {
             tp[k] = evidenceTypeFromName(pair[k].as<std::string>());
-            if (tp[k] < 0) return fail("edge type " + concept.name + ": unknown evidence type " + pair[k].as<std::string>());
+            if (tp[k] < 0)
+              return fail("edge type " + concept.name + ": unknown evidence type " + pair[k].as<std::string>());
           }
           concept.pairs.push_back(tp);
         }
@@ -326,9 +336,7 @@ bool modelFromYaml(const std::string& text, MrfModel* out, std::string* error) {
     if (!m.weights.node.allFinite() || !m.weights.edge.allFinite()) return fail("weights must be finite");
     if ((m.weights.edge.array() < 0.0).any()) return fail("edge weights must be >= 0 (associative model)");
     if (root["note"]) m.note = root["note"].as<std::string>();
-  } catch (const YAML::Exception& e) {
-    return fail(std::string("model has a malformed entry: ") + e.what());
-  }
+  } catch (const YAML::Exception& e) { return fail(std::string("model has a malformed entry: ") + e.what()); }
   *out = m;
   return true;
 }
@@ -356,7 +364,8 @@ std::string modelToYaml(const MrfModel& m) {
   for (const auto& c : m.vocabulary.concepts) {
     y << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << c.name << YAML::Key << "pairs"
       << YAML::Value << YAML::BeginSeq;
-    for (const auto& p : c.pairs) y << YAML::BeginSeq << evidenceTypeName(p[0]) << evidenceTypeName(p[1]) << YAML::EndSeq;
+    for (const auto& p : c.pairs)
+      y << YAML::BeginSeq << evidenceTypeName(p[0]) << evidenceTypeName(p[1]) << YAML::EndSeq;
     y << YAML::EndSeq << YAML::EndMap;
   }
   y << YAML::EndSeq;

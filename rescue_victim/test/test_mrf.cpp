@@ -72,7 +72,8 @@ TEST(Graph, FourNearestWithinSixtyCentimetresOfActiveTypes) {
   MrfGraph g = buildGraph(f, 320, 240, v, heat_skin);
   ASSERT_EQ(g.nodes.size(), 8u);
   EXPECT_FALSE(g.nodes[7].placed);
-  EXPECT_EQ(g.nodes[7].x[4], 1.0);
+  EXPECT_EQ(g.nodes[7].x[COLOR_FACE * kFeaturesPerType + 4], 1.0);  // the "unplaced" feature of its type
+  EXPECT_EQ(g.nodes[7].x.sum(), g.nodes[7].x.segment(COLOR_FACE * kFeaturesPerType, kFeaturesPerType).sum());
   // The heat frame reaches its 4 nearest skin frames (0.1 .. 0.4 m); the skin-skin edges are not active.
   int heat_edges = 0;
   for (const MrfEdge& e : g.edges) {
@@ -176,8 +177,9 @@ TEST(Model, YamlRoundTripAndClearErrors) {
   bad.replace(bad.find("IR_HEAT"), 7, "IR_SMELL");
   EXPECT_FALSE(modelFromYaml(bad, &back, &error));
   EXPECT_NE(error.find("unknown evidence type IR_SMELL"), std::string::npos) << error;
-  EXPECT_FALSE(modelFromYaml("active_edge_types: []\nnode_weights: [[1], [2]]\nedge_weights: [[], []]\n", &back, &error));
-  EXPECT_NE(error.find("node_weights row 0 needs 11 values"), std::string::npos) << error;
+  EXPECT_FALSE(
+      modelFromYaml("active_edge_types: []\nnode_weights: [[1], [2]]\nedge_weights: [[], []]\n", &back, &error));
+  EXPECT_NE(error.find("node_weights row 0 needs 66 values"), std::string::npos) << error;
   EXPECT_FALSE(loadModel("/nonexistent.yaml", &back, &error));
   EXPECT_NE(error.find("cannot open"), std::string::npos);
 }

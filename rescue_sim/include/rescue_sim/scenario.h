@@ -48,13 +48,23 @@ struct VictimSpec {
   bool face = true;           // face visible
   bool motion = true;         // moves (waving)
   bool sound = true;          // calls for help
+  // Pose in the camera images: the body drawn upright (sitting against rubble) or lying, rolled by angle in the
+  // image plane (rad, 0 = head up; lying defaults to pi/2), its lower part hidden behind rubble by occlusion (0..1).
+  bool lying = false;
+  double angle = 0.0;
+  double occlusion = 0.0;
 };
 
+// Evidence that is no victim (thesis 7.3.2's negatives): a radiator (heat), a printed face (poster), a moving
+// object (curtain), a heat blanket, a laptop power supply, skin-coloured wood, a cup of hot coffee.
 struct FakeSpec {
-  enum Type { HEAT, FACE, MOTION } type = HEAT;
+  enum Type { HEAT, FACE, MOTION, BLANKET, POWER_SUPPLY, WOOD, CUP } type = HEAT;
   double x = 0, y = 0;
-  double temperature = 60.0;  // deg C (HEAT)
+  double temperature = -1.0;  // deg C; < 0: the type's default (radiator 60, blanket 33, power supply 45, cup 55)
+  double angle = 0.0;         // rad, roll in the image plane
 };
+const char* fakeTypeName(FakeSpec::Type type);
+double defaultFakeTemperature(FakeSpec::Type type);
 
 struct LaserSpec {
   std::string name = "scan";           // topic and frame suffix
@@ -148,6 +158,12 @@ struct CameraOptions {
   double side_fov = 1.047;          // rad, horizontal
   double side_mount_height = 0.30;  // m above ground
   double side_pitch = 0.6;          // rad below the horizon
+  // Victims and fakes are textured from photographs in texture_dir (faces/*.png, coffee.png); empty: the package's
+  // textures/ directory. Sensor noise (grey levels, standard deviation) and blur (px, Gaussian sigma; 0 = none).
+  std::string texture_dir;
+  double color_noise = 3.0;
+  double thermal_noise = 1.0;
+  double blur = 0.6;
 };
 
 struct GeoOrigin {

@@ -74,6 +74,9 @@ struct TagDropOut {
   double x = 0, y = 0;
 };
 
+// Truth labels of rendered pixels (victim detection data sets).
+enum PixelLabel : uint8_t { LABEL_BACKGROUND = 0, LABEL_HUMAN = 1, LABEL_FAKE = 2 };
+
 struct ImageOut {
   std::string agent;
   std::string camera;  // "camera_color" (bgr8), "camera_thermal" (mono8, 0..255 = 10..50 deg C), "camera_side" (mono8)
@@ -189,8 +192,9 @@ class Simulator {
   bool tagInReach(size_t agent, const Tag& tag) const;
 
   // Rendering of one agent's colour and thermal camera now (also used by the scheduled output).
-  ImageOut renderColor(size_t agent) const;
-  ImageOut renderThermal(size_t agent) const;
+  // labels (optional): per pixel LABEL_BACKGROUND, LABEL_HUMAN or LABEL_FAKE, the truth of victim detection.
+  ImageOut renderColor(size_t agent, std::vector<uint8_t>* labels = nullptr) const;
+  ImageOut renderThermal(size_t agent, std::vector<uint8_t>* labels = nullptr) const;
   ImageOut renderSide(size_t agent) const;  // "camera_side", mono8 (Lurker visual odometry)
   // One 3D laser beam (for tests and the tilted laser): range from the sensor pose along the beam, max if no hit.
   double castBeam3D(const Pose3D& sensor, double beam_angle, double pitch_down, double max_range) const;

@@ -14,7 +14,7 @@ namespace rescue_victim {
 // Same numbering as rescue_msgs/EvidenceFrame.
 enum EvidenceType : int { IR_HEAT = 0, IR_MOTION = 1, IR_FACE = 2, COLOR_SKIN = 3, COLOR_MOTION = 4, COLOR_FACE = 5 };
 constexpr int kEvidenceTypes = 6;
-const char* evidenceTypeName(int type);  // "IR_HEAT", ...; "" if out of range
+const char* evidenceTypeName(int type);             // "IR_HEAT", ...; "" if out of range
 int evidenceTypeFromName(const std::string& name);  // -1 if unknown
 inline bool isThermalType(int type) { return type >= IR_HEAT && type <= IR_FACE; }
 
@@ -59,10 +59,10 @@ class MotionDetector {
 };
 
 struct FaceOptions {
-  std::string cascade;              // OpenCV Haar cascade XML (opencv-data's haarcascade_frontalface_alt2.xml)
-  double scale_factor = 1.1;        // image pyramid step
-  int min_neighbors = 3;            // detections that must overlap
-  int min_size = 16;                // px, smallest face
+  std::string cascade;                     // OpenCV Haar cascade XML (opencv-data's haarcascade_frontalface_alt2.xml)
+  double scale_factor = 1.2;               // image pyramid step (1.1 finds a few more faces at twice the cost)
+  int min_neighbors = 3;                   // detections that must overlap
+  int min_size = 16;                       // px, smallest face
   std::vector<int> rotations{0, 90, -90};  // deg: the cascade knows upright faces only; victims lie in any pose
 };
 
@@ -98,17 +98,19 @@ struct Evidence {
   cv::Rect box_color;
   Eigen::Vector3d center = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   double range = std::numeric_limits<double>::quiet_NaN();  // m, distance of the centre from the colour camera
+  double width_m = 0.0, height_m = 0.0;  // m, real-world extent of the box at its range (0 if not placed)
+  double mean_value = 0.0;               // 0..255, mean of the source channel inside the frame (thermal: temperature)
   bool placed() const { return center.allFinite(); }
 };
 
 struct ExtractorOptions {
-  YuvClass skin{60, 235, 85, 125, 135, 180};  // skin tones under indoor light
-  int heat_min = 140;        // thermal luminance (0..255 = 10..50 deg C): 140 = 30.4 deg C, cooler than skin
+  YuvClass skin{60, 235, 85, 118, 145, 185};  // skin tones under indoor light (saturated: not the grey-brown floor)
+  int heat_min = 140;  // thermal luminance (0..255 = 10..50 deg C): 140 = 30.4 deg C, cooler than skin
   int heat_max = 255;
-  int min_blob_pixels = 20;  // px in the colour image
-  int min_thermal_blob_pixels = 6;  // px in the thermal image (a quarter of the colour resolution)
+  int min_blob_pixels = 20;             // px in the colour image
+  int min_thermal_blob_pixels = 6;      // px in the thermal image (a quarter of the colour resolution)
   double uniform_thermal_stddev = 1.0;  // grey levels: a thermal image this flat carries no signal
-  bool faces_on_thermal = true;
+  bool faces_on_thermal = false;        // the cascade knows visible faces; on thermal images it finds (almost) none
   MotionOptions motion;
   FaceOptions face;
 };
@@ -128,6 +130,8 @@ class EvidenceExtractor {
   // thermal image, a wrong size) in *warning, the affected evidence left out.
   std::vector<Evidence> extract(const cv::Mat& bgr, const cv::Mat& thermal, bool camera_moving,
                                 std::string* warning = nullptr);
+  // Only the motion background of a frame (the earlier frames of a sequence): no segmentation, no faces.
+  void observe(const cv::Mat& bgr, const cv::Mat& thermal, bool camera_moving);
   // Boxes into the colour image and centres from the scan; cameras must be valid.
   void place(std::vector<Evidence>* frames, const PinholeCamera& color, const PinholeCamera& thermal,
              const std::vector<Eigen::Vector3d>& scan_points) const;

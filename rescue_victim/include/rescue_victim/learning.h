@@ -26,13 +26,15 @@ struct LabelledImage {
   int width = 320, height = 240;  // colour image
   std::vector<Evidence> frames;
   std::vector<int> labels;
+  std::string color_path, thermal_path;  // the labelled frame's images (data sets on disk)
   bool hasHuman() const { return set == SET_HUMAN || set == SET_BOTH; }
 };
 
 struct TrainOptions {
-  double C = 50.0;            // weight of the slack (the mean loss per image) against ||w||^2 / 2
-  int max_iterations = 150;   // cutting planes
-  double epsilon = 0.01;      // stop when no constraint is violated by more than this (loss per image)
+  double C = 5000.0;  // weight of the slack (the mean loss per image) against ||w||^2 / 2 (3-fold CV: 50 -> 84 %, 500
+                      // -> 88 %, 5000 -> 90 %, 50000 -> 88 % of frames)
+  int max_iterations = 150;          // cutting planes
+  double epsilon = 0.01;             // stop when no constraint is violated by more than this (loss per image)
   double false_negative_loss = 1.0;  // Hamming loss of a missed victim frame
   double false_positive_loss = 1.0;  // and of a false alarm
 };
@@ -76,19 +78,19 @@ inline double modelScore(double accuracy_pct, double inference_ms, double alpha 
 }
 
 struct GaOptions {
-  int bits = 9;                 // one per edge type
-  int population = 10;          // thesis
-  double mutation = 0.0;        // per bit; 0 = 1 / bits (thesis)
-  int max_evaluations = 100;    // unique models trained (SPEC suggestion)
-  int patience = 10;            // generations without improvement
-  int max_generations = 1000;   // a guard when children repeat evaluated models only
+  int bits = 9;                // one per edge type
+  int population = 10;         // thesis
+  double mutation = 0.0;       // per bit; 0 = 1 / bits (thesis)
+  int max_evaluations = 100;   // unique models trained (SPEC suggestion)
+  int patience = 10;           // generations without improvement
+  int max_generations = 1000;  // a guard when children repeat evaluated models only
   uint64_t seed = 1;
   std::function<bool(uint32_t)> stop_when;  // optional: stop once this model has been evaluated
 };
 struct GaResult {
   uint32_t best = 0;
   double best_score = -1e300;
-  int evaluations = 0;        // unique models evaluated
+  int evaluations = 0;          // unique models evaluated
   int evaluations_to_best = 0;  // unique evaluations when the best was first evaluated
   int generations = 0;
   std::vector<uint32_t> order;  // models in the order they were first evaluated

@@ -33,7 +33,12 @@ struct MrfOptions {
   double max_distance = 0.6;  // m, real-world distance of connected frames (thesis)
 };
 
-constexpr int kNodeFeatures = 11;  // bias, sqrt(area share), fill, range / 4 m, unplaced, one-hot type (6)
+// Node features per evidence type (the unary is type-specific: a warm box means something else than a skin-coloured
+// one): bias, sqrt(area share), fill, range / 4 m, unplaced, width and height in m, mean value / 255, and the
+// squares of the last three (a linear unary can then prefer a band: body temperature, not a radiator's; a head's
+// size, not a wall's); laid out in the block of the node's type, the other blocks zero.
+constexpr int kFeaturesPerType = 11;
+constexpr int kNodeFeatures = kEvidenceTypes * kFeaturesPerType;
 inline int edgeFeatureCount(const EdgeVocabulary& v) { return static_cast<int>(v.size()) + 1; }  // one-hot, proximity
 
 struct MrfNode {
