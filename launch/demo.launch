@@ -6,7 +6,7 @@
   <arg name="bag" default="$(env HOME)/rescue_demo.bag"/>
   <arg name="record" default="true"/>
   <arg name="rviz" default="false"/>
-  <arg name="publish_images" default="$(arg rviz)"/>
+  <arg name="publish_images" default="true"/>  <!-- colour and thermal cameras: the victim detectors need them -->
   <arg name="map_dir" default="/tmp"/>  <!-- where the maps go (global grid, elevation PNGs, OctoMap .bt) -->
   <!-- The robots' sensors through their real drivers (rescue_drivers) and device emulators fed by the simulator
        (serial protocols on pseudo-terminals), instead of straight from the simulator. -->
@@ -37,6 +37,8 @@
     <arg name="global_map_prefix" value="$(arg map_dir)/global_grid"/>
     <arg name="monitoring" value="true"/>
     <arg name="monitored_robots" value="[zerg1, zerg2, lurker1]"/>
+    <arg name="victim_robots" value="[zerg1, zerg2, lurker1]"/>
+    <arg name="victim_database" value="$(arg map_dir)/victims.db"/>
   </include>
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,

@@ -31,8 +31,19 @@
        mapping) with its topological map (rescue_explore/TopoMap) merging these teammates' maps, e.g. "[zerg1, zerg2]". -->
   <arg name="explore" default="false"/>
   <arg name="teammates" default="[]"/>
+  <!-- Victim detection (rescue_victim): evidence from camera_color and camera_thermal placed on the scan, the MRF
+       detector's reports on victim/detections for the station's registry. -->
+  <arg name="victims" default="true"/>
+  <arg name="victim_model" default="$(find rescue_victim)/config/victim_model.yaml"/>
   <group ns="$(arg agent)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+    <node if="$(arg victims)" pkg="nodelet" type="nodelet" name="evidence_extractor" args="load rescue_victim/EvidenceExtractor $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_victim)/config/evidence_extractor.yaml"/>
+    </node>
+    <node if="$(arg victims)" pkg="nodelet" type="nodelet" name="victim_detector" args="load rescue_victim/VictimDetector $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_victim)/config/victim_detector.yaml"/>
+      <param name="model_file" value="$(arg victim_model)"/>
+    </node>
     <node pkg="nodelet" type="nodelet" name="visual_odometry" args="load rescue_slam/VisualOdometry $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/visual_odometry.yaml"/>
       <param name="model" value="$(find rescue_slam)/config/vo_tiles.model"/>

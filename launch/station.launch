@@ -10,6 +10,10 @@
        multi-robot plan over the tag graph. monitored_robots: a YAML list of their namespaces, e.g. "[zerg1, zerg2]". -->
   <arg name="monitoring" default="false"/>
   <arg name="monitored_robots" default="[]"/>
+  <!-- The victim registry (rescue_victim/VictimRegistry): these robots' victim/detections, e.g. "[zerg1, lurker1]",
+       persisted in victim_database (SQLite; empty: memory only). -->
+  <arg name="victim_robots" default="[]"/>
+  <arg name="victim_database" default="$(env HOME)/.ros/rescue_victims.db"/>
   <group ns="station">
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="rfid_slam_station" args="load rescue_slam/RfidSlamStation manager" output="screen">
@@ -21,6 +25,12 @@
       <rosparam command="load" file="$(find rescue_mapping)/config/global_grid.yaml"/>
       <param name="team_file" value="$(arg agents_file)"/>
       <param name="save_prefix" value="$(arg global_map_prefix)"/>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="victim_registry" args="load rescue_victim/VictimRegistry manager" output="screen">
+      <rosparam command="load" file="$(find rescue_victim)/config/victim_registry.yaml"/>
+      <rosparam param="agents" subst_value="true">$(arg victim_robots)</rosparam>
+      <param name="database" value="$(arg victim_database)"/>
+      <param name="team_file" value="$(arg agents_file)"/>
     </node>
     <node if="$(arg monitoring)" pkg="nodelet" type="nodelet" name="monitoring_agent" args="load rescue_explore/MonitoringAgent manager" output="screen">
       <rosparam command="load" file="$(find rescue_explore)/config/monitoring_agent.yaml"/>

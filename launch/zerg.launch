@@ -32,8 +32,19 @@
   <!-- With explore: the robot's topological map (rescue_explore/TopoMap) merges these teammates' maps, e.g.
        "[zerg1, zerg2]" (itself is skipped). -->
   <arg name="teammates" default="[]"/>
+  <!-- Victim detection (rescue_victim): evidence from camera_color and camera_thermal placed on the scan, the MRF
+       detector's reports on victim/detections for the station's registry. -->
+  <arg name="victims" default="true"/>
+  <arg name="victim_model" default="$(find rescue_victim)/config/victim_model.yaml"/>
   <group ns="$(arg agent)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+    <node if="$(arg victims)" pkg="nodelet" type="nodelet" name="evidence_extractor" args="load rescue_victim/EvidenceExtractor $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_victim)/config/evidence_extractor.yaml"/>
+    </node>
+    <node if="$(arg victims)" pkg="nodelet" type="nodelet" name="victim_detector" args="load rescue_victim/VictimDetector $(arg manager)" output="screen">
+      <rosparam command="load" file="$(find rescue_victim)/config/victim_detector.yaml"/>
+      <param name="model_file" value="$(arg victim_model)"/>
+    </node>
     <node pkg="nodelet" type="nodelet" name="wheel_odometry" args="load rescue_slam/WheelOdometry $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/wheel_odometry.yaml"/>
       <param if="$(arg slip_detection)" name="slip_model" value="$(find rescue_slam)/config/slip_tree.yaml"/>

@@ -10,7 +10,7 @@ PACKAGES=(
   librviz-dev rviz qtbase5-dev
   libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev
   libpcl-conversions-dev liboctomap-dev libsuitesparse-dev libeigen3-dev
-  libcv-bridge-dev libopencv-dev opencv-data libglpk-dev
+  libcv-bridge-dev libopencv-dev opencv-data libglpk-dev libsqlite3-dev
   libimage-transport-dev libdiagnostic-updater-dev libcamera-calibration-parsers-dev
   libboost-dev python3-opencv
   libactionlib-dev python3-actionlib

@@ -11,4 +11,11 @@ int32 v                     # px, top row
 int32 w                     # px, width
 int32 h                     # px, height
 uint32 pixels               # px, number of evidence pixels inside the box
-geometry_msgs/Point center  # m, 3D centre of the region in the camera frame (NaN if no range is known)
+geometry_msgs/Point center  # m, 3D centre of the region in the frame of the array's header (NaN if no range is known)
+int32 u_color               # px, the box mapped into the colour image (thermal frames: through both cameras' rays)
+int32 v_color
+int32 w_color
+int32 h_color
+float32 width_m             # m, real-world width of the box at its range (0 if no range is known)
+float32 height_m            # m, real-world height
+float32 mean_value          # 0..255, mean of the source channel in the box (thermal: brightness rises with heat)

@@ -330,8 +330,9 @@ ImageOut Simulator::renderColor(size_t agent, std::vector<uint8_t>* labels) cons
           const double along = std::abs(hx + hy) + (row & 1) * 0.25;
           const bool mortar = zh - row * 0.25 < 0.03 || along - 0.5 * std::floor(along * 2.0) < 0.03;
           const double shade = std::max(0.35, 1.0 - perp / 10.0);
-          const uint8_t base[3] = {mortar ? uint8_t(170) : uint8_t(60), mortar ? uint8_t(170) : uint8_t(80),
-                                   mortar ? uint8_t(170) : uint8_t(150)};
+          // Dusty, desaturated brick (BGR): close up a few bricks fall into the skin class, as real brick does.
+          const uint8_t base[3] = {mortar ? uint8_t(170) : uint8_t(80), mortar ? uint8_t(170) : uint8_t(90),
+                                   mortar ? uint8_t(170) : uint8_t(130)};
           for (int k = 0; k < 3; ++k) q[k] = static_cast<uint8_t>(base[k] * shade);
         } else if (above) {
           q[0] = q[1] = q[2] = 200;  // ceiling / dust-grey sky

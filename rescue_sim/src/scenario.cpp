@@ -17,6 +17,17 @@ const char* fakeTypeName(FakeSpec::Type type) {
   return names[type];
 }
 
+double fakeScanRadius(FakeSpec::Type type) {
+  switch (type) {
+    case FakeSpec::HEAT: return 0.3;
+    case FakeSpec::MOTION: return 0.25;
+    case FakeSpec::BLANKET: return 0.4;
+    case FakeSpec::POWER_SUPPLY: return 0.08;
+    case FakeSpec::WOOD: return 0.3;
+    default: return 0.0;  // a poster on the wall, a cup on a table
+  }
+}
+
 double defaultFakeTemperature(FakeSpec::Type type) {
   switch (type) {
     case FakeSpec::HEAT: return 60.0;

@@ -14,6 +14,7 @@
 #include <rescue_msgs/RfidDetection.h>
 #include <rescue_msgs/WheelEncoders.h>
 #include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/LaserScan.h>
@@ -33,6 +34,8 @@ rescue_msgs::McuState mcuState(const std::string& agent, double stamp, int tags_
 rescue_msgs::RfidDetection toMsg(const RfidOut& o);
 rescue_msgs::RfidDetection toMsg(const TagDropOut& o);
 sensor_msgs::Image toMsg(const ImageOut& o);
+// An ideal pinhole (no distortion) with the horizontal field of view fov (rad), principal point at the centre.
+sensor_msgs::CameraInfo cameraInfo(const ImageOut& o, double fov);
 rescue_msgs::RadioLinks toMsg(double stamp, const std::vector<RadioLinkOut>& links);
 nav_msgs::Odometry toMsg(const TruthOut& o);
 geometry_msgs::TransformStamped truthTransform(const TruthOut& o);
@@ -85,8 +88,13 @@ class BridgeSink : public SimSink {
   }
   void tagDropped(const TagDropOut& o) override { w_.write("/sim/tag_drops", toMsg(o), toRosTime(o.stamp)); }
   void image(const ImageOut& o) override {
-    if (o.camera == "camera_side" ? side_images_ : images_)
+    if (o.camera == "camera_side" ? side_images_ : images_) {
       w_.write("/" + o.agent + "/" + o.camera + "/image_raw", toMsg(o), toRosTime(o.stamp));
+      // The colour and thermal cameras' pinhole models (the side camera's is the visual odometry's own config).
+      if (o.camera != "camera_side")
+        w_.write("/" + o.agent + "/" + o.camera + "/camera_info", cameraInfo(o, sim_.scenario().camera.fov),
+                 toRosTime(o.stamp));
+    }
   }
   void radio(double stamp, const std::vector<RadioLinkOut>& l) override {
     w_.write("/sim/radio", toMsg(stamp, l), toRosTime(stamp));

@@ -64,6 +64,9 @@ struct FakeSpec {
   double angle = 0.0;         // rad, roll in the image plane
 };
 const char* fakeTypeName(FakeSpec::Type type);
+// Footprints the planar laser sees (m): a victim's body, a fake's (0: above the scan plane, e.g. a poster or a cup).
+constexpr double kVictimScanRadius = 0.3;
+double fakeScanRadius(FakeSpec::Type type);
 double defaultFakeTemperature(FakeSpec::Type type);
 
 struct LaserSpec {

@@ -233,6 +233,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
         if (options_.publish_images && sim_->scenario().camera.enabled) {
           w.advertise<sensor_msgs::Image>(p + "camera_color/image_raw");
           w.advertise<sensor_msgs::Image>(p + "camera_thermal/image_raw");
+          w.advertise<sensor_msgs::CameraInfo>(p + "camera_color/camera_info");
+          w.advertise<sensor_msgs::CameraInfo>(p + "camera_thermal/camera_info");
         }
         if (a.type == AgentSpec::LURKER && options_.publish_side_images && sim_->scenario().camera.side_enabled)
           w.advertise<sensor_msgs::Image>(p + "camera_side/image_raw");

@@ -162,6 +162,21 @@ sensor_msgs::Image toMsg(const ImageOut& o) {
   return m;
 }
 
+sensor_msgs::CameraInfo cameraInfo(const ImageOut& o, double fov) {
+  sensor_msgs::CameraInfo m;
+  m.header.stamp = toRosTime(o.stamp);
+  m.header.frame_id = o.agent + "/" + o.camera;
+  m.width = o.width;
+  m.height = o.height;
+  const double cx = 0.5 * o.width, cy = 0.5 * o.height, f = cx / std::tan(0.5 * fov);
+  m.distortion_model = "plumb_bob";
+  m.D.assign(5, 0.0);
+  m.K = {f, 0.0, cx, 0.0, f, cy, 0.0, 0.0, 1.0};
+  m.R = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+  m.P = {f, 0.0, cx, 0.0, 0.0, f, cy, 0.0, 0.0, 0.0, 1.0, 0.0};
+  return m;
+}
+
 rescue_msgs::RadioLinks toMsg(double stamp, const std::vector<RadioLinkOut>& links) {
   rescue_msgs::RadioLinks m;
   m.header.stamp = toRosTime(stamp);

@@ -1,5 +1,6 @@
 // Labelled scenes for victim detection (thesis 7.3.2: > 6000 evidence frames from arena videos; SPEC.md 6.5): a
-// Zerg stands in a 10 x 8 m room and watches victims and the thesis's kinds of fakes for a short sequence. Scenes are
+// Zerg stands somewhere in a 7 x 5 m room (brick walls in view: brick is skin-coloured, the segmenter's classic
+// false positive) and watches victims and the thesis's kinds of fakes for a short sequence. Scenes are
 // split into the image sets of Table 7.2 (human: victims only, faked: fakes only, both) and into folds by scene.
 // Victims vary in temperature, visible cues (skin, face, motion in any subset), pose (sitting or lying, any roll),
 // occlusion by rubble; some fakes sit right beside another (a poster on a radiator, wood on a blanket, a cup by a
@@ -11,7 +12,7 @@
 //   DIR/<scene>/label_color.png        truth of the last colour frame: 0 background, 1 human body, 2 fake
 //   DIR/<scene>/label_thermal.png      same for the thermal frame
 //   DIR/<scene>/scan.csv               x,y,z: a horizontal range scan in the colour camera's optical frame (m)
-//   DIR/<scene>/objects.csv            kind,type,x,y: what the scene holds (m, in the camera's ground frame)
+//   DIR/<scene>/objects.csv            kind,type,x,y: what the scene holds (m, from the camera, map axes)
 //   victim_dataset --out DIR [--scenes N] [--seed S] [--frames K]
 #include <sys/stat.h>
 
@@ -36,7 +37,7 @@ struct NoSink : SimSink {
 };
 
 OccupancyMap room() {
-  OccupancyMap m(100, 80, 0.1, 0.0, 0.0);
+  OccupancyMap m(70, 50, 0.1, 0.0, 0.0);
   for (int i = 0; i < m.width(); ++i)
     m.setCell(i, 0, OccupancyMap::OCCUPIED), m.setCell(i, m.height() - 1, OccupancyMap::OCCUPIED);
   for (int j = 0; j < m.height(); ++j)
@@ -104,7 +105,8 @@ int main(int argc, char** argv) {
     a.type = AgentSpec::ZERG;
     a.mode = AgentSpec::EXPLORE;  // stands still without commands
     a.name = "zerg1";
-    a.x = 1.0, a.y = 4.0, a.theta = uni(-0.1, 0.1);
+    // Anywhere in the room's left half, looking into the room: the far and side walls are 2-6 m away.
+    a.x = uni(0.6, 2.5), a.y = uni(0.8, 4.2), a.theta = uni(-0.5, 0.5);
     a.lasers.clear();
     sc.agents.push_back(a);
     // The camera (0.15 m ahead of the robot) looks along +x; objects go into its field of view, 0.5 m apart.
@@ -112,10 +114,10 @@ int main(int argc, char** argv) {
     std::vector<Object> objects;
     std::ofstream obj_csv;
     auto place = [&](double dmin, double dmax, double radius, double* x, double* y) {
-      for (int tries = 0; tries < 100; ++tries) {
+      for (int tries = 0; tries < 200; ++tries) {
         const double d = uni(dmin, dmax), b = a.theta + uni(-0.42, 0.42) * 0.9;
         *x = cam_x + d * std::cos(b), *y = cam_y + d * std::sin(b);
-        bool free = true;
+        bool free = *x > 0.5 && *x < 6.5 && *y > 0.5 && *y < 4.5;  // inside the walls
         for (const Object& o : objects) free &= std::hypot(o.x - *x, o.y - *y) > o.radius + radius + 0.15;
         if (free) break;
       }
@@ -126,7 +128,7 @@ int main(int argc, char** argv) {
       for (int k = 0; k < victims; ++k) {
         VictimSpec v;
         v.id = static_cast<uint32_t>(k + 1 + 7 * n);
-        place(1.2, 3.5, 0.35, &v.x, &v.y);
+        place(1.2, 3.5, kVictimScanRadius, &v.x, &v.y);
         v.temperature = uni(32.5, 37.0);  // body surface; the head shows at least 30.5 deg C (the heat class)
         v.skin = u01(rng) < 0.7, v.face = u01(rng) < 0.6, v.motion = u01(rng) < 0.5;
         v.lying = u01(rng) < 0.5;
@@ -158,7 +160,7 @@ int main(int argc, char** argv) {
           g.temperature = -1.0;
           g.x += uni(-0.15, 0.15), g.y += uni(-0.3, 0.3);
           sc.fakes.push_back(g);
-          objects.push_back({g.x, g.y, 0.1});
+          objects.push_back({g.x, g.y, fakeScanRadius(g.type)});
         }
       }
     }

@@ -59,7 +59,7 @@ class MotionDetector {
 };
 
 struct FaceOptions {
-  std::string cascade;                     // OpenCV Haar cascade XML (opencv-data's haarcascade_frontalface_alt2.xml)
+  std::string cascade = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml";  // Debian opencv-data
   double scale_factor = 1.2;               // image pyramid step (1.1 finds a few more faces at twice the cost)
   int min_neighbors = 3;                   // detections that must overlap
   int min_size = 16;                       // px, smallest face

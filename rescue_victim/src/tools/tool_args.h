@@ -44,7 +44,7 @@ class ToolArgs {
 
 namespace rescue_victim {
 
-constexpr const char* kDefaultCascade = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml";
+static const std::string kDefaultCascade = FaceOptions().cascade;
 
 // Loads a labelled data set (evidence extracted with the default options) or exits with the reason.
 inline std::vector<LabelledImage> loadDataOrExit(const std::string& dir, const std::string& cascade) {

@@ -262,15 +262,23 @@ int main(int argc, char** argv) {
       pairs.emplace_back(cv::imread(evaluated[k].color_path, cv::IMREAD_COLOR),
                          cv::imread(evaluated[k].thermal_path, cv::IMREAD_GRAYSCALE));
     const MrfModel trained = trainModel(data, model.vocabulary, model.active, model.options, t);
-    auto t0 = std::chrono::steady_clock::now();
-    for (const auto& p : pairs) {
-      std::vector<Evidence> f = x.extract(p.first, p.second, false);
-      x.place(&f, color, thermal, scan);
-      const MrfGraph g = buildGraph(f, 320, 240, trained.vocabulary, trained.active, trained.options);
-      const std::vector<int> y = mapMinCut(g, potentials(g, trained.weights));
-      (void)y;
-    }
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    auto pipelineSeconds = [&](EvidenceExtractor& ex) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (const auto& p : pairs) {
+        std::vector<Evidence> f = ex.extract(p.first, p.second, false);
+        ex.place(&f, color, thermal, scan);
+        const MrfGraph g = buildGraph(f, 320, 240, trained.vocabulary, trained.active, trained.options);
+        const std::vector<int> y = mapMinCut(g, potentials(g, trained.weights));
+        (void)y;
+      }
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    const double secs = pipelineSeconds(x);
+    ExtractorOptions upright = eo;
+    upright.face.rotations = {0};
+    EvidenceExtractor xu(upright);
+    xu.loadFaces(&error);
+    const double fps_upright = pairs.size() / std::max(1e-9, pipelineSeconds(xu));
     const double fps = pairs.size() / std::max(1e-9, secs);
     // MRF alone on the data set's graphs, with the model's and with all edge types.
     auto mrfMs = [&](uint32_t active, MapSolver solver) {
@@ -292,11 +300,13 @@ int main(int argc, char** argv) {
     const double lp = mrfMs(trained.active, MapSolver::LP), mc = mrfMs(trained.active, MapSolver::MINCUT);
     const double lp_all = mrfMs(all, MapSolver::LP), mc_all = mrfMs(all, MapSolver::MINCUT);
     std::cout << std::setprecision(4) << "\nSpeed (one core, 320 x 240 colour + 160 x 120 thermal, " << pairs.size()
-              << " image pairs): whole pipeline " << std::setprecision(1) << fps << " fps\n"
+              << " image pairs): whole pipeline " << std::setprecision(1) << fps
+              << " fps (faces upright only: " << fps_upright << " fps)\n"
               << std::setprecision(4) << "MRF MAP per image, model's edges: LP (GLPK) " << lp << " ms, min-cut " << mc
               << " ms; all edges: LP " << lp_all << " ms, min-cut " << mc_all << " ms\n";
-    json << std::setprecision(4) << ", \"fps\": " << fps << ", \"mrf_ms_lp\": " << lp << ", \"mrf_ms_mincut\": " << mc
-         << ", \"mrf_ms_lp_all_edges\": " << lp_all << ", \"mrf_ms_mincut_all_edges\": " << mc_all;
+    json << std::setprecision(4) << ", \"fps\": " << fps << ", \"fps_upright_faces_only\": " << fps_upright
+         << ", \"mrf_ms_lp\": " << lp << ", \"mrf_ms_mincut\": " << mc << ", \"mrf_ms_lp_all_edges\": " << lp_all
+         << ", \"mrf_ms_mincut_all_edges\": " << mc_all;
   }
   if (args.flag("--json")) std::cout << "{" << json.str() << "}\n";
   return 0;

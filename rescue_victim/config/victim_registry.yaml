@@ -1,0 +1,9 @@
+# Parameters of the victim_registry nodelet (rescue_victim/VictimRegistry) at the station.
+merge_distance: 1.0       # m: a detection this close to a victim (after correction) is that victim
+agents: []                # robots whose /<agent>/victim/detections are collected
+database: ""              # SQLite file ("": memory only); station.launch passes one
+graph_topic: rfid_graph   # RFID-SLAM's corrected graph (rescue_msgs/RfidGraph)
+map_frame: map
+publish_period: 1.0       # s between victim lists and markers
+team_file: ""             # agents' starts (a scenario file is one): odom positions into the map by odometry alone
+                          # ("before RFID-SLAM"); empty or an agent not in it: tf <agent>/odom -> map

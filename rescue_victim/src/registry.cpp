@@ -1,0 +1,272 @@
+#include "rescue_victim/registry.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace rescue_victim {
+
+std::vector<std::string> Victim::agents() const {
+  std::vector<std::string> a;
+  for (const VictimDetection& d : detections)
+    if (std::find(a.begin(), a.end(), d.agent) == a.end()) a.push_back(d.agent);
+  return a;
+}
+
+double Victim::firstSeen() const {
+  double t = detections.empty() ? 0.0 : detections[0].stamp;
+  for (const VictimDetection& d : detections) t = std::min(t, d.stamp);
+  return t;
+}
+
+Eigen::Vector2d VictimRegistry::correctedOf(const VictimDetection& d) const {
+  if (d.tag_uid.empty()) return d.position;
+  auto it = tags_.find(d.tag_uid);
+  return (it != tags_.end() ? it->second : d.tag_position) + d.tag_offset;
+}
+
+void VictimRegistry::recompute(Victim* v) const {
+  v->position.setZero();
+  v->corrected.setZero();
+  v->confidence = 0.0;
+  for (size_t k = 0; k < v->detections.size(); ++k) {
+    v->position += v->detections[k].position / double(v->detections.size());
+    v->corrected += correctedOf(v->detections[k]) / double(v->detections.size());
+    if (v->detections[k].confidence >= v->confidence) v->confidence = v->detections[k].confidence, v->best = k;
+  }
+}
+
+uint32_t VictimRegistry::add(const VictimDetection& d, std::string* error) {
+  if (!d.position.allFinite() || !d.tag_offset.allFinite() || !d.tag_position.allFinite()) {
+    if (error) *error = "detection " + d.agent + "/" + std::to_string(d.report_id) + " has no finite position";
+    return 0;
+  }
+  const Eigen::Vector2d c = correctedOf(d);
+  Victim* best = nullptr;
+  double best_d = options_.merge_distance;
+  for (Victim& v : victims_) {
+    const double dist = (v.corrected - c).norm();
+    if (dist <= best_d) best_d = dist, best = &v;
+  }
+  if (!best) {
+    victims_.emplace_back();
+    best = &victims_.back();
+    best->id = next_id_++;
+  }
+  // Crops: kept for each agent's most confident detection only (memory; the store keeps the same).
+  VictimDetection kept = d;
+  for (VictimDetection& o : best->detections)
+    if (o.agent == d.agent && !o.color.empty()) {
+      if (o.confidence >= d.confidence)
+        kept.color = cv::Mat(), kept.thermal = cv::Mat();
+      else
+        o.color = cv::Mat(), o.thermal = cv::Mat();
+    }
+  best->detections.push_back(kept);
+  recompute(best);
+  return best->id;
+}
+
+void VictimRegistry::setTagPositions(const std::map<std::string, Eigen::Vector2d>& tags) {
+  for (const auto& kv : tags) tags_[kv.first] = kv.second;
+  for (Victim& v : victims_) recompute(&v);
+}
+
+bool VictimRegistry::review(uint32_t id, int state, const std::string& note, std::string* error) {
+  if (state != VICTIM_CONFIRMED && state != VICTIM_DISCARDED) {
+    if (error) *error = "action must be CONFIRM (1) or DISCARD (2), not " + std::to_string(state);
+    return false;
+  }
+  for (Victim& v : victims_)
+    if (v.id == id) {
+      v.state = state;
+      v.note = note;
+      return true;
+    }
+  if (error) *error = "no victim with id " + std::to_string(id);
+  return false;
+}
+
+const Victim* VictimRegistry::find(uint32_t id) const {
+  for (const Victim& v : victims_)
+    if (v.id == id) return &v;
+  return nullptr;
+}
+
+void VictimRegistry::restore(const Victim& v) {
+  victims_.push_back(v);
+  recompute(&victims_.back());
+  next_id_ = std::max(next_id_, v.id + 1);
+}
+
+struct VictimStore::Impl {
+  sqlite3* db = nullptr;
+  bool exec(const std::string& sql, std::string* error) {
+    char* msg = nullptr;
+    if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &msg) != SQLITE_OK) {
+      if (error) *error = std::string("sqlite: ") + (msg ? msg : "error") + " in: " + sql.substr(0, 60);
+      sqlite3_free(msg);
+      return false;
+    }
+    return true;
+  }
+  ~Impl() {
+    if (db) sqlite3_close(db);
+  }
+};
+
+VictimStore::VictimStore() : impl_(new Impl) {}
+VictimStore::~VictimStore() = default;
+bool VictimStore::isOpen() const { return impl_->db != nullptr; }
+
+namespace {
+std::vector<uint8_t> png(const cv::Mat& m) {
+  std::vector<uint8_t> buf;
+  if (!m.empty()) cv::imencode(".png", m, buf);
+  return buf;
+}
+cv::Mat unpng(const void* data, int bytes, int flags) {
+  if (!data || bytes <= 0) return cv::Mat();
+  const cv::Mat raw(1, bytes, CV_8U, const_cast<void*>(data));
+  return cv::imdecode(raw, flags);
+}
+}  // namespace
+
+bool VictimStore::open(const std::string& path, VictimRegistry* registry, std::string* error) {
+  if (sqlite3_open(path.c_str(), &impl_->db) != SQLITE_OK) {
+    if (error) *error = "cannot open the victim store " + path + ": " + sqlite3_errmsg(impl_->db);
+    sqlite3_close(impl_->db);
+    impl_->db = nullptr;
+    return false;
+  }
+  auto fail = [&](const std::string& why) {
+    if (error) *error = "victim store " + path + ": " + why;
+    sqlite3_close(impl_->db);
+    impl_->db = nullptr;
+    return false;
+  };
+  std::string e;
+  if (!impl_->exec("PRAGMA journal_mode=WAL;", &e)) return fail(e);
+  if (!impl_->exec("CREATE TABLE IF NOT EXISTS schema_version(version INTEGER NOT NULL);"
+                   "CREATE TABLE IF NOT EXISTS victims(id INTEGER PRIMARY KEY, state INTEGER NOT NULL, note TEXT);"
+                   "CREATE TABLE IF NOT EXISTS detections(victim_id INTEGER NOT NULL, agent TEXT, report_id INTEGER,"
+                   " stamp REAL, x REAL, y REAL, tag_uid TEXT, ox REAL, oy REAL, tx REAL, ty REAL, confidence REAL,"
+                   " color BLOB, thermal BLOB);",
+                   &e))
+    return fail(e);
+  // Schema version: a database of a newer schema is refused rather than misread (migrations go here).
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(impl_->db, "SELECT version FROM schema_version LIMIT 1;", -1, &st, nullptr);
+  int version = -1;
+  if (st && sqlite3_step(st) == SQLITE_ROW) version = sqlite3_column_int(st, 0);
+  sqlite3_finalize(st);
+  if (version < 0) {
+    if (!impl_->exec("INSERT INTO schema_version VALUES(" + std::to_string(kVictimStoreSchemaVersion) + ");", &e))
+      return fail(e);
+  } else if (version > kVictimStoreSchemaVersion) {
+    return fail("schema version " + std::to_string(version) + " is newer than this build's " +
+                std::to_string(kVictimStoreSchemaVersion));
+  }
+  std::map<uint32_t, Victim> loaded;
+  sqlite3_prepare_v2(impl_->db, "SELECT id, state, note FROM victims ORDER BY id;", -1, &st, nullptr);
+  while (st && sqlite3_step(st) == SQLITE_ROW) {
+    Victim v;
+    v.id = static_cast<uint32_t>(sqlite3_column_int64(st, 0));
+    v.state = sqlite3_column_int(st, 1);
+    const unsigned char* note = sqlite3_column_text(st, 2);
+    v.note = note ? reinterpret_cast<const char*>(note) : "";
+    loaded[v.id] = v;
+  }
+  sqlite3_finalize(st);
+  sqlite3_prepare_v2(impl_->db,
+                     "SELECT victim_id, agent, report_id, stamp, x, y, tag_uid, ox, oy, tx, ty, confidence, color, "
+                     "thermal FROM detections ORDER BY rowid;",
+                     -1, &st, nullptr);
+  while (st && sqlite3_step(st) == SQLITE_ROW) {
+    const uint32_t id = static_cast<uint32_t>(sqlite3_column_int64(st, 0));
+    VictimDetection d;
+    const unsigned char* agent = sqlite3_column_text(st, 1);
+    d.agent = agent ? reinterpret_cast<const char*>(agent) : "";
+    d.report_id = static_cast<uint32_t>(sqlite3_column_int64(st, 2));
+    d.stamp = sqlite3_column_double(st, 3);
+    d.position = {sqlite3_column_double(st, 4), sqlite3_column_double(st, 5)};
+    const unsigned char* uid = sqlite3_column_text(st, 6);
+    d.tag_uid = uid ? reinterpret_cast<const char*>(uid) : "";
+    d.tag_offset = {sqlite3_column_double(st, 7), sqlite3_column_double(st, 8)};
+    d.tag_position = {sqlite3_column_double(st, 9), sqlite3_column_double(st, 10)};
+    d.confidence = sqlite3_column_double(st, 11);
+    d.color = unpng(sqlite3_column_blob(st, 12), sqlite3_column_bytes(st, 12), cv::IMREAD_COLOR);
+    d.thermal = unpng(sqlite3_column_blob(st, 13), sqlite3_column_bytes(st, 13), cv::IMREAD_GRAYSCALE);
+    auto it = loaded.find(id);
+    if (it != loaded.end()) it->second.detections.push_back(d);
+  }
+  sqlite3_finalize(st);
+  for (auto& kv : loaded)
+    if (!kv.second.detections.empty()) registry->restore(kv.second);
+  return true;
+}
+
+bool VictimStore::saveDetection(uint32_t victim_id, const VictimDetection& d, std::string* error) {
+  if (!impl_->db) return false;
+  std::string e;
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(impl_->db, "INSERT OR IGNORE INTO victims(id, state, note) VALUES(?, 0, '');", -1, &st, nullptr);
+  sqlite3_bind_int64(st, 1, victim_id);
+  int rc = sqlite3_step(st);
+  sqlite3_finalize(st);
+  if (rc != SQLITE_DONE) {
+    if (error) *error = std::string("sqlite: ") + sqlite3_errmsg(impl_->db);
+    return false;
+  }
+  sqlite3_prepare_v2(impl_->db, "INSERT INTO detections VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?);", -1, &st,
+                     nullptr);
+  const std::vector<uint8_t> c = png(d.color), t = png(d.thermal);
+  sqlite3_bind_int64(st, 1, victim_id);
+  sqlite3_bind_text(st, 2, d.agent.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int64(st, 3, d.report_id);
+  sqlite3_bind_double(st, 4, d.stamp);
+  sqlite3_bind_double(st, 5, d.position.x());
+  sqlite3_bind_double(st, 6, d.position.y());
+  sqlite3_bind_text(st, 7, d.tag_uid.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_double(st, 8, d.tag_offset.x());
+  sqlite3_bind_double(st, 9, d.tag_offset.y());
+  sqlite3_bind_double(st, 10, d.tag_position.x());
+  sqlite3_bind_double(st, 11, d.tag_position.y());
+  sqlite3_bind_double(st, 12, d.confidence);
+  if (c.empty())
+    sqlite3_bind_null(st, 13);
+  else
+    sqlite3_bind_blob(st, 13, c.data(), static_cast<int>(c.size()), SQLITE_TRANSIENT);
+  if (t.empty())
+    sqlite3_bind_null(st, 14);
+  else
+    sqlite3_bind_blob(st, 14, t.data(), static_cast<int>(t.size()), SQLITE_TRANSIENT);
+  rc = sqlite3_step(st);
+  sqlite3_finalize(st);
+  if (rc != SQLITE_DONE) {
+    if (error) *error = std::string("sqlite: ") + sqlite3_errmsg(impl_->db);
+    return false;
+  }
+  return true;
+}
+
+bool VictimStore::saveReview(const Victim& v, std::string* error) {
+  if (!impl_->db) return false;
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(impl_->db, "UPDATE victims SET state = ?, note = ? WHERE id = ?;", -1, &st, nullptr);
+  sqlite3_bind_int(st, 1, v.state);
+  sqlite3_bind_text(st, 2, v.note.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int64(st, 3, v.id);
+  const int rc = sqlite3_step(st);
+  sqlite3_finalize(st);
+  if (rc != SQLITE_DONE) {
+    if (error) *error = std::string("sqlite: ") + sqlite3_errmsg(impl_->db);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace rescue_victim
