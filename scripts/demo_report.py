@@ -111,7 +111,7 @@ def main():
     report.write_report(os.path.join(a.out, "report.md"), {
         "scenario": sc, "scenario_path": a.scenario, "agents": agents, "run": run, "summary": summary, "rows": rows,
         "rfid_rows": rfid_rows, "drivers": drivers, "emulated": emulated, "facts": facts, "height": height,
-        "geo": geo, "out": a.out, "exploration": exploration})
+        "geo": geo, "out": a.out, "exploration": exploration, "t0": t0})
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)
     print("demo_report: wrote %s" % os.path.join(a.out, "report.md"))

@@ -3,7 +3,7 @@
 skin_y_min: 60                # skin class in YUV (OpenCV's BGR2YUV, 0..255): saturated skin tones, not grey floors
 skin_y_max: 235
 skin_u_min: 85
-skin_u_max: 118
+skin_u_max: 113              # skin tones reach 108, dusty brick 118
 skin_v_min: 145
 skin_v_max: 185
 heat_min: 140                 # thermal grey level (0..255 = 10..50 deg C with the ThermalEye calibration): 30.4 deg C
@@ -24,4 +24,6 @@ moving_speed: 0.02            # m/s of the odom twist above which the camera mov
 moving_turn_rate: 0.05        # rad/s
 max_pair_age: 0.25            # s between a colour image and its thermal partner
 max_scan_age: 0.5             # s between an image and the scan that places its evidence
-odom_topic: odom
+odom_topic: odom              # its twist, when the pose tracker fills it in
+odom_frame: odom              # the pose change odom <- base_link between images gates motion too (our trackers
+base_frame: base_link         # publish no twist); both prefixed with the agent's namespace

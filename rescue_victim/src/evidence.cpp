@@ -200,6 +200,31 @@ Eigen::Vector3d registerPixel(const PinholeCamera& camera, double u, double v,
   return o + d * (best_rho / dh);
 }
 
+Eigen::Vector3d registerBox(const PinholeCamera& camera, const cv::Rect& box,
+                            const std::vector<Eigen::Vector3d>& scan_points, double percentile,
+                            double max_bearing_gap) {
+  if (!camera.valid()) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  const double uc = box.x + 0.5 * box.width, vc = box.y + 0.5 * box.height;
+  auto bearingOf = [&](double u) {
+    const Eigen::Vector3d d = camera.pose.linear() * camera.ray(u, vc);
+    return std::atan2(d.x(), d.z());
+  };
+  const double b0 = bearingOf(box.x) - max_bearing_gap, b1 = bearingOf(box.x + box.width) + max_bearing_gap;
+  std::vector<double> rho;
+  for (const Eigen::Vector3d& p : scan_points) {
+    if (!p.allFinite() || p.z() <= 0.0) continue;
+    const double b = std::atan2(p.x(), p.z());
+    if (b >= std::min(b0, b1) && b <= std::max(b0, b1)) rho.push_back(std::hypot(p.x(), p.z()));
+  }
+  if (rho.empty()) return registerPixel(camera, uc, vc, scan_points);
+  const size_t k = std::min(rho.size() - 1, static_cast<size_t>(percentile * rho.size()));
+  std::nth_element(rho.begin(), rho.begin() + k, rho.end());
+  const Eigen::Vector3d d = camera.pose.linear() * camera.ray(uc, vc);
+  const double dh = std::hypot(d.x(), d.z());
+  if (dh < 1e-9) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  return camera.pose.translation() + d * (rho[k] / dh);
+}
+
 EvidenceExtractor::EvidenceExtractor(const ExtractorOptions& options)
     : options_(options), color_motion_(options.motion), thermal_motion_(options.motion) {}
 
@@ -282,7 +307,7 @@ void EvidenceExtractor::place(std::vector<Evidence>* frames, const PinholeCamera
     } else {
       e.box_color = e.box;
     }
-    e.center = registerPixel(cam, e.box.x + 0.5 * e.box.width, e.box.y + 0.5 * e.box.height, scan_points);
+    e.center = registerBox(cam, e.box, scan_points);
     e.range = e.center.norm();
     if (e.placed()) {
       e.width_m = e.box_color.width * e.range / color.fx;

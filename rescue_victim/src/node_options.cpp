@@ -46,6 +46,8 @@ rescue_common::ParameterSet<EvidenceExtractorNodeOptions> evidenceExtractorParam
   p.add<double>("max_pair_age", &O::max_pair_age).positive().unit("s");
   p.add<double>("max_scan_age", &O::max_scan_age).positive().unit("s");
   p.add<std::string>("odom_topic", &O::odom_topic);
+  p.add<std::string>("odom_frame", &O::odom_frame);
+  p.add<std::string>("base_frame", &O::base_frame);
   return p;
 }
 

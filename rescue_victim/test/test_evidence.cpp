@@ -32,7 +32,7 @@ TEST(Blobs, SameAsOpenCvConnectedComponents) {
 TEST(Blobs, MinimumSizeAndDiagonalTouch) {
   cv::Mat m = cv::Mat::zeros(10, 10, CV_8U);
   m.at<uint8_t>(1, 1) = m.at<uint8_t>(2, 2) = m.at<uint8_t>(3, 3) = 255;  // one diagonal blob of 3
-  m(cv::Rect(6, 6, 3, 2)).setTo(255);                                      // a blob of 6
+  m(cv::Rect(6, 6, 3, 2)).setTo(255);                                     // a blob of 6
   std::vector<Blob> all = runLengthBlobs(m, 1), big = runLengthBlobs(m, 4);
   ASSERT_EQ(all.size(), 2u);
   ASSERT_EQ(big.size(), 1u);
@@ -122,6 +122,28 @@ TEST(Registration, PixelRayMeetsTheScan) {
   EXPECT_FALSE(registerPixel(cam, 160, 120, bad).allFinite());
 }
 
+TEST(Registration, ABoxTakesTheNearestSurfaceInItsSpan) {
+  const PinholeCamera cam = PinholeCamera::fromFov(320, 240, M_PI / 2);  // f = 160
+  // A wall 4 m ahead, a body 2 m ahead covering x in [-0.3, 0.1] m (bearings -8.5 .. 2.9 deg).
+  std::vector<Eigen::Vector3d> scan;
+  for (double b = -0.7; b <= 0.7; b += 0.005) {
+    const double body = b > std::atan2(-0.3, 2.0) && b < std::atan2(0.1, 2.0);
+    const double r = body ? 2.0 / std::cos(b) : 4.0 / std::cos(b);
+    scan.emplace_back(r * std::sin(b), 0.0, r * std::cos(b));
+  }
+  // An arm's box from u = 150 to 180 (bearings -3.6 .. 7.1 deg): its centre ray (u = 165, 1.8 deg) meets the body,
+  // and its right part the wall; a box right of the body (u 175..195) sees only the wall.
+  const Eigen::Vector3d arm = registerBox(cam, cv::Rect(150, 100, 30, 20), scan);
+  EXPECT_NEAR(arm.z(), 2.0, 0.05);
+  const Eigen::Vector3d wall = registerBox(cam, cv::Rect(175, 100, 20, 20), scan);
+  EXPECT_NEAR(wall.z(), 4.0, 0.05);
+  // A box whose centre ray misses the body but whose span covers it: the body, not the wall behind.
+  const Eigen::Vector3d edge = registerBox(cam, cv::Rect(160, 100, 40, 20), scan);  // centre u = 180, on the wall
+  EXPECT_NEAR(registerPixel(cam, 180, 110, scan).z(), 4.0, 0.05);
+  EXPECT_NEAR(edge.z(), 2.0, 0.05);
+  EXPECT_FALSE(registerBox(cam, cv::Rect(150, 100, 30, 20), {}).allFinite());
+}
+
 TEST(Extractor, UniformThermalAndWrongEncodingAreReportedAndSkipped) {
   ExtractorOptions o;
   o.face.cascade = FACE_CASCADE;
@@ -151,7 +173,8 @@ TEST(Extractor, HeatBlobPlacedAndMappedIntoTheColourImage) {
   std::vector<Evidence> f = x.extract(bgr, ir, false);
   ASSERT_EQ(f.size(), 1u);
   EXPECT_EQ(f[0].type, IR_HEAT);
-  const PinholeCamera color = PinholeCamera::fromFov(320, 240, 1.047), thermal = PinholeCamera::fromFov(160, 120, 1.047);
+  const PinholeCamera color = PinholeCamera::fromFov(320, 240, 1.047),
+                      thermal = PinholeCamera::fromFov(160, 120, 1.047);
   std::vector<Eigen::Vector3d> scan;
   for (double xx = -3; xx <= 3; xx += 0.01) scan.emplace_back(xx, 0.0, 3.0);
   x.place(&f, color, thermal, scan);

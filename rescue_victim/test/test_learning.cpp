@@ -83,7 +83,7 @@ TEST(Learning, MaxMarginLearnsWhatOnlyEdgesCanTell) {
 
 TEST(Learning, AreaAccuracyByHand) {
   LabelledImage img;
-  img.frames.push_back(frame(IR_HEAT, 0, cv::Rect(0, 0, 40, 40)));    // 100 cells
+  img.frames.push_back(frame(IR_HEAT, 0, cv::Rect(0, 0, 40, 40)));      // 100 cells
   img.frames.push_back(frame(COLOR_SKIN, 0, cv::Rect(80, 0, 20, 20)));  // 25 cells, disjoint
   img.labels = {1, 0};
   EXPECT_DOUBLE_EQ(areaAccuracy(img, {1, 0}).pct(), 100.0);

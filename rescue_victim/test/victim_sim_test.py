@@ -48,7 +48,9 @@ class VictimSim(unittest.TestCase):
     def test_pipeline(self):
         vx, vy = rospy.get_param("~victim_x"), rospy.get_param("~victim_y")
         px, py = rospy.get_param("~poster_x"), rospy.get_param("~poster_y")
-        found = lambda: self.lists and any(self.near(v, vx, vy) < 0.8 for v in self.lists[-1].victims)
+
+        def found():
+            return self.lists and any(self.near(v, vx, vy) < 0.8 for v in self.lists[-1].victims)
         self.assertTrue(self.wait(found, 90.0), "no victim near (%.2f, %.2f): %s" % (
             vx, vy, [(v.corrected.point.x, v.corrected.point.y) for v in (self.lists[-1].victims if self.lists else [])]))
         victims = self.lists[-1].victims
@@ -98,7 +100,9 @@ class VictimSim(unittest.TestCase):
         frames = [f for a in self.bad_evidence for f in a.frames]
         self.assertTrue(frames, "the skin patch gave no frame")
         self.assertTrue(all(math.isnan(f.center.x) for f in frames), "frames were placed without a valid camera")
-        key = lambda: [k for k in self.diag if "bad/" in k and "evidence" in k]
+
+        def key():
+            return [k for k in self.diag if "bad/" in k and "evidence" in k]
         self.assertTrue(self.wait(lambda: key() and "camera_info is for 640x480" in self.diag[key()[0]].get(
             "last placement problem", ""), 10.0), self.diag)
         d = self.diag[key()[0]]

@@ -25,12 +25,34 @@ class Run:
     tilts: dict = field(default_factory=dict)        # agent -> pitch of its tilted laser (rad, down positive)
     monitor_cmds: list = field(default_factory=list)  # (t, robot, type, uid): the monitoring agent's orders
     monitor_conflicts: int = 0                        # conflicts left in the plans it issued (its last count)
+    victims: list = field(default_factory=list)       # the victim registry's last list (dicts, see read_victims)
 
 
 WHEEL_ONLY = " (wheel odometry alone)"  # suffix of the Zergs' baseline estimate (<agent>/wheel_odom)
 
 
-MISC_TOPICS = ("/sim/tag_drops", "/sim/radio", "/tf_static", "/station/monitor_cmd", "/station/monitor/plan")
+MISC_TOPICS = ("/sim/tag_drops", "/sim/radio", "/tf_static", "/station/monitor_cmd", "/station/monitor/plan",
+               "/station/victims")
+
+
+def image_array(img):
+    """A sensor_msgs/Image (bgr8, rgb8 or mono8) as a numpy array (BGR or grey); None if empty or another encoding."""
+    import numpy as np
+    if not img.data or img.encoding not in ("bgr8", "rgb8", "mono8", "8UC1"):
+        return None
+    ch = 1 if img.encoding in ("mono8", "8UC1") else 3
+    a = np.frombuffer(bytes(img.data), np.uint8).reshape(img.height, img.step)[:, :img.width * ch]
+    a = a.reshape(img.height, img.width, ch) if ch == 3 else a.reshape(img.height, img.width)
+    return a[:, :, ::-1] if img.encoding == "rgb8" else a
+
+
+def read_victims(m):
+    """The registry's rescue_msgs/VictimList as dicts: id, agents, first_seen (s), position and corrected (map, m),
+    confidence, state, detections, tag, color and thermal crops (numpy or None)."""
+    return [dict(id=v.id, agents=list(v.agents), first_seen=v.header.stamp.to_sec(),
+                 position=(v.position.point.x, v.position.point.y), corrected=(v.corrected.point.x, v.corrected.point.y),
+                 confidence=v.confidence, state=v.state, detections=v.detections, tag=v.tag_uid,
+                 color=image_array(v.color), thermal=image_array(v.thermal)) for v in m.victims]
 
 
 def read_bag(path):
@@ -62,6 +84,8 @@ def read_bag(path):
                 run.radio.append((m.header.stamp.to_sec(), [(k.a, k.b, k.connected) for k in m.links]))
             elif topic == "/station/monitor_cmd":
                 run.monitor_cmds.append((m.header.stamp.to_sec(), m.robot, m.type, m.target_uid))
+            elif topic == "/station/victims":
+                run.victims = read_victims(m)  # the last list holds every victim
             elif topic == "/station/monitor/plan":
                 run.monitor_conflicts = max(run.monitor_conflicts, m.conflicts)
             elif topic.endswith("/rfid/detections"):

@@ -159,6 +159,86 @@ def rfid_section(L, rfid_rows, facts):
     L.append("")
 
 
+def victim_matches(scenario, victims, t0, match_distance=1.5):
+    """Each true victim with the registry victim nearest to it (after correction) within match_distance, and the
+    registry victims that match none (false alarms, with the nearest fake of the scenario)."""
+    found, used = [], set()
+    for tv in scenario.get("victims", []):
+        best, best_d = None, match_distance
+        for v in victims:
+            d = math.hypot(v["corrected"][0] - tv["x"], v["corrected"][1] - tv["y"])
+            if d <= best_d and v["id"] not in used:
+                best, best_d = v, d
+        if best:
+            used.add(best["id"])
+        found.append((tv, best))
+    false = []
+    for v in victims:
+        if v["id"] in used:
+            continue
+        near = min(scenario.get("fakes", []), default=None,
+                   key=lambda f: math.hypot(f["x"] - v["corrected"][0], f["y"] - v["corrected"][1]))
+        false.append((v, near))
+    return found, false
+
+
+def victims_section(L, out, scenario, run, t0, summary):
+    import cv2  # Debian's python3-opencv, for the crops
+    L.append("## Victims\n")
+    victims = run.victims
+    found, false = victim_matches(scenario, victims, t0)
+    d = os.path.join(out, "victims")
+    os.makedirs(d, exist_ok=True)
+
+    def crops(v, prefix):
+        names = []
+        for kind in ("color", "thermal"):
+            if v.get(kind) is not None:
+                name = "victims/%s_%d_%s.png" % (prefix, v["id"], kind)
+                cv2.imwrite(os.path.join(out, name), v[kind])
+                names.append("![%s](%s)" % (kind, name))
+        return " ".join(names)
+
+    L.append("The robots' evidence extractors (skin, heat, motion and faces in the colour and thermal images, placed on "
+             "the laser scan) feed their MRF detectors (`rescue_victim/config/victim_model.yaml`); the station's registry "
+             "clusters all detections into victims and attaches each to the tag its robot read last, so that RFID-SLAM's "
+             "correction moves it. Position errors against the scenario's victims: *before* is the robot's odometry "
+             "alone at the detection, *after* the corrected tag plus the measured offset.\n")
+    if not victims:
+        L.append("The registry listed no victim in this run.\n")
+    L.append("| true victim | cues | found | by | first seen (s) | confidence | error before (m) | error after (m) | crops |")
+    L.append("|---|---|---|---|---:|---:|---:|---:|---|")
+    before, after = [], []
+    for tv, v in found:
+        cues = "+".join(k for k in ("skin", "face", "motion") if tv.get(k, True)) or "heat only"
+        if v is None:
+            L.append("| %d at (%.1f, %.1f) | %s | **no** | | | | | | |" % (tv.get("id", 0), tv["x"], tv["y"], cues))
+            continue
+        eb = math.hypot(v["position"][0] - tv["x"], v["position"][1] - tv["y"])
+        ea = math.hypot(v["corrected"][0] - tv["x"], v["corrected"][1] - tv["y"])
+        before.append(eb)
+        after.append(ea)
+        L.append("| %d at (%.1f, %.1f) | %s | yes (#%d, %d detections) | %s | %.0f | %.2f | %.2f | %.2f | %s |" % (
+            tv.get("id", 0), tv["x"], tv["y"], cues, v["id"], v["detections"], ", ".join(v["agents"]),
+            v["first_seen"] - t0, v["confidence"], eb, ea, crops(v, "victim")))
+    L.append("")
+    if false:
+        L.append("False alarms (registry victims with no true victim within 1.5 m):\n")
+        L.append("| registry id | at (m) | by | confidence | nearest fake | crops |")
+        L.append("|---|---|---|---:|---|---|")
+        for v, near in false:
+            fake = "%s at %.1f m" % (near.get("type", "heat"), math.hypot(near["x"] - v["corrected"][0],
+                                                                          near["y"] - v["corrected"][1])) if near else "none"
+            L.append("| #%d | (%.1f, %.1f) | %s | %.2f | %s | %s |" % (v["id"], v["corrected"][0], v["corrected"][1],
+                     ", ".join(v["agents"]), v["confidence"], fake, crops(v, "false_alarm")))
+        L.append("")
+    else:
+        L.append("No false alarm.\n")
+    summary["victims"] = {"true": len(found), "found": sum(1 for _, v in found if v), "false_alarms": len(false),
+                          "mean_error_before_m": float(np.mean(before)) if before else None,
+                          "mean_error_after_m": float(np.mean(after)) if after else None}
+
+
 def maps_section(L, out, facts, height, summary):
     L.append("## Maps\n")
     maps = os.path.join(out, "maps")
@@ -271,6 +351,7 @@ def write_report(path, ctx):
     drivers_section(L, ctx["drivers"], ctx["emulated"], facts, summary)
     rfid_section(L, ctx["rfid_rows"], facts)
     exploration_section(L, ctx.get("exploration"), summary)
+    victims_section(L, ctx["out"], sc, ctx["run"], ctx.get("t0", 0.0), summary)
     maps_section(L, ctx["out"], facts, ctx["height"], summary)
     geo = ctx["geo"]
     L.append("## Files\n")
@@ -281,7 +362,7 @@ def write_report(path, ctx):
     L.append("- `summary.json`: the figures of this report; `params.yaml`: the parameters the stack ran with")
     L.append("- `demo.bag`: the recorded run (all topics but images), replayable with `rosbag play --clock`\n")
     L.append("## Not in this run yet\n")
-    L.append("Components still to come and so absent here: the global monitoring agent, victim detection and the "
-             "operator GUIs.")
+    L.append("Components still to come and so absent here: the operator GUIs (RoboGui, IncidentCommander) and the "
+             "command post's services.")
     with open(path, "w") as f:
         f.write("\n".join(L) + "\n")

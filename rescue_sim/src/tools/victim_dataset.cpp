@@ -105,8 +105,12 @@ int main(int argc, char** argv) {
     a.type = AgentSpec::ZERG;
     a.mode = AgentSpec::EXPLORE;  // stands still without commands
     a.name = "zerg1";
-    // Anywhere in the room's left half, looking into the room: the far and side walls are 2-6 m away.
-    a.x = uni(0.6, 2.5), a.y = uni(0.8, 4.2), a.theta = uni(-0.5, 0.5);
+    // Half the scenes look into the room from its left part (walls 2-6 m away); the other half anywhere with any
+    // heading, often along a wall at arm's length, as a robot in a corridor sees it.
+    if (n % 2 == 0)
+      a.x = uni(0.6, 2.5), a.y = uni(0.8, 4.2), a.theta = uni(-0.5, 0.5);
+    else
+      a.x = uni(0.6, 6.4), a.y = uni(0.6, 4.4), a.theta = uni(-M_PI, M_PI);
     a.lasers.clear();
     sc.agents.push_back(a);
     // The camera (0.15 m ahead of the robot) looks along +x; objects go into its field of view, 0.5 m apart.

@@ -104,7 +104,8 @@ struct Evidence {
 };
 
 struct ExtractorOptions {
-  YuvClass skin{60, 235, 85, 118, 145, 185};  // skin tones under indoor light (saturated: not the grey-brown floor)
+  // Skin tones under indoor light: saturated (not the grey-brown floor), U <= 113 (not dusty brick, U ~ 118).
+  YuvClass skin{60, 235, 85, 113, 145, 185};
   int heat_min = 140;  // thermal luminance (0..255 = 10..50 deg C): 140 = 30.4 deg C, cooler than skin
   int heat_max = 255;
   int min_blob_pixels = 20;             // px in the colour image
@@ -120,6 +121,13 @@ struct ExtractorOptions {
 // distance. NaN if there is none.
 Eigen::Vector3d registerPixel(const PinholeCamera& camera, double u, double v,
                               const std::vector<Eigen::Vector3d>& scan_points, double max_bearing_gap = 0.05);
+
+// Range of a box: of the scan points whose bearing falls within the box's horizontal extent (plus max_bearing_gap),
+// the `percentile` of their horizontal distances (the evidence lies on the nearest surface in the box, not on the
+// wall behind an arm), along the ray of the box's centre. Falls back to registerPixel when no point is in the span.
+Eigen::Vector3d registerBox(const PinholeCamera& camera, const cv::Rect& box,
+                            const std::vector<Eigen::Vector3d>& scan_points, double percentile = 0.2,
+                            double max_bearing_gap = 0.02);
 
 // The six evidence types from one synchronised colour/thermal pair.
 class EvidenceExtractor {

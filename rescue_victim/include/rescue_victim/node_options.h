@@ -18,7 +18,9 @@ struct EvidenceExtractorNodeOptions {
   double moving_turn_rate = 0.05;  // rad/s
   double max_pair_age = 0.25;      // s between a colour image and the thermal image paired with it
   double max_scan_age = 0.5;       // s between an image and the scan that places its evidence
-  std::string odom_topic = "odom";
+  std::string odom_topic = "odom";       // its twist, when the pose tracker fills it in
+  std::string odom_frame = "odom";       // the pose change odom <- base between images gates motion too
+  std::string base_frame = "base_link";  // (both prefixed with the agent's namespace)
 };
 rescue_common::ParameterSet<EvidenceExtractorNodeOptions> evidenceExtractorParameters();
 

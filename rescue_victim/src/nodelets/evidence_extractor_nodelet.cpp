@@ -1,7 +1,8 @@
 // Evidence extraction on a robot (thesis 7.2; rescue_victim/evidence.h): every colour image ("camera_color/image_raw",
 // bgr8 or rgb8) with the thermal image nearest in time ("camera_thermal/image_raw", mono8) gives skin, heat, motion
 // and face frames; the latest planar scan ("scan") places them through tf and both cameras' camera_info. Motion is
-// reported only while the robot stands still ("odom" twist). Out: "victim/evidence" (rescue_msgs/EvidenceFrameArray,
+// reported only while the robot stands still: neither the "odom" twist nor the pose change odom <- base_link in tf
+// between two images says it moves (an unknown pose counts as moving). Out: "victim/evidence" (rescue_msgs/EvidenceFrameArray,
 // header of the colour image, centres in its frame). Bad input (wrong encoding or size, missing or mismatched
 // camera_info, a uniform thermal image, no scan or transform) is counted in diagnostics and leaves out only what it
 // affects: frames that cannot be placed are published with NaN centres, never dropped silently.
@@ -25,6 +26,7 @@
 
 #include <rescue_msgs/EvidenceFrameArray.h>
 
+#include "rescue_common/ros_frames.h"
 #include "rescue_common/ros_parameters.h"
 #include "rescue_victim/evidence.h"
 #include "rescue_victim/node_options.h"
@@ -52,6 +54,9 @@ class EvidenceExtractorNodelet : public nodelet::Nodelet {
       face_error_ = error;
       NODELET_ERROR("evidence_extractor: %s; running without face evidence", error.c_str());
     }
+    const std::string prefix = rescue_common::tfPrefix(pnh, nh.getNamespace());
+    odom_frame_ = rescue_common::prefixedFrame(prefix, o_.odom_frame);
+    base_frame_ = rescue_common::prefixedFrame(prefix, o_.base_frame);
     tf_.reset(new tf2_ros::Buffer(ros::Duration(10.0)));
     listener_.reset(new tf2_ros::TransformListener(*tf_));
     pub_ = nh.advertise<rescue_msgs::EvidenceFrameArray>("victim/evidence", 10);
@@ -93,7 +98,29 @@ class EvidenceExtractorNodelet : public nodelet::Nodelet {
   void onOdom(const nav_msgs::OdometryConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto& t = m->twist.twist;
-    moving_ = std::hypot(t.linear.x, t.linear.y) > o_.moving_speed || std::abs(t.angular.z) > o_.moving_turn_rate;
+    twist_moving_ = std::hypot(t.linear.x, t.linear.y) > o_.moving_speed || std::abs(t.angular.z) > o_.moving_turn_rate;
+  }
+
+  // Ego-motion from tf: the pose change since the previous image faster than moving_speed / moving_turn_rate.
+  bool movedSinceLastImage(const ros::Time& stamp) {
+    Eigen::Isometry3d pose;
+    try {
+      pose = tf2::transformToEigen(tf_->lookupTransform(odom_frame_, base_frame_, stamp, ros::Duration(0.05)));
+    } catch (const tf2::TransformException& e) {
+      ++no_pose_;
+      last_tf_error_ = e.what();
+      has_last_pose_ = false;
+      return true;  // unknown: no motion evidence rather than false motion
+    }
+    bool moved = true;
+    if (has_last_pose_) {
+      const double dt = std::max(1e-3, (stamp - last_pose_stamp_).toSec());
+      const Eigen::Isometry3d d = last_pose_.inverse() * pose;
+      moved = d.translation().norm() / dt > o_.moving_speed ||
+              Eigen::AngleAxisd(d.linear()).angle() / dt > o_.moving_turn_rate;
+    }
+    last_pose_ = pose, last_pose_stamp_ = stamp, has_last_pose_ = true;
+    return moved;
   }
 
   // Rotation and translation of frame `from` in frame `to`, both in optical conventions; false if tf has none.
@@ -139,6 +166,7 @@ class EvidenceExtractorNodelet : public nodelet::Nodelet {
         thermal = t;
     cv::Mat ir;
     if (thermal) ir = cv_bridge::toCvShare(thermal)->image;
+    moving_ = movedSinceLastImage(m->header.stamp) || twist_moving_;
     std::string warning;
     std::vector<Evidence> frames = extractor_->extract(color->image, ir, moving_, &warning);
     if (!warning.empty()) {
@@ -225,6 +253,7 @@ class EvidenceExtractorNodelet : public nodelet::Nodelet {
     s.add("last image warning", last_warning_);
     s.add("last tf error", last_tf_error_);
     s.add("camera moving", moving_);
+    s.add("images without a pose (counted as moving)", no_pose_);
   }
 
   EvidenceExtractorNodeOptions o_;
@@ -239,7 +268,11 @@ class EvidenceExtractorNodelet : public nodelet::Nodelet {
   std::deque<sensor_msgs::ImageConstPtr> thermal_;
   sensor_msgs::CameraInfoConstPtr color_info_, thermal_info_;
   sensor_msgs::LaserScanConstPtr scan_;
-  bool moving_ = false;
+  bool moving_ = false, twist_moving_ = false, has_last_pose_ = false;
+  std::string odom_frame_, base_frame_;
+  Eigen::Isometry3d last_pose_ = Eigen::Isometry3d::Identity();
+  ros::Time last_pose_stamp_;
+  long no_pose_ = 0;
   std::string face_error_, last_warning_, last_unplaced_, last_tf_error_;
   long images_ = 0, frames_ = 0, rejected_color_ = 0, rejected_thermal_ = 0, unplaced_images_ = 0, warnings_ = 0;
 };
