@@ -58,6 +58,7 @@ rescue_common::ParameterSet<VictimDetectorNodeOptions> victimDetectorParameters(
   p.add<std::string>("solver", &O::solver).oneOf({"mincut", "lp"});
   p.add<double>("min_confidence", &O::min_confidence).probability();
   p.add<double>("cluster_distance", &O::cluster_distance).positive().unit("m");
+  p.add<int>("min_cluster_frames", &O::min_cluster_frames).range(1, 1000).unit("frames");
   p.add<double>("track_distance", &O::track_distance).positive().unit("m");
   p.add<double>("report_period", &O::report_period).min(0.0).unit("s");
   p.add<int>("crop_margin", &O::crop_margin).range(0, 1000).unit("px");

@@ -14,10 +14,12 @@ namespace rescue_victim {
 struct EvidenceExtractorNodeOptions {
   ExtractorOptions extractor;
   std::vector<double> face_rotations{0.0, 90.0, -90.0};  // deg (0, 90, -90 supported): the cascade's image rotations
-  double moving_speed = 0.02;      // m/s: faster (odom twist) and the camera moves (no motion evidence)
-  double moving_turn_rate = 0.05;  // rad/s
-  double max_pair_age = 0.25;      // s between a colour image and the thermal image paired with it
-  double max_scan_age = 0.5;       // s between an image and the scan that places its evidence
+  // Faster than this and the camera moves (no motion evidence): a turn of 0.005 rad/s moves a 320 px image by half a
+  // pixel between two frames at 2 Hz; more and every brick edge "moves".
+  double moving_speed = 0.01;            // m/s
+  double moving_turn_rate = 0.005;       // rad/s
+  double max_pair_age = 0.25;            // s between a colour image and the thermal image paired with it
+  double max_scan_age = 0.5;             // s between an image and the scan that places its evidence
   std::string odom_topic = "odom";       // its twist, when the pose tracker fills it in
   std::string odom_frame = "odom";       // the pose change odom <- base between images gates motion too
   std::string base_frame = "base_link";  // (both prefixed with the agent's namespace)
@@ -29,6 +31,7 @@ struct VictimDetectorNodeOptions {
   std::string solver = "mincut";    // MAP by mincut (exact, fast) | lp (GLPK)
   double min_confidence = 0.5;      // a victim cluster needs a node at least this confident
   double cluster_distance = 0.6;    // m between victim frames of one detection
+  int min_cluster_frames = 2;       // victim frames a detection needs (one alone is too often a Haar hit on a wall)
   double track_distance = 1.0;      // m: a detection this close to the last one of a track updates it
   double report_period = 2.0;       // s between reports of one track (the registry merges them)
   int crop_margin = 8;              // px around the evidence in the crops

@@ -2,10 +2,10 @@
 // bgr8 or rgb8) with the thermal image nearest in time ("camera_thermal/image_raw", mono8) gives skin, heat, motion
 // and face frames; the latest planar scan ("scan") places them through tf and both cameras' camera_info. Motion is
 // reported only while the robot stands still: neither the "odom" twist nor the pose change odom <- base_link in tf
-// between two images says it moves (an unknown pose counts as moving). Out: "victim/evidence" (rescue_msgs/EvidenceFrameArray,
-// header of the colour image, centres in its frame). Bad input (wrong encoding or size, missing or mismatched
-// camera_info, a uniform thermal image, no scan or transform) is counted in diagnostics and leaves out only what it
-// affects: frames that cannot be placed are published with NaN centres, never dropped silently.
+// between two images says it moves (an unknown pose counts as moving). Out: "victim/evidence"
+// (rescue_msgs/EvidenceFrameArray, header of the colour image, centres in its frame). Bad input (wrong encoding or
+// size, missing or mismatched camera_info, a uniform thermal image, no scan or transform) is counted in diagnostics and
+// leaves out only what it affects: frames that cannot be placed are published with NaN centres, never dropped silently.
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -80,8 +80,15 @@ class EvidenceExtractorNodelet : public nodelet::Nodelet {
                             m->encoding.c_str());
       return;
     }
+    thermal_seen_ = true;
     thermal_.push_back(m);
     while (thermal_.size() > 4) thermal_.pop_front();
+    // The colour image waiting for this partner (cameras publish in either order).
+    if (pending_ && std::abs((pending_->header.stamp - m->header.stamp).toSec()) <= o_.max_pair_age) {
+      const sensor_msgs::ImageConstPtr c = pending_;
+      pending_.reset();
+      process(c);
+    }
   }
   void onColorInfo(const sensor_msgs::CameraInfoConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -139,8 +146,30 @@ class EvidenceExtractorNodelet : public nodelet::Nodelet {
     }
   }
 
+  // A colour image is processed with the thermal image nearest in time once that has arrived; one that finds no
+  // partner is processed alone when the next colour image comes (or the thermal camera is absent).
+  bool hasPartner(const sensor_msgs::ImageConstPtr& m) const {
+    for (const auto& t : thermal_)
+      if (std::abs((t->header.stamp - m->header.stamp).toSec()) <= o_.max_pair_age &&
+          t->header.stamp >= m->header.stamp - ros::Duration(1e-6))
+        return true;
+    return false;
+  }
+
   void onColor(const sensor_msgs::ImageConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (pending_) {
+      const sensor_msgs::ImageConstPtr c = pending_;
+      pending_.reset();
+      process(c);  // its partner never came
+    }
+    if (hasPartner(m) || !thermal_seen_)
+      process(m);
+    else
+      pending_ = m;
+  }
+
+  void process(const sensor_msgs::ImageConstPtr& m) {
     ++images_;
     cv_bridge::CvImageConstPtr color;
     try {
@@ -266,6 +295,8 @@ class EvidenceExtractorNodelet : public nodelet::Nodelet {
   ros::WallTimer diag_timer_;
   std::mutex mutex_;
   std::deque<sensor_msgs::ImageConstPtr> thermal_;
+  sensor_msgs::ImageConstPtr pending_;  // a colour image waiting for its thermal partner
+  bool thermal_seen_ = false;
   sensor_msgs::CameraInfoConstPtr color_info_, thermal_info_;
   sensor_msgs::LaserScanConstPtr scan_;
   bool moving_ = false, twist_moving_ = false, has_last_pose_ = false;

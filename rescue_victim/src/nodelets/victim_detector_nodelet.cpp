@@ -164,7 +164,7 @@ class VictimDetectorNodelet : public nodelet::Nodelet {
         if (isThermalType(frames[i].type))
           thermal_box = thermal_box.area() ? (thermal_box | frames[i].box) : frames[i].box;
       }
-      if (best_conf < o_.min_confidence) continue;
+      if (best_conf < o_.min_confidence || static_cast<int>(kv.second.size()) < o_.min_cluster_frames) continue;
       const Eigen::Vector3d pos = odom_from_camera * (frame_from_optical * c);
       if (!pos.allFinite()) continue;
       Track* track = nullptr;
