@@ -20,6 +20,7 @@ face_scale_factor: 1.2        # image pyramid step of the cascade
 face_min_neighbors: 3         # overlapping detections a face needs
 face_min_size: 16             # px, smallest face
 face_rotations: [0.0, 90.0, -90.0]   # deg: the image rotations searched (victims lie in any pose)
+face_rotations_per_frame: 1   # rotations per image, cycling (each every third frame: 3x faster; 0 = all each time)
 moving_speed: 0.01            # m/s: a faster pose change (tf) or twist and the camera moves (no motion evidence)
 moving_turn_rate: 0.005       # rad/s: half a pixel between frames at 2 Hz; faster and every brick edge "moves"
 max_pair_age: 0.25            # s between a colour image and its thermal partner

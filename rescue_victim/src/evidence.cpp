@@ -141,7 +141,14 @@ std::vector<cv::Rect> FaceDetector::detect(const cv::Mat& gray) const {
   if (!loaded() || gray.empty()) return all;
   cv::Mat eq;
   cv::equalizeHist(gray, eq);
-  for (int rotation : options_.rotations) {
+  std::vector<int> rotations = options_.rotations;
+  if (options_.rotations_per_frame > 0 && options_.rotations_per_frame < static_cast<int>(rotations.size())) {
+    rotations.clear();
+    for (int k = 0; k < options_.rotations_per_frame; ++k)
+      rotations.push_back(options_.rotations[(next_rotation_ + k) % options_.rotations.size()]);
+    next_rotation_ = (next_rotation_ + options_.rotations_per_frame) % options_.rotations.size();
+  }
+  for (int rotation : rotations) {
     cv::Mat img;  // a new buffer: rotating a square image into a header of eq would overwrite eq
     if (rotation == 0) img = eq;
     if (rotation == 90) cv::rotate(eq, img, cv::ROTATE_90_CLOCKWISE);

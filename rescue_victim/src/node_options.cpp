@@ -41,6 +41,7 @@ rescue_common::ParameterSet<EvidenceExtractorNodeOptions> evidenceExtractorParam
   p.add<int>("face_min_neighbors", face(&F::min_neighbors)).range(0, 100);
   p.add<int>("face_min_size", face(&F::min_size)).range(1, 10000).unit("px");
   p.add<std::vector<double>>("face_rotations", &O::face_rotations).unit("deg");
+  p.add<int>("face_rotations_per_frame", face(&F::rotations_per_frame)).range(0, 3).unit("rotations");
   p.add<double>("moving_speed", &O::moving_speed).min(0.0).unit("m/s");
   p.add<double>("moving_turn_rate", &O::moving_turn_rate).min(0.0).unit("rad/s");
   p.add<double>("max_pair_age", &O::max_pair_age).positive().unit("s");

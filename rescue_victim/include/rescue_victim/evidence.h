@@ -64,6 +64,9 @@ struct FaceOptions {
   int min_neighbors = 3;                   // detections that must overlap
   int min_size = 16;                       // px, smallest face
   std::vector<int> rotations{0, 90, -90};  // deg: the cascade knows upright faces only; victims lie in any pose
+  // Rotations searched per image, cycling through the list (0: all each time). On a camera stream 1 covers every
+  // rotation each third frame at a third of the cost (the cascade is most of the pipeline's time).
+  int rotations_per_frame = 0;
 };
 
 // Viola-Jones faces on the image and on its rotations; detections of several rotations of one face are merged.
@@ -76,6 +79,7 @@ class FaceDetector {
  private:
   FaceOptions options_;
   mutable cv::CascadeClassifier cascade_;
+  mutable size_t next_rotation_ = 0;
 };
 
 // A pinhole camera: optical frame z forward, x right, y down. pose: this camera in the colour camera's optical frame.

@@ -12,6 +12,7 @@
 namespace rescue_victim {
 
 struct EvidenceExtractorNodeOptions {
+  EvidenceExtractorNodeOptions() { extractor.face.rotations_per_frame = 1; }  // a stream: cycle the rotations
   ExtractorOptions extractor;
   std::vector<double> face_rotations{0.0, 90.0, -90.0};  // deg (0, 90, -90 supported): the cascade's image rotations
   // Faster than this and the camera moves (no motion evidence): a turn of 0.005 rad/s moves a 320 px image by half a

@@ -274,11 +274,14 @@ int main(int argc, char** argv) {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
     const double secs = pipelineSeconds(x);
-    ExtractorOptions upright = eo;
+    ExtractorOptions upright = eo, cycling = eo;
     upright.face.rotations = {0};
-    EvidenceExtractor xu(upright);
+    cycling.face.rotations_per_frame = 1;  // the nodelet's default on a stream
+    EvidenceExtractor xu(upright), xc(cycling);
     xu.loadFaces(&error);
+    xc.loadFaces(&error);
     const double fps_upright = pairs.size() / std::max(1e-9, pipelineSeconds(xu));
+    const double fps_cycling = pairs.size() / std::max(1e-9, pipelineSeconds(xc));
     const double fps = pairs.size() / std::max(1e-9, secs);
     // MRF alone on the data set's graphs, with the model's and with all edge types.
     auto mrfMs = [&](uint32_t active, MapSolver solver) {
@@ -305,8 +308,8 @@ int main(int argc, char** argv) {
               << std::setprecision(4) << "MRF MAP per image, model's edges: LP (GLPK) " << lp << " ms, min-cut " << mc
               << " ms; all edges: LP " << lp_all << " ms, min-cut " << mc_all << " ms\n";
     json << std::setprecision(4) << ", \"fps\": " << fps << ", \"fps_upright_faces_only\": " << fps_upright
-         << ", \"mrf_ms_lp\": " << lp << ", \"mrf_ms_mincut\": " << mc << ", \"mrf_ms_lp_all_edges\": " << lp_all
-         << ", \"mrf_ms_mincut_all_edges\": " << mc_all;
+         << ", \"fps_cycling_rotations\": " << fps_cycling << ", \"mrf_ms_lp\": " << lp << ", \"mrf_ms_mincut\": " << mc
+         << ", \"mrf_ms_lp_all_edges\": " << lp_all << ", \"mrf_ms_mincut_all_edges\": " << mc_all;
   }
   if (args.flag("--json")) std::cout << "{" << json.str() << "}\n";
   return 0;
