@@ -21,6 +21,14 @@ OccupancyMap::OccupancyMap(int width, int height, double resolution, double orig
     throw std::runtime_error("OccupancyMap: bad size or resolution");
 }
 
+OccupancyMap OccupancyMap::walledRoom(double width, double height, double resolution) {
+  OccupancyMap m(static_cast<int>(std::lround(width / resolution)), static_cast<int>(std::lround(height / resolution)),
+                 resolution, 0.0, 0.0);
+  for (int i = 0; i < m.width(); ++i) m.setCell(i, 0, OCCUPIED), m.setCell(i, m.height() - 1, OCCUPIED);
+  for (int j = 0; j < m.height(); ++j) m.setCell(0, j, OCCUPIED), m.setCell(m.width() - 1, j, OCCUPIED);
+  return m;
+}
+
 OccupancyMap OccupancyMap::loadYaml(const std::string& yaml_path) {
   YAML::Node y;
   try {

@@ -98,6 +98,9 @@ struct Simulator::AgentState {
 
 Simulator::Simulator(const Scenario& scenario, const OccupancyMap& map) : scenario_(scenario), map_(map) {
   map_.setUnknownIsFree(scenario_.unknown_is_free);
+  for (const VictimSpec& v : scenario_.victims) scan_discs_.push_back({v.x, v.y, kVictimScanRadius});
+  for (const FakeSpec& f : scenario_.fakes)
+    if (fakeScanRadius(f.type) > 0.0) scan_discs_.push_back({f.x, f.y, fakeScanRadius(f.type)});
   for (const HeightPrimitive& p : scenario_.heights) heights_.add(p);
   // One planner per planning clearance (the inflated grid is computed once for each): robots and walkers by default.
   for (const AgentSpec& a : scenario_.agents)
@@ -519,6 +522,17 @@ double Simulator::castBeam3D(const Pose3D& s, double beam, double pitch_down, do
   return max_range;
 }
 
+double Simulator::planarRange(double x, double y, double theta, double max_range) const {
+  double r = map_.raycast(x, y, theta, max_range);
+  const double dx = std::cos(theta), dy = std::sin(theta);
+  for (const auto& d : scan_discs_) {
+    const double ox = d[0] - x, oy = d[1] - y, along = ox * dx + oy * dy;
+    const double off2 = ox * ox + oy * oy - along * along;
+    if (along > 0.0 && off2 < d[2] * d[2]) r = std::min(r, along - std::sqrt(d[2] * d[2] - off2));
+  }
+  return r;
+}
+
 void Simulator::emitLaser(AgentState& a, const LaserSpec& spec, SimSink& sink) {
   LaserScanOut out;
   out.agent = a.spec.name;
@@ -528,26 +542,10 @@ void Simulator::emitLaser(AgentState& a, const LaserSpec& spec, SimSink& sink) {
   const Pose3D s = sensorPose(a, spec.x, spec.y, spec.z);
   const double inc = spec.fov / (spec.beams - 1);
   const bool planar = spec.pitch == 0.0;
-  // Victims and fakes standing in the scan plane are small obstacles to the planar laser (the camera's evidence is
-  // registered on them); they are not in the map, so they do not block motion or radio.
-  std::vector<std::array<double, 3>> discs;
-  if (planar) {
-    for (const VictimSpec& v : scenario_.victims) discs.push_back({v.x, v.y, kVictimScanRadius});
-    for (const FakeSpec& f : scenario_.fakes)
-      if (fakeScanRadius(f.type) > 0.0) discs.push_back({f.x, f.y, fakeScanRadius(f.type)});
-  }
   for (int k = 0; k < spec.beams; ++k) {
     const double beam = -0.5 * spec.fov + k * inc;
-    double r =
-        planar ? map_.raycast(s.x, s.y, s.yaw + beam, spec.range_max) : castBeam3D(s, beam, spec.pitch, spec.range_max);
-    if (!discs.empty()) {
-      const double dx = std::cos(s.yaw + beam), dy = std::sin(s.yaw + beam);
-      for (const auto& d : discs) {
-        const double ox = d[0] - s.x, oy = d[1] - s.y, along = ox * dx + oy * dy;
-        const double off2 = ox * ox + oy * oy - along * along;
-        if (along > 0.0 && off2 < d[2] * d[2]) r = std::min(r, along - std::sqrt(d[2] * d[2] - off2));
-      }
-    }
+    const double r =
+        planar ? planarRange(s.x, s.y, s.yaw + beam, spec.range_max) : castBeam3D(s, beam, spec.pitch, spec.range_max);
     const double noise = spec.range_sigma * gauss(a.rng_laser);
     const bool dropout = uniform(a.rng_laser) < spec.dropout_probability;
     // REP 117: a beam that failed (glass, a black surface) is NaN, one with nothing within range +inf. A failed beam

@@ -379,7 +379,7 @@ TEST(Camera, VictimIsHotAndSkinColouredUnlessBehindAWall) {
   Scenario s = base(0.1);
   s.camera.enabled = true;
   VictimSpec v;
-  v.x = 3.0;
+  v.x = 4.0;
   v.y = 2.5;
   v.motion = false;
   s.victims.push_back(v);
@@ -404,7 +404,7 @@ TEST(Camera, VictimIsHotAndSkinColouredUnlessBehindAWall) {
   }
   EXPECT_GT(human, 2000);
   EXPECT_GT(skin, 100);
-  for (int j = 0; j < m.height(); ++j) m.setCell(40, j, OccupancyMap::OCCUPIED);  // a wall at x = 2 m hides it
+  for (int j = 0; j < m.height(); ++j) m.setCell(50, j, OccupancyMap::OCCUPIED);  // a wall at x = 2.5 hides it
   Simulator hidden(s, m);
   std::vector<uint8_t> hl;
   const ImageOut th2 = hidden.renderThermal(0, &hl);

@@ -20,6 +20,8 @@ class OccupancyMap {
   // Loads a map_server YAML (image, resolution, origin, negate, occupied_thresh, free_thresh).
   // Throws std::runtime_error with the file name and the reason on any error.
   static OccupancyMap loadYaml(const std::string& yaml_path);
+  // A closed room of width x height m at the given resolution, one-cell walls on its border, origin (0, 0).
+  static OccupancyMap walledRoom(double width, double height, double resolution);
 
   int width() const { return width_; }
   int height() const { return height_; }

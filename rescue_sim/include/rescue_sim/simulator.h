@@ -2,6 +2,7 @@
 // Deterministic: the same scenario and seed give the same outputs, bit for bit. ROS-free: outputs go to a SimSink.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -196,10 +197,14 @@ class Simulator {
   ImageOut renderColor(size_t agent, std::vector<uint8_t>* labels = nullptr) const;
   ImageOut renderThermal(size_t agent, std::vector<uint8_t>* labels = nullptr) const;
   ImageOut renderSide(size_t agent) const;  // "camera_side", mono8 (Lurker visual odometry)
+  // One planar laser beam: the map's walls and the victims and fakes standing in the scan plane (discs of
+  // kVictimScanRadius / fakeScanRadius; not in the map, so they block neither motion nor radio).
+  double planarRange(double x, double y, double theta, double max_range) const;
   // One 3D laser beam (for tests and the tilted laser): range from the sensor pose along the beam, max if no hit.
   double castBeam3D(const Pose3D& sensor, double beam_angle, double pitch_down, double max_range) const;
 
  private:
+  std::vector<std::array<double, 3>> scan_discs_;  // x, y, radius (m) of what planarRange sees besides walls
   struct AgentState;
   // One physics step of an agent, in named parts: what it wants (a command or its route), how relays and inertia
   // let it move, whether clutter lets it, recovery when wedged, and what its wheels measure meanwhile.

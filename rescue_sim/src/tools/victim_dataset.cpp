@@ -36,15 +36,6 @@ struct NoSink : SimSink {
   bool wantsImages() const override { return false; }
 };
 
-OccupancyMap room() {
-  OccupancyMap m(70, 50, 0.1, 0.0, 0.0);
-  for (int i = 0; i < m.width(); ++i)
-    m.setCell(i, 0, OccupancyMap::OCCUPIED), m.setCell(i, m.height() - 1, OccupancyMap::OCCUPIED);
-  for (int j = 0; j < m.height(); ++j)
-    m.setCell(0, j, OccupancyMap::OCCUPIED), m.setCell(m.width() - 1, j, OccupancyMap::OCCUPIED);
-  return m;
-}
-
 void writePng(const std::string& path, const ImageOut& img) {
   cv::Mat m(img.height, img.width, img.channels == 3 ? CV_8UC3 : CV_8UC1, const_cast<uint8_t*>(img.data.data()));
   cv::imwrite(path, m);
@@ -54,7 +45,7 @@ void writeLabels(const std::string& path, const std::vector<uint8_t>& labels, in
 }
 
 struct Object {
-  double x, y, radius;  // m, footprint the scan sees
+  double x, y, radius;  // m, footprint kept clear of the other objects
 };
 }  // namespace
 
@@ -92,7 +83,7 @@ int main(int argc, char** argv) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   auto uni = [&](double a, double b) { return a + (b - a) * u01(rng); };
-  const OccupancyMap map = room();
+  const OccupancyMap map = OccupancyMap::walledRoom(7.0, 5.0, 0.1);
   const char* set_names[3] = {"human", "faked", "both"};
   for (int n = 0; n < scenes; ++n) {
     const int set = n % 3;
@@ -190,8 +181,8 @@ int main(int argc, char** argv) {
     }
     writeLabels(sd + "/label_color.png", lc, color.width, color.height);
     writeLabels(sd + "/label_thermal.png", lt, thermal.width, thermal.height);
-    // The scan, one beam per colour column, in the colour camera's optical frame (x right, y down, z ahead): walls
-    // from the map, the objects as discs (victims and fakes stand in the scan plane).
+    // The scan, one beam per colour column, in the colour camera's optical frame (x right, y down, z ahead): what
+    // the robot's planar laser sees from the camera's position (walls, and victims and fakes in the scan plane).
     std::ofstream scan(sd + "/scan.csv");
     scan << "x,y,z\n";
     const CameraOptions& c = sc.camera;
@@ -199,13 +190,7 @@ int main(int argc, char** argv) {
     const Pose3D& p = sim.agentTruth(0).pose;
     for (int u = 0; u < c.color_width; ++u) {
       const double ang = std::atan((0.5 * c.color_width - (u + 0.5)) / f);  // left positive
-      const double dir_x = std::cos(p.yaw + ang), dir_y = std::sin(p.yaw + ang);
-      double r = map.raycast(cam_x, cam_y, p.yaw + ang, c.max_range);
-      for (const Object& o : objects) {
-        const double ox = o.x - cam_x, oy = o.y - cam_y, along = ox * dir_x + oy * dir_y;
-        const double off2 = ox * ox + oy * oy - along * along;
-        if (along > 0.0 && off2 < o.radius * o.radius) r = std::min(r, along - std::sqrt(o.radius * o.radius - off2));
-      }
+      const double r = sim.planarRange(cam_x, cam_y, p.yaw + ang, c.max_range);
       char line[96];
       std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f\n", -r * std::sin(ang), c.height - 0.3, r * std::cos(ang));
       scan << line;

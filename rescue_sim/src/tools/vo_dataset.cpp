@@ -48,14 +48,6 @@ struct Sink : SimSink {
   }
 };
 
-OccupancyMap hall() {
-  OccupancyMap m(200, 120, 0.1, 0.0, 0.0);
-  for (int i = 0; i < m.width(); ++i)
-    m.setCell(i, 0, OccupancyMap::OCCUPIED), m.setCell(i, m.height() - 1, OccupancyMap::OCCUPIED);
-  for (int j = 0; j < m.height(); ++j)
-    m.setCell(0, j, OccupancyMap::OCCUPIED), m.setCell(m.width() - 1, j, OccupancyMap::OCCUPIED);
-  return m;
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -114,7 +106,7 @@ int main(int argc, char** argv) {
     r.rise = 2.0;
     sc.heights.push_back(r);
   }
-  const OccupancyMap map = hall();
+  const OccupancyMap map = OccupancyMap::walledRoom(20.0, 12.0, 0.1);
   Simulator sim(sc, map);
   std::ofstream csv(dir + "/frames.csv");
   csv << "frame,file,t,command,truth_v,truth_x,truth_y,truth_z,truth_yaw,truth_pitch,truth_distance,imu_yaw,speed\n";
