@@ -19,3 +19,6 @@ geometry_msgs/Vector3 tag_offset      # m, victim minus the robot's position at 
 geometry_msgs/PointStamped corrected  # m, map: tag's corrected position plus the offset (registry; NaN if no tag)
 uint32 detections           # detections merged into this victim (registry) or frames behind it (detector)
 string[] agents             # every agent that detected it (registry)
+# Attachment to the corrected trajectory: the victim in the robot's frame at the detection, so that the registry
+# places it along the trajectory RFID-SLAM corrects (position and heading), not only by the last tag's shift.
+geometry_msgs/Pose2D robot_pose       # m, rad: the detecting robot's base in <agent>/odom at header.stamp (NaN: unknown)

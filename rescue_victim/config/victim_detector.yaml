@@ -8,3 +8,4 @@ track_distance: 1.0       # m: a detection this close to a track updates it
 report_period: 2.0        # s between reports of one track
 crop_margin: 8            # px around the evidence in the crops
 odom_frame: odom          # prefixed with the agent's namespace
+base_frame: base_link     # the robot's pose in odom at each report (prefixed too): the registry corrects along it

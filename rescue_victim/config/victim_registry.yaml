@@ -2,7 +2,9 @@
 merge_distance: 1.0       # m: a detection this close to a victim (after correction) is that victim
 agents: []                # robots whose /<agent>/victim/detections are collected
 database: ""              # SQLite file ("": memory only); station.launch passes one
-graph_topic: rfid_graph   # RFID-SLAM's corrected graph (rescue_msgs/RfidGraph)
+graph_topic: rfid_graph   # RFID-SLAM's corrected graph (rescue_msgs/RfidGraph): tag attachment until a path covers
+corrected_path_topic: corrected_path  # RFID-SLAM's corrected trajectory per agent, "<agent>/<this>" (nav_msgs/Path)
+trajectory_tolerance: 0.5 # s: a corrected path covers a detection up to this far past its ends
 map_frame: map
 publish_period: 1.0       # s between victim lists and markers
 team_file: ""             # agents' starts (a scenario file is one): odom positions into the map by odometry alone

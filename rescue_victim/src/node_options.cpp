@@ -64,6 +64,7 @@ rescue_common::ParameterSet<VictimDetectorNodeOptions> victimDetectorParameters(
   p.add<double>("report_period", &O::report_period).min(0.0).unit("s");
   p.add<int>("crop_margin", &O::crop_margin).range(0, 1000).unit("px");
   p.add<std::string>("odom_frame", &O::odom_frame);
+  p.add<std::string>("base_frame", &O::base_frame);
   return p;
 }
 
@@ -74,6 +75,10 @@ rescue_common::ParameterSet<VictimRegistryNodeOptions> victimRegistryParameters(
   p.add<std::vector<std::string>>("agents", &O::agents);
   p.add<std::string>("database", &O::database);
   p.add<std::string>("graph_topic", &O::graph_topic);
+  p.add<std::string>("corrected_path_topic", &O::corrected_path_topic);
+  p.add<double>("trajectory_tolerance", [](O& o) -> double& { return o.registry.trajectory_tolerance; })
+      .min(0.0)
+      .unit("s");
   p.add<std::string>("map_frame", &O::map_frame);
   p.add<double>("publish_period", &O::publish_period).positive().unit("s");
   p.add<std::string>("team_file", &O::team_file);

@@ -22,7 +22,33 @@ double Victim::firstSeen() const {
   return t;
 }
 
-Eigen::Vector2d VictimRegistry::correctedOf(const VictimDetection& d) const {
+bool Trajectory::at(double t, double tolerance, Eigen::Vector3d* pose) const {
+  if (stamps.empty() || stamps.size() != poses.size() || !std::isfinite(t)) return false;
+  if (t < stamps.front() - tolerance || t > stamps.back() + tolerance) return false;
+  const size_t k = std::lower_bound(stamps.begin(), stamps.end(), t) - stamps.begin();
+  if (k == 0) return *pose = poses.front(), true;
+  if (k == stamps.size()) return *pose = poses.back(), true;
+  const double dt = stamps[k] - stamps[k - 1];
+  const double a = dt > 0.0 ? (t - stamps[k - 1]) / dt : 0.0;
+  const Eigen::Vector3d &p = poses[k - 1], &q = poses[k];
+  const double dyaw = std::remainder(q.z() - p.z(), 2.0 * M_PI);
+  *pose = Eigen::Vector3d(p.x() + a * (q.x() - p.x()), p.y() + a * (q.y() - p.y()),
+                          std::remainder(p.z() + a * dyaw, 2.0 * M_PI));
+  return true;
+}
+
+Eigen::Vector2d VictimRegistry::correctedOf(const VictimDetection& d, bool* on_trajectory) const {
+  if (on_trajectory) *on_trajectory = false;
+  if (d.in_robot.allFinite()) {
+    auto tr = trajectories_.find(d.agent);
+    Eigen::Vector3d pose;
+    if (tr != trajectories_.end() && tr->second.at(d.stamp, options_.trajectory_tolerance, &pose)) {
+      if (on_trajectory) *on_trajectory = true;
+      const double c = std::cos(pose.z()), s = std::sin(pose.z());
+      return pose.head<2>() +
+             Eigen::Vector2d(c * d.in_robot.x() - s * d.in_robot.y(), s * d.in_robot.x() + c * d.in_robot.y());
+    }
+  }
   if (d.tag_uid.empty()) return d.position;
   auto it = tags_.find(d.tag_uid);
   return (it != tags_.end() ? it->second : d.tag_position) + d.tag_offset;
@@ -32,15 +58,19 @@ void VictimRegistry::recompute(Victim* v) const {
   v->position.setZero();
   v->corrected.setZero();
   v->confidence = 0.0;
+  v->on_trajectory = 0;
   for (size_t k = 0; k < v->detections.size(); ++k) {
+    bool on = false;
     v->position += v->detections[k].position / double(v->detections.size());
-    v->corrected += correctedOf(v->detections[k]) / double(v->detections.size());
+    v->corrected += correctedOf(v->detections[k], &on) / double(v->detections.size());
+    v->on_trajectory += on;
     if (v->detections[k].confidence >= v->confidence) v->confidence = v->detections[k].confidence, v->best = k;
   }
 }
 
 uint32_t VictimRegistry::add(const VictimDetection& d, std::string* error) {
-  if (!d.position.allFinite() || !d.tag_offset.allFinite() || !d.tag_position.allFinite()) {
+  if (!d.position.allFinite() || !d.tag_offset.allFinite() || !d.tag_position.allFinite() ||
+      d.in_robot.array().isInf().any()) {
     if (error) *error = "detection " + d.agent + "/" + std::to_string(d.report_id) + " has no finite position";
     return 0;
   }
@@ -73,6 +103,16 @@ uint32_t VictimRegistry::add(const VictimDetection& d, std::string* error) {
 void VictimRegistry::setTagPositions(const std::map<std::string, Eigen::Vector2d>& tags) {
   for (const auto& kv : tags) tags_[kv.first] = kv.second;
   for (Victim& v : victims_) recompute(&v);
+}
+
+void VictimRegistry::setTrajectory(const std::string& agent, const Trajectory& trajectory) {
+  trajectories_[agent] = trajectory;
+  for (Victim& v : victims_)
+    for (const VictimDetection& d : v.detections)
+      if (d.agent == agent) {
+        recompute(&v);
+        break;
+      }
 }
 
 bool VictimRegistry::review(uint32_t id, int state, const std::string& note, std::string* error) {
@@ -154,7 +194,7 @@ bool VictimStore::open(const std::string& path, VictimRegistry* registry, std::s
                    "CREATE TABLE IF NOT EXISTS victims(id INTEGER PRIMARY KEY, state INTEGER NOT NULL, note TEXT);"
                    "CREATE TABLE IF NOT EXISTS detections(victim_id INTEGER NOT NULL, agent TEXT, report_id INTEGER,"
                    " stamp REAL, x REAL, y REAL, tag_uid TEXT, ox REAL, oy REAL, tx REAL, ty REAL, confidence REAL,"
-                   " color BLOB, thermal BLOB);",
+                   " color BLOB, thermal BLOB, rx REAL, ry REAL);",
                    &e))
     return fail(e);
   // Schema version: a database of a newer schema is refused rather than misread (migrations go here).
@@ -169,6 +209,12 @@ bool VictimStore::open(const std::string& path, VictimRegistry* registry, std::s
   } else if (version > kVictimStoreSchemaVersion) {
     return fail("schema version " + std::to_string(version) + " is newer than this build's " +
                 std::to_string(kVictimStoreSchemaVersion));
+  } else if (version == 1) {
+    // 1 -> 2: the victim in the robot's frame; older detections have none (NULL) and keep their tag attachment.
+    if (!impl_->exec("BEGIN; ALTER TABLE detections ADD COLUMN rx REAL; ALTER TABLE detections ADD COLUMN ry REAL;"
+                     " UPDATE schema_version SET version = 2; COMMIT;",
+                     &e))
+      return fail("migration to schema 2: " + e);
   }
   std::map<uint32_t, Victim> loaded;
   sqlite3_prepare_v2(impl_->db, "SELECT id, state, note FROM victims ORDER BY id;", -1, &st, nullptr);
@@ -183,7 +229,7 @@ bool VictimStore::open(const std::string& path, VictimRegistry* registry, std::s
   sqlite3_finalize(st);
   sqlite3_prepare_v2(impl_->db,
                      "SELECT victim_id, agent, report_id, stamp, x, y, tag_uid, ox, oy, tx, ty, confidence, color, "
-                     "thermal FROM detections ORDER BY rowid;",
+                     "thermal, rx, ry FROM detections ORDER BY rowid;",
                      -1, &st, nullptr);
   while (st && sqlite3_step(st) == SQLITE_ROW) {
     const uint32_t id = static_cast<uint32_t>(sqlite3_column_int64(st, 0));
@@ -200,6 +246,8 @@ bool VictimStore::open(const std::string& path, VictimRegistry* registry, std::s
     d.confidence = sqlite3_column_double(st, 11);
     d.color = unpng(sqlite3_column_blob(st, 12), sqlite3_column_bytes(st, 12), cv::IMREAD_COLOR);
     d.thermal = unpng(sqlite3_column_blob(st, 13), sqlite3_column_bytes(st, 13), cv::IMREAD_GRAYSCALE);
+    if (sqlite3_column_type(st, 14) != SQLITE_NULL && sqlite3_column_type(st, 15) != SQLITE_NULL)
+      d.in_robot = {sqlite3_column_double(st, 14), sqlite3_column_double(st, 15)};
     auto it = loaded.find(id);
     if (it != loaded.end()) it->second.detections.push_back(d);
   }
@@ -221,8 +269,8 @@ bool VictimStore::saveDetection(uint32_t victim_id, const VictimDetection& d, st
     if (error) *error = std::string("sqlite: ") + sqlite3_errmsg(impl_->db);
     return false;
   }
-  sqlite3_prepare_v2(impl_->db, "INSERT INTO detections VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?);", -1, &st,
-                     nullptr);
+  sqlite3_prepare_v2(impl_->db, "INSERT INTO detections VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?);", -1,
+                     &st, nullptr);
   const std::vector<uint8_t> c = png(d.color), t = png(d.thermal);
   sqlite3_bind_int64(st, 1, victim_id);
   sqlite3_bind_text(st, 2, d.agent.c_str(), -1, SQLITE_TRANSIENT);
@@ -244,6 +292,13 @@ bool VictimStore::saveDetection(uint32_t victim_id, const VictimDetection& d, st
     sqlite3_bind_null(st, 14);
   else
     sqlite3_bind_blob(st, 14, t.data(), static_cast<int>(t.size()), SQLITE_TRANSIENT);
+  if (d.in_robot.allFinite()) {
+    sqlite3_bind_double(st, 15, d.in_robot.x());
+    sqlite3_bind_double(st, 16, d.in_robot.y());
+  } else {
+    sqlite3_bind_null(st, 15);
+    sqlite3_bind_null(st, 16);
+  }
   rc = sqlite3_step(st);
   sqlite3_finalize(st);
   if (rc != SQLITE_DONE) {

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include <sqlite3.h>
+
 #include "rescue_victim/registry.h"
 
 using namespace rescue_victim;
@@ -108,4 +110,106 @@ TEST(Store, NotADatabaseIsRefusedAndTheRegistryStaysInMemory) {
   EXPECT_FALSE(s.isOpen());
   EXPECT_FALSE(s.saveDetection(1, detection("zerg1", 1, 0, 0), &error));
   EXPECT_EQ(r.add(detection("zerg1", 1, 0, 0)), 1u);
+}
+
+TEST(Trajectory, InterpolatesPositionAndYawTheShortWayRound) {
+  Trajectory t;
+  t.stamps = {0.0, 1.0, 2.0};
+  t.poses = {Eigen::Vector3d(0, 0, 3.0), Eigen::Vector3d(2, 0, -3.0), Eigen::Vector3d(2, 2, -3.0)};
+  Eigen::Vector3d p;
+  ASSERT_TRUE(t.at(0.5, 0.5, &p));
+  EXPECT_NEAR(p.x(), 1.0, 1e-12);
+  // From 3.0 to -3.0 rad the short way passes through pi (0.283 rad of turn), not through 0.
+  EXPECT_NEAR(std::abs(p.z()), M_PI, 1e-9);
+  ASSERT_TRUE(t.at(2.4, 0.5, &p));  // past the end within the tolerance: the last pose
+  EXPECT_NEAR(p.y(), 2.0, 1e-12);
+  EXPECT_FALSE(t.at(2.6, 0.5, &p));
+  EXPECT_FALSE(t.at(-0.6, 0.5, &p));
+  EXPECT_FALSE(Trajectory().at(0.0, 0.5, &p));
+}
+
+TEST(Registry, DetectionsFollowTheCorrectedTrajectoryInPositionAndHeading) {
+  VictimRegistry r;
+  // The robot believed it was at (5, 5) heading east and saw the victim 2 m ahead, 0.5 m to the left.
+  VictimDetection d = detection("zerg1", 1, 7.0, 5.5, "E0A1", 4.0, 5.0);
+  d.stamp = 20.0;
+  d.in_robot = {2.0, 0.5};
+  const uint32_t a = r.add(d);
+  EXPECT_NEAR(r.find(a)->corrected.x(), 7.0, 1e-9);  // no trajectory yet: the tag's shift (none yet)
+  EXPECT_EQ(r.find(a)->on_trajectory, 0u);
+  // RFID-SLAM: at t = 20 the robot was at (6, 4) heading north. Ahead 2 m, left 0.5 m -> (5.5, 6).
+  Trajectory t;
+  t.stamps = {19.0, 21.0};
+  t.poses = {Eigen::Vector3d(6.0, 3.0, M_PI / 2), Eigen::Vector3d(6.0, 5.0, M_PI / 2)};
+  r.setTrajectory("zerg1", t);
+  const Victim* v = r.find(a);
+  EXPECT_EQ(v->on_trajectory, 1u);
+  EXPECT_NEAR(v->corrected.x(), 5.5, 1e-9);
+  EXPECT_NEAR(v->corrected.y(), 6.0, 1e-9);
+  EXPECT_NEAR(v->position.x(), 7.0, 1e-9);  // the robot's own estimate is kept as it was
+  // Another agent's trajectory does not move it; a tag correction does not either while the trajectory covers it.
+  r.setTrajectory("zerg2", Trajectory{{0.0, 100.0}, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}});
+  r.setTagPositions({{"E0A1", Eigen::Vector2d(0.0, 0.0)}});
+  EXPECT_NEAR(r.find(a)->corrected.y(), 6.0, 1e-9);
+  // A detection the trajectory does not cover (later than its end) falls back to its tag.
+  VictimDetection late = detection("zerg1", 2, 20.0, 20.0, "E0A1", 19.0, 20.0);
+  late.stamp = 30.0;
+  late.in_robot = {1.0, 0.0};
+  const uint32_t b = r.add(late);
+  EXPECT_NEAR(r.find(b)->corrected.x(), 1.0, 1e-9);  // tag now at (0, 0) + offset (1, 0)
+  EXPECT_EQ(r.find(b)->on_trajectory, 0u);
+  VictimDetection bad = detection("zerg1", 3, 1.0, 1.0);
+  bad.in_robot = {INFINITY, 0.0};
+  EXPECT_EQ(r.add(bad), 0u);
+}
+
+TEST(Store, ASchemaOneDatabaseIsMigratedAndKeepsItsDetections) {
+  const std::string path = ::testing::TempDir() + "victims_v1.db";
+  std::remove(path.c_str());
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db,
+                           "CREATE TABLE schema_version(version INTEGER NOT NULL); INSERT INTO schema_version "
+                           "VALUES(1); CREATE TABLE victims(id INTEGER PRIMARY KEY, state INTEGER NOT NULL, note "
+                           "TEXT); CREATE TABLE detections(victim_id INTEGER NOT NULL, agent TEXT, report_id INTEGER,"
+                           " stamp REAL, x REAL, y REAL, tag_uid TEXT, ox REAL, oy REAL, tx REAL, ty REAL, confidence "
+                           "REAL, color BLOB, thermal BLOB); INSERT INTO victims VALUES(4, 1, 'seen'); INSERT INTO "
+                           "detections VALUES(4, 'zerg1', 2, 12.0, 3.0, 4.0, 'E0A1', 1.0, 0.0, 2.0, 4.0, 0.7, NULL, "
+                           "NULL);",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  uint32_t b = 0;
+  {
+    VictimRegistry r;
+    VictimStore s;
+    std::string error;
+    ASSERT_TRUE(s.open(path, &r, &error)) << error;
+    ASSERT_EQ(r.victims().size(), 1u);
+    const Victim* v = r.find(4);
+    ASSERT_NE(v, nullptr);
+    EXPECT_EQ(v->state, VICTIM_CONFIRMED);
+    EXPECT_FALSE(v->detections[0].in_robot.allFinite());  // schema 1 knew no robot pose
+    VictimDetection d = detection("zerg2", 5, 30.0, 30.0);
+    d.in_robot = {1.5, -0.25};
+    b = r.add(d);
+    ASSERT_TRUE(s.saveDetection(b, r.find(b)->detections.back(), &error)) << error;
+  }
+  VictimRegistry r;
+  VictimStore s;
+  std::string error;
+  ASSERT_TRUE(s.open(path, &r, &error)) << error;
+  ASSERT_EQ(r.victims().size(), 2u);
+  EXPECT_NEAR(r.find(b)->detections[0].in_robot.y(), -0.25, 1e-12);
+  EXPECT_FALSE(r.find(4)->detections[0].in_robot.allFinite());
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db, "SELECT version FROM schema_version;", -1, &st, nullptr);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int(st, 0), kVictimStoreSchemaVersion);
+  sqlite3_finalize(st);
+  sqlite3_close(db);
 }

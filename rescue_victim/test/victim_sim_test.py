@@ -2,6 +2,9 @@
 """The victim pipeline on the simulator (victim_sim.test). Asserted:
 - the station's registry lists the scenario's victim within 0.8 m of its true position, found by zerg1, with a
   colour and a thermal crop, and no victim at the printed face;
+- a corrected trajectory for zerg1 (as RFID-SLAM's station publishes) moves the victim with the robot's corrected
+  pose: the same position turned by 90 degrees about the robot puts the victim where that turn takes it, while the
+  robots' own estimate (position) stays;
 - ReviewVictim confirms it (the next list shows CONFIRMED) and refuses an unknown id with the reason;
 - an extractor fed a colour image with camera_info of another size publishes its frames unplaced (NaN centres) and
   says why in diagnostics; a thermal image of the wrong encoding is counted as rejected; the extractor keeps running.
@@ -15,6 +18,8 @@ import numpy as np
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry, Path
 from rescue_msgs.msg import EvidenceFrameArray, VictimList, VictimReport
 from rescue_msgs.srv import ReviewVictim, ReviewVictimRequest
 from sensor_msgs.msg import CameraInfo, Image
@@ -28,6 +33,8 @@ class VictimSim(unittest.TestCase):
         rospy.Subscriber("/station/victims", VictimList, self.lists.append, queue_size=5)
         rospy.Subscriber("/bad/victim/evidence", EvidenceFrameArray, self.bad_evidence.append, queue_size=5)
         rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diag, queue_size=20)
+        self.truth = []
+        rospy.Subscriber("/sim/zerg1/ground_truth", Odometry, self.truth.append, queue_size=5)
 
     def on_diag(self, m):
         for s in m.status:
@@ -61,6 +68,42 @@ class VictimSim(unittest.TestCase):
         self.assertGreater(len(v.thermal.data), 0)
         self.assertEqual(v.state, VictimReport.PENDING)
         self.assertFalse(any(self.near(w, px, py) < 0.8 for w in victims), "the printed face was taken for a victim")
+
+        # RFID-SLAM says the (standing) robot faced 90 degrees further left than it believed: the victim turns with it.
+        self.assertTrue(self.wait(lambda: bool(self.truth), 5.0), "no ground truth of zerg1")
+        p = self.truth[-1].pose.pose
+        q = p.orientation
+        yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z)) + math.pi / 2
+        rx, ry = p.position.x, p.position.y
+        path = Path()
+        path.header.frame_id = "map"
+        now = rospy.Time.now()
+        for k in range(-120, 121):
+            ps = PoseStamped()
+            ps.header.stamp = now + rospy.Duration(float(k))
+            ps.header.frame_id = "map"
+            ps.pose.position.x, ps.pose.position.y = rx, ry
+            ps.pose.orientation.z, ps.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+            path.poses.append(ps)
+        before = (v.corrected.point.x, v.corrected.point.y)
+        estimate = (v.position.point.x, v.position.point.y)
+        pub = rospy.Publisher("/station/zerg1/corrected_path", Path, queue_size=1, latch=True)
+        pub.publish(path)
+        want = (rx - (before[1] - ry), ry + (before[0] - rx))  # turned by +90 degrees about the robot
+
+        def turned():
+            w = [u for u in self.lists[-1].victims if u.id == v.id]
+            return w and math.hypot(w[0].corrected.point.x - want[0], w[0].corrected.point.y - want[1]) < 0.15
+        self.assertTrue(self.wait(turned, 10.0), "victim not moved to (%.2f, %.2f) with the corrected trajectory: %s" % (
+            want[0], want[1], [(u.corrected.point.x, u.corrected.point.y) for u in self.lists[-1].victims if u.id == v.id]))
+        w = [u for u in self.lists[-1].victims if u.id == v.id][0]
+        self.assertAlmostEqual(w.position.point.x, estimate[0], delta=0.3)
+        self.assertAlmostEqual(w.position.point.y, estimate[1], delta=0.3)
+        key = "detections placed along a corrected trajectory"
+
+        def placed():
+            return any(not d.get(key, "0 of").startswith("0 of") for k, d in self.diag.items() if "victim registry" in k)
+        self.assertTrue(self.wait(placed, 5.0), [d for k, d in self.diag.items() if "victim registry" in k])
 
         rospy.wait_for_service("/station/review_victim", 10.0)
         review = rospy.ServiceProxy("/station/review_victim", ReviewVictim)

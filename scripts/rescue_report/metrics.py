@@ -38,6 +38,21 @@ def trajectory(samples):
                             timestamps=a[:, 0])
 
 
+def position_at(samples, t, max_gap=1.0):
+    """(x, y) of planar samples (t, x, y, ...) at time t, interpolated between the two around it; None if t lies
+    outside them or in a gap longer than max_gap s."""
+    if not samples or t < samples[0][0] or t > samples[-1][0]:
+        return None
+    k = int(np.searchsorted([p[0] for p in samples], t))
+    if samples[k][0] == t:
+        return samples[k][1], samples[k][2]
+    a, b = samples[k - 1], samples[k]
+    if b[0] - a[0] > max_gap:
+        return None
+    w = (t - a[0]) / (b[0] - a[0])
+    return a[1] + w * (b[1] - a[1]), a[2] + w * (b[2] - a[2])
+
+
 def path_length(samples):
     return float(trajectory(samples).path_length) if len(samples) > 1 else 0.0
 

@@ -7,6 +7,7 @@ import os
 
 import numpy as np
 
+from . import metrics
 from .metrics import rms
 
 ESTIMATORS = {"zerg": "slip-sensitive wheel odometry + IMU yaw, scan matching (Hokuyo, 4 m)",
@@ -201,26 +202,43 @@ def victims_section(L, out, scenario, run, t0, summary):
 
     L.append("The robots' evidence extractors (skin, heat, motion and faces in the colour and thermal images, placed on "
              "the laser scan) feed their MRF detectors (`rescue_victim/config/victim_model.yaml`); the station's registry "
-             "clusters all detections into victims and attaches each to the tag its robot read last, so that RFID-SLAM's "
-             "correction moves it. Position errors against the scenario's victims: *before* is the robot's odometry "
-             "alone at the detection, *after* the corrected tag plus the measured offset.\n")
+             "clusters all detections into victims and attaches each to its robot's trajectory as RFID-SLAM corrects it "
+             "(the corrected pose at the detection plus the victim's offset in the robot's frame; until a corrected path "
+             "covers the detection, the tag the robot read last). Position errors against the scenario's victims: "
+             "*before* is the robot's odometry alone at the detection, *after* the corrected placement. The robot's own "
+             "position error at the first detection, before and after, separates what RFID-SLAM corrects from what the "
+             "detector's placement on the laser scan adds.\n")
     if not victims:
         L.append("The registry listed no victim in this run.\n")
-    L.append("| true victim | cues | found | by | first seen (s) | confidence | error before (m) | error after (m) | crops |")
-    L.append("|---|---|---|---|---:|---:|---:|---:|---|")
+    L.append("| true victim | cues | found | by | first seen (s) | confidence | error before (m) | error after (m) "
+             "| robot's error at it, before / after (m) | crops |")
+    L.append("|---|---|---|---|---:|---:|---:|---:|---:|---|")
     before, after = [], []
+
+    def robot_errors(agent, t):
+        truth = run.truth.get(agent, [])
+        odom = metrics.to_map(run.odom.get(agent, []), run.starts[agent]) if agent in run.starts else []
+        true_p = metrics.position_at(truth, t)
+        if true_p is None:
+            return "n/a"
+        out = []
+        for est in (odom, run.corrected.get(agent, [])):
+            p = metrics.position_at(est, t)
+            out.append("%.2f" % math.hypot(p[0] - true_p[0], p[1] - true_p[1]) if p else "n/a")
+        return " / ".join(out)
     for tv, v in found:
         cues = "+".join(k for k in ("skin", "face", "motion") if tv.get(k, True)) or "heat only"
         if v is None:
-            L.append("| %d at (%.1f, %.1f) | %s | **no** | | | | | | |" % (tv.get("id", 0), tv["x"], tv["y"], cues))
+            L.append("| %d at (%.1f, %.1f) | %s | **no** | | | | | | | |" % (tv.get("id", 0), tv["x"], tv["y"], cues))
             continue
         eb = math.hypot(v["position"][0] - tv["x"], v["position"][1] - tv["y"])
         ea = math.hypot(v["corrected"][0] - tv["x"], v["corrected"][1] - tv["y"])
         before.append(eb)
         after.append(ea)
-        L.append("| %d at (%.1f, %.1f) | %s | yes (#%d, %d detections) | %s | %.0f | %.2f | %.2f | %.2f | %s |" % (
+        L.append("| %d at (%.1f, %.1f) | %s | yes (#%d, %d detections) | %s | %.0f | %.2f | %.2f | %.2f | %s | %s |" % (
             tv.get("id", 0), tv["x"], tv["y"], cues, v["id"], v["detections"], ", ".join(v["agents"]),
-            v["first_seen"] - t0, v["confidence"], eb, ea, crops(v, "victim")))
+            v["first_seen"] - t0, v["confidence"], eb, ea, robot_errors(v["agents"][0], v["first_seen"]),
+            crops(v, "victim")))
     L.append("")
     if false:
         L.append("False alarms (registry victims with no true victim within 1.5 m):\n")

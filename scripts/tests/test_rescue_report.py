@@ -165,3 +165,34 @@ def test_parameters_file(tmp_path):
     assert p.get("/zerg1/mcu/data_timeout") == 0.5 and p.get("/zerg1/mcu/nothing") is None
     assert p.first(["/zerg2/mcu/data_timeout", "/zerg1/mcu/data_timeout"]) == 0.5
     assert readers.Parameters.load(str(tmp_path / "missing.yaml")).get("/a") is None
+
+
+def test_position_at_interpolates_and_refuses_outside_or_across_gaps():
+    s = [(0.0, 0.0, 0.0), (1.0, 2.0, 4.0), (5.0, 2.0, 4.0)]
+    assert metrics.position_at(s, 0.25) == pytest.approx((0.5, 1.0))
+    assert metrics.position_at(s, 1.0) == pytest.approx((2.0, 4.0))
+    assert metrics.position_at(s, 3.0) is None  # a 4 s gap
+    assert metrics.position_at(s, -0.1) is None and metrics.position_at(s, 5.1) is None and metrics.position_at([], 0) is None
+
+
+def test_victim_section_separates_the_robots_error_from_the_placement(tmp_path):
+    # The robot drives along y = 0; its odometry believes y = 0.4, the corrected path y = 0.1. A victim at (3, 2),
+    # reported before correction at (3, 2.4) and after it at (3, 2.1); a poster reported at (9, 9) is a false alarm.
+    run = readers.Run()
+    run.truth["zerg1"] = straight()
+    run.odom["zerg1"] = straight(dy=0.4)
+    run.starts["zerg1"] = (0.0, 0.0, 0.0)
+    run.corrected["zerg1"] = straight(dy=0.1)
+    base = dict(agents=["zerg1"], first_seen=T0 + 6.0, confidence=0.9, state=0, detections=3, tag="E0A1", color=None,
+                thermal=None)
+    run.victims = [dict(base, id=1, position=(3.0, 2.4), corrected=(3.0, 2.1)),
+                   dict(base, id=2, position=(9.0, 9.4), corrected=(9.0, 9.0))]
+    scenario = {"victims": [{"id": 1, "x": 3.0, "y": 2.0, "skin": True, "face": False, "motion": True}],
+                "fakes": [{"type": "face", "x": 9.0, "y": 8.0}]}
+    lines, summary = [], {}
+    report.victims_section(lines, str(tmp_path), scenario, run, T0, summary)
+    text = "\n".join(lines)
+    assert "| 1 at (3.0, 2.0) | skin+motion | yes (#1, 3 detections) | zerg1 | 6 | 0.90 | 0.40 | 0.10 | 0.40 / 0.10 |" in text
+    assert "| #2 | (9.0, 9.0) | zerg1 | 0.90 | face at 1.0 m |" in text
+    assert summary["victims"] == {"true": 1, "found": 1, "false_alarms": 1, "mean_error_before_m": pytest.approx(0.4),
+                                  "mean_error_after_m": pytest.approx(0.1)}

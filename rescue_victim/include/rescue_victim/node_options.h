@@ -37,6 +37,7 @@ struct VictimDetectorNodeOptions {
   double report_period = 2.0;       // s between reports of one track (the registry merges them)
   int crop_margin = 8;              // px around the evidence in the crops
   std::string odom_frame = "odom";  // prefixed with the agent's namespace
+  std::string base_frame = "base_link";  // the robot's pose in odom goes with each report (prefixed too)
 };
 rescue_common::ParameterSet<VictimDetectorNodeOptions> victimDetectorParameters();
 
@@ -45,6 +46,7 @@ struct VictimRegistryNodeOptions {
   std::vector<std::string> agents;         // robots whose "/<agent>/victim/detections" are collected
   std::string database;                    // SQLite file of the registry ("": in memory only, lost on restart)
   std::string graph_topic = "rfid_graph";  // rescue_msgs/RfidGraph of RFID-SLAM (corrected tag positions)
+  std::string corrected_path_topic = "corrected_path";  // nav_msgs/Path of RFID-SLAM per agent: "<agent>/<this>"
   std::string map_frame = "map";
   double publish_period = 1.0;  // s between victim lists and markers
   std::string team_file;        // the agents' starts (rescue_common/team.h; a scenario is one): a detection's odom

@@ -1,12 +1,15 @@
 // The station's victim registry (SPEC.md 6.6, 7): detections from every robot clustered into victims, each attached
-// to the RFID tag its robot read last so that it moves with the corrected RFID graph; operator reviews; persisted in
-// SQLite so that a restart loses nothing. ROS-free (Eigen, OpenCV for the crops, SQLite).
+// to its robot's trajectory as RFID-SLAM corrects it (the corrected pose at the detection, which between two reads
+// is the last read vertex carried by odometry and bent onto the next, eq 4.45), or, while no corrected trajectory
+// covers the detection, to the tag the robot read last; operator reviews; persisted in SQLite so that a restart
+// loses nothing. ROS-free (Eigen, OpenCV for the crops, SQLite).
 #pragma once
 
 #include <opencv2/core.hpp>
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -24,6 +27,8 @@ struct VictimDetection {
   std::string tag_uid;                                     // tag read last before it ("" if none)
   Eigen::Vector2d tag_offset = Eigen::Vector2d::Zero();    // m, victim - the tag's position, map axes
   Eigen::Vector2d tag_position = Eigen::Vector2d::Zero();  // m, map: the tag where the robot believed it then
+  // m, the victim in the robot's base frame at stamp (x ahead, y left); NaN when the robot's pose was unknown
+  Eigen::Vector2d in_robot = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   double confidence = 0.0;
   cv::Mat color, thermal;  // crops (BGR, mono); may be empty
 };
@@ -34,15 +39,25 @@ struct Victim {
   std::string note;
   std::vector<VictimDetection> detections;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();   // m, map: mean of the detections' robot estimates
-  Eigen::Vector2d corrected = Eigen::Vector2d::Zero();  // m, map: mean of tag (corrected) + offset
-  double confidence = 0.0;                              // max over detections
-  size_t best = 0;                                      // detection with the highest confidence
+  Eigen::Vector2d corrected = Eigen::Vector2d::Zero();  // m, map: mean of the detections' corrected positions
+  size_t on_trajectory = 0;  // detections placed along a corrected trajectory (the rest: by their tag, or none)
+  double confidence = 0.0;   // max over detections
+  size_t best = 0;           // detection with the highest confidence
   std::vector<std::string> agents() const;
   double firstSeen() const;
 };
 
 struct RegistryOptions {
-  double merge_distance = 1.0;  // m: a detection this close to a victim (corrected positions) is that victim
+  double merge_distance = 1.0;        // m: a detection this close to a victim (corrected positions) is that victim
+  double trajectory_tolerance = 0.5;  // s: a corrected trajectory covers a detection up to this far past its ends
+};
+
+// A trajectory in the map frame: stamps (s, ascending) and poses (x m, y m, yaw rad).
+struct Trajectory {
+  std::vector<double> stamps;
+  std::vector<Eigen::Vector3d> poses;
+  // The pose at t, interpolated (yaw the short way round); false if t lies more than tolerance outside the stamps.
+  bool at(double t, double tolerance, Eigen::Vector3d* pose) const;
 };
 
 class VictimRegistry {
@@ -54,6 +69,10 @@ class VictimRegistry {
   // New corrected tag positions (map): every victim's corrected position is recomputed; tags not listed keep the
   // position they had when the detection was made.
   void setTagPositions(const std::map<std::string, Eigen::Vector2d>& tags);
+  // An agent's trajectory as RFID-SLAM corrected it: its detections that the trajectory covers and that know where
+  // the robot was (in_robot finite) are placed at the corrected pose then plus the victim's offset in the robot's
+  // frame, so heading corrections move them too. Replaces the agent's previous trajectory.
+  void setTrajectory(const std::string& agent, const Trajectory& trajectory);
   // CONFIRMED / DISCARDED (1, 2) by an operator. false + *error for an unknown id or action.
   bool review(uint32_t id, int state, const std::string& note, std::string* error);
   const Victim* find(uint32_t id) const;
@@ -62,11 +81,12 @@ class VictimRegistry {
   void restore(const Victim& v);
 
  private:
-  Eigen::Vector2d correctedOf(const VictimDetection& d) const;
+  Eigen::Vector2d correctedOf(const VictimDetection& d, bool* on_trajectory = nullptr) const;
   void recompute(Victim* v) const;
   RegistryOptions options_;
   std::vector<Victim> victims_;
   std::map<std::string, Eigen::Vector2d> tags_;
+  std::map<std::string, Trajectory> trajectories_;
   uint32_t next_id_ = 1;
 };
 
@@ -87,6 +107,7 @@ class VictimStore {
   std::unique_ptr<Impl> impl_;
 };
 
-constexpr int kVictimStoreSchemaVersion = 1;
+// 1: first release; 2: detections gain the victim in the robot's frame (rx, ry; NULL when unknown).
+constexpr int kVictimStoreSchemaVersion = 2;
 
 }  // namespace rescue_victim

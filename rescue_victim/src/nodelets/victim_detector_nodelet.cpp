@@ -16,6 +16,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
+#include <tf2/utils.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -46,6 +47,7 @@ class VictimDetectorNodelet : public nodelet::Nodelet {
     const std::string prefix = rescue_common::tfPrefix(pnh, nh.getNamespace());
     agent_ = prefix.empty() ? std::string("robot") : prefix;
     odom_frame_ = rescue_common::prefixedFrame(prefix, o_.odom_frame);
+    base_frame_ = rescue_common::prefixedFrame(prefix, o_.base_frame);
     tf_.reset(new tf2_ros::Buffer(ros::Duration(10.0)));
     listener_.reset(new tf2_ros::TransformListener(*tf_));
     pub_ = nh.advertise<rescue_msgs::VictimReport>("victim/detections", 20);
@@ -152,6 +154,19 @@ class VictimDetectorNodelet : public nodelet::Nodelet {
                             m->header.frame_id.c_str(), e.what());
       return;
     }
+    // The robot's pose at the images: the registry places the victim along the corrected trajectory with it. Without
+    // it (NaN) the registry falls back to the last tag's shift, so the detection is still reported.
+    geometry_msgs::Pose2D robot_pose;
+    robot_pose.x = robot_pose.y = robot_pose.theta = std::numeric_limits<double>::quiet_NaN();
+    try {
+      const geometry_msgs::TransformStamped b = tf_->lookupTransform(odom_frame_, base_frame_, m->header.stamp);
+      robot_pose.x = b.transform.translation.x, robot_pose.y = b.transform.translation.y;
+      robot_pose.theta = tf2::getYaw(b.transform.rotation);
+    } catch (const tf2::TransformException& e) {
+      ++no_robot_pose_;
+      NODELET_WARN_THROTTLE(10.0, "victim_detector: no robot pose %s <- %s: %s", odom_frame_.c_str(),
+                            base_frame_.c_str(), e.what());
+    }
     const auto thermal = nearest(thermal_, m->header.stamp);
     for (const auto& kv : clusters) {
       double best_conf = 0.0;
@@ -201,6 +216,7 @@ class VictimDetectorNodelet : public nodelet::Nodelet {
       r.color = crop(color, color_box);
       r.thermal = crop(thermal, thermal_box);
       r.detections = track->detections;
+      r.robot_pose = robot_pose;
       r.corrected.point.x = r.corrected.point.y = r.corrected.point.z = std::numeric_limits<double>::quiet_NaN();
       if (last_tag_) {
         r.tag_uid = last_tag_->uid;
@@ -227,6 +243,7 @@ class VictimDetectorNodelet : public nodelet::Nodelet {
     s.add("victim frames not placed (never reported)", unplaced_victim_frames_);
     s.add("frames of unknown type", bad_frames_);
     s.add("detections dropped for want of a transform", no_transform_);
+    s.add("reports without the robot's pose", no_robot_pose_);
     s.add("model", o_.model_file);
     s.add("edge types", activeNames(model_.vocabulary, model_.active));
   }
@@ -234,7 +251,7 @@ class VictimDetectorNodelet : public nodelet::Nodelet {
   VictimDetectorNodeOptions o_;
   MrfModel model_;
   MapSolver solver_ = MapSolver::MINCUT;
-  std::string agent_, odom_frame_;
+  std::string agent_, odom_frame_, base_frame_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;
   ros::Publisher pub_;
@@ -246,7 +263,7 @@ class VictimDetectorNodelet : public nodelet::Nodelet {
   rescue_msgs::RfidDetectionConstPtr last_tag_;
   std::vector<Track> tracks_;
   uint32_t next_id_ = 1;
-  long arrays_ = 0, reports_ = 0, unplaced_victim_frames_ = 0, bad_frames_ = 0, no_transform_ = 0;
+  long arrays_ = 0, reports_ = 0, unplaced_victim_frames_ = 0, bad_frames_ = 0, no_transform_ = 0, no_robot_pose_ = 0;
 };
 
 }  // namespace rescue_victim

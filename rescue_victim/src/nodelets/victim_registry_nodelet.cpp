@@ -1,6 +1,8 @@
 // The station's victim registry (rescue_victim/registry.h): every robot's "/<agent>/victim/detections" are placed in
-// the map through tf (<agent>/odom -> map, RFID-SLAM's), clustered into victims and attached to the tag each robot
-// read last; every corrected RFID graph (graph_topic) moves the victims with their tags. Operators confirm or discard
+// the map (by the agent's start and odometry, or tf <agent>/odom -> map), clustered into victims and attached to the
+// robot's trajectory as RFID-SLAM corrects it ("<agent>/<corrected_path_topic>", nav_msgs/Path): each corrected path
+// moves the agent's victims with the robot's corrected pose at the detection; until a path covers a detection, the
+// corrected RFID graph (graph_topic) moves it with the tag the robot read last. Operators confirm or discard
 // through the "review_victim" service (rescue_msgs/ReviewVictim). Out: "victims" (rescue_msgs/VictimList, latched,
 // map frame: `position` the robots' estimates at detection, `corrected` after RFID-SLAM) and "victims/markers"
 // (numbered crosses: red pending, green confirmed, grey discarded). Persisted in SQLite (database) across restarts.
@@ -9,10 +11,12 @@
 
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/image_encodings.h>
+#include <tf2/utils.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -57,8 +61,11 @@ class VictimRegistryNodelet : public nodelet::Nodelet {
     listener_.reset(new tf2_ros::TransformListener(*tf_));
     list_pub_ = nh.advertise<rescue_msgs::VictimList>("victims", 2, true);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("victims/markers", 2, true);
-    for (const std::string& a : o_.agents)
+    for (const std::string& a : o_.agents) {
       subs_.push_back(nh.subscribe("/" + a + "/victim/detections", 20, &VictimRegistryNodelet::onReport, this));
+      subs_.push_back(nh.subscribe<nav_msgs::Path>(a + "/" + o_.corrected_path_topic, 2,
+                                                   [this, a](const nav_msgs::PathConstPtr& m) { onPath(a, m); }));
+    }
     graph_sub_ = nh.subscribe(o_.graph_topic, 2, &VictimRegistryNodelet::onGraph, this);
     review_srv_ = nh.advertiseService("review_victim", &VictimRegistryNodelet::onReview, this);
     diag_.setHardwareID("victim_registry");
@@ -113,6 +120,13 @@ class VictimRegistryNodelet : public nodelet::Nodelet {
       d.tag_position = tag.head<2>();
       d.tag_offset = d.position - d.tag_position;
     }
+    const geometry_msgs::Pose2D& rp = r->robot_pose;
+    if (std::isfinite(rp.x) && std::isfinite(rp.y) && std::isfinite(rp.theta)) {
+      // The victim in the robot's frame at the detection (the report's position and pose share <agent>/odom).
+      const double c = std::cos(rp.theta), s = std::sin(rp.theta), dx = p.x() - rp.x, dy = p.y() - rp.y;
+      d.in_robot = Eigen::Vector2d(c * dx + s * dy, -s * dx + c * dy);
+    } else
+      ++without_pose_;
     d.confidence = r->confidence;
     d.color = toMat(r->color);
     d.thermal = toMat(r->thermal);
@@ -139,6 +153,27 @@ class VictimRegistryNodelet : public nodelet::Nodelet {
         tags[n.uid] = Eigen::Vector2d(n.pose.x, n.pose.y);
     registry_->setTagPositions(tags);
     graph_updates_++;
+    dirty_ = true;
+  }
+
+  void onPath(const std::string& agent, const nav_msgs::PathConstPtr& m) {
+    Trajectory t;
+    t.stamps.reserve(m->poses.size());
+    t.poses.reserve(m->poses.size());
+    for (const auto& ps : m->poses) {
+      const double stamp = ps.header.stamp.toSec(), yaw = tf2::getYaw(ps.pose.orientation);
+      const Eigen::Vector3d pose(ps.pose.position.x, ps.pose.position.y, yaw);
+      // Only finite poses in ascending time: a corrupt or reordered sample is dropped, the rest still serves.
+      if (!pose.allFinite() || (!t.stamps.empty() && stamp <= t.stamps.back())) {
+        ++bad_path_poses_;
+        continue;
+      }
+      t.stamps.push_back(stamp);
+      t.poses.push_back(pose);
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    registry_->setTrajectory(agent, t);
+    ++path_updates_;
     dirty_ = true;
   }
 
@@ -265,6 +300,13 @@ class VictimRegistryNodelet : public nodelet::Nodelet {
     s.add("reports rejected", rejected_);
     s.add("last rejection", last_error_);
     s.add("RFID graph updates", graph_updates_);
+    s.add("corrected path updates", path_updates_);
+    s.add("path poses dropped (non-finite or out of order)", bad_path_poses_);
+    s.add("reports without the robot's pose (tag attachment only)", without_pose_);
+    size_t detections = 0, on_trajectory = 0;
+    for (const Victim& v : registry_->victims()) detections += v.detections.size(), on_trajectory += v.on_trajectory;
+    s.add("detections placed along a corrected trajectory",
+          std::to_string(on_trajectory) + " of " + std::to_string(detections));
     s.add("database", o_.database.empty() ? std::string("(memory only)") : o_.database);
   }
 
@@ -283,7 +325,7 @@ class VictimRegistryNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   bool dirty_ = true, published_once_ = false;
   std::string store_error_, last_error_;
-  long reports_ = 0, rejected_ = 0, graph_updates_ = 0;
+  long reports_ = 0, rejected_ = 0, graph_updates_ = 0, path_updates_ = 0, bad_path_poses_ = 0, without_pose_ = 0;
 };
 
 }  // namespace rescue_victim
