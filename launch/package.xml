@@ -15,5 +15,6 @@
   <exec_depend>rescue_explore</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <exec_depend>rescue_gui</exec_depend>
   <test_depend>roslaunch</test_depend>
 </package>

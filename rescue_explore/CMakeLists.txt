@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs rescue_common nav_msgs geometry_msgs
-  visualization_msgs tf2 tf2_ros diagnostic_updater actionlib)
+  visualization_msgs tf2 tf2_ros tf2_geometry_msgs diagnostic_updater actionlib)
 find_package(Eigen3 REQUIRED)
 find_package(Boost REQUIRED)  # Boost.CRC (header only) for the tag sections' CRC
 

@@ -18,6 +18,7 @@
   <depend>visualization_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>actionlib</depend>
   <build_depend>eigen</build_depend>

@@ -64,6 +64,7 @@ deploy_verify_time: 2.0   # s for a released tag's UID to be read back
 max_pose_age: 0.5         # s: an older pose (tf) stops the robot
 # Global tasks (GotoRfid action explore/goto_rfid) and the frontier-tag reports (explore/frontier_tags, 1 Hz)
 goto_fail_time: 10.0      # s without a path to the tag before the step fails (FAILURE)
+operator_yield_time: 0.5  # s off the drive topic after a command on it from another node (RoboGui, a joypad)
 frontier_radius: 2.0      # m: a tag with an unvisited frontier this close is a frontier tag
 frontier_report_distance: 1.5  # m: the LRS tags this close to the robot are reported
 drive: cmd_vel            # cmd_vel (Twist: the Zerg's MCU) | lurker_cmd (track relays: the Lurker's MCU)

@@ -99,6 +99,7 @@ rescue_common::ParameterSet<LocalExplorerNodeOptions> localExplorerParameters() 
   p.add("deploy_verify_time", &O::deploy_verify_time).positive().unit("s");
   p.add("max_pose_age", &O::max_pose_age).positive().unit("s");
   p.add("goto_fail_time", &O::goto_fail_time).positive().unit("s");
+  p.add("operator_yield_time", &O::operator_yield_time).min(0.0).unit("s");
   p.add("frontier_radius", &O::frontier_radius).positive().unit("m");
   p.add("frontier_report_distance", &O::frontier_report_distance).positive().unit("m");
   p.add("teammate_timeout", &O::teammate_timeout).positive().unit("s");

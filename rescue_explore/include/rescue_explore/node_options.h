@@ -17,14 +17,15 @@ struct LocalExplorerNodeOptions {
   double marker_period = 0.5;       // s (wall) between rviz markers and diagnostics of the state
   std::string odom_frame = "odom";  // prefixed with the agent's namespace
   std::string base_frame = "base_link";
-  std::string team_file;            // team file (rescue_common/team.h): this agent's start heading north-aligns the
-                                    // tags' pose memory; empty: odom is north-aligned (explorer.odom_heading)
-  bool tag_memory = true;           // read and write the pose-memory section of the tags it visits
-  bool deploy = true;               // release tags by the deployment policy (deploy_tag service)
-  double deploy_verify_time = 2.0;  // s (ROS time) for the released tag's UID to be read back
-  double max_pose_age = 0.5;        // s: a pose older than this (tf) stops the robot
-  double goto_fail_time = 10.0;     // s without a path to a GotoRfid tag before the step fails
-  double frontier_radius = 2.0;     // m: a tag with an unvisited frontier this close is a frontier tag
+  std::string team_file;             // team file (rescue_common/team.h): this agent's start heading north-aligns the
+                                     // tags' pose memory; empty: odom is north-aligned (explorer.odom_heading)
+  bool tag_memory = true;            // read and write the pose-memory section of the tags it visits
+  bool deploy = true;                // release tags by the deployment policy (deploy_tag service)
+  double deploy_verify_time = 2.0;   // s (ROS time) for the released tag's UID to be read back
+  double max_pose_age = 0.5;         // s: a pose older than this (tf) stops the robot
+  double goto_fail_time = 10.0;      // s without a path to a GotoRfid tag before the step fails
+  double operator_yield_time = 0.5;  // s the explorer stays off the drive topic after an operator's command on it
+  double frontier_radius = 2.0;      // m: a tag with an unvisited frontier this close is a frontier tag
   double frontier_report_distance = 1.5;  // m: the LRS tags this close to the robot are reported (1 Hz)
   double teammate_timeout = 3.0;  // s: a teammate pose ("teammates", from topo_map) older than this is forgotten
   std::string drive = "cmd_vel";  // cmd_vel (geometry_msgs/Twist: Zerg) | lurker_cmd (track relays: Lurker)

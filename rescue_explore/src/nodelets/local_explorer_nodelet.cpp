@@ -4,6 +4,10 @@
 // tags by the deployment policy (deploy_tag), checking that each released tag is read back. Out for rviz:
 // "explore/path" (nav_msgs/Path), "explore/target" (rescue_msgs/ExplorationTarget), "explore/markers" (frontiers,
 // target, tags with their memory, trail). Service calls run on a worker thread: the control loop never waits.
+// The operator (IncidentCommander, rescue_msgs/HighLevelCommand on "high_level_command"): STOP holds the robot until
+// BEHAVIOR "explore"; GOTO_POSE drives to a point (any frame tf knows, e.g. map) and then explores on; BEHAVIOR
+// "go_home" drives to the entry (odom origin). Commands on the drive topic from another node (RoboGui, a joypad)
+// take precedence: the explorer stays off it for operator_yield_time after each.
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -22,11 +26,13 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <rescue_msgs/DeployTag.h>
+#include <rescue_msgs/HighLevelCommand.h>
 #include <rescue_msgs/ExplorationTarget.h>
 #include <rescue_msgs/FrontierTags.h>
 #include <rescue_msgs/LurkerCommand.h>
@@ -75,10 +81,14 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     explorer_.reset(new LocalExplorer(eo));
     tf_buffer_.reset(new tf2_ros::Buffer);
     tf_listener_.reset(new tf2_ros::TransformListener(*tf_buffer_));
-    if (o_.drive == "lurker_cmd")
+    if (o_.drive == "lurker_cmd") {
       cmd_pub_ = nh.advertise<rescue_msgs::LurkerCommand>("lurker_cmd", 5);
-    else
+      operator_sub_ = nh.subscribe("lurker_cmd", 10, &LocalExplorerNodelet::onDriveLurker, this);
+    } else {
       cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
+      operator_sub_ = nh.subscribe("cmd_vel", 10, &LocalExplorerNodelet::onDriveTwist, this);
+    }
+    high_level_sub_ = nh.subscribe("high_level_command", 5, &LocalExplorerNodelet::onHighLevel, this);
     path_pub_ = nh.advertise<nav_msgs::Path>("explore/path", 2);
     target_pub_ = nh.advertise<rescue_msgs::ExplorationTarget>("explore/target", 2);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("explore/markers", 2);
@@ -184,6 +194,71 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
         tag_positions_[n.uid] = Eigen::Vector2d(n.pose.x, n.pose.y);
   }
 
+  // A command on the drive topic: from another node (the operator), the explorer yields; its own are ignored.
+  void onDrive(const std::string& publisher) {
+    if (publisher == ros::this_node::getName()) return;
+    std::lock_guard<std::mutex> l(cmd_mutex_);
+    last_operator_cmd_ = ros::WallTime::now();
+    have_cmd_ = false;  // the keep-alive must not repeat the explorer's last command over the operator's
+  }
+  void onDriveTwist(const ros::MessageEvent<geometry_msgs::Twist const>& e) { onDrive(e.getPublisherName()); }
+  void onDriveLurker(const ros::MessageEvent<rescue_msgs::LurkerCommand const>& e) { onDrive(e.getPublisherName()); }
+
+  void onHighLevel(const rescue_msgs::HighLevelCommandConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    ++operator_commands_;
+    if (!m->robot.empty() && m->robot != agent_) {
+      last_operator_note_ = "command for " + m->robot + " ignored";
+      return;
+    }
+    auto driveTo = [this](const Eigen::Vector2d& goal, const std::string& what) {
+      if (goto_goal_) endGoto(std::nullopt, "replaced by the operator's " + what);
+      halted_ = false;
+      explorer_->setGlobalGoal(goal);
+      goto_goal_ = goal;
+      goto_uid_ = what;
+      goto_no_path_since_ = -1.0;
+      last_operator_note_ = what + " at (" + std::to_string(goal.x()) + ", " + std::to_string(goal.y()) + ") in odom";
+      NODELET_INFO("local_explorer: operator: %s", last_operator_note_.c_str());
+    };
+    if (m->type == rescue_msgs::HighLevelCommand::STOP) {
+      if (goto_goal_) endGoto(std::nullopt, "stopped by the operator");
+      halted_ = true;
+      last_operator_note_ = "stopped";
+      NODELET_INFO("local_explorer: operator: stop");
+    } else if (m->type == rescue_msgs::HighLevelCommand::GOTO_POSE) {
+      geometry_msgs::PointStamped in, out;
+      in.header = m->target.header;
+      in.header.stamp = ros::Time(0);  // the latest correction: a target is a place, not a moment
+      in.point = m->target.pose.position;
+      try {
+        out = tf_buffer_->transform(in, odom_frame_, ros::Duration(0.2));
+      } catch (const tf2::TransformException& e) {
+        ++operator_rejected_;
+        last_operator_note_ = std::string("target refused: no transform to ") + odom_frame_ + ": " + e.what();
+        NODELET_WARN("local_explorer: %s", last_operator_note_.c_str());
+        return;
+      }
+      if (!std::isfinite(out.point.x) || !std::isfinite(out.point.y)) {
+        ++operator_rejected_;
+        last_operator_note_ = "target refused: not finite";
+        return;
+      }
+      driveTo(Eigen::Vector2d(out.point.x, out.point.y), "operator target");
+    } else if (m->type == rescue_msgs::HighLevelCommand::BEHAVIOR && m->behavior == "explore") {
+      if (goto_goal_) endGoto(std::nullopt, "back to exploration by the operator");
+      halted_ = false;
+      last_operator_note_ = "exploring";
+    } else if (m->type == rescue_msgs::HighLevelCommand::BEHAVIOR && m->behavior == "go_home") {
+      driveTo(Eigen::Vector2d::Zero(), "home");
+    } else {
+      ++operator_rejected_;
+      last_operator_note_ =
+          "behaviour '" + m->behavior + "' (type " + std::to_string(m->type) + ") is not one the local explorer runs";
+      NODELET_WARN("local_explorer: %s", last_operator_note_.c_str());
+    }
+  }
+
   void onGotoGoal() {
     const auto goal = goto_->acceptNewGoal();
     std::lock_guard<std::mutex> l(mutex_);
@@ -287,6 +362,24 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     ros::Time stamp;
     geometry_msgs::Twist cmd;
     const ros::Time now = ros::Time::now();
+    {
+      std::lock_guard<std::mutex> l(cmd_mutex_);
+      if ((ros::WallTime::now() - last_operator_cmd_).toSec() < o_.operator_yield_time) {
+        ++operator_yield_steps_;
+        return;  // the operator drives
+      }
+    }
+    bool halted;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      halted = halted_;
+    }
+    if (halted) {  // held still by the operator: zeros keep the MCU's watchdog content and the robot where it is
+      send(cmd);
+      std::lock_guard<std::mutex> l(cmd_mutex_);
+      last_cmd_ = cmd, last_cmd_stamp_ = now, last_cmd_wall_ = ros::WallTime::now(), have_cmd_ = true;
+      return;
+    }
     if (!pose(&p, &stamp) || (now - stamp).toSec() > o_.max_pose_age) {
       ++stale_poses_;
       send(cmd);  // stop: no fresh pose
@@ -579,6 +672,10 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
     d.add("bad detections dropped", bad_detections_);
     d.add("tags left behind before their write", left_before_write_);
     d.add("service jobs dropped (queue full)", jobs_dropped_);
+    d.add("operator", halted_ ? std::string("stopped") : last_operator_note_);
+    d.add("operator commands", operator_commands_);
+    d.add("operator commands refused", operator_rejected_);
+    d.add("control steps yielded to the operator's drive commands", operator_yield_steps_);
     d.add("global tasks received", goto_received_);
     d.add("global tasks accomplished", goto_accomplished_);
     d.add("global tasks failed", goto_failed_);
@@ -595,6 +692,12 @@ class LocalExplorerNodelet : public nodelet::Nodelet {
   std::map<std::string, Eigen::Vector2d> tag_positions_;
   std::optional<Eigen::Vector2d> goto_goal_;
   std::string goto_uid_;
+  bool halted_ = false;  // STOP from the operator, until "explore" or a target
+  std::string last_operator_note_;
+  long operator_commands_ = 0, operator_rejected_ = 0;
+  std::atomic<long> operator_yield_steps_{0};
+  ros::WallTime last_operator_cmd_;
+  ros::Subscriber operator_sub_, high_level_sub_;
   double goto_no_path_since_ = -1.0;
   long goto_received_ = 0, goto_accomplished_ = 0, goto_failed_ = 0, bad_graphs_ = 0, bad_teammates_ = 0;
   std::map<std::string, std::pair<Eigen::Vector2d, ros::Time>> teammates_;

@@ -1,0 +1,387 @@
+// RoboGui, IncidentCommander and the Assign target tool inside a real rviz VisualizationFrame (under Xvfb, see
+// gui_interaction.test), driven with QTest as an operator would. Asserted:
+// - e-stop (Esc on RoboGui): every robot's cmd_vel (and the Lurker's lurker_cmd) gets a zero command published in
+//   the event that handled the key, before the next control tick, each robot one STOP; the keys do not drive then;
+// - driving: Space + W drives the selected robot at the configured speed; switching robots sends the previous one a
+//   zero and nothing after it; releasing the dead-man key sends one zero;
+// - HUD pixels: a wall 2 m ahead in the scan shows as green returns above the ring's centre, toggling layer 1
+//   removes them; an image of an unexpected encoding is refused with the reason; a silent robot is greyed;
+// - victims: a VictimList shows in the list with its crop; Confirm calls ReviewVictim with the victim's id; with the
+//   service gone, the review fails with a visible message while the GUI keeps processing events;
+// - the target tool: a click on the map sends the selected robot GOTO_POSE with the clicked map coordinates;
+// - the registry's red crosses appear where the map puts them.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QScreen>
+#include <QTest>
+#include <QWindow>
+#include <cmath>
+#include <functional>
+
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/package.h>
+#include <ros/ros.h>
+#include <rescue_msgs/HighLevelCommand.h>
+#include <rescue_msgs/LurkerCommand.h>
+#include <rescue_msgs/ReviewVictim.h>
+#include <rescue_msgs/VictimList.h>
+#include <rviz/render_panel.h>
+#include <rviz/tool_manager.h>
+#include <rviz/visualization_frame.h>
+#include <rviz/visualization_manager.h>
+#include <sensor_msgs/LaserScan.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "incident_commander_panel.h"
+#include "operator_selection.h"
+#include "robo_gui_panel.h"
+
+using namespace rescue_gui;
+
+namespace {
+
+rviz::VisualizationFrame* g_frame = nullptr;
+
+// Qt events and ROS callbacks for a while, or until cond() holds.
+bool spinUntil(const std::function<bool()>& cond, int ms) {
+  QElapsedTimer t;
+  t.start();
+  while (t.elapsed() < ms) {
+    QApplication::processEvents(QEventLoop::AllEvents, 10);
+    ros::spinOnce();
+    if (cond && cond()) return true;
+    QTest::qWait(5);
+  }
+  return cond ? cond() : true;
+}
+
+template <typename P>
+P* panel() {
+  P* p = g_frame->findChild<P*>();
+  EXPECT_NE(p, nullptr);
+  return p;
+}
+
+struct TwistLog {
+  std::vector<geometry_msgs::Twist> got;
+  void cb(const geometry_msgs::TwistConstPtr& m) { got.push_back(*m); }
+};
+
+}  // namespace
+
+class Gui : public ::testing::Test {
+ protected:
+  ros::NodeHandle nh;
+};
+
+TEST_F(Gui, EstopZeroesEveryRobotAtOnce) {
+  RoboGuiPanel* robo = panel<RoboGuiPanel>();
+  ASSERT_TRUE(robo);
+  std::map<std::string, TwistLog> logs;
+  std::vector<ros::Subscriber> subs;
+  for (const char* r : {"zerg1", "lurker1", "zerg2"})
+    subs.push_back(nh.subscribe(std::string("/") + r + "/cmd_vel", 50, &TwistLog::cb, &logs[r]));
+  std::vector<rescue_msgs::LurkerCommand> lurker;
+  subs.push_back(nh.subscribe<rescue_msgs::LurkerCommand>(
+      "/lurker1/lurker_cmd", 50, [&](const rescue_msgs::LurkerCommandConstPtr& m) { lurker.push_back(*m); }));
+  std::vector<rescue_msgs::HighLevelCommand> stops;
+  for (const char* r : {"zerg1", "lurker1", "zerg2"})
+    subs.push_back(nh.subscribe<rescue_msgs::HighLevelCommand>(
+        std::string("/") + r + "/high_level_command", 10,
+        [&](const rescue_msgs::HighLevelCommandConstPtr& m) { stops.push_back(*m); }));
+  spinUntil(
+      [&] {
+        return subs[0].getNumPublishers() > 0 && subs[2].getNumPublishers() > 0 && subs[3].getNumPublishers() > 0;
+      },
+      5000);
+  for (auto& kv : logs) kv.second.got.clear();
+  lurker.clear();
+  robo->setFocus();
+  const long sent = robo->commandsSent();
+  QTest::keyClick(robo, Qt::Key_Escape);
+  // Published while the key was handled, before the event loop could run a control tick: a zero to each robot.
+  EXPECT_GE(robo->commandsSent(), sent + 3);
+  EXPECT_TRUE(robo->estopEngaged());
+  spinUntil([&] {
+    for (auto& kv : logs)
+      if (kv.second.got.empty()) return false;
+    return !lurker.empty();
+  }, 2000);
+  for (auto& kv : logs) {
+    EXPECT_FALSE(kv.second.got.empty()) << kv.first << " got no zero with the e-stop";
+    if (kv.second.got.empty()) continue;
+    EXPECT_EQ(kv.second.got.back().linear.x, 0.0);
+    EXPECT_EQ(kv.second.got.back().angular.z, 0.0);
+  }
+  EXPECT_FALSE(lurker.empty());
+  if (!lurker.empty()) EXPECT_EQ(lurker.back().left_track, 0);
+  spinUntil([&] { return stops.size() >= 3; }, 2000);
+  EXPECT_EQ(stops.size(), 3u);
+  for (const auto& s : stops) EXPECT_EQ(s.type, rescue_msgs::HighLevelCommand::STOP);
+  // The zeros go on while engaged, and the keys do not drive.
+  const size_t before = logs["zerg2"].got.size();
+  QTest::keyPress(robo, Qt::Key_Space);
+  QTest::keyPress(robo, Qt::Key_W);
+  spinUntil(nullptr, 300);
+  EXPECT_GT(logs["zerg2"].got.size(), before + 2);
+  for (const auto& kv : logs)
+    for (const auto& t : kv.second.got) EXPECT_EQ(t.linear.x, 0.0) << kv.first;
+  QTest::keyRelease(robo, Qt::Key_W);
+  QTest::keyRelease(robo, Qt::Key_Space);
+  QTest::keyClick(robo, Qt::Key_Escape, Qt::ShiftModifier);  // released
+  EXPECT_FALSE(robo->estopEngaged());
+  robo->setEstop(false);
+}
+
+TEST_F(Gui, DrivingAndSwitchingNeverLeavesARobotDriving) {
+  RoboGuiPanel* robo = panel<RoboGuiPanel>();
+  ASSERT_TRUE(robo);
+  robo->setEstop(false);
+  TwistLog z1, z2;
+  auto s1 = nh.subscribe("/zerg1/cmd_vel", 100, &TwistLog::cb, &z1);
+  auto s2 = nh.subscribe("/zerg2/cmd_vel", 100, &TwistLog::cb, &z2);
+  ASSERT_TRUE(robo->selectRobot("zerg1"));
+  spinUntil([&] { return s1.getNumPublishers() > 0 && s2.getNumPublishers() > 0; }, 5000);
+  robo->setFocus();
+  z1.got.clear();
+  QTest::keyPress(robo, Qt::Key_Space);
+  QTest::keyPress(robo, Qt::Key_W);
+  ASSERT_TRUE(spinUntil([&] { return !z1.got.empty() && z1.got.back().linear.x > 0.0; }, 1000));
+  EXPECT_NEAR(z1.got.back().linear.x, 0.3, 1e-9);
+  // Switch while the keys are held: zerg1 gets a zero and then nothing; zerg2 is not driven by the old keys.
+  ASSERT_TRUE(robo->selectRobot("zerg2"));
+  EXPECT_EQ(robo->selectedRobot(), "zerg2");
+  spinUntil(nullptr, 100);
+  ASSERT_FALSE(z1.got.empty());
+  EXPECT_EQ(z1.got.back().linear.x, 0.0);
+  const size_t n1 = z1.got.size();
+  spinUntil(nullptr, 400);
+  EXPECT_EQ(z1.got.size(), n1) << "zerg1 still gets commands after the switch";
+  for (const auto& t : z2.got) EXPECT_EQ(t.linear.x, 0.0);
+  // Pressed again for zerg2, then the dead-man released: one zero, then nothing.
+  QTest::keyPress(robo, Qt::Key_W);
+  QTest::keyPress(robo, Qt::Key_Space);
+  ASSERT_TRUE(spinUntil([&] { return !z2.got.empty() && z2.got.back().linear.x > 0.0; }, 1000));
+  QTest::keyRelease(robo, Qt::Key_Space);
+  ASSERT_TRUE(spinUntil([&] { return z2.got.back().linear.x == 0.0; }, 1000));
+  const size_t n2 = z2.got.size();
+  spinUntil(nullptr, 300);
+  EXPECT_EQ(z2.got.size(), n2);
+  QTest::keyRelease(robo, Qt::Key_W);
+  ASSERT_TRUE(robo->selectRobot("zerg1"));
+}
+
+TEST_F(Gui, HudShowsTheScanWhereItIsAndRefusesBadImages) {
+  RoboGuiPanel* robo = panel<RoboGuiPanel>();
+  ASSERT_TRUE(robo);
+  ASSERT_TRUE(robo->selectRobot("zerg1"));
+  auto scan_pub = nh.advertise<sensor_msgs::LaserScan>("/zerg1/scan", 2);
+  auto img_pub = nh.advertise<sensor_msgs::Image>("/zerg1/camera_color/image_raw", 2);
+  spinUntil([&] { return scan_pub.getNumSubscribers() > 0 && img_pub.getNumSubscribers() > 0; }, 5000);
+  sensor_msgs::LaserScan s;  // a wall 2 m ahead over +-10 deg, nothing elsewhere
+  s.angle_min = -M_PI / 2, s.angle_increment = M_PI / 180, s.range_min = 0.02, s.range_max = 5.6;
+  for (int i = 0; i <= 180; ++i) s.ranges.push_back(std::abs(i - 90) <= 10 ? 2.0f : INFINITY);
+  sensor_msgs::Image img;
+  img.width = 320, img.height = 240, img.encoding = "bgr8", img.step = 960;
+  img.data.assign(960 * 240, 40);
+  HudView* hud = robo->hud();
+  if (!hud->settings().visible[HUD_RANGE_RING]) hud->settings().toggle(HUD_RANGE_RING);
+  auto greenAboveCentre = [&] {
+    const QImage shot = hud->grab().toImage();
+    const QRect r = hud->ringRect();
+    const QPoint c = r.center();
+    const int rho = int(r.width() / 2.0 * 2.0 / 4.0);  // 2 m of the 4 m ring
+    int green = 0, elsewhere = 0;
+    for (int y = r.top(); y <= r.bottom(); ++y)
+      for (int x = r.left(); x <= r.right(); ++x) {
+        const QColor q = shot.pixelColor(x, y);
+        if (q.green() > 200 && q.red() < 80 && q.blue() < 80) {
+          if (std::abs(x - c.x()) <= 12 && std::abs(y - (c.y() - rho)) <= 4)
+            ++green;
+          else
+            ++elsewhere;
+        }
+      }
+    return std::make_pair(green, elsewhere);
+  };
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        scan_pub.publish(s);
+        img_pub.publish(img);
+        return hud->hasImage() && greenAboveCentre().first > 5;
+      },
+      5000));
+  EXPECT_EQ(greenAboveCentre().second, 0) << "returns drawn where the scan has none";
+  // '1' toggles the range ring off: no green left.
+  robo->setFocus();
+  QTest::keyClick(robo, Qt::Key_1);
+  spinUntil(nullptr, 100);
+  EXPECT_EQ(greenAboveCentre().first, 0);
+  QTest::keyClick(robo, Qt::Key_1);
+  // An image of an unexpected encoding: refused, the reason shown.
+  img.encoding = "32FC1";
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        img_pub.publish(img);
+        return hud->imageError().contains("unsupported image encoding '32FC1'");
+      },
+      3000));
+  EXPECT_FALSE(hud->hasImage());
+}
+
+TEST_F(Gui, ASilentRobotIsGreyedWithinTwoSeconds) {
+  IncidentCommanderPanel* ic = panel<IncidentCommanderPanel>();
+  ASSERT_TRUE(ic);
+  auto odom = nh.advertise<nav_msgs::Odometry>("/zerg2/odom", 2);
+  spinUntil([&] { return odom.getNumSubscribers() > 0; }, 5000);
+  QTableWidget* t = ic->teamTable();
+  int row = -1;
+  for (int r = 0; r < t->rowCount(); ++r)
+    if (t->item(r, 0)->text() == "zerg2") row = r;
+  ASSERT_GE(row, 0);
+  nav_msgs::Odometry o;
+  o.pose.pose.orientation.w = 1.0;
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        odom.publish(o);
+        return t->item(row, 0)->foreground().color() == QColor(Qt::black);
+      },
+      3000));
+  EXPECT_EQ(t->item(row, 2)->text(), "exploring");
+  QElapsedTimer silent;
+  silent.start();
+  ASSERT_TRUE(spinUntil([&] { return t->item(row, 0)->foreground().color() == QColor(Qt::gray); }, 3500));
+  EXPECT_GE(silent.elapsed(), 1500);  // not before it has been silent for about 2 s
+}
+
+TEST_F(Gui, ConfirmCallsReviewVictimAndAMissingServiceFailsVisibly) {
+  IncidentCommanderPanel* ic = panel<IncidentCommanderPanel>();
+  ASSERT_TRUE(ic);
+  std::vector<rescue_msgs::ReviewVictim::Request> calls;
+  ros::ServiceServer srv = nh.advertiseService<rescue_msgs::ReviewVictim::Request, rescue_msgs::ReviewVictim::Response>(
+      "/station/review_victim", [&](rescue_msgs::ReviewVictim::Request& q, rescue_msgs::ReviewVictim::Response& a) {
+        calls.push_back(q);
+        a.success = true;
+        a.message = "victim " + std::to_string(q.id) + " confirmed";
+        return true;
+      });
+  auto list_pub = nh.advertise<rescue_msgs::VictimList>("/station/victims", 2, true);
+  rescue_msgs::VictimList list;
+  rescue_msgs::VictimReport v;
+  v.id = 7, v.confidence = 0.9f, v.agents = {"zerg1"}, v.detections = 4;
+  v.corrected.point.x = 7.0, v.corrected.point.y = 4.0;
+  v.color.width = 8, v.color.height = 8, v.color.encoding = "bgr8", v.color.step = 24;
+  v.color.data.assign(24 * 8, 200);
+  list.victims.push_back(v);
+  rescue_msgs::VictimReport w = v;  // a victim without crops
+  w.id = 9, w.color = sensor_msgs::Image();
+  list.victims.push_back(w);
+  list_pub.publish(list);
+  ASSERT_TRUE(spinUntil([&] { return ic->victimList()->count() == 2; }, 5000));
+  EXPECT_TRUE(ic->victimList()->item(0)->text().startsWith("#7 pending 0.90 zerg1"));
+  ic->victimList()->setCurrentRow(1);
+  spinUntil(nullptr, 50);
+  EXPECT_EQ(ic->colorCrop()->text(), "no colour crop");
+  ic->victimList()->setCurrentRow(0);
+  spinUntil(nullptr, 50);
+  EXPECT_FALSE(ic->colorCrop()->pixmap() == nullptr || ic->colorCrop()->pixmap()->isNull());
+  ASSERT_TRUE(ic->confirmButton()->isEnabled());
+  QTest::mouseClick(ic->confirmButton(), Qt::LeftButton);
+  ASSERT_TRUE(spinUntil([&] { return !calls.empty() && ic->statusLabel()->text() == "victim 7 confirmed"; }, 5000))
+      << ic->statusLabel()->text().toStdString();
+  EXPECT_EQ(calls[0].id, 7u);
+  EXPECT_EQ(calls[0].action, rescue_msgs::ReviewVictim::Request::CONFIRM);
+  // The registry goes away: the next review says so, and the GUI never stops processing events meanwhile.
+  srv.shutdown();
+  int ticks = 0;
+  QTimer probe;
+  QObject::connect(&probe, &QTimer::timeout, [&] { ++ticks; });
+  probe.start(20);
+  QTest::mouseClick(ic->discardButton(), Qt::LeftButton);
+  ASSERT_TRUE(spinUntil([&] { return ic->statusLabel()->text().startsWith("review failed"); }, 6000));
+  EXPECT_TRUE(ic->statusLabel()->text().contains("is not there")) << ic->statusLabel()->text().toStdString();
+  EXPECT_GT(ticks, 50);  // about 2 s of waiting for the service, in which the event loop ran on
+  EXPECT_TRUE(ic->confirmButton()->isEnabled());
+}
+
+TEST_F(Gui, AClickOnTheMapSendsTheSelectedRobotThere) {
+  rviz::VisualizationManager* m = g_frame->getManager();
+  rviz::ToolManager* tools = m->getToolManager();
+  rviz::Tool* target = nullptr;
+  for (int i = 0; i < tools->numTools(); ++i)
+    if (tools->getTool(i)->getClassId() == "rescue_gui/AssignTarget") target = tools->getTool(i);
+  ASSERT_NE(target, nullptr);
+  tools->setCurrentTool(target);
+  OperatorSelection::instance().setRobot("zerg2");
+  std::vector<rescue_msgs::HighLevelCommand> got;
+  auto sub = nh.subscribe<rescue_msgs::HighLevelCommand>(
+      "/zerg2/high_level_command", 5, [&](const rescue_msgs::HighLevelCommandConstPtr& c) { got.push_back(*c); });
+  rviz::RenderPanel* view = m->getRenderPanel();
+  spinUntil(nullptr, 300);
+  // The view: 20 px/m centred on (5, 3). 60 px right and 40 px up of the centre is (8, 5).
+  const QPoint click(view->width() / 2 + 60, view->height() / 2 - 40);
+  QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, click);
+  ASSERT_TRUE(spinUntil([&] { return !got.empty(); }, 5000)) << "no command from the click";
+  EXPECT_EQ(got[0].type, rescue_msgs::HighLevelCommand::GOTO_POSE);
+  EXPECT_EQ(got[0].robot, "zerg2");
+  EXPECT_EQ(got[0].target.header.frame_id, "map");
+  EXPECT_NEAR(got[0].target.pose.position.x, 8.0, 0.1);
+  EXPECT_NEAR(got[0].target.pose.position.y, 5.0, 0.1);
+  // No robot selected: nothing is sent.
+  OperatorSelection::instance().setRobot("");
+  QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, click);
+  spinUntil(nullptr, 300);
+  EXPECT_EQ(got.size(), 1u);
+  tools->setCurrentTool(tools->getTool(0));
+}
+
+TEST_F(Gui, TheRegistrysCrossesAreWhereTheMapPutsThem) {
+  rviz::RenderPanel* view = g_frame->getManager()->getRenderPanel();
+  auto pub = nh.advertise<visualization_msgs::MarkerArray>("/station/victims/markers", 2, true);
+  visualization_msgs::MarkerArray ma;
+  visualization_msgs::Marker c;  // a red cross at (3, 4) as the registry draws one
+  c.header.frame_id = "map";
+  c.ns = "victims", c.id = 1, c.type = visualization_msgs::Marker::LINE_LIST, c.scale.x = 0.12;
+  c.pose.orientation.w = 1.0, c.color.r = 1.0, c.color.a = 1.0;
+  for (int k = 0; k < 2; ++k) {
+    geometry_msgs::Point a, b;
+    a.x = 3.0 - 0.4, a.y = 4.0 + (k ? 0.4 : -0.4), b.x = 3.0 + 0.4, b.y = 4.0 + (k ? -0.4 : 0.4);
+    c.points.push_back(a), c.points.push_back(b);
+  }
+  ma.markers.push_back(c);
+  pub.publish(ma);
+  // (3, 4) is 40 px left of and 20 px above the view's centre at 20 px/m.
+  auto redAt = [&](int dx, int dy) {
+    const QPixmap px = QGuiApplication::primaryScreen()->grabWindow(view->winId());
+    const QImage img = px.toImage();
+    const QPoint p(view->width() / 2 + dx, view->height() / 2 + dy);
+    int red = 0;
+    for (int y = p.y() - 6; y <= p.y() + 6; ++y)
+      for (int x = p.x() - 6; x <= p.x() + 6; ++x) {
+        const QColor q = img.pixelColor(x, y);
+        red += q.red() > 150 && q.green() < 80 && q.blue() < 80;
+      }
+    return red;
+  };
+  ASSERT_TRUE(spinUntil([&] { return redAt(-40, -20) > 5; }, 8000)) << "no red cross at (3, 4)";
+  EXPECT_EQ(redAt(40, 20), 0) << "red where no victim is";
+}
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "gui_interaction_test");
+  QApplication app(argc, argv);
+  testing::InitGoogleTest(&argc, argv);
+  rviz::VisualizationFrame frame;
+  frame.setSplashPath("");
+  frame.initialize(QString::fromStdString(ros::package::getPath("rescue_gui") + "/test/gui_test.rviz"));
+  frame.resize(1300, 800);
+  frame.show();
+  g_frame = &frame;
+  spinUntil(nullptr, 1500);
+  const int result = RUN_ALL_TESTS();
+  g_frame = nullptr;
+  return result;
+}
