@@ -105,11 +105,13 @@ TEST_F(Gui, EstopZeroesEveryRobotAtOnce) {
   // Published while the key was handled, before the event loop could run a control tick: a zero to each robot.
   EXPECT_GE(robo->commandsSent(), sent + 3);
   EXPECT_TRUE(robo->estopEngaged());
-  spinUntil([&] {
-    for (auto& kv : logs)
-      if (kv.second.got.empty()) return false;
-    return !lurker.empty();
-  }, 2000);
+  spinUntil(
+      [&] {
+        for (auto& kv : logs)
+          if (kv.second.got.empty()) return false;
+        return !lurker.empty();
+      },
+      2000);
   for (auto& kv : logs) {
     EXPECT_FALSE(kv.second.got.empty()) << kv.first << " got no zero with the e-stop";
     if (kv.second.got.empty()) continue;
