@@ -7,6 +7,7 @@
   <arg name="record" default="true"/>
   <arg name="rviz" default="false"/>
   <arg name="publish_images" default="true"/>  <!-- colour and thermal cameras: the victim detectors need them -->
+  <arg name="operator_marks" default="$(find rescue_launch)/config/demo_operator_marks.yaml"/>
   <arg name="map_dir" default="/tmp"/>  <!-- where the maps go (global grid, elevation PNGs, OctoMap .bt) -->
   <!-- The robots' sensors through their real drivers (rescue_drivers) and device emulators fed by the simulator
        (serial protocols on pseudo-terminals), instead of straight from the simulator. -->
@@ -39,6 +40,7 @@
     <arg name="monitored_robots" value="[zerg1, zerg2, lurker1]"/>
     <arg name="victim_robots" value="[zerg1, zerg2, lurker1]"/>
     <arg name="victim_database" value="$(arg map_dir)/victims.db"/>
+    <arg name="annotations_file" value="$(arg map_dir)/map_annotations.yaml"/>
   </include>
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
@@ -62,5 +64,11 @@
     <arg name="bag" value="$(arg bag)"/>
     <arg name="topics" value="/sim/zerg1/ground_truth /sim/zerg2/ground_truth /sim/lurker1/ground_truth /sim/responder1/ground_truth /sim/responder2/ground_truth /sim/tag_drops"/>
   </include>
+  <!-- The operator marks a collapsed corridor 20 s in, as with IncidentCommander's Edit map tool; the robots' planners
+       avoid it from then on (the report checks). operator_marks:="" for none. -->
+  <node unless="$(eval operator_marks == '')" pkg="rescue_mapping" type="mark_areas.py" name="operator_marks" output="screen">
+    <param name="file" value="$(arg operator_marks)"/>
+    <param name="delay" value="20.0"/>
+  </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find rescue_launch)/rviz/demo.rviz"/>
 </launch>

@@ -14,6 +14,8 @@
        persisted in victim_database (SQLite; empty: memory only). -->
   <arg name="victim_robots" default="[]"/>
   <arg name="victim_database" default="$(env HOME)/.ros/rescue_victims.db"/>
+  <!-- Operators' map annotations (blocked / free / hazard areas; rescue_gui's EditMap tool), kept in this YAML file. -->
+  <arg name="annotations_file" default="$(env HOME)/.ros/rescue_map_annotations.yaml"/>
   <group ns="station">
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="rfid_slam_station" args="load rescue_slam/RfidSlamStation manager" output="screen">
@@ -31,6 +33,10 @@
       <rosparam param="agents" subst_value="true">$(arg victim_robots)</rosparam>
       <param name="database" value="$(arg victim_database)"/>
       <param name="team_file" value="$(arg agents_file)"/>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="map_annotations" args="load rescue_mapping/MapAnnotations manager" output="screen">
+      <rosparam command="load" file="$(find rescue_mapping)/config/map_annotations.yaml"/>
+      <param name="file" value="$(arg annotations_file)"/>
     </node>
     <node if="$(arg monitoring)" pkg="nodelet" type="nodelet" name="monitoring_agent" args="load rescue_explore/MonitoringAgent manager" output="screen">
       <rosparam command="load" file="$(find rescue_explore)/config/monitoring_agent.yaml"/>

@@ -4,8 +4,8 @@ project(rescue_gui)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp rviz pluginlib rescue_msgs rescue_common sensor_msgs nav_msgs
-  geometry_msgs tf2 tf2_ros tf2_geometry_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp rviz pluginlib rescue_msgs rescue_common rescue_mapping sensor_msgs
+  nav_msgs geometry_msgs tf2 tf2_ros tf2_geometry_msgs)
 find_package(Qt5 REQUIRED COMPONENTS Widgets Test)
 
 catkin_package(
@@ -21,9 +21,9 @@ target_compile_options(rescue_gui_core PRIVATE -fPIC)
 # The rviz plugins: thin Qt widgets over the core (panels RoboGui and IncidentCommander, tool AssignTarget).
 set(CMAKE_AUTOMOC ON)
 add_library(rescue_gui_rviz src/rviz/operator_selection.cpp src/rviz/hud_view.cpp src/rviz/robo_gui_panel.cpp
-  src/rviz/incident_commander_panel.cpp src/rviz/target_tool.cpp
+  src/rviz/incident_commander_panel.cpp src/rviz/target_tool.cpp src/rviz/edit_map_tool.cpp
   src/rviz/operator_selection.h src/rviz/hud_view.h src/rviz/robo_gui_panel.h src/rviz/incident_commander_panel.h
-  src/rviz/target_tool.h)
+  src/rviz/target_tool.h src/rviz/edit_map_tool.h)
 target_include_directories(rescue_gui_rviz PUBLIC include src/rviz ${catkin_INCLUDE_DIRS})
 target_link_libraries(rescue_gui_rviz rescue_gui_core Qt5::Widgets ${catkin_LIBRARIES})
 add_dependencies(rescue_gui_rviz ${catkin_EXPORTED_TARGETS})

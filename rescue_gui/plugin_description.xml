@@ -10,4 +10,7 @@
   <class name="rescue_gui/AssignTarget" type="rescue_gui::TargetTool" base_class_type="rviz::Tool">
     <description>Click on the map to send the selected robot a target (HighLevelCommand GOTO_POSE in the map frame).</description>
   </class>
+  <class name="rescue_gui/EditMap" type="rescue_gui::EditMapTool" base_class_type="rviz::Tool">
+    <description>Drag on the map to mark an area blocked (left), free (Shift) or a hazard (Ctrl); right click removes one. The station keeps them; the robots' planners see them.</description>
+  </class>
 </library>

@@ -11,4 +11,7 @@
   <class name="rescue_mapping/OctomapBuilder" type="rescue_mapping::OctomapBuilderNodelet" base_class_type="nodelet::Nodelet">
     <description>Tilted-laser scans at the 3D pose into an OctoMap OcTree (sweeps as PointCloud2, occupied voxels as markers, .bt files).</description>
   </class>
+  <class name="rescue_mapping/MapAnnotations" type="rescue_mapping::MapAnnotationsNodelet" base_class_type="nodelet::Nodelet">
+    <description>The station's store of operators' map annotations (blocked, free, hazard polygons): edit_map service, latched map_annotations and markers, a YAML file.</description>
+  </class>
 </library>

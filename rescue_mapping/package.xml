@@ -25,6 +25,7 @@
   <depend>octomap</depend>
   <depend>libpcl-all-dev</depend>
   <depend>libopencv-dev</depend>
+  <depend>yaml-cpp</depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
   <export>

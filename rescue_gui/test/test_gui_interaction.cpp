@@ -9,7 +9,9 @@
 // - victims: a VictimList shows in the list with its crop; Confirm calls ReviewVictim with the victim's id; with the
 //   service gone, the review fails with a visible message while the GUI keeps processing events;
 // - the target tool: a click on the map sends the selected robot GOTO_POSE with the clicked map coordinates;
-// - the registry's red crosses appear where the map puts them.
+// - the registry's red crosses appear where the map puts them;
+// - the map editing tool: a drag sends EditMap ADD with the dragged rectangle in the map (blocked; Shift: free), a
+//   right click inside an annotation sends REMOVE with its id, and with no store the tool says so.
 #include <gtest/gtest.h>
 
 #include <QApplication>
@@ -24,7 +26,9 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/package.h>
 #include <ros/ros.h>
+#include <rescue_msgs/EditMap.h>
 #include <rescue_msgs/HighLevelCommand.h>
+#include <rescue_msgs/MapAnnotationArray.h>
 #include <rescue_msgs/LurkerCommand.h>
 #include <rescue_msgs/ReviewVictim.h>
 #include <rescue_msgs/VictimList.h>
@@ -35,6 +39,7 @@
 #include <sensor_msgs/LaserScan.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include "edit_map_tool.h"
 #include "incident_commander_panel.h"
 #include "operator_selection.h"
 #include "robo_gui_panel.h"
@@ -370,6 +375,62 @@ TEST_F(Gui, TheRegistrysCrossesAreWhereTheMapPutsThem) {
   };
   ASSERT_TRUE(spinUntil([&] { return redAt(-40, -20) > 5; }, 8000)) << "no red cross at (3, 4)";
   EXPECT_EQ(redAt(40, 20), 0) << "red where no victim is";
+}
+
+TEST_F(Gui, DraggingOnTheMapMarksAnAreaAndARightClickRemovesIt) {
+  rviz::VisualizationManager* m = g_frame->getManager();
+  rviz::ToolManager* tools = m->getToolManager();
+  EditMapTool* tool = nullptr;
+  for (int i = 0; i < tools->numTools(); ++i)
+    if (tools->getTool(i)->getClassId() == "rescue_gui/EditMap") tool = dynamic_cast<EditMapTool*>(tools->getTool(i));
+  ASSERT_NE(tool, nullptr);
+  tools->setCurrentTool(tool);
+  std::vector<rescue_msgs::EditMap::Request> calls;
+  ros::ServiceServer srv = nh.advertiseService<rescue_msgs::EditMap::Request, rescue_msgs::EditMap::Response>(
+      "/station/edit_map", [&](rescue_msgs::EditMap::Request& q, rescue_msgs::EditMap::Response& a) {
+        calls.push_back(q);
+        a.success = true;
+        a.id = q.action == rescue_msgs::EditMap::Request::ADD ? 5 : q.annotation.id;
+        return true;
+      });
+  rviz::RenderPanel* view = m->getRenderPanel();
+  const QPoint c(view->width() / 2, view->height() / 2);
+  // 20 px/m about (5, 3): from (-40, +20) px to (+20, -20) px is map (3, 2) to (6, 4).
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, c + QPoint(-40, 20));
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, c + QPoint(20, -20));
+  ASSERT_TRUE(spinUntil([&] { return !calls.empty() && tool->lastResult() == "annotation 5: done"; }, 5000))
+      << tool->lastResult().toStdString();
+  const rescue_msgs::EditMap::Request add = calls[0];  // a copy: calls grows below
+  EXPECT_EQ(add.action, rescue_msgs::EditMap::Request::ADD);
+  EXPECT_EQ(add.annotation.type, rescue_msgs::MapAnnotation::BLOCKED);
+  EXPECT_EQ(add.annotation.header.frame_id, "map");
+  ASSERT_EQ(add.annotation.polygon.points.size(), 4u);
+  EXPECT_NEAR(add.annotation.polygon.points[0].x, 3.0, 0.1);
+  EXPECT_NEAR(add.annotation.polygon.points[0].y, 2.0, 0.1);
+  EXPECT_NEAR(add.annotation.polygon.points[2].x, 6.0, 0.1);
+  EXPECT_NEAR(add.annotation.polygon.points[2].y, 4.0, 0.1);
+  QTest::mousePress(view, Qt::LeftButton, Qt::ShiftModifier, c + QPoint(-40, 20));
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::ShiftModifier, c + QPoint(20, -20));
+  ASSERT_TRUE(spinUntil([&] { return calls.size() >= 2; }, 5000));
+  EXPECT_EQ(calls[1].annotation.type, rescue_msgs::MapAnnotation::FREE);
+  // The store lists annotation 5 over that rectangle: a right click inside removes it.
+  auto list = nh.advertise<rescue_msgs::MapAnnotationArray>("/station/map_annotations", 1, true);
+  rescue_msgs::MapAnnotationArray arr;
+  arr.annotations.push_back(add.annotation);
+  arr.annotations.back().id = 5;
+  list.publish(arr);
+  spinUntil(nullptr, 500);
+  QTest::mouseClick(view, Qt::RightButton, Qt::NoModifier, c + QPoint(-10, 0));  // map (4.5, 3)
+  ASSERT_TRUE(spinUntil([&] { return calls.size() >= 3; }, 5000)) << "no REMOVE: " << tool->lastResult().toStdString();
+  EXPECT_EQ(calls[2].action, rescue_msgs::EditMap::Request::REMOVE);
+  EXPECT_EQ(calls[2].annotation.id, 5u);
+  // No store: the tool says so.
+  srv.shutdown();
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, c + QPoint(-40, 20));
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, c + QPoint(20, -20));
+  ASSERT_TRUE(spinUntil([&] { return tool->lastResult().contains("is not there"); }, 6000))
+      << tool->lastResult().toStdString();
+  tools->setCurrentTool(tools->getTool(0));
 }
 
 int main(int argc, char** argv) {

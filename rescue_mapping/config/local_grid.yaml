@@ -8,3 +8,6 @@ inflation_sigma: 0.2    # m, Gaussian of the planning copy local_costmap (about 
 publish_period: 0.5     # s (ROS time) between local_grid / local_costmap messages
 max_tf_wait: 1.0        # s a scan waits for the odometry at its stamp
 odom_frame: odom
+annotations_topic: /station/map_annotations  # operators' marks (rescue_msgs/MapAnnotationArray) burnt into local_costmap ("": none)
+map_frame: map          # their frame; taken into odom through tf
+hazard_cost: 70         # 0..100, the least cost of a cell in a HAZARD area

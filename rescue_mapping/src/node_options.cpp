@@ -61,6 +61,17 @@ rescue_common::ParameterSet<LocalGridNodeOptions> localGridParameters() {
   p.add("publish_period", &O::publish_period).positive().unit("s");
   p.add("max_tf_wait", &O::max_tf_wait).min(0.0).unit("s");
   p.add("odom_frame", &O::odom_frame);
+  p.add("annotations_topic", &O::annotations_topic);
+  p.add("map_frame", &O::map_frame);
+  p.add("hazard_cost", &O::hazard_cost).range(0, 100);
+  return p;
+}
+
+rescue_common::ParameterSet<MapAnnotationsNodeOptions> mapAnnotationsParameters() {
+  using O = MapAnnotationsNodeOptions;
+  rescue_common::ParameterSet<O> p("map_annotations");
+  p.add("file", &O::file);
+  p.add("map_frame", &O::map_frame);
   return p;
 }
 

@@ -18,4 +18,5 @@ TEST(NodeOptions, ShippedConfigsEqualTheDefaults) {
   expectFileEqualsDefaults("local_grid.yaml", rescue_mapping::localGridParameters());
   expectFileEqualsDefaults("global_grid.yaml", rescue_mapping::globalGridParameters());
   expectFileEqualsDefaults("octomap_builder.yaml", rescue_mapping::octomapBuilderParameters());
+  expectFileEqualsDefaults("map_annotations.yaml", rescue_mapping::mapAnnotationsParameters());
 }

@@ -26,13 +26,14 @@ class Run:
     monitor_cmds: list = field(default_factory=list)  # (t, robot, type, uid): the monitoring agent's orders
     monitor_conflicts: int = 0                        # conflicts left in the plans it issued (its last count)
     victims: list = field(default_factory=list)       # the victim registry's last list (dicts, see read_victims)
+    annotations: list = field(default_factory=list)   # operators' map annotations: dicts id, type, label, t, polygon
 
 
 WHEEL_ONLY = " (wheel odometry alone)"  # suffix of the Zergs' baseline estimate (<agent>/wheel_odom)
 
 
 MISC_TOPICS = ("/sim/tag_drops", "/sim/radio", "/tf_static", "/station/monitor_cmd", "/station/monitor/plan",
-               "/station/victims")
+               "/station/victims", "/station/map_annotations")
 
 
 def image_array(img):
@@ -86,6 +87,10 @@ def read_bag(path):
                 run.monitor_cmds.append((m.header.stamp.to_sec(), m.robot, m.type, m.target_uid))
             elif topic == "/station/victims":
                 run.victims = read_victims(m)  # the last list holds every victim
+            elif topic == "/station/map_annotations":  # the last list holds every annotation left
+                run.annotations = [dict(id=a.id, type=("blocked", "free", "hazard")[a.type] if a.type < 3 else "?",
+                                        label=a.label, t=a.header.stamp.to_sec(),
+                                        polygon=[(p.x, p.y) for p in a.polygon.points]) for a in m.annotations]
             elif topic == "/station/monitor/plan":
                 run.monitor_conflicts = max(run.monitor_conflicts, m.conflicts)
             elif topic.endswith("/rfid/detections"):

@@ -257,6 +257,51 @@ def victims_section(L, out, scenario, run, t0, summary):
                           "mean_error_after_m": float(np.mean(after)) if after else None}
 
 
+def inside(point, polygon):
+    """Even-odd rule (as rescue_mapping's insidePolygon)."""
+    x, y = point
+    c = False
+    for (x1, y1), (x2, y2) in zip(polygon, polygon[-1:] + polygon[:-1]):
+        if (y1 > y) != (y2 > y) and x < (x2 - x1) * (y - y1) / (y2 - y1) + x1:
+            c = not c
+    return c
+
+
+def time_inside(truth, polygon, t_from):
+    """Seconds of a ground-truth track (t, x, y, ...) inside a polygon from t_from on."""
+    total = 0.0
+    for a, b in zip(truth, truth[1:]):
+        if a[0] >= t_from and inside(a[1:3], polygon) and inside(b[1:3], polygon):
+            total += b[0] - a[0]
+    return total
+
+
+def annotations_section(L, run, robots, t0, summary, grace=5.0):
+    """The operators' map annotations and whether the robots kept out of the blocked ones once marked (after a
+    grace period for a robot inside at the time)."""
+    if not run.annotations:
+        return
+    L.append("### Operators' map annotations\n")
+    L.append("Areas marked on the station's map (rescue_mapping/MapAnnotations; in the demo by "
+             "`launch/config/demo_operator_marks.yaml`, as an operator does with rviz's *Edit map* tool); every robot's "
+             "local grid burns them into the costmap its explorer plans on. Time each robot's true position spent "
+             "inside, before the mark and from %g s after it:\n" % grace)
+    L.append("| id | type | label | marked at (s) | " + " | ".join("%s before / after (s)" % r for r in robots) + " |")
+    L.append("|---|---|---|---:|" + "---:|" * len(robots))
+    rows = []
+    for a in run.annotations:
+        cells = []
+        for r in robots:
+            truth = run.truth.get(r, [])
+            before = time_inside([p for p in truth if p[0] < a["t"]], a["polygon"], -1e300)
+            after = time_inside(truth, a["polygon"], a["t"] + grace)
+            cells.append("%.1f / %.1f" % (before, after))
+            rows.append(dict(id=a["id"], type=a["type"], robot=r, before_s=before, after_s=after))
+        L.append("| %d | %s | %s | %.0f | %s |" % (a["id"], a["type"], a["label"], a["t"] - t0, " | ".join(cells)))
+    L.append("")
+    summary["annotations"] = rows
+
+
 def maps_section(L, out, facts, height, summary):
     L.append("## Maps\n")
     maps = os.path.join(out, "maps")
@@ -369,6 +414,8 @@ def write_report(path, ctx):
     drivers_section(L, ctx["drivers"], ctx["emulated"], facts, summary)
     rfid_section(L, ctx["rfid_rows"], facts)
     exploration_section(L, ctx.get("exploration"), summary)
+    annotations_section(L, ctx["run"], [a for a in ("zerg1", "zerg2", "lurker1") if a in ctx["run"].truth],
+                        ctx.get("t0", 0.0), summary)
     victims_section(L, ctx["out"], sc, ctx["run"], ctx.get("t0", 0.0), summary)
     maps_section(L, ctx["out"], facts, ctx["height"], summary)
     geo = ctx["geo"]

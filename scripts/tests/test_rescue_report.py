@@ -196,3 +196,20 @@ def test_victim_section_separates_the_robots_error_from_the_placement(tmp_path):
     assert "| #2 | (9.0, 9.0) | zerg1 | 0.90 | face at 1.0 m |" in text
     assert summary["victims"] == {"true": 1, "found": 1, "false_alarms": 1, "mean_error_before_m": pytest.approx(0.4),
                                   "mean_error_after_m": pytest.approx(0.1)}
+
+
+def test_annotations_time_inside_before_and_after_the_mark():
+    # zerg1 drives along y = 0 at 0.5 m/s through the square x in [2, 3] (inside from t = 4 to 6 s), the mark comes
+    # at t = 10 s, and from t = 20 s it stands inside for 3 s.
+    run = readers.Run()
+    run.truth["zerg1"] = straight(n=201, dt=0.1) + [(T0 + 20.0 + k * 0.1, 2.5, 0.0, 0.0) for k in range(31)]
+    run.annotations = [dict(id=4, type="blocked", label="rubble", t=T0 + 10.0,
+                            polygon=[(2.0, -0.5), (3.0, -0.5), (3.0, 0.5), (2.0, 0.5)])]
+    lines, summary = [], {}
+    report.annotations_section(lines, run, ["zerg1"], T0, summary)
+    text = "\n".join(lines)
+    # Before: x in (2, 3) between t = 4 and 6 s: 2 s (less a sample at each end). After (t >= 15): 20 .. 23 s there.
+    assert summary["annotations"][0]["before_s"] == pytest.approx(1.9, abs=0.11)
+    assert summary["annotations"][0]["after_s"] == pytest.approx(3.0, abs=0.01)
+    assert "| 4 | blocked | rubble | 10 |" in text
+    assert report.inside((2.5, 0.0), run.annotations[0]["polygon"]) and not report.inside((3.5, 0.0), run.annotations[0]["polygon"])

@@ -33,8 +33,18 @@ struct LocalGridNodeOptions {
   double publish_period = 0.5;   // s
   double max_tf_wait = 1.0;      // s (ROS time) a scan waits for the odometry at its stamp
   std::string odom_frame = "odom";
+  // Operators' annotations (rescue_msgs/MapAnnotationArray, map frame) burnt into local_costmap ("": none).
+  std::string annotations_topic = "/station/map_annotations";
+  std::string map_frame = "map";
+  int hazard_cost = 70;  // 0..100: the least cost of a cell in a HAZARD area
 };
 rescue_common::ParameterSet<LocalGridNodeOptions> localGridParameters();
+
+struct MapAnnotationsNodeOptions {
+  std::string file;  // YAML file of the annotations ("": memory only); station.launch passes one
+  std::string map_frame = "map";
+};
+rescue_common::ParameterSet<MapAnnotationsNodeOptions> mapAnnotationsParameters();
 
 struct GlobalGridNodeOptions {
   double resolution = 0.05;  // m per cell

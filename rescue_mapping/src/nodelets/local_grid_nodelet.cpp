@@ -1,7 +1,9 @@
 // The local rolling occupancy grid of a robot (thesis 6.2.1, SPEC 4.2; rescue_mapping/occupancy_grid.h): every
 // "scan" (sensor_msgs/LaserScan) is inserted at the laser's pose in the odometry frame (tf2, at the scan's stamp);
 // the grid (4 m at 40 mm by default) follows the robot by whole cells. Out: "local_grid" (nav_msgs/OccupancyGrid,
-// odom frame) and its Gaussian-inflated planning copy "local_costmap" (same layout, 0..100, -1 never observed).
+// odom frame) and its Gaussian-inflated planning copy "local_costmap" (same layout, 0..100, -1 never observed), into
+// which the operators' map annotations (annotations_topic, rescue_msgs/MapAnnotationArray in the map frame, through
+// tf map -> odom) are burnt: blocked areas lethal, free areas free, hazards at least hazard_cost.
 #include <cmath>
 #include <deque>
 #include <memory>
@@ -12,6 +14,7 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <rescue_msgs/MapAnnotationArray.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2/utils.h>
 #include <tf2_ros/buffer.h>
@@ -19,6 +22,7 @@
 
 #include "rescue_common/ros_frames.h"
 #include "rescue_common/ros_parameters.h"
+#include "rescue_mapping/map_annotations.h"
 #include "rescue_mapping/node_options.h"
 #include "rescue_mapping/occupancy_grid.h"
 
@@ -44,6 +48,10 @@ class LocalGridNodelet : public nodelet::Nodelet {
     grid_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("local_grid", 2);
     cost_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("local_costmap", 2);
     scan_sub_ = nh.subscribe("scan", 20, &LocalGridNodelet::onScan, this);
+    map_frame_ = n.map_frame;
+    hazard_cost_ = n.hazard_cost;
+    if (!n.annotations_topic.empty())
+      annotations_sub_ = nh.subscribe(n.annotations_topic, 1, &LocalGridNodelet::onAnnotations, this);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(prefix_.empty() ? "local_grid" : prefix_);
     diagnostics_->add("local grid", this, &LocalGridNodelet::diagnose);
@@ -64,6 +72,26 @@ class LocalGridNodelet : public nodelet::Nodelet {
       queue_.pop_front();
       ++missing_tf_;
     }
+  }
+
+  void onAnnotations(const rescue_msgs::MapAnnotationArray::ConstPtr& m) {
+    std::vector<Annotation> as;
+    for (const auto& a : m->annotations) {
+      Annotation b;
+      b.id = a.id, b.type = a.type;
+      for (const auto& p : a.polygon.points) b.polygon.emplace_back(p.x, p.y);
+      std::string why;
+      const std::string frame = a.header.frame_id.empty() ? m->header.frame_id : a.header.frame_id;
+      if (frame != map_frame_ || !validAnnotation(b, &why)) {
+        ++bad_annotations_;
+        NODELET_WARN_THROTTLE(10.0, "local_grid: annotation %u dropped: %s", a.id,
+                              frame != map_frame_ ? ("frame " + frame + " is not " + map_frame_).c_str() : why.c_str());
+        continue;
+      }
+      as.push_back(b);
+    }
+    std::lock_guard<std::mutex> l(mutex_);
+    annotations_ = as;
   }
 
   void drain() {
@@ -132,7 +160,23 @@ class LocalGridNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> l(mutex_);
     if (!grid_) return;
     grid_pub_.publish(toMsg(grid_->occupancyValues()));
-    if (cost_pub_.getNumSubscribers()) { cost_pub_.publish(toMsg(planningValues(*grid_, inflation_sigma_))); }
+    if (!cost_pub_.getNumSubscribers()) return;
+    std::vector<int8_t> cost = planningValues(*grid_, inflation_sigma_);
+    if (!annotations_.empty()) {
+      try {
+        const auto t = tf_buffer_->lookupTransform(map_frame_, odom_frame_, ros::Time(0));
+        const Eigen::Isometry2d map_from_odom =
+            Eigen::Translation2d(t.transform.translation.x, t.transform.translation.y) *
+            Eigen::Rotation2Dd(tf2::getYaw(t.transform.rotation));
+        annotated_cells_ = applyAnnotations(&cost, grid_->width(), grid_->height(), grid_->resolution(),
+                                            grid_->origin(), map_from_odom, annotations_, hazard_cost_);
+      } catch (const tf2::TransformException& e) {
+        ++annotations_without_tf_;
+        NODELET_WARN_THROTTLE(10.0, "local_grid: annotations not applied: no transform %s -> %s: %s",
+                              map_frame_.c_str(), odom_frame_.c_str(), e.what());
+      }
+    }
+    cost_pub_.publish(toMsg(cost));
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
@@ -147,13 +191,22 @@ class LocalGridNodelet : public nodelet::Nodelet {
     s.add("scans skipped: no transform", missing_tf_);
     s.add("scans skipped: invalid", bad_scans_);
     s.add("beams rejected (NaN, negative, below range_min)", rejected_beams_);
+    s.add("operator annotations", annotations_.size());
+    s.add("costmap cells set by annotations", annotated_cells_);
+    s.add("annotations dropped (frame, polygon)", bad_annotations_);
+    s.add("costmaps without annotations (no map -> odom)", annotations_without_tf_);
   }
 
   OccupancyGridOptions options_;
   double inflation_sigma_ = 0.2;  // m, about half the Zerg's width (SPEC 4.2)
   double publish_period_ = 0.5;   // s
   double max_wait_ = 1.0;         // s (ROS time) a scan waits for the odometry at its stamp
-  std::string prefix_, odom_frame_;
+  std::string prefix_, odom_frame_, map_frame_ = "map";
+  int hazard_cost_ = 70;
+  std::vector<Annotation> annotations_;
+  int annotated_cells_ = 0;
+  unsigned long bad_annotations_ = 0, annotations_without_tf_ = 0;
+  ros::Subscriber annotations_sub_;
   std::unique_ptr<OccupancyGrid> grid_;
   ros::Time stamp_;
   unsigned long scans_ = 0, missing_tf_ = 0, bad_scans_ = 0, rejected_beams_ = 0;
