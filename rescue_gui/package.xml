@@ -20,6 +20,7 @@
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
   <depend>qtbase5-dev</depend>
+  <depend>eigen</depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
   <export>

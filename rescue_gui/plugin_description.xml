@@ -13,4 +13,7 @@
   <class name="rescue_gui/EditMap" type="rescue_gui::EditMapTool" base_class_type="rviz::Tool">
     <description>Drag on the map to mark an area blocked (left), free (Shift) or a hazard (Ctrl); right click removes one. The station keeps them; the robots' planners see them.</description>
   </class>
+  <class name="rescue_gui/AlignMap" type="rescue_gui::AlignMapTool" base_class_type="rviz::Tool">
+    <description>Drag to move the selected robot's map (Shift: turn it about the robot); the RFID-SLAM station re-anchors it and re-optimises.</description>
+  </class>
 </library>

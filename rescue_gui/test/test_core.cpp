@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "rescue_gui/hud.h"
+#include "rescue_gui/map_tools.h"
 #include "rescue_gui/operator.h"
 #include "rescue_gui/team.h"
 #include "rescue_gui/victims.h"
@@ -200,4 +201,18 @@ TEST(Victims, SelectionSurvivesUpdatesAndClicksFindCrosses) {
   EXPECT_EQ(m.count(2), 1);
   m.update({b});
   EXPECT_EQ(m.selected(), nullptr);  // it left the list
+}
+
+TEST(MapTools, AlignedStartTranslatesOrTurnsAboutThePivot) {
+  const Eigen::Vector3d start(1.0, 1.0, 0.5);
+  Eigen::Vector3d s = alignedStart(start, {3.0, 2.0}, {6.0, 4.0}, false, Eigen::Vector2d::Zero());
+  EXPECT_NEAR(s.x(), 4.0, 1e-12);
+  EXPECT_NEAR(s.y(), 3.0, 1e-12);
+  EXPECT_NEAR(s.z(), 0.5, 1e-12);
+  // A quarter turn about (3, 1): the drag sweeps from east of the pivot to north of it. The start at (1, 1), 2 m
+  // west, goes 2 m south: (3, -1), its heading + 90 degrees.
+  s = alignedStart(start, {5.0, 1.0}, {3.0, 4.0}, true, {3.0, 1.0});
+  EXPECT_NEAR(s.x(), 3.0, 1e-12);
+  EXPECT_NEAR(s.y(), -1.0, 1e-12);
+  EXPECT_NEAR(s.z(), 0.5 + M_PI / 2, 1e-12);
 }

@@ -11,7 +11,8 @@
 // - the target tool: a click on the map sends the selected robot GOTO_POSE with the clicked map coordinates;
 // - the registry's red crosses appear where the map puts them;
 // - the map editing tool: a drag sends EditMap ADD with the dragged rectangle in the map (blocked; Shift: free), a
-//   right click inside an annotation sends REMOVE with its id, and with no store the tool says so.
+//   right click inside an annotation sends REMOVE with its id, and with no store the tool says so;
+// - the map alignment tool: a drag moves the selected robot's entry pose (from the station's graph) by the drag.
 #include <gtest/gtest.h>
 
 #include <QApplication>
@@ -28,7 +29,9 @@
 #include <ros/ros.h>
 #include <rescue_msgs/EditMap.h>
 #include <rescue_msgs/HighLevelCommand.h>
+#include <rescue_msgs/MapAlignment.h>
 #include <rescue_msgs/MapAnnotationArray.h>
+#include <rescue_msgs/RfidGraph.h>
 #include <rescue_msgs/LurkerCommand.h>
 #include <rescue_msgs/ReviewVictim.h>
 #include <rescue_msgs/VictimList.h>
@@ -430,6 +433,45 @@ TEST_F(Gui, DraggingOnTheMapMarksAnAreaAndARightClickRemovesIt) {
   QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, c + QPoint(20, -20));
   ASSERT_TRUE(spinUntil([&] { return tool->lastResult().contains("is not there"); }, 6000))
       << tool->lastResult().toStdString();
+  tools->setCurrentTool(tools->getTool(0));
+}
+
+TEST_F(Gui, DraggingARobotsMapSendsItsNewAnchor) {
+  rviz::ToolManager* tools = g_frame->getManager()->getToolManager();
+  rviz::Tool* tool = nullptr;
+  for (int i = 0; i < tools->numTools(); ++i)
+    if (tools->getTool(i)->getClassId() == "rescue_gui/AlignMap") tool = tools->getTool(i);
+  ASSERT_NE(tool, nullptr);
+  tools->setCurrentTool(tool);
+  auto graph = nh.advertise<rescue_msgs::RfidGraph>("/station/rfid_graph", 1, true);
+  rescue_msgs::RfidGraph g;
+  rescue_msgs::RfidNode start;
+  start.uid = "start/zerg2", start.type = rescue_msgs::RfidNode::START, start.pose.x = 1.0, start.pose.y = 1.0;
+  g.nodes.push_back(start);
+  graph.publish(g);
+  std::vector<rescue_msgs::MapAlignment> got;
+  auto sub = nh.subscribe<rescue_msgs::MapAlignment>(
+      "/station/map_alignment", 5, [&](const rescue_msgs::MapAlignmentConstPtr& m) { got.push_back(*m); });
+  OperatorSelection::instance().setRobot("zerg2");
+  spinUntil([&] { return sub.getNumPublishers() > 0; }, 3000);
+  spinUntil(nullptr, 300);
+  rviz::RenderPanel* view = g_frame->getManager()->getRenderPanel();
+  const QPoint c(view->width() / 2, view->height() / 2);
+  // Map (3, 2) to (6, 4): the entry at (1, 1) moves to (4, 3).
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, c + QPoint(-40, 20));
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, c + QPoint(20, -20));
+  ASSERT_TRUE(spinUntil([&] { return !got.empty(); }, 5000)) << "no MapAlignment";
+  EXPECT_EQ(got[0].robot, "zerg2");
+  EXPECT_TRUE(got[0].manual);
+  EXPECT_NEAR(got[0].map_from_robot.x, 4.0, 0.1);
+  EXPECT_NEAR(got[0].map_from_robot.y, 3.0, 0.1);
+  EXPECT_NEAR(got[0].map_from_robot.theta, 0.0, 1e-6);
+  // A robot the station does not know: nothing is sent.
+  OperatorSelection::instance().setRobot("zerg9");
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, c + QPoint(-40, 20));
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, c + QPoint(20, -20));
+  spinUntil(nullptr, 300);
+  EXPECT_EQ(got.size(), 1u);
   tools->setCurrentTool(tools->getTool(0));
 }
 

@@ -1,6 +1,7 @@
 #include "rescue_slam/rfid_slam_graph.h"
 
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
@@ -69,6 +70,34 @@ int RfidSlamGraph::addEdge(const std::string& agent, const std::string& uid, dou
   return id;
 }
 
+bool RfidSlamGraph::setStart(const std::string& agent, const Eigen::Vector3d& start_in_map) {
+  auto it = agents_.find(agent);
+  if (it == agents_.end() || !start_in_map.allFinite()) return false;
+  const std::vector<int>& vs = it->second.vertices;
+  const Eigen::Vector3d old = graph_.vertices.at(vs.front());
+  // The rigid motion that takes the old start to the new one, applied to the agent's current estimate.
+  const Eigen::Vector3d delta = composePose(start_in_map, rescue_common::inversePose(old));
+  for (int v : vs) graph_.vertices[v] = composePose(delta, graph_.vertices.at(v));
+  graph_.vertices[vs.front()] = start_in_map;
+  dead_reckoned_[vs.front()] = start_in_map;
+  for (size_t k = 1; k < vs.size(); ++k) {
+    // The chain edge into vertex k (from the agent's previous vertex) carries its odometry displacement.
+    for (const PoseGraphEdge& e : graph_.edges)
+      if (e.to == vs[k] && e.from == vs[k - 1]) {
+        dead_reckoned_[vs[k]] = composePose(dead_reckoned_.at(vs[k - 1]), e.measurement);
+        break;
+      }
+  }
+  force_full_solve_ = true;
+  return true;
+}
+
+Eigen::Vector3d RfidSlamGraph::start(const std::string& agent) const {
+  auto it = agents_.find(agent);
+  if (it == agents_.end()) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  return graph_.vertices.at(it->second.vertices.front());
+}
+
 std::vector<int> RfidSlamGraph::agentVertices(const std::string& agent) const {
   auto it = agents_.find(agent);
   return it == agents_.end() ? std::vector<int>() : it->second.vertices;
@@ -78,8 +107,9 @@ PoseGraphOptimizerResult RfidSlamGraph::optimize(const PoseGraphOptimizerOptions
   PoseGraphOptimizerOptions o = options;
   o.linear_initialization = o_.linear_initialization;
   const size_t new_edges = graph_.edges.size() - edges_at_solve_;
-  const bool few =
-      optimized_ && o_.incremental_max_new_edges > 0 && new_edges <= static_cast<size_t>(o_.incremental_max_new_edges);
+  const bool few = optimized_ && !force_full_solve_ && o_.incremental_max_new_edges > 0 &&
+                   new_edges <= static_cast<size_t>(o_.incremental_max_new_edges);
+  force_full_solve_ = false;
   if (few && loop_edges_ == loops_at_solve_) {
     // Every new edge hangs a new vertex off a chain's end, placed by composition from the solved one (addEdge):
     // its residual is zero and nothing else moves, so this is the optimum of the extended graph.

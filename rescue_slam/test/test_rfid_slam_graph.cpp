@@ -145,3 +145,37 @@ TEST(RfidSlamGraph, IncrementalResolveMatchesFullSolve) {
   for (const auto& kv : full.graph().vertices)
     EXPECT_LT((inc.pose(kv.first).head<2>() - kv.second.head<2>()).norm(), 1e-3) << "vertex " << kv.first;
 }
+
+TEST(RfidSlamGraph, AManualAlignmentMovesAnAgentsMapRigidlyUnlessTagsHoldIt) {
+  Eigen::Matrix3d cov = Eigen::Vector3d(0.01, 0.01, 1e-4).asDiagonal();
+  // Alone: agent a reads T1 2 m ahead and T2 2 m further. Its start moved to (1, 1) turned 90 degrees left: the
+  // reads follow rigidly, to (1, 3) and (1, 5).
+  RfidSlamGraph g;
+  g.addAgent("a", Eigen::Vector3d::Zero(), false);
+  const int v1 = g.addEdge("a", "T1", 1.0, Eigen::Vector3d(2, 0, 0), cov);
+  const int v2 = g.addEdge("a", "T2", 2.0, Eigen::Vector3d(2, 0, 0), cov);
+  g.optimize();
+  ASSERT_TRUE(g.setStart("a", Eigen::Vector3d(1.0, 1.0, M_PI / 2)));
+  EXPECT_NEAR(g.start("a").y(), 1.0, 1e-12);
+  const auto r = g.optimize();
+  EXPECT_NE(r.message.find("incremental"), 0u) << "a manual alignment needs a full solve: " << r.message;
+  EXPECT_NEAR(g.pose(v1).x(), 1.0, 1e-6);
+  EXPECT_NEAR(g.pose(v1).y(), 3.0, 1e-6);
+  EXPECT_NEAR(g.pose(v2).y(), 5.0, 1e-6);
+  EXPECT_NEAR(g.deadReckonedPose(v2).y(), 5.0, 1e-9);  // dead reckoning from the new start as well
+  EXPECT_FALSE(g.setStart("nobody", Eigen::Vector3d::Zero()));
+  EXPECT_FALSE(g.setStart("a", Eigen::Vector3d(NAN, 0, 0)));
+  EXPECT_TRUE(std::isnan(g.start("nobody").x()));
+  // With a tag shared with agent b (fixed at the origin, who read T1 at (2, 0)), moving a's start by 1 m along y
+  // leaves a's read of T1 between the two: the loop edge (std 0.4 m) pulls against a's own chain (std 0.1 m).
+  RfidSlamGraph h;
+  h.addAgent("a", Eigen::Vector3d::Zero(), false);
+  h.addAgent("b", Eigen::Vector3d::Zero(), false);
+  const int a1 = h.addEdge("a", "T1", 1.0, Eigen::Vector3d(2, 0, 0), cov);
+  h.addEdge("b", "T1", 2.0, Eigen::Vector3d(2, 0, 0), cov);
+  h.optimize();
+  ASSERT_TRUE(h.setStart("a", Eigen::Vector3d(0.0, 1.0, 0.0)));
+  h.optimize();
+  // Along y: a's read at 1 - e, b's at e', with e / 0.01 = (1 - e - e') / 0.16 = e' / 0.01: e = e' = 1 / 18.
+  EXPECT_NEAR(h.pose(a1).y(), 1.0 - 1.0 / 18.0, 1e-3);
+}

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The operator's commands on an exploring Zerg (runs after explore_goto in explore_sim.test, on the same robot), as
+"""The operator's commands on an exploring Zerg (explore_sim.test, which rostest launches afresh for each test), as
 IncidentCommander and RoboGui send them. Asserted:
 - STOP (rescue_msgs/HighLevelCommand on /zerg1/high_level_command): the robot stands still (< 5 cm in 3 s);
 - commands on /zerg1/cmd_vel from another node (RoboGui driving) take precedence: the robot turns with them and the

@@ -50,6 +50,12 @@ class RfidSlamGraph {
   // Registers an agent with its start pose in the map (the station knows where everyone entered).
   void addAgent(const std::string& agent, const Eigen::Vector3d& start_in_map, bool human);
   bool hasAgent(const std::string& agent) const { return agents_.count(agent) > 0; }
+  // An operator's manual alignment of an agent's map (MapAlignment): its start vertex, which anchors its chain, is
+  // moved to start_in_map. The agent's vertices are carried along rigidly as the initial guess and its dead-reckoned
+  // poses recomposed; the next optimize() is a full solve, in which tags shared with others pull against the move.
+  // false for an unknown agent or a non-finite pose.
+  bool setStart(const std::string& agent, const Eigen::Vector3d& start_in_map);
+  Eigen::Vector3d start(const std::string& agent) const;  // NaN for an unknown agent
   // The agent read tag uid at time t; d is the pose of the new observation in the frame of the agent's previous one
   // (its start for the first), with covariance cov. Returns the new vertex id, or -1 for an unknown agent or
   // non-finite input. A tag seen before (by anyone) also gets a loop edge to its first observation.
@@ -89,6 +95,7 @@ class RfidSlamGraph {
   size_t edges_at_solve_ = 0, loops_at_solve_ = 0;  // graph size at the last optimisation
   size_t loop_edges_ = 0;
   bool optimized_ = false;
+  bool force_full_solve_ = false;  // after a manual alignment
 };
 
 }  // namespace rescue_slam

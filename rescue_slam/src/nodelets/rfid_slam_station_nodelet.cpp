@@ -2,7 +2,10 @@
 // into the joint graph, optimises it on each new edge, and publishes the corrected graph (rescue_msgs/RfidGraph on
 // "rfid_graph", markers with covariance ellipses on "rfid_graph_markers"), each agent's corrected trajectory
 // (nav_msgs/Path on "<agent>/corrected_path", eq 4.45 over its odometry "/<agent>/odom") and the
-// map -> <agent>/odom transforms. Thin glue around RfidSlamGraph and interpolateTrajectory.
+// map -> <agent>/odom transforms. An operator's manual alignment of an agent's map ("map_alignment",
+// rescue_msgs/MapAlignment: map_from_robot = the agent's start, i.e. where its odometry's origin lies in the map;
+// rescue_gui's Align map tool) moves that agent's anchor and re-optimises: tags it shares with others pull against
+// the move. Thin glue around RfidSlamGraph and interpolateTrajectory.
 #include <cmath>
 #include <map>
 #include <memory>
@@ -21,6 +24,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <rescue_msgs/MapAlignment.h>
 #include <rescue_msgs/RfidEdge.h>
 #include <rescue_msgs/RfidGraph.h>
 
@@ -68,6 +72,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
       subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
           "/" + name + "/odom", 200, [this, name](const nav_msgs::Odometry::ConstPtr& m) { onOdom(name, m); }));
     }
+    alignment_sub_ = nh.subscribe("map_alignment", 5, &RfidSlamStationNodelet::onAlignment, this);
     graph_pub_ = nh.advertise<rescue_msgs::RfidGraph>("rfid_graph", 2, true);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("rfid_graph_markers", 2, true);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
@@ -132,6 +137,30 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     updateCorrections();
     publishGraph(m->t_to);
     for (auto& kv : tracks_) kv.second.path_stale = true;  // every corrected read may have moved
+    publishPathsLocked();
+  }
+
+  void onAlignment(const rescue_msgs::MapAlignment::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    const Eigen::Vector3d start(m->map_from_robot.x, m->map_from_robot.y, m->map_from_robot.theta);
+    if (!graph_->hasAgent(m->robot) || !start.allFinite()) {
+      ++alignments_refused_;
+      NODELET_WARN("rfid_slam_station: alignment of '%s' refused: %s", m->robot.c_str(),
+                   graph_->hasAgent(m->robot) ? "not finite" : "no such agent");
+      return;
+    }
+    graph_->setStart(m->robot, start);
+    Track& tr = tracks_[m->robot];
+    tr.start = start;
+    ++alignments_;
+    NODELET_INFO("rfid_slam_station: %s's map aligned by the operator: start (%.2f, %.2f, %.2f)", m->robot.c_str(),
+                 start.x(), start.y(), start.z());
+    const auto r = graph_->optimize(optimizer_);
+    if (!r.error.empty()) NODELET_ERROR("rfid_slam_station: graph not optimised: %s", r.error.c_str());
+    last_chi2_ = r.final_chi2;
+    updateCorrections();
+    publishGraph(ros::Time::now());
+    for (auto& kv : tracks_) kv.second.path_stale = true;
     publishPathsLocked();
   }
 
@@ -303,6 +332,8 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     s.add("last chi2", last_chi2_);
     s.add("last solve (s)", last_solve_s_);
     s.add("rejected edges", rejected_);
+    s.add("manual alignments", alignments_);
+    s.add("manual alignments refused", alignments_refused_);
   }
 
   std::unique_ptr<RfidSlamGraph> graph_;
@@ -312,7 +343,8 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
   double path_period_ = 2.0;  // s between corrected-path updates without new edges
   double tf_rate_ = 10.0;     // Hz of map -> <agent>/odom
   double last_chi2_ = 0.0, last_solve_s_ = 0.0;
-  unsigned long edges_ = 0, rejected_ = 0;
+  unsigned long edges_ = 0, rejected_ = 0, alignments_ = 0, alignments_refused_ = 0;
+  ros::Subscriber alignment_sub_;
   std::mutex mutex_;
   std::vector<ros::Subscriber> subs_;
   ros::Publisher graph_pub_, marker_pub_;
