@@ -1,6 +1,7 @@
 // The station of RFID-SLAM (thesis 4.3, SPEC 3.7-3.11): collects every agent's RFID edges ("/<agent>/rfid/edges")
 // into the joint graph, optimises it on each new edge, and publishes the corrected graph (rescue_msgs/RfidGraph on
-// "rfid_graph", markers with covariance ellipses on "rfid_graph_markers"), each agent's corrected trajectory
+// "rfid_graph", markers with covariance ellipses on "rfid_graph_markers", and the same graph before correction, as
+// the agents' odometry placed it, on "rfid_graph_markers_uncorrected"), each agent's corrected trajectory
 // (nav_msgs/Path on "<agent>/corrected_path", eq 4.45 over its odometry "/<agent>/odom") and the
 // map -> <agent>/odom transforms. An operator's manual alignment of an agent's map ("map_alignment",
 // rescue_msgs/MapAlignment: map_from_robot = the agent's start, i.e. where its odometry's origin lies in the map;
@@ -75,6 +76,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     alignment_sub_ = nh.subscribe("map_alignment", 5, &RfidSlamStationNodelet::onAlignment, this);
     graph_pub_ = nh.advertise<rescue_msgs::RfidGraph>("rfid_graph", 2, true);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("rfid_graph_markers", 2, true);
+    uncorrected_pub_ = nh.advertise<visualization_msgs::MarkerArray>("rfid_graph_markers_uncorrected", 2, true);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID("station");
     diagnostics_->add("rfid slam", this, &RfidSlamStationNodelet::diagnose);
@@ -315,6 +317,33 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     ma.markers.push_back(lines);
     graph_pub_.publish(g);
     marker_pub_.publish(ma);
+    // Before correction: every vertex where its agent's odometry put it (dead reckoning from its start), grey.
+    visualization_msgs::MarkerArray before;
+    before.markers.push_back(clear);
+    visualization_msgs::Marker edges = lines, points;
+    edges.ns = "rfid_edges_uncorrected";
+    edges.points.clear();
+    edges.color.r = edges.color.g = edges.color.b = 0.6f, edges.color.a = 0.7f;
+    points = edges;
+    points.ns = "rfid_vertices_uncorrected";
+    points.type = visualization_msgs::Marker::SPHERE_LIST;
+    points.scale.x = points.scale.y = points.scale.z = 0.15;
+    for (const auto& v : graph_->vertices()) {
+      const Eigen::Vector3d p = graph_->deadReckonedPose(v.id);
+      geometry_msgs::Point q;
+      q.x = p.x(), q.y = p.y(), q.z = 0.02;
+      points.points.push_back(q);
+    }
+    for (const auto& ed : graph_->graph().edges) {
+      const Eigen::Vector3d a = graph_->deadReckonedPose(ed.from), b = graph_->deadReckonedPose(ed.to);
+      geometry_msgs::Point pa, pb;
+      pa.x = a.x(), pa.y = a.y(), pb.x = b.x(), pb.y = b.y();
+      edges.points.push_back(pa);
+      edges.points.push_back(pb);
+    }
+    before.markers.push_back(points);
+    before.markers.push_back(edges);
+    uncorrected_pub_.publish(before);
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
@@ -347,7 +376,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
   ros::Subscriber alignment_sub_;
   std::mutex mutex_;
   std::vector<ros::Subscriber> subs_;
-  ros::Publisher graph_pub_, marker_pub_;
+  ros::Publisher graph_pub_, marker_pub_, uncorrected_pub_;
   tf2_ros::TransformBroadcaster tf_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   ros::WallTimer diag_timer_;
