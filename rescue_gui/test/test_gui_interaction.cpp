@@ -8,7 +8,8 @@
 //   removes them; an image of an unexpected encoding is refused with the reason; a silent robot is greyed;
 // - victims: a VictimList shows in the list with its crop; Confirm calls ReviewVictim with the victim's id; with the
 //   service gone, the review fails with a visible message while the GUI keeps processing events;
-// - the target tool: a click on the map sends the selected robot GOTO_POSE with the clicked map coordinates;
+// - the target tool: a click on the map sends the selected robot GOTO_POSE with the clicked map coordinates; a click
+//   outside the station's global grid or on a cell of it nobody has seen sends nothing and the panel says why;
 // - the registry's red crosses appear where the map puts them;
 // - the map editing tool: a drag sends EditMap ADD with the dragged rectangle in the map (blocked; Shift: free), a
 //   right click inside an annotation sends REMOVE with its id, and with no store the tool says so;
@@ -24,6 +25,7 @@
 #include <functional>
 
 #include <geometry_msgs/Twist.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/package.h>
 #include <ros/ros.h>
@@ -329,8 +331,17 @@ TEST_F(Gui, AClickOnTheMapSendsTheSelectedRobotThere) {
   std::vector<rescue_msgs::HighLevelCommand> got;
   auto sub = nh.subscribe<rescue_msgs::HighLevelCommand>(
       "/zerg2/high_level_command", 5, [&](const rescue_msgs::HighLevelCommandConstPtr& c) { got.push_back(*c); });
+  // The station's map: 10 x 6 m from the origin at 0.5 m, unexplored west of x = 3 m.
+  auto grid_pub = nh.advertise<nav_msgs::OccupancyGrid>("/station/global_grid", 1, true);
+  nav_msgs::OccupancyGrid grid;
+  grid.header.frame_id = "map";
+  grid.info.resolution = 0.5f, grid.info.width = 20, grid.info.height = 12;
+  grid.info.origin.orientation.w = 1.0;
+  for (int j = 0; j < 12; ++j)
+    for (int i = 0; i < 20; ++i) grid.data.push_back(i < 6 ? -1 : 0);
+  grid_pub.publish(grid);
   rviz::RenderPanel* view = m->getRenderPanel();
-  spinUntil(nullptr, 300);
+  spinUntil(nullptr, 500);
   // The view: 20 px/m centred on (5, 3). 60 px right and 40 px up of the centre is (8, 5).
   const QPoint click(view->width() / 2 + 60, view->height() / 2 - 40);
   QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, click);
@@ -340,11 +351,28 @@ TEST_F(Gui, AClickOnTheMapSendsTheSelectedRobotThere) {
   EXPECT_EQ(got[0].target.header.frame_id, "map");
   EXPECT_NEAR(got[0].target.pose.position.x, 8.0, 0.1);
   EXPECT_NEAR(got[0].target.pose.position.y, 5.0, 0.1);
+  // Off the map: (12, 5) outside the grid, (2, 5) on an unexplored cell.
+  IncidentCommanderPanel* ic = panel<IncidentCommanderPanel>();
+  ASSERT_TRUE(ic);
+  const QPoint centre(view->width() / 2, view->height() / 2);
+  tools->setCurrentTool(target);  // the tool hands back to the default one after each click, as rviz's goal tool
+  QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, centre + QPoint(140, -40));
+  spinUntil(nullptr, 300);
+  EXPECT_EQ(got.size(), 1u);
+  EXPECT_TRUE(ic->statusLabel()->text().contains("outside the station's map"))
+      << ic->statusLabel()->text().toStdString();
+  tools->setCurrentTool(target);
+  QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, centre + QPoint(-60, -40));
+  spinUntil(nullptr, 300);
+  EXPECT_EQ(got.size(), 1u);
+  EXPECT_TRUE(ic->statusLabel()->text().contains("unexplored cell")) << ic->statusLabel()->text().toStdString();
   // No robot selected: nothing is sent.
   OperatorSelection::instance().setRobot("");
+  tools->setCurrentTool(target);
   QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, click);
   spinUntil(nullptr, 300);
   EXPECT_EQ(got.size(), 1u);
+  EXPECT_TRUE(ic->statusLabel()->text().contains("select a robot first")) << ic->statusLabel()->text().toStdString();
   tools->setCurrentTool(tools->getTool(0));
 }
 

@@ -1,6 +1,8 @@
 #include "target_tool.h"
 
 #include <OgrePlane.h>
+#include <cmath>
+#include <cstdio>
 #include <OgreVector3.h>
 
 #include <geometry_msgs/PoseStamped.h>
@@ -23,6 +25,8 @@ TargetTool::TargetTool() { shortcut_key_ = 't'; }  // 'g' is rviz's 2D Nav Goal
 void TargetTool::onInitialize() {
   setName("Assign target");
   map_frame_ = new rviz::StringProperty("Map frame", "map", "The frame targets are sent in", getPropertyContainer());
+  grid_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>("/station/global_grid", 1,
+                                                     [this](const nav_msgs::OccupancyGridConstPtr& g) { grid_ = g; });
 }
 
 bool TargetTool::sendTarget(double x, double y, std::string* error) {
@@ -42,6 +46,21 @@ bool TargetTool::sendTarget(double x, double y, std::string* error) {
       p = context_->getFrameManager()->getTF2BufferPtr()->transform(p, map, ros::Duration(0.1));
     } catch (const std::exception& e) {
       *error = "no transform from " + p.header.frame_id + " to " + map + ": " + e.what();
+      return false;
+    }
+  }
+  if (grid_ && grid_->info.resolution > 0.0f && grid_->header.frame_id == map) {
+    // Off the map: outside the global grid, or on a cell no robot has seen.
+    const auto& info = grid_->info;
+    const int i = static_cast<int>(std::floor((p.pose.position.x - info.origin.position.x) / info.resolution));
+    const int j = static_cast<int>(std::floor((p.pose.position.y - info.origin.position.y) / info.resolution));
+    const bool inside = i >= 0 && j >= 0 && i < int(info.width) && j < int(info.height) &&
+                        grid_->data.size() == size_t(info.width) * info.height;
+    if (!inside || grid_->data[size_t(j) * info.width + i] < 0) {
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), "(%.2f, %.2f) is %s the station's map", p.pose.position.x, p.pose.position.y,
+                    inside ? "on an unexplored cell of" : "outside");
+      *error = buf;
       return false;
     }
   }
