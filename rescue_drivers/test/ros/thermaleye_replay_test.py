@@ -89,9 +89,12 @@ class ThermalEyeReplay(unittest.TestCase):
         # One camera_info per image, same stamp (the two topics arrive separately: the last pair may be half in).
         self.assertLessEqual(abs(len(info) - len(got)), 2)
         image_stamps = set(stamps)
-        # The snapshot may hold the newest pair's camera_info before its image: only the ones up to the last image.
-        self.assertTrue(all(i.header.stamp in image_stamps for i in info if i.header.stamp <= stamps[-1]),
-                        "a camera_info without its image")
+        # Every camera_info has its image: the snapshot may hold the newest pair's camera_info before its image has
+        # come in, so the images are taken again a moment later (every info of the snapshot checked, none skipped).
+        time.sleep(0.5)
+        with lock:
+            image_stamps |= {m.header.stamp for _, m in images}
+        self.assertTrue(all(i.header.stamp in image_stamps for i in info), "a camera_info without its image")
         self.assertAlmostEqual(info[0].K[0], 171.561, places=3)
         self.assertAlmostEqual(info[0].K[4], 179.321, places=3)
         # The two subscriptions connect separately: the first camera_info belongs to one of the first images.

@@ -2,9 +2,6 @@
 
 #include <OgrePlane.h>
 #include <OgreVector3.h>
-#include <QApplication>
-#include <QPointer>
-#include <thread>
 
 #include <pluginlib/class_list_macros.hpp>
 #include <rescue_msgs/EditMap.h>
@@ -13,6 +10,7 @@
 #include <rviz/properties/string_property.h>
 #include <rviz/viewport_mouse_event.h>
 
+#include "async_service.h"
 #include "rescue_mapping/map_annotations.h"
 
 namespace rescue_gui {
@@ -50,29 +48,18 @@ void EditMapTool::call(int action, int type, double x0, double y0, double x1, do
     std::lock_guard<std::mutex> l(result_mutex_);
     result_.clear();
   }
-  const std::string service = service_->getStdString();
-  QPointer<EditMapTool> self(this);
-  std::thread([self, srv, service]() mutable {
-    QString r;
-    if (!ros::service::waitForService(service, ros::Duration(2.0)))
-      r = QString::fromStdString("the map annotation store (" + service + ") is not there");
-    else if (!ros::service::call(service, srv))
-      r = QString::fromStdString("the call to " + service + " failed");
-    else
-      r = srv.response.success ? QString("annotation %1: done").arg(srv.response.id)
-                               : QString::fromStdString("refused: " + srv.response.message);
-    QMetaObject::invokeMethod(
-        qApp,
-        [self, r] {
-          if (!self) return;
-          {
-            std::lock_guard<std::mutex> l(self->result_mutex_);
-            self->result_ = r;
-          }
-          self->setStatus("Edit map: " + r);
-        },
-        Qt::QueuedConnection);
-  }).detach();
+  callServiceAsync<rescue_msgs::EditMap, EditMapTool>(
+      this, service_->getStdString(), "the map annotation store", srv,
+      [](EditMapTool* t, bool called, const rescue_msgs::EditMap& r, const QString& error) {
+        const QString result = !called              ? error
+                               : r.response.success ? QString("annotation %1: done").arg(r.response.id)
+                                                    : QString::fromStdString("refused: " + r.response.message);
+        {
+          std::lock_guard<std::mutex> l(t->result_mutex_);
+          t->result_ = result;
+        }
+        t->setStatus("Edit map: " + result);
+      });
 }
 
 int EditMapTool::processMouseEvent(rviz::ViewportMouseEvent& event) {

@@ -5,12 +5,10 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
-#include <QPointer>
 #include <QShortcut>
 #include <QSplitter>
 #include <QVBoxLayout>
 #include <cmath>
-#include <thread>
 
 #include <nav_msgs/Odometry.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -18,6 +16,7 @@
 #include <rescue_msgs/McuState.h>
 #include <rescue_msgs/ReviewVictim.h>
 
+#include "async_service.h"
 #include "dock_area.h"
 #include "image_conversion.h"
 #include "operator_selection.h"
@@ -149,15 +148,7 @@ void IncidentCommanderPanel::setTeam(const std::vector<TeamEntry>& team) {
     const std::string name = a.name;
     if (a.kind != AgentKind::RESPONDER)
       high_level_[name] = nh_.advertise<rescue_msgs::HighLevelCommand>(commandTopics(name, a.kind).high_level, 5);
-    subs_.push_back(
-        nh_.subscribe<nav_msgs::Odometry>("/" + name + "/odom", 2, [this, name](const nav_msgs::OdometryConstPtr& m) {
-          team_.position(name, now(), m->pose.pose.position.x, m->pose.pose.position.y);
-        }));
-    subs_.push_back(nh_.subscribe<rescue_msgs::McuState>("/" + name + "/mcu_state", 2,
-                                                         [this, name](const rescue_msgs::McuStateConstPtr& m) {
-                                                           team_.battery(name, now(), m->battery_voltage);
-                                                           team_.tagsLeft(name, now(), m->tags_remaining);
-                                                         }));
+    for (auto& sub : subscribeTeamFeed(nh_, &team_, name)) subs_.push_back(sub);
     const int row = table_->rowCount();
     table_->insertRow(row);
     for (int c = 0; c < COL_COUNT; ++c) table_->setItem(row, c, new QTableWidgetItem);
@@ -321,26 +312,11 @@ void IncidentCommanderPanel::review(int action) {
   srv.request.id = v->id;
   srv.request.action = static_cast<uint8_t>(action);
   srv.request.note = note_->text().toStdString();
-  const std::string service = review_service_;
-  QPointer<IncidentCommanderPanel> self(this);
-  // The call runs on its own thread, bounded by a timeout for the service to appear; the answer comes back to the
-  // GUI thread through the event loop (qApp outlives the panel; the QPointer says whether the panel still does).
-  std::thread([self, srv, service]() mutable {
-    bool ok = false;
-    QString message;
-    if (!ros::service::waitForService(service, ros::Duration(2.0)))
-      message = QString::fromStdString("the victim registry (" + service + ") is not there");
-    else if (!ros::service::call(service, srv))
-      message = QString::fromStdString("the call to " + service + " failed");
-    else
-      ok = srv.response.success, message = QString::fromStdString(srv.response.message);
-    QMetaObject::invokeMethod(
-        qApp,
-        [self, ok, message] {
-          if (self) self->reviewDone(ok, message);
-        },
-        Qt::QueuedConnection);
-  }).detach();
+  callServiceAsync<rescue_msgs::ReviewVictim, IncidentCommanderPanel>(
+      this, review_service_, "the victim registry", srv,
+      [](IncidentCommanderPanel* p, bool called, const rescue_msgs::ReviewVictim& r, const QString& error) {
+        p->reviewDone(called && r.response.success, called ? QString::fromStdString(r.response.message) : error);
+      });
 }
 
 void IncidentCommanderPanel::reviewDone(bool ok, const QString& message) {

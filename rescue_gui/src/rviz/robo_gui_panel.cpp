@@ -92,16 +92,7 @@ void RoboGuiPanel::setTeam(const std::vector<TeamEntry>& team) {
     if (!t.lurker_cmd.empty()) io.lurker_cmd = nh_.advertise<rescue_msgs::LurkerCommand>(t.lurker_cmd, 5);
     io.high_level = nh_.advertise<rescue_msgs::HighLevelCommand>(t.high_level, 5);
     const std::string name = a.name;
-    // Every robot's heartbeat, whether selected or not: its odometry and its MCU state.
-    io.heartbeat =
-        nh_.subscribe<nav_msgs::Odometry>("/" + name + "/odom", 2, [this, name](const nav_msgs::OdometryConstPtr& m) {
-          team_.position(name, now(), m->pose.pose.position.x, m->pose.pose.position.y);
-        });
-    io.mcu = nh_.subscribe<rescue_msgs::McuState>("/" + name + "/mcu_state", 2,
-                                                  [this, name](const rescue_msgs::McuStateConstPtr& m) {
-                                                    team_.battery(name, now(), m->battery_voltage);
-                                                    team_.tagsLeft(name, now(), m->tags_remaining);
-                                                  });
+    io.heartbeat = subscribeTeamFeed(nh_, &team_, name);  // whether selected or not
     robots_->addItem(QString::fromStdString(name));
   }
   robots_->blockSignals(false);

@@ -55,7 +55,7 @@ class RoboGuiPanel : public rviz::Panel {
   struct RobotIo {
     AgentKind kind = AgentKind::UNKNOWN;
     ros::Publisher cmd_vel, lurker_cmd, high_level;
-    ros::Subscriber heartbeat, mcu;
+    std::vector<ros::Subscriber> heartbeat;  // odom, mcu_state
   };
   void setTeam(const std::vector<TeamEntry>& team);
   void subscribeSelected();

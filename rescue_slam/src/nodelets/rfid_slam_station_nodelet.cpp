@@ -131,13 +131,18 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     }
     tracks_[m->agent].anchors.emplace_back(m->t_to.toSec(), v);
     ++edges_;
+    reoptimize(m->t_to);
+  }
+
+  // Optimises the graph and publishes what follows from it: corrections, graph, paths. Under mutex_.
+  void reoptimize(const ros::Time& stamp) {
     const ros::WallTime t0 = ros::WallTime::now();
     const auto r = graph_->optimize(optimizer_);
     last_solve_s_ = (ros::WallTime::now() - t0).toSec();
     if (!r.error.empty()) NODELET_ERROR_THROTTLE(5.0, "rfid_slam_station: graph not optimised: %s", r.error.c_str());
     last_chi2_ = r.final_chi2;
     updateCorrections();
-    publishGraph(m->t_to);
+    publishGraph(stamp);
     for (auto& kv : tracks_) kv.second.path_stale = true;  // every corrected read may have moved
     publishPathsLocked();
   }
@@ -157,13 +162,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     ++alignments_;
     NODELET_INFO("rfid_slam_station: %s's map aligned by the operator: start (%.2f, %.2f, %.2f)", m->robot.c_str(),
                  start.x(), start.y(), start.z());
-    const auto r = graph_->optimize(optimizer_);
-    if (!r.error.empty()) NODELET_ERROR("rfid_slam_station: graph not optimised: %s", r.error.c_str());
-    last_chi2_ = r.final_chi2;
-    updateCorrections();
-    publishGraph(ros::Time::now());
-    for (auto& kv : tracks_) kv.second.path_stale = true;
-    publishPathsLocked();
+    reoptimize(ros::Time::now());
   }
 
   // Odometry pose of an agent at time t, interpolated between its kept samples (kept every 5 cm or 0.1 s, so the
@@ -252,6 +251,14 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     }
   }
 
+  // An edge from a to b (x, y of each) on a LINE_LIST marker.
+  static void pushSegment(visualization_msgs::Marker* lines, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    geometry_msgs::Point pa, pb;
+    pa.x = a.x(), pa.y = a.y(), pb.x = b.x(), pb.y = b.y();
+    lines->points.push_back(pa);
+    lines->points.push_back(pb);
+  }
+
   void publishGraph(const ros::Time& stamp) {
     const auto marg = graph_->marginalCovariances();
     rescue_msgs::RfidGraphPtr g(new rescue_msgs::RfidGraph);
@@ -298,11 +305,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
       ma.markers.push_back(e);
     }
     for (const auto& ed : graph_->graph().edges) {
-      const Eigen::Vector3d a = graph_->pose(ed.from), b = graph_->pose(ed.to);
-      geometry_msgs::Point pa, pb;
-      pa.x = a.x(), pa.y = a.y(), pb.x = b.x(), pb.y = b.y();
-      lines.points.push_back(pa);
-      lines.points.push_back(pb);
+      pushSegment(&lines, graph_->pose(ed.from), graph_->pose(ed.to));
       rescue_msgs::RfidEdge m;
       m.agent = graph_->vertices()[ed.to].agent;
       m.from_uid = graph_->vertices()[ed.from].uid;
@@ -334,13 +337,8 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
       q.x = p.x(), q.y = p.y(), q.z = 0.02;
       points.points.push_back(q);
     }
-    for (const auto& ed : graph_->graph().edges) {
-      const Eigen::Vector3d a = graph_->deadReckonedPose(ed.from), b = graph_->deadReckonedPose(ed.to);
-      geometry_msgs::Point pa, pb;
-      pa.x = a.x(), pa.y = a.y(), pb.x = b.x(), pb.y = b.y();
-      edges.points.push_back(pa);
-      edges.points.push_back(pb);
-    }
+    for (const auto& ed : graph_->graph().edges)
+      pushSegment(&edges, graph_->deadReckonedPose(ed.from), graph_->deadReckonedPose(ed.to));
     before.markers.push_back(points);
     before.markers.push_back(edges);
     uncorrected_pub_.publish(before);
