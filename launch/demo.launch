@@ -16,6 +16,10 @@
   <arg name="pace" default="true"/>
   <!-- The Lurker explores (lurker1's mode in the scenario must say the same: explore, or route with false). -->
   <arg name="lurker_explore" default="true"/>
+  <!-- The command post's GPX server (the responders' wearables post to it) and the reports they send. -->
+  <arg name="command_post_port" default="8470"/>
+  <arg name="responder_reports" default="$(find rescue_launch)/config/demo_responder_reports.yaml"/>
+  <arg name="joypad" default=""/>  <!-- the command post's joypad device for RoboGui, e.g. /dev/input/js0 -->
 
   <include file="$(find rescue_launch)/sim.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -41,6 +45,8 @@
     <arg name="victim_robots" value="[zerg1, zerg2, lurker1]"/>
     <arg name="victim_database" value="$(arg map_dir)/victims.db"/>
     <arg name="annotations_file" value="$(arg map_dir)/map_annotations.yaml"/>
+    <arg name="mission_database" value="$(arg map_dir)/mission.db"/>
+    <arg name="command_post_port" value="$(arg command_post_port)"/>
   </include>
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
@@ -59,6 +65,18 @@
   </include>
   <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder1"/><arg name="radio_links_topic" value="/sim/radio"/><arg name="agents_file" value="$(arg scenario)"/></include>
   <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder2"/><arg name="radio_links_topic" value="/sim/radio"/><arg name="agents_file" value="$(arg scenario)"/></include>
+  <!-- The responders' wearables: their PDR track, tag reads and reports to the command post over the GPX protocol
+       (tokens: rescue_command/config/devices.yaml). -->
+  <include file="$(find rescue_command)/launch/wearable_feed.launch">
+    <arg name="agent" value="responder1"/><arg name="token" value="demo-token-responder1-6f1c9a"/>
+    <arg name="team_file" value="$(arg scenario)"/><arg name="server" value="http://127.0.0.1:$(arg command_post_port)"/>
+    <arg name="queue" value="$(arg map_dir)/responder1_wearable_queue.db"/><arg name="reports_file" value="$(arg responder_reports)"/>
+  </include>
+  <include file="$(find rescue_command)/launch/wearable_feed.launch">
+    <arg name="agent" value="responder2"/><arg name="token" value="demo-token-responder2-b27e04"/>
+    <arg name="team_file" value="$(arg scenario)"/><arg name="server" value="http://127.0.0.1:$(arg command_post_port)"/>
+    <arg name="queue" value="$(arg map_dir)/responder2_wearable_queue.db"/><arg name="reports_file" value="$(arg responder_reports)"/>
+  </include>
 
   <include if="$(arg record)" file="$(find rescue_launch)/record.launch">
     <arg name="bag" value="$(arg bag)"/>
@@ -71,4 +89,13 @@
     <param name="delay" value="20.0"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find rescue_launch)/rviz/demo.rviz"/>
+  <!-- RoboGui's joypad mapping, and the command post's joypad itself when a device is given (joypad:=/dev/input/js0):
+       it drives the robot selected in RoboGui. -->
+  <rosparam ns="/rescue_gui/pad" command="load" file="$(find rescue_drivers)/config/teleop.yaml"/>
+  <group unless="$(eval joypad == '')" ns="operator">
+    <node pkg="nodelet" type="nodelet" name="joy" args="standalone rescue_drivers/Joy" output="screen">
+      <rosparam command="load" file="$(find rescue_drivers)/config/joy.yaml"/>
+      <param name="device" value="$(arg joypad)"/>
+    </node>
+  </group>
 </launch>

@@ -16,5 +16,6 @@
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>rescue_gui</exec_depend>
+  <exec_depend>rescue_command</exec_depend>
   <test_depend>roslaunch</test_depend>
 </package>

@@ -16,7 +16,20 @@
   <arg name="victim_database" default="$(env HOME)/.ros/rescue_victims.db"/>
   <!-- Operators' map annotations (blocked / free / hazard areas; rescue_gui's EditMap tool), kept in this YAML file. -->
   <arg name="annotations_file" default="$(env HOME)/.ros/rescue_map_annotations.yaml"/>
+  <!-- The command post's GPX ingest server for the responders' wearables and its mission store (rescue_command). -->
+  <arg name="command_post" default="true"/>
+  <arg name="mission_database" default="$(env HOME)/.ros/rescue_mission.db"/>
+  <arg name="devices_file" default="$(find rescue_command)/config/devices.yaml"/>  <!-- the demo's tokens -->
+  <arg name="command_post_host" default="127.0.0.1"/>
+  <arg name="command_post_port" default="8470"/>
   <group ns="station">
+    <include if="$(arg command_post)" file="$(find rescue_command)/launch/command_post.launch">
+      <arg name="team_file" value="$(arg agents_file)"/>
+      <arg name="database" value="$(arg mission_database)"/>
+      <arg name="devices_file" value="$(arg devices_file)"/>
+      <arg name="host" value="$(arg command_post_host)"/>
+      <arg name="port" value="$(arg command_post_port)"/>
+    </include>
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="rfid_slam_station" args="load rescue_slam/RfidSlamStation manager" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/rfid_slam_station.yaml"/>

@@ -4,7 +4,7 @@ project(rescue_gui)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp rviz pluginlib rescue_msgs rescue_common rescue_mapping sensor_msgs
+find_package(catkin REQUIRED COMPONENTS roscpp rviz pluginlib rescue_msgs rescue_common rescue_drivers rescue_mapping sensor_msgs
   nav_msgs geometry_msgs tf2 tf2_ros tf2_geometry_msgs)
 find_package(Qt5 REQUIRED COMPONENTS Widgets Test)
 find_package(Eigen3 REQUIRED)

@@ -12,6 +12,7 @@
   <depend>pluginlib</depend>
   <depend>rescue_msgs</depend>
   <depend>rescue_common</depend>
+  <depend>rescue_drivers</depend>
   <depend>rescue_mapping</depend>
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>

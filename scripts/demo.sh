@@ -20,8 +20,9 @@ PORT=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0
 export ROS_MASTER_URI=http://127.0.0.1:$PORT ROS_HOSTNAME=127.0.0.1 ROS_LOG_DIR="$OUT/logs"
 echo "demo: running $(basename "$SCENARIO") (master on port $PORT, logs in out/logs)"
 set +e
+COMMAND_PORT=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 roslaunch -p "$PORT" rescue_launch demo.launch scenario:="$SCENARIO" bag:="$OUT/demo.bag" rviz:="$RVIZ" map_dir:="$OUT/maps" \
-  emulated_drivers:="$EMULATED_DRIVERS" \
+  emulated_drivers:="$EMULATED_DRIVERS" command_post_port:="$COMMAND_PORT" \
   > "$OUT/logs/roslaunch.log" 2>&1 &
 LAUNCH=$!
 # The parameters the stack runs with, for the report: roslaunch sets them all before it starts the first node.

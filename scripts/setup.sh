@@ -20,6 +20,7 @@ PACKAGES=(
   python3-yaml python3-numpy python3-matplotlib python3-venv python3-sklearn
   python3-scipy python3-pandas python3-seaborn python3-natsort python3-numexpr python3-argcomplete python3-colorama
   python3-pygments python3-packaging python3-pil python3-gpxpy python3-lxml
+  python3-aiohttp python3-xmlschema python3-requests python3-sensor-msgs
   python3-flake8 clang-format
   xvfb xauth x11-apps imagemagick
   clang libclang-rt-14-dev

@@ -68,6 +68,21 @@ std::vector<std::string> Estop::stopTargets(const std::vector<std::string>& robo
   return out;
 }
 
+void PadTeleop::update(bool active, const Velocity& v, double t) {
+  seen_ = true;
+  last_ = t;
+  active_ = active;
+  if (!active) latched_ = false;
+  v_ = v;
+}
+
+Velocity PadTeleop::command(double now) const {
+  if (!active_ || latched_ || !present(now)) return Velocity();
+  return v_;
+}
+
+Velocity operatorCommand(const Velocity& keys, const Velocity& pad) { return keys.isZero() ? pad : keys; }
+
 TrackRelays lurkerTracks(const Velocity& v) {
   const int ahead = v.linear > 0.0 ? 1 : v.linear < 0.0 ? -1 : 0;
   const int turn = v.angular > 0.0 ? 1 : v.angular < 0.0 ? -1 : 0;  // left positive

@@ -112,6 +112,39 @@ TEST(Operator, NothingDrivesWithoutTheDeadManAndStaleKeysStop) {
   EXPECT_TRUE(k.command(0.6).isZero());
 }
 
+TEST(Operator, APadThatVanishesOrIsHeldThroughASwitchDoesNotDrive) {
+  PadTeleop pad(0.5);
+  Velocity go;
+  go.linear = 0.4, go.angular = -0.2;
+  EXPECT_TRUE(pad.command(0.0).isZero());  // never seen
+  pad.update(false, go, 0.0);              // stick pushed, dead man not held
+  EXPECT_TRUE(pad.command(0.1).isZero());
+  pad.update(true, go, 0.2);
+  EXPECT_NEAR(pad.command(0.3).linear, 0.4, 1e-12);
+  EXPECT_NEAR(pad.command(0.7).angular, -0.2, 1e-12);  // 0.5 s after the last message: still fresh
+  EXPECT_TRUE(pad.command(0.71).isZero());             // then the pad has vanished: released
+  EXPECT_FALSE(pad.present(0.71));
+  // Held through a switch of robot: nothing until the dead man is let go once.
+  pad.update(true, go, 1.0);
+  pad.release();
+  pad.update(true, go, 1.05);
+  EXPECT_TRUE(pad.command(1.1).isZero());
+  pad.update(false, go, 1.15);
+  pad.update(true, go, 1.2);
+  EXPECT_NEAR(pad.command(1.25).linear, 0.4, 1e-12);
+  // Not held at the switch: the next press drives at once.
+  pad.update(false, go, 1.3);
+  pad.release();
+  pad.update(true, go, 1.35);
+  EXPECT_NEAR(pad.command(1.4).linear, 0.4, 1e-12);
+  // The keys override the pad while they drive.
+  Velocity keys;
+  EXPECT_NEAR(operatorCommand(keys, go).linear, 0.4, 1e-12);
+  keys.linear = 0.3;
+  EXPECT_NEAR(operatorCommand(keys, go).linear, 0.3, 1e-12);
+  EXPECT_NEAR(operatorCommand(keys, go).angular, 0.0, 1e-12);
+}
+
 TEST(Operator, SwitchingStopsThePreviousRobotAndReleaseSendsOneZero) {
   DriveSelector d;
   EXPECT_TRUE(d.select("zerg1").empty());

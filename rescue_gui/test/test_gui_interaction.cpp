@@ -4,6 +4,8 @@
 //   the event that handled the key, before the next control tick, each robot one STOP; the keys do not drive then;
 // - driving: Space + W drives the selected robot at the configured speed; switching robots sends the previous one a
 //   zero and nothing after it; releasing the dead-man key sends one zero;
+// - the joypad (/operator/joy) drives the selected robot; held through a switch it does not start the next one;
+//   when it vanishes mid-drive the robot gets one zero within the pad's timeout and nothing after it;
 // - HUD pixels: a wall 2 m ahead in the scan shows as green returns above the ring's centre, toggling layer 1
 //   removes them; an image of an unexpected encoding is refused with the reason; a silent robot is greyed;
 // - victims: a VictimList shows in the list with its crop; Confirm calls ReviewVictim with the victim's id; with the
@@ -41,6 +43,7 @@
 #include <rviz/tool_manager.h>
 #include <rviz/visualization_frame.h>
 #include <rviz/visualization_manager.h>
+#include <sensor_msgs/Joy.h>
 #include <sensor_msgs/LaserScan.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -183,6 +186,59 @@ TEST_F(Gui, DrivingAndSwitchingNeverLeavesARobotDriving) {
   spinUntil(nullptr, 300);
   EXPECT_EQ(z2.got.size(), n2);
   QTest::keyRelease(robo, Qt::Key_W);
+  ASSERT_TRUE(robo->selectRobot("zerg1"));
+}
+
+TEST_F(Gui, AJoypadDrivesTheSelectedRobotAndItsVanishingStopsIt) {
+  RoboGuiPanel* robo = panel<RoboGuiPanel>();
+  ASSERT_TRUE(robo);
+  robo->setEstop(false);
+  TwistLog z1, z2;
+  auto s1 = nh.subscribe("/zerg1/cmd_vel", 200, &TwistLog::cb, &z1);
+  auto s2 = nh.subscribe("/zerg2/cmd_vel", 200, &TwistLog::cb, &z2);
+  ros::Publisher pad = nh.advertise<sensor_msgs::Joy>("/operator/joy", 10);
+  ASSERT_TRUE(robo->selectRobot("zerg1"));
+  spinUntil([&] { return s1.getNumPublishers() > 0 && pad.getNumSubscribers() > 0; }, 5000);
+  // The teleop mapping of rescue_drivers/config/teleop.yaml (loaded into /rescue_gui/pad by the test's launch):
+  // dead man button 4, axis 1 ahead at 0.5 m/s full scale, dead zone 0.1.
+  sensor_msgs::Joy held;
+  held.axes.assign(6, 0.f);
+  held.buttons.assign(12, 0);
+  held.axes[1] = 1.f;
+  held.buttons[4] = 1;
+  auto stream = [&](const sensor_msgs::Joy& j, int ms) {
+    QElapsedTimer t;
+    t.start();
+    while (t.elapsed() < ms) {
+      pad.publish(j);
+      spinUntil(nullptr, 50);
+    }
+  };
+  z1.got.clear();
+  stream(held, 400);
+  ASSERT_FALSE(z1.got.empty()) << "the pad's dead man and stick drove nothing";
+  EXPECT_NEAR(z1.got.back().linear.x, 0.5, 1e-6);
+  // Held through a switch: zerg1 gets a zero and stops; zerg2 is not started by the held pad.
+  ASSERT_TRUE(robo->selectRobot("zerg2"));
+  z2.got.clear();
+  stream(held, 300);
+  EXPECT_EQ(z1.got.back().linear.x, 0.0);
+  for (const auto& t : z2.got) EXPECT_EQ(t.linear.x, 0.0) << "a pad held through the switch drove the next robot";
+  // Let go and pressed again: zerg2 drives. Then the pad vanishes mid-drive (no more messages, as when it is
+  // unplugged and its driver dies): within the pad's 0.5 s timeout and a control tick, one zero and then nothing.
+  sensor_msgs::Joy let_go = held;
+  let_go.buttons[4] = 0;
+  stream(let_go, 100);
+  stream(held, 300);
+  ASSERT_FALSE(z2.got.empty());
+  ASSERT_NEAR(z2.got.back().linear.x, 0.5, 1e-6);
+  QElapsedTimer vanished;
+  vanished.start();
+  ASSERT_TRUE(spinUntil([&] { return z2.got.back().linear.x == 0.0; }, 2000)) << "the robot drove on without its pad";
+  EXPECT_LT(vanished.elapsed(), 900);
+  const size_t n = z2.got.size();
+  spinUntil(nullptr, 300);
+  EXPECT_EQ(z2.got.size(), n) << "commands kept coming after the pad vanished";
   ASSERT_TRUE(robo->selectRobot("zerg1"));
 }
 

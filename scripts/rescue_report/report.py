@@ -7,7 +7,7 @@ import os
 
 import numpy as np
 
-from . import metrics
+from . import command_post, metrics
 from .metrics import rms
 
 ESTIMATORS = {"zerg": "slip-sensitive wheel odometry + IMU yaw, scan matching (Hokuyo, 4 m)",
@@ -417,6 +417,7 @@ def write_report(path, ctx):
     annotations_section(L, ctx["run"], [a for a in ("zerg1", "zerg2", "lurker1") if a in ctx["run"].truth],
                         ctx.get("t0", 0.0), summary)
     victims_section(L, ctx["out"], sc, ctx["run"], ctx.get("t0", 0.0), summary)
+    command_post.section(L, ctx["out"], sc, ctx["run"], ctx.get("t0", 0.0), summary)
     maps_section(L, ctx["out"], facts, ctx["height"], summary)
     geo = ctx["geo"]
     L.append("## Files\n")
@@ -425,9 +426,12 @@ def write_report(path, ctx):
     L.append("- `trajectories.gpx` (GPX 1.1) and `trajectories.kml` (Google Earth): tracks, tags and victims in WGS84 "
              "around %.5f, %.5f" % (geo.lat0, geo.lon0))
     L.append("- `summary.json`: the figures of this report; `params.yaml`: the parameters the stack ran with")
-    L.append("- `demo.bag`: the recorded run (all topics but images), replayable with `rosbag play --clock`\n")
+    L.append("- `demo.bag`: the recorded run (all topics but images), replayable with `rosbag play --clock`")
+    L.append("- `maps/mission.db`: the command post's mission store (SQLite); `maps/<responder>_wearable_queue.db`: "
+             "each wearable's store-and-forward queue\n")
     L.append("## Not in this run yet\n")
-    L.append("Components still to come and so absent here: the operator GUIs (RoboGui, IncidentCommander) and the "
-             "command post's services.")
+    L.append("Still to come and so absent here: the command post's exports (GPX with the rescue extension, KML, "
+             "GeoJSON, GeoTIFF) and its status page; the operator GUIs (RoboGui, IncidentCommander) run in "
+             "`make demo-rviz`.")
     with open(path, "w") as f:
         f.write("\n".join(L) + "\n")

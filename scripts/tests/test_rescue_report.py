@@ -213,3 +213,32 @@ def test_annotations_time_inside_before_and_after_the_mark():
     assert summary["annotations"][0]["after_s"] == pytest.approx(3.0, abs=0.01)
     assert "| 4 | blocked | rubble | 10 |" in text
     assert report.inside((2.5, 0.0), run.annotations[0]["polygon"]) and not report.inside((3.5, 0.0), run.annotations[0]["polygon"])
+
+
+def test_command_post_section_counts_the_store_and_places_the_responders_victims(tmp_path):
+    # A responder walks along y = 0 (truth); its wearable delivered fixes 0.3 m north of it and a victim report 2 m
+    # north (bearing 0) of where it stood at t = 6 s, next to the scenario's victim at (6, 2.5).
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "rescue_command", "src"))
+    from rescue_command.store import MissionStore
+    from rescue_report import command_post
+    os.makedirs(tmp_path / "maps")
+    s = MissionStore(str(tmp_path / "maps" / "mission.db"))
+    pts = [(T0 + i, 0.0, 0.0, None, float(i), 0.3) for i in range(10)]
+    victim = dict(t=T0 + 6, lat=0.0, lon=0.0, ele=None, x=6.0, y=0.3, name="civFound",
+                  report=dict(victims=[dict(description="trapped", proximity=2, bearing=0)]), extension_xml="")
+    tag = dict(victim, name="tag", report=dict(rfids=[dict(ids=["1", "2"], proximity=None, bearing=None)]))
+    answer = {"dropped": {"untimed": 0, "outside_area": 1, "too_fast": 2}}
+    s.store_batch("b1", "vest", "responder1", b"one", pts[:5], [], answer)
+    s.store_batch("b2", "vest", "responder1", b"two", pts[5:], [victim, tag], answer)
+    s.close()
+    run = readers.Run()
+    run.truth["responder1"] = [(T0 + i, float(i), 0.0, 0.0) for i in range(11)]
+    scenario = {"victims": [{"id": 4, "x": 6.0, "y": 2.5}, {"id": 5, "x": 40.0, "y": 0.0}]}
+    lines, summary = [], {}
+    command_post.section(lines, str(tmp_path), scenario, run, T0, summary)
+    text = "\n".join(lines)
+    assert "| responder1 | 2 | n/a | n/a | 10 | 0 / 2 / 4 | 2 | 1 victim | 0.30 |" in text
+    assert "| responder1 | 6 | trapped | (6.0, 2.3) | 4 at (6.0, 2.5) | 0.20 | 0.30 |" in text
+    assert summary["command_post"]["responder1"]["track_error_rms_m"] == pytest.approx(0.3)
+    assert summary["responder_victim_reports"] == [{"by": "responder1", "error_m": pytest.approx(0.2),
+                                                    "responder_error_m": pytest.approx(0.3)}]

@@ -41,6 +41,32 @@ class KeyTeleop {
   std::vector<std::pair<DriveKey, double>> held_;  // key, time last pressed (or repeated)
 };
 
+// The command post's joypad (a sensor_msgs/Joy stream mapped by rescue_drivers' teleop, dead man included) driving
+// the robot selected in RoboGui. A pad that vanishes (unplugged, its driver dead, the stream stalled) goes stale after
+// pad_timeout and counts as released, so the selector sends one zero and the robot stops.
+class PadTeleop {
+ public:
+  explicit PadTeleop(double pad_timeout = 0.5) : timeout_(pad_timeout) {}
+  // One message of the stream at time t: the dead man held (active) and the velocity it maps to.
+  void update(bool active, const Velocity& v, double t);
+  Velocity command(double now) const;
+  // Seen within the timeout (whether or not the dead man is held).
+  bool present(double now) const { return seen_ && now - last_ <= timeout_; }
+  // After a switch of robot or an e-stop: if the dead man is held then, nothing drives until it has been let go
+  // once, so a held pad never starts the next robot by itself.
+  void release() { latched_ = active_; }
+
+ private:
+  double timeout_;
+  bool seen_ = false, active_ = false, latched_ = false;
+  double last_ = 0.0;
+  Velocity v_;
+};
+
+// What drives the selected robot this tick: the keys while they drive (the operator at the keyboard overrides the
+// pad), else the pad.
+Velocity operatorCommand(const Velocity& keys, const Velocity& pad);
+
 // Which robot the operator drives and what must be sent when that changes. The panel publishes `send` in order.
 struct DriveOrder {
   std::string robot;

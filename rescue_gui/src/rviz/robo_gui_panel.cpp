@@ -18,6 +18,8 @@
 #include <tf2/LinearMath/Quaternion.h>
 
 #include "dock_area.h"
+#include "rescue_common/ros_parameters.h"
+#include "rescue_drivers/node_options.h"
 #include "image_conversion.h"
 #include "operator_selection.h"
 
@@ -65,6 +67,15 @@ RoboGuiPanel::~RoboGuiPanel() {
 double RoboGuiPanel::now() const { return ros::WallTime::now().toSec(); }
 
 void RoboGuiPanel::onInitialize() {
+  try {
+    const rescue_drivers::TeleopNodeOptions o =
+        rescue_common::loadParameters(ros::NodeHandle("/rescue_gui/pad"), rescue_drivers::teleopParameters());
+    pad_options_ = o.teleop;
+    pad_ = PadTeleop(o.joy_timeout);
+  } catch (const std::exception& e) {
+    ROS_ERROR("RoboGui: /rescue_gui/pad: %s; the joypad uses the defaults", e.what());
+  }
+  joy_sub_ = nh_.subscribe<sensor_msgs::Joy>(joy_topic_, 5, &RoboGuiPanel::onJoy, this);
   std::string error;
   setTeam(loadTeam(team_file_, &error));
   if (!error.empty()) status_->setText(QString::fromStdString(error));
@@ -113,11 +124,22 @@ bool RoboGuiPanel::selectRobot(const QString& name) {
 
 QString RoboGuiPanel::selectedRobot() const { return QString::fromStdString(drive_.selected()); }
 
+void RoboGuiPanel::onJoy(const sensor_msgs::JoyConstPtr& m) {
+  rescue_drivers::joystick::State s;
+  s.axes = m->axes;
+  s.buttons = m->buttons;
+  const rescue_drivers::joystick::TeleopCommand c = rescue_drivers::joystick::teleop(s, pad_options_);
+  Velocity v;
+  v.linear = c.linear, v.angular = c.angular;
+  pad_.update(c.active, v, now());
+}
+
 void RoboGuiPanel::onRobotIndex(int index) {
   if (index < 0 || index >= int(robot_names_.size())) return;
   const std::string robot = robot_names_[index];
   if (robot == drive_.selected()) return;
   keys_.releaseAll();
+  pad_.release();  // a pad held through the switch does not start the next robot
   for (const DriveOrder& o : drive_.select(robot)) send(o.robot, o.velocity);  // the previous robot stops
   subscribeSelected();
   OperatorSelection::instance().setRobot(QString::fromStdString(robot));
@@ -196,6 +218,7 @@ void RoboGuiPanel::setEstop(bool engaged) {
   if (engaged) {
     estop_.engage();
     keys_.releaseAll();
+    pad_.release();
   } else
     estop_.release();
   estop_button_->blockSignals(true);
@@ -215,7 +238,7 @@ void RoboGuiPanel::tick() {
     c.type = rescue_msgs::HighLevelCommand::STOP;
     io_[r].high_level.publish(c);
   }
-  for (const DriveOrder& o : drive_.tick(keys_.command(t), estop_.engaged())) {
+  for (const DriveOrder& o : drive_.tick(operatorCommand(keys_.command(t), pad_.command(t)), estop_.engaged())) {
     send(o.robot, o.velocity);
     team_.setMode(o.robot, o.velocity.isZero() ? AgentMode::EXPLORING : AgentMode::TELEOPERATED);
   }
@@ -232,10 +255,12 @@ void RoboGuiPanel::refreshList() {
   }
   hud_->setImageAge(t - last_image_);
   hud_->data().link_age = team_.age(drive_.selected(), t);
-  const Velocity v = keys_.command(t);
+  const Velocity v = operatorCommand(keys_.command(t), pad_.command(t));
   status_->setText(estop_.engaged() ? "E-STOP engaged: every robot gets zero commands"
-                   : v.isZero()     ? QString("Hold Space + W/A/S/D to drive %1").arg(selectedRobot())
-                                    : QString("driving %1: %2 m/s, %3 rad/s")
+                   : v.isZero()     ? QString("Hold Space + W/A/S/D%1 to drive %2")
+                                      .arg(pad_.present(t) ? " (or the pad's dead man)" : "")
+                                      .arg(selectedRobot())
+                                : QString("driving %1: %2 m/s, %3 rad/s")
                                       .arg(selectedRobot())
                                       .arg(v.linear, 0, 'f', 2)
                                       .arg(v.angular, 0, 'f', 2));
@@ -327,6 +352,10 @@ void RoboGuiPanel::load(const rviz::Config& config) {
     setTeam(loadTeam(team_file_, &error));
     if (!error.empty()) status_->setText(QString::fromStdString(error));
   }
+  if (config.mapGetString("JoyTopic", &s) && !s.isEmpty() && s.toStdString() != joy_topic_) {
+    joy_topic_ = s.toStdString();
+    joy_sub_ = nh_.subscribe<sensor_msgs::Joy>(joy_topic_, 5, &RoboGuiPanel::onJoy, this);
+  }
   if (config.mapGetString("Hud", &s) && !hud_->settings().parse(s.toStdString()))
     ROS_WARN("RoboGui: HUD settings '%s' in the config are malformed; defaults used", s.toStdString().c_str());
   if (!pending_robot_.empty()) selectRobot(QString::fromStdString(pending_robot_));
@@ -336,6 +365,7 @@ void RoboGuiPanel::save(rviz::Config config) const {
   rviz::Panel::save(config);
   config.mapSetValue("Robot", selectedRobot());
   config.mapSetValue("TeamFile", QString::fromStdString(team_file_));
+  config.mapSetValue("JoyTopic", QString::fromStdString(joy_topic_));
   config.mapSetValue("Hud", QString::fromStdString(hud_->settings().serialize()));
 }
 

@@ -13,6 +13,9 @@
 #include <ros/ros.h>
 #include <rviz/panel.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/Joy.h>
+
+#include "rescue_drivers/joystick.h"
 
 #include "hud_view.h"
 #include "rescue_gui/operator.h"
@@ -48,6 +51,7 @@ class RoboGuiPanel : public rviz::Panel {
 
  private slots:
   void onRobotIndex(int index);
+  void onJoy(const sensor_msgs::JoyConstPtr& m);
   void tick();
   void refreshList();
 
@@ -74,6 +78,12 @@ class RoboGuiPanel : public rviz::Panel {
   std::vector<std::string> robot_names_;  // robots only (responders take no drive commands)
   std::vector<ros::Subscriber> selected_subs_;
   KeyTeleop keys_;
+  // The command post's joypad: rescue_drivers' Joy driver publishes on joy_topic_, the teleop mapping (dead man, axes,
+  // scales) comes from /rescue_gui/pad (rescue_drivers/config/teleop.yaml), its joy_timeout is the pad's.
+  std::string joy_topic_ = "/operator/joy";
+  rescue_drivers::joystick::TeleopOptions pad_options_;
+  PadTeleop pad_;
+  ros::Subscriber joy_sub_;
   DriveSelector drive_;
   Estop estop_;
   double last_image_ = -1e300;
