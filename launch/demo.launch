@@ -43,7 +43,6 @@
     <arg name="monitoring" value="true"/>
     <arg name="monitored_robots" value="[zerg1, zerg2, lurker1]"/>
     <arg name="victim_robots" value="[zerg1, zerg2, lurker1]"/>
-    <arg name="victim_database" value="$(arg map_dir)/victims.db"/>
     <arg name="annotations_file" value="$(arg map_dir)/map_annotations.yaml"/>
     <arg name="mission_database" value="$(arg map_dir)/mission.db"/>
     <arg name="command_post_port" value="$(arg command_post_port)"/>

@@ -10,15 +10,18 @@
        multi-robot plan over the tag graph. monitored_robots: a YAML list of their namespaces, e.g. "[zerg1, zerg2]". -->
   <arg name="monitoring" default="false"/>
   <arg name="monitored_robots" default="[]"/>
-  <!-- The victim registry (rescue_victim/VictimRegistry): these robots' victim/detections, e.g. "[zerg1, lurker1]",
-       persisted in victim_database (SQLite; empty: memory only). -->
+  <!-- The mission store (SQLite, WAL): the command post's deliveries, the station's graph (edges, alignments, kept
+       odometry, last solution) and the victim registry's victims share this file, each in its own tables; a
+       restarted station, registry or command post reloads it and carries on. A new mission needs a new file (e.g.
+       mission_database:=$HOME/missions/2026-12-21.db). Empty: each in memory only. -->
+  <arg name="mission_database" default="$(env HOME)/.ros/rescue_mission.db"/>
+  <!-- The victim registry (rescue_victim/VictimRegistry): these robots' victim/detections, e.g. "[zerg1, lurker1]". -->
   <arg name="victim_robots" default="[]"/>
-  <arg name="victim_database" default="$(env HOME)/.ros/rescue_victims.db"/>
+  <arg name="victim_database" default="$(arg mission_database)"/>
   <!-- Operators' map annotations (blocked / free / hazard areas; rescue_gui's EditMap tool), kept in this YAML file. -->
   <arg name="annotations_file" default="$(env HOME)/.ros/rescue_map_annotations.yaml"/>
   <!-- The command post's GPX ingest server for the responders' wearables and its mission store (rescue_command). -->
   <arg name="command_post" default="true"/>
-  <arg name="mission_database" default="$(env HOME)/.ros/rescue_mission.db"/>
   <arg name="devices_file" default="$(find rescue_command)/config/devices.yaml"/>  <!-- the demo's tokens -->
   <arg name="command_post_host" default="127.0.0.1"/>
   <arg name="command_post_port" default="8470"/>
@@ -34,6 +37,7 @@
     <node pkg="nodelet" type="nodelet" name="rfid_slam_station" args="load rescue_slam/RfidSlamStation manager" output="screen">
       <rosparam command="load" file="$(find rescue_slam)/config/rfid_slam_station.yaml"/>
       <param name="team_file" value="$(arg agents_file)"/>  <!-- only its `agents` list is read -->
+      <param name="database" value="$(arg mission_database)"/>
     </node>
     <!-- The global occupancy grid from the robots' scans along the corrected trajectories. -->
     <node pkg="nodelet" type="nodelet" name="global_grid" args="load rescue_mapping/GlobalGrid manager" output="screen">

@@ -13,7 +13,7 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES rescue_slam_core rescue_slam_vision rescue_slam_node_options
+  LIBRARIES rescue_slam_core rescue_slam_vision rescue_slam_store rescue_slam_node_options
   CATKIN_DEPENDS rescue_msgs rescue_common nav_msgs geometry_msgs
   DEPENDS EIGEN3 CHOLMOD)
 
@@ -35,6 +35,12 @@ find_package(yaml-cpp REQUIRED)
 # rescue_common_core only (ROS-free): SE(2) helpers, the team file, parameter sets.
 target_link_libraries(rescue_slam_core PUBLIC Eigen3::Eigen ${CHOLMOD_LIBRARY} yaml-cpp rescue_common_core)
 
+# The station's part of the mission store (SQLite), ROS-free, apart so that the rest of the core needs no SQLite.
+find_package(SQLite3 REQUIRED)
+add_library(rescue_slam_store src/station_store.cpp)
+target_include_directories(rescue_slam_store PUBLIC include)
+target_link_libraries(rescue_slam_store PUBLIC Eigen3::Eigen SQLite::SQLite3)
+
 # Visual odometry (OpenCV KLT) in its own core library, so the rest of the core stays Eigen-only.
 add_library(rescue_slam_vision src/visual_odometry.cpp)
 target_include_directories(rescue_slam_vision PUBLIC include ${OpenCV_INCLUDE_DIRS})
@@ -55,7 +61,7 @@ add_library(rescue_slam_nodelets
   src/nodelets/rfid_slam_station_nodelet.cpp
   src/nodelets/drfid_agent_nodelet.cpp)
 target_include_directories(rescue_slam_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(rescue_slam_nodelets rescue_slam_core rescue_slam_vision rescue_slam_node_options ${catkin_LIBRARIES})
+target_link_libraries(rescue_slam_nodelets rescue_slam_core rescue_slam_vision rescue_slam_store rescue_slam_node_options ${catkin_LIBRARIES})
 add_dependencies(rescue_slam_nodelets ${catkin_EXPORTED_TARGETS})
 
 # Optimises a g2o file (bench/posegraph_vs_gtsam runs it beside GTSAM).
@@ -77,7 +83,7 @@ target_link_libraries(slip_odometry_eval rescue_slam_core)
 add_executable(visual_odometry_eval src/tools/visual_odometry_eval.cpp)
 target_link_libraries(visual_odometry_eval rescue_slam_vision)
 
-install(TARGETS rescue_slam_core rescue_slam_vision rescue_slam_node_options visual_odometry_eval rescue_slam_nodelets optimize_g2o count_steps match_laser_log slip_odometry_eval
+install(TARGETS rescue_slam_core rescue_slam_vision rescue_slam_store rescue_slam_node_options visual_odometry_eval rescue_slam_nodelets optimize_g2o count_steps match_laser_log slip_odometry_eval
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -100,6 +106,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_slip_classifier PRIVATE RESCUE_SLAM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   catkin_add_gtest(test_visual_odometry test/test_visual_odometry.cpp test/gtest_main.cpp)
   target_link_libraries(test_visual_odometry rescue_slam_vision)
+  catkin_add_gtest(test_station_store test/test_station_store.cpp test/gtest_main.cpp)
+  target_link_libraries(test_station_store rescue_slam_store SQLite::SQLite3)
   catkin_add_gtest(test_rfid_slam_graph test/test_rfid_slam_graph.cpp test/gtest_main.cpp)
   target_link_libraries(test_rfid_slam_graph rescue_slam_core)
   catkin_add_gtest(test_drfid test/test_drfid.cpp test/test_drfid_agent.cpp test/gtest_main.cpp)

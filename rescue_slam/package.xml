@@ -25,5 +25,6 @@
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>
   <depend>yaml-cpp</depend>
+  <depend>sqlite3</depend>
   <depend>visualization_msgs</depend>
 </package>

@@ -59,6 +59,7 @@ if(CATKIN_ENABLE_TESTING)
   add_custom_target(rescue_test_zerg_bag DEPENDS ${ZERG_BAG})
   add_rostest(tests/zerg_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
   add_rostest(tests/scan_matcher_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
+  add_rostest(tests/station_restart.test DEPENDENCIES rescue_slam_nodelets)
   add_rostest(tests/station_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
   add_rostest(tests/pedestrian_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
 

@@ -223,7 +223,7 @@ def test_the_store_reopens_with_everything_and_refuses_a_newer_schema(tmp_path):
     obs = s.rfid_observations("responder1")
     assert [o["tag_id"] for o in obs] == ["1152921504606846976", "42"]
     assert math.hypot(obs[0]["x"] - 1.0, obs[0]["y"] - 1.0) < 1e-6
-    s._db.execute("PRAGMA user_version=99")
+    s._db.execute("UPDATE schema_versions SET version=99 WHERE component='command_post'")
     s.close()
     with pytest.raises(RuntimeError, match="newer"):
         MissionStore(p.db)

@@ -3,6 +3,9 @@
 # team_file: required, set by station.launch: a YAML file whose `agents` list ({name, type, start: [x, y, yaw]})
 #   says who is out there and where each entered (m, m, rad in the map frame); type pedestrian uses the human
 #   reader radius. A rescue_sim scenario is such a file (rescue_common/team.h).
+# database: optional, set by station.launch: the command post's mission store (SQLite). The station writes every
+#   accepted edge, each manual alignment, the odometry it keeps and the last solution there, and on start reloads
+#   them and re-solves (a restart carries on where the station stopped). Unset: memory only.
 detection_radius_robot: 0.20    # m, d_M of a robot's reader (thesis 4.3.5)
 detection_radius_human: 0.30    # m, d_M of a responder's reader
 loop_sigma_scale: 2.0           # loop edge position std = scale x d_M (thesis eq 4.46; SPEC A15)

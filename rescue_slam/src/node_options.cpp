@@ -149,6 +149,7 @@ rescue_common::ParameterSet<RfidSlamStationNodeOptions> rfidSlamStationParameter
   p.add("odom_frame", &O::odom_frame);
   p.add("path_period", &O::path_period).positive().unit("s");
   p.add("tf_rate", &O::tf_rate).positive().unit("Hz");
+  p.add("database", &O::database).optional();
   return p;
 }
 

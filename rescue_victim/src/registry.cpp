@@ -189,32 +189,64 @@ bool VictimStore::open(const std::string& path, VictimRegistry* registry, std::s
     return false;
   };
   std::string e;
+  sqlite3_busy_timeout(impl_->db, 5000);  // the station and the command post write the same mission store
   if (!impl_->exec("PRAGMA journal_mode=WAL;", &e)) return fail(e);
-  if (!impl_->exec("CREATE TABLE IF NOT EXISTS schema_version(version INTEGER NOT NULL);"
-                   "CREATE TABLE IF NOT EXISTS victims(id INTEGER PRIMARY KEY, state INTEGER NOT NULL, note TEXT);"
-                   "CREATE TABLE IF NOT EXISTS detections(victim_id INTEGER NOT NULL, agent TEXT, report_id INTEGER,"
-                   " stamp REAL, x REAL, y REAL, tag_uid TEXT, ox REAL, oy REAL, tx REAL, ty REAL, confidence REAL,"
-                   " color BLOB, thermal BLOB, rx REAL, ry REAL);",
+  // The schema version lives in the mission store's schema_versions (one row per component); a database of schema 1
+  // or 2 kept it in a table of its own, schema_version, which is moved over.
+  if (!impl_->exec("CREATE TABLE IF NOT EXISTS schema_versions(component TEXT PRIMARY KEY, version INTEGER NOT NULL);",
                    &e))
     return fail(e);
-  // Schema version: a database of a newer schema is refused rather than misread (migrations go here).
   sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(impl_->db, "SELECT version FROM schema_version LIMIT 1;", -1, &st, nullptr);
-  int version = -1;
+  int version = 0;
+  sqlite3_prepare_v2(impl_->db, "SELECT version FROM schema_versions WHERE component = 'victim_registry';", -1, &st,
+                     nullptr);
   if (st && sqlite3_step(st) == SQLITE_ROW) version = sqlite3_column_int(st, 0);
   sqlite3_finalize(st);
-  if (version < 0) {
-    if (!impl_->exec("INSERT INTO schema_version VALUES(" + std::to_string(kVictimStoreSchemaVersion) + ");", &e))
-      return fail(e);
-  } else if (version > kVictimStoreSchemaVersion) {
+  st = nullptr;
+  if (version == 0 &&
+      sqlite3_prepare_v2(impl_->db, "SELECT version FROM schema_version LIMIT 1;", -1, &st, nullptr) == SQLITE_OK) {
+    if (sqlite3_step(st) == SQLITE_ROW) version = sqlite3_column_int(st, 0);
+  }
+  sqlite3_finalize(st);
+  if (version > kVictimStoreSchemaVersion)
     return fail("schema version " + std::to_string(version) + " is newer than this build's " +
                 std::to_string(kVictimStoreSchemaVersion));
-  } else if (version == 1) {
+  if (version == 0 &&
+      !impl_->exec("BEGIN IMMEDIATE;"
+                   "CREATE TABLE victims(id INTEGER PRIMARY KEY, state INTEGER NOT NULL, note TEXT);"
+                   "CREATE TABLE detections(victim_id INTEGER NOT NULL, agent TEXT, report_id INTEGER,"
+                   " stamp REAL, x REAL, y REAL, tag_uid TEXT, ox REAL, oy REAL, tx REAL, ty REAL, confidence REAL,"
+                   " color BLOB, thermal BLOB, rx REAL, ry REAL);"
+                   "CREATE TABLE victim_reviews(victim_id INTEGER NOT NULL, state INTEGER NOT NULL, note TEXT, t REAL);"
+                   "INSERT OR REPLACE INTO schema_versions VALUES('victim_registry', 3);"
+                   "COMMIT;",
+                   &e)) {
+    impl_->exec("ROLLBACK;", nullptr);
+    return fail("creating schema 3: " + e);
+  }
+  if (version == 1) {
     // 1 -> 2: the victim in the robot's frame; older detections have none (NULL) and keep their tag attachment.
     if (!impl_->exec("BEGIN; ALTER TABLE detections ADD COLUMN rx REAL; ALTER TABLE detections ADD COLUMN ry REAL;"
                      " UPDATE schema_version SET version = 2; COMMIT;",
-                     &e))
+                     &e)) {
+      impl_->exec("ROLLBACK;", nullptr);
       return fail("migration to schema 2: " + e);
+    }
+    version = 2;
+  }
+  if (version == 2) {
+    // 2 -> 3: the review history, and the version into the mission store's schema_versions.
+    if (!impl_->exec(
+            "BEGIN IMMEDIATE;"
+            "CREATE TABLE victim_reviews(victim_id INTEGER NOT NULL, state INTEGER NOT NULL, note TEXT, t REAL);"
+            "INSERT INTO victim_reviews SELECT id, state, note, NULL FROM victims WHERE state != 0;"
+            "INSERT OR REPLACE INTO schema_versions VALUES('victim_registry', 3);"
+            "DROP TABLE schema_version;"
+            "COMMIT;",
+            &e)) {
+      impl_->exec("ROLLBACK;", nullptr);
+      return fail("migration to schema 3: " + e);
+    }
   }
   std::map<uint32_t, Victim> loaded;
   sqlite3_prepare_v2(impl_->db, "SELECT id, state, note FROM victims ORDER BY id;", -1, &st, nullptr);
@@ -308,20 +340,50 @@ bool VictimStore::saveDetection(uint32_t victim_id, const VictimDetection& d, st
   return true;
 }
 
-bool VictimStore::saveReview(const Victim& v, std::string* error) {
+bool VictimStore::saveReview(const Victim& v, double t, std::string* error) {
   if (!impl_->db) return false;
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(impl_->db, "UPDATE victims SET state = ?, note = ? WHERE id = ?;", -1, &st, nullptr);
-  sqlite3_bind_int(st, 1, v.state);
-  sqlite3_bind_text(st, 2, v.note.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_int64(st, 3, v.id);
-  const int rc = sqlite3_step(st);
-  sqlite3_finalize(st);
-  if (rc != SQLITE_DONE) {
+  std::string e;
+  if (!impl_->exec("BEGIN IMMEDIATE;", &e)) {
+    if (error) *error = e;
+    return false;
+  }
+  bool ok = true;
+  for (const char* sql : {"UPDATE victims SET state = ?, note = ? WHERE id = ?;",
+                          "INSERT INTO victim_reviews(state, note, victim_id, t) VALUES(?, ?, ?, ?);"}) {
+    sqlite3_stmt* st = nullptr;
+    sqlite3_prepare_v2(impl_->db, sql, -1, &st, nullptr);
+    sqlite3_bind_int(st, 1, v.state);
+    sqlite3_bind_text(st, 2, v.note.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int64(st, 3, v.id);
+    if (sqlite3_bind_parameter_count(st) == 4) sqlite3_bind_double(st, 4, t);
+    ok = ok && sqlite3_step(st) == SQLITE_DONE;
+    sqlite3_finalize(st);
+  }
+  if (!ok || !impl_->exec("COMMIT;", &e)) {
     if (error) *error = std::string("sqlite: ") + sqlite3_errmsg(impl_->db);
+    impl_->exec("ROLLBACK;", nullptr);
     return false;
   }
   return true;
+}
+
+std::vector<VictimReview> VictimStore::reviews(uint32_t victim_id) const {
+  std::vector<VictimReview> out;
+  if (!impl_->db) return out;
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(impl_->db, "SELECT state, note, t FROM victim_reviews WHERE victim_id = ? ORDER BY rowid;", -1,
+                     &st, nullptr);
+  sqlite3_bind_int64(st, 1, victim_id);
+  while (st && sqlite3_step(st) == SQLITE_ROW) {
+    VictimReview r;
+    r.state = sqlite3_column_int(st, 0);
+    const unsigned char* note = sqlite3_column_text(st, 1);
+    r.note = note ? reinterpret_cast<const char*>(note) : "";
+    r.t = sqlite3_column_type(st, 2) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 2);
+    out.push_back(r);
+  }
+  sqlite3_finalize(st);
+  return out;
 }
 
 }  // namespace rescue_victim

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -80,7 +81,7 @@ TEST(Store, ARestartLosesNothing) {
     const uint32_t b = r.add(detection("lurker1", 4, 2.0, 8.0));
     ASSERT_TRUE(s.saveDetection(b, r.find(b)->detections.back(), &error)) << error;
     ASSERT_TRUE(r.review(b, VICTIM_DISCARDED, "a poster", &error));
-    ASSERT_TRUE(s.saveReview(*r.find(b), &error)) << error;
+    ASSERT_TRUE(s.saveReview(*r.find(b), 50.0, &error)) << error;
   }
   VictimRegistry r;
   VictimStore s;
@@ -204,12 +205,27 @@ TEST(Store, ASchemaOneDatabaseIsMigratedAndKeepsItsDetections) {
   ASSERT_EQ(r.victims().size(), 2u);
   EXPECT_NEAR(r.find(b)->detections[0].in_robot.y(), -0.25, 1e-12);
   EXPECT_FALSE(r.find(4)->detections[0].in_robot.allFinite());
+  // Schema 3: the confirmed victim's review is in the history (its time unknown), a new review adds a row.
+  std::vector<VictimReview> h = s.reviews(4);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(h[0].state, VICTIM_CONFIRMED);
+  EXPECT_EQ(h[0].note, "seen");
+  EXPECT_TRUE(std::isnan(h[0].t));
+  ASSERT_TRUE(r.review(4, 2, "a mannequin", &error)) << error;
+  ASSERT_TRUE(s.saveReview(*r.find(4), 99.5, &error)) << error;
+  h = s.reviews(4);
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_EQ(h[1].state, VICTIM_DISCARDED);
+  EXPECT_DOUBLE_EQ(h[1].t, 99.5);
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
   sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db, "SELECT version FROM schema_version;", -1, &st, nullptr);
+  sqlite3_prepare_v2(db, "SELECT version FROM schema_versions WHERE component = 'victim_registry';", -1, &st, nullptr);
   ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
   EXPECT_EQ(sqlite3_column_int(st, 0), kVictimStoreSchemaVersion);
+  sqlite3_finalize(st);
+  // The old version table is gone (moved into schema_versions).
+  EXPECT_NE(sqlite3_prepare_v2(db, "SELECT version FROM schema_version;", -1, &st, nullptr), SQLITE_OK);
   sqlite3_finalize(st);
   sqlite3_close(db);
 }

@@ -100,11 +100,10 @@ def section(L, out, scenario, run, t0, summary):
                 errs.append(math.hypot(x - p[0], y - p[1]))
         err = math.sqrt(sum(e * e for e in errs) / len(errs)) if errs else None
         d = a["dropped"]
+        reports = ", ".join("%d %s" % (n, k) for k, n in sorted(kinds.items()) if k != "tag read") or "none"
         L.append("| %s | %s | %s | %s | %d | %d / %d / %d | %s | %s | %s |" % (
             name, a["batches"], q.get("pending", "n/a"), q.get("rejected", "n/a"), len(a["points"]), d["untimed"],
-            d["outside_area"], d["too_fast"], a["rfid"], ", ".join("%d %s" % (n, k) for k, n in sorted(kinds.items())
-                                                                    if k != "tag read") or "none",
-            "%.2f" % err if err is not None else "n/a"))
+            d["outside_area"], d["too_fast"], a["rfid"], reports, "%.2f" % err if err is not None else "n/a"))
         rows[name] = {"batches": a["batches"], "pending": q.get("pending"), "rejected": q.get("rejected"),
                       "fixes": len(a["points"]), "dropped": d, "tag_reads": a["rfid"], "reports": kinds,
                       "track_error_rms_m": err}

@@ -5,8 +5,10 @@ Nothing is acknowledged to a client before its batch's transaction has committed
 commit survives a power cut). A batch id is stored with the SHA-256 of its body: the same id again is a retry and
 gets the first answer back (stored once); the same id with another body is a conflict.
 
-Schema versions are migrations applied in order on open (PRAGMA user_version); a database newer than this code is
-refused rather than written.
+The file is the whole mission store: the RFID-SLAM station (rescue_slam/station_store.h) and the victim registry
+(rescue_victim/registry.h) keep their tables in it too. Each component's schema version is its row of
+schema_versions; this one's ("command_post") migrations are applied in order on open, and a database whose version
+is newer than this code is refused rather than written.
 """
 import hashlib
 import json
@@ -51,6 +53,7 @@ class MissionStore:
         # connection keeps every acknowledged write visible to every reader at once.
         self.path = path
         self._lock = threading.Lock()
+        # timeout: the station and the registry write the same file; a writer waits for the other's transaction
         self._db = sqlite3.connect(path, check_same_thread=False, isolation_level=None, timeout=10.0)
         self._db.row_factory = sqlite3.Row
         if path != ":memory:":
@@ -67,10 +70,15 @@ class MissionStore:
         with self._lock:
             self._db.close()
 
+    COMPONENT = "command_post"
+
     def version(self):
-        return self._db.execute("PRAGMA user_version").fetchone()[0]
+        row = self._db.execute("SELECT version FROM schema_versions WHERE component=?", (self.COMPONENT,)).fetchone()
+        return row[0] if row else 0
 
     def _migrate(self):
+        self._db.execute("CREATE TABLE IF NOT EXISTS schema_versions (component TEXT PRIMARY KEY, "
+                         "version INTEGER NOT NULL)")
         v = self.version()
         if v > SCHEMA_VERSION:
             raise RuntimeError("%s: schema version %d is newer than this code's %d; refusing to write it"
@@ -83,7 +91,7 @@ class MissionStore:
                     for statement in MIGRATIONS[n].split(";"):
                         if statement.strip():
                             self._db.execute(statement)
-                    self._db.execute("PRAGMA user_version=%d" % (n + 1))
+                    self._db.execute("INSERT OR REPLACE INTO schema_versions VALUES (?, ?)", (self.COMPONENT, n + 1))
                     self._db.execute("COMMIT")
                 except Exception:
                     self._db.execute("ROLLBACK")

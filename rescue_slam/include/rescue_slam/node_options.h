@@ -73,6 +73,7 @@ struct RfidSlamStationNodeOptions {
   std::string odom_frame = "odom";  // the agents' odometry frames are <agent>/odom
   double path_period = 2.0;         // s between corrected-path updates when no edge arrives
   double tf_rate = 10.0;            // Hz of map -> <agent>/odom
+  std::string database;             // the mission store (SQLite; rescue_slam/station_store.h); "": memory only
 };
 rescue_common::ParameterSet<RfidSlamStationNodeOptions> rfidSlamStationParameters();
 

@@ -6,11 +6,16 @@
 // map -> <agent>/odom transforms. An operator's manual alignment of an agent's map ("map_alignment",
 // rescue_msgs/MapAlignment: map_from_robot = the agent's start, i.e. where its odometry's origin lies in the map;
 // rescue_gui's Align map tool) moves that agent's anchor and re-optimises: tags it shares with others pull against
-// the move. Thin glue around RfidSlamGraph and interpolateTrajectory.
+// the move. With ~database (the command post's mission store, rescue_slam/station_store.h) every accepted edge, each
+// alignment, the kept odometry and the last solution are written there, and a restarted station reloads them and
+// re-solves before it takes new data; an edge delivered again (a latched topic after a restart) is recognised by
+// (agent, tag, time of the read) and skipped, with or without a store. Thin glue around RfidSlamGraph,
+// interpolateTrajectory and StationStore.
 #include <cmath>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 
 #include <Eigen/Eigenvalues>
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -36,6 +41,7 @@
 #include "rescue_slam/node_options.h"
 #include "rescue_slam/rfid_slam.h"
 #include "rescue_slam/rfid_slam_graph.h"
+#include "rescue_slam/station_store.h"
 
 namespace rescue_slam {
 
@@ -48,6 +54,8 @@ using rescue_common::yawQuaternion;
 class RfidSlamStationNodelet : public nodelet::Nodelet {
  public:
   void onInit() override {
+    // Held through the start: no edge may be taken before the stored ones have been replayed.
+    std::unique_lock<std::mutex> init_lock(mutex_);
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     const RfidSlamStationNodeOptions o = rescue_common::loadParameters(pnh, rfidSlamStationParameters());
@@ -84,6 +92,12 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
         nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
     tf_timer_ = nh.createTimer(ros::Duration(1.0 / tf_rate_), [this](const ros::TimerEvent&) { publishTf(); });
     path_timer_ = nh.createTimer(ros::Duration(path_period_), [this](const ros::TimerEvent&) { publishPaths(); });
+    if (!o.database.empty()) openStore(o.database);
+    store_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+      std::lock_guard<std::mutex> l(mutex_);
+      std::string error;
+      if (store_.isOpen() && !store_.flushOdometry(&error)) storeError("odometry", error);
+    });
     NODELET_INFO("rfid_slam_station: %zu agents", tracks_.size());
   }
 
@@ -111,6 +125,65 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     tr.t.push_back(t);
     tr.odom.push_back(p);
     tr.path_stale = true;
+    if (store_.isOpen()) store_.queueOdometry(agent, t, p);
+  }
+
+  // The mission store: opened, and what it holds replayed into the graph (edges in their order, each agent's last
+  // alignment, its odometry), then one full solve. Under mutex_ (onInit). A store that cannot be opened is reported
+  // and the station runs from memory.
+  void openStore(const std::string& path) {
+    std::string error;
+    if (!store_.open(path, &error)) {
+      NODELET_ERROR("rfid_slam_station: mission store not opened (%s); running from memory only", error.c_str());
+      store_error_ = error;
+      ++store_errors_;
+      return;
+    }
+    store_path_ = path;
+    StationSnapshot snap;
+    if (!store_.load(&snap, &error)) {
+      storeError("load", error);
+      return;
+    }
+    for (const auto& kv : snap.odometry) {
+      auto it = tracks_.find(kv.first);
+      if (it == tracks_.end()) continue;
+      for (const auto& o : kv.second) {
+        it->second.t.push_back(o.first);
+        it->second.odom.push_back(o.second);
+      }
+    }
+    for (const StoredEdge& e : snap.edges) {
+      if (!graph_->hasAgent(e.agent)) continue;
+      const int v = graph_->addEdge(e.agent, e.to_uid, e.t_to, e.displacement, e.covariance);
+      if (v < 0) continue;
+      seen_edges_.insert(edgeKey(e.agent, e.to_uid, e.t_to));
+      tracks_[e.agent].anchors.emplace_back(e.t_to, v);
+      ++edges_;
+      ++restored_edges_;
+    }
+    for (const auto& kv : snap.starts) {
+      if (!graph_->setStart(kv.first, kv.second)) continue;
+      tracks_[kv.first].start = kv.second;
+    }
+    if (restored_edges_ > 0) reoptimize(ros::Time::now());
+    NODELET_INFO("rfid_slam_station: mission store %s: %lu edges, %zu alignments, odometry of %zu agents restored%s",
+                 path.c_str(), restored_edges_, snap.starts.size(), snap.odometry.size(),
+                 snap.have_solution
+                     ? (", chi2 " + std::to_string(last_chi2_) + " (stored: " + std::to_string(snap.chi2) + ")").c_str()
+                     : "");
+  }
+
+  static std::string edgeKey(const std::string& agent, const std::string& uid, double t) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "|%.6f", t);
+    return agent + "|" + uid + buf;
+  }
+
+  void storeError(const char* what, const std::string& error) {
+    ++store_errors_;
+    store_error_ = std::string(what) + ": " + error;
+    NODELET_ERROR_THROTTLE(5.0, "rfid_slam_station: mission store %s", store_error_.c_str());
   }
 
   void onEdge(const rescue_msgs::RfidEdge::ConstPtr& m) {
@@ -122,6 +195,31 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     }
     Eigen::Matrix3d cov = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m->covariance.data());
     const Eigen::Vector3d d(m->displacement.x, m->displacement.y, m->displacement.theta);
+    const std::string key = edgeKey(m->agent, m->to_uid, m->t_to.toSec());
+    if (seen_edges_.count(key)) {
+      ++duplicate_edges_;  // delivered again (a latched topic after a restart): in the graph already
+      return;
+    }
+    if (!d.allFinite() || !cov.allFinite()) {
+      ++rejected_;
+      NODELET_WARN_THROTTLE(5.0, "rfid_slam_station: non-finite edge %s -> %s from %s dropped", m->from_uid.c_str(),
+                            m->to_uid.c_str(), m->agent.c_str());
+      return;
+    }
+    if (store_.isOpen()) {
+      StoredEdge e;
+      e.agent = m->agent, e.from_uid = m->from_uid, e.to_uid = m->to_uid, e.counter = m->counter;
+      e.t_from = m->t_from.toSec(), e.t_to = m->t_to.toSec(), e.displacement = d, e.covariance = cov;
+      e.kind = m->kind;
+      std::string error;
+      const int stored = store_.addEdge(e, &error);
+      if (stored == 0) {
+        seen_edges_.insert(key);
+        ++duplicate_edges_;
+        return;
+      }
+      if (stored < 0) storeError("edge", error);  // kept in memory all the same
+    }
     const int v = graph_->addEdge(m->agent, m->to_uid, m->t_to.toSec(), d, cov);
     if (v < 0) {
       ++rejected_;
@@ -129,6 +227,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
                             m->to_uid.c_str(), m->agent.c_str());
       return;
     }
+    seen_edges_.insert(key);
     tracks_[m->agent].anchors.emplace_back(m->t_to.toSec(), v);
     ++edges_;
     reoptimize(m->t_to);
@@ -141,6 +240,16 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     last_solve_s_ = (ros::WallTime::now() - t0).toSec();
     if (!r.error.empty()) NODELET_ERROR_THROTTLE(5.0, "rfid_slam_station: graph not optimised: %s", r.error.c_str());
     last_chi2_ = r.final_chi2;
+    if (store_.isOpen()) {
+      std::vector<StoredVertex> vs;
+      for (const RfidVertex& rv : graph_->vertices()) {
+        StoredVertex sv;
+        sv.uid = rv.uid, sv.agent = rv.agent, sv.t = rv.t, sv.pose = graph_->pose(rv.id);
+        vs.push_back(sv);
+      }
+      std::string error;
+      if (!store_.saveSolution(last_chi2_, vs, stamp.toSec(), &error)) storeError("solution", error);
+    }
     updateCorrections();
     publishGraph(stamp);
     for (auto& kv : tracks_) kv.second.path_stale = true;  // every corrected read may have moved
@@ -157,6 +266,9 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
       return;
     }
     graph_->setStart(m->robot, start);
+    std::string error;
+    if (store_.isOpen() && !store_.addAlignment(m->robot, start, ros::Time::now().toSec(), &error))
+      storeError("alignment", error);
     Track& tr = tracks_[m->robot];
     tr.start = start;
     ++alignments_;
@@ -361,6 +473,13 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     s.add("rejected edges", rejected_);
     s.add("manual alignments", alignments_);
     s.add("manual alignments refused", alignments_refused_);
+    s.add("edges delivered again (skipped)", duplicate_edges_);
+    s.add("mission store", store_.isOpen() ? store_path_ : std::string("none (memory only)"));
+    s.add("edges restored from the store", restored_edges_);
+    s.add("store errors", store_errors_);
+    if (store_errors_ > 0) {
+      s.mergeSummary(diagnostic_msgs::DiagnosticStatus::WARN, "mission store: " + store_error_);
+    }
   }
 
   std::unique_ptr<RfidSlamGraph> graph_;
@@ -371,13 +490,17 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
   double tf_rate_ = 10.0;     // Hz of map -> <agent>/odom
   double last_chi2_ = 0.0, last_solve_s_ = 0.0;
   unsigned long edges_ = 0, rejected_ = 0, alignments_ = 0, alignments_refused_ = 0;
+  unsigned long duplicate_edges_ = 0, restored_edges_ = 0, store_errors_ = 0;
+  StationStore store_;
+  std::string store_path_, store_error_;
+  std::set<std::string> seen_edges_;  // (agent, tag, time of the read) of every edge in the graph
   ros::Subscriber alignment_sub_;
   std::mutex mutex_;
   std::vector<ros::Subscriber> subs_;
   ros::Publisher graph_pub_, marker_pub_, uncorrected_pub_;
   tf2_ros::TransformBroadcaster tf_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
-  ros::WallTimer diag_timer_;
+  ros::WallTimer diag_timer_, store_timer_;
   ros::Timer tf_timer_, path_timer_;
 };
 

@@ -91,6 +91,15 @@ class VictimRegistry {
 };
 
 // SQLite persistence (WAL mode, a versioned schema): every change is written at once; open() loads what is there.
+// One operator review of a victim, as the store's history keeps it.
+struct VictimReview {
+  int state = 0;  // VICTIM_CONFIRMED / VICTIM_DISCARDED (rescue_msgs/VictimReport states)
+  std::string note;
+  double t = 0.0;  // s; NaN for a review migrated from schema 2 (whose time was not kept)
+};
+
+// The registry's tables in the command post's mission store (SQLite, WAL; the file the station and the command
+// post write too; each component's schema version is its row of schema_versions).
 class VictimStore {
  public:
   VictimStore();
@@ -99,7 +108,9 @@ class VictimStore {
   // database of this schema (the registry then stays in memory only).
   bool open(const std::string& path, VictimRegistry* registry, std::string* error);
   bool saveDetection(uint32_t victim_id, const VictimDetection& d, std::string* error);
-  bool saveReview(const Victim& v, std::string* error);
+  // The victim's new state and note, and a row of its review history, in one transaction.
+  bool saveReview(const Victim& v, double t, std::string* error);
+  std::vector<VictimReview> reviews(uint32_t victim_id) const;
   bool isOpen() const;
 
  private:
@@ -107,7 +118,8 @@ class VictimStore {
   std::unique_ptr<Impl> impl_;
 };
 
-// 1: first release; 2: detections gain the victim in the robot's frame (rx, ry; NULL when unknown).
-constexpr int kVictimStoreSchemaVersion = 2;
+// 1: first release; 2: detections gain the victim in the robot's frame (rx, ry; NULL when unknown); 3: the review
+// history (victim_reviews), the version kept in the mission store's schema_versions.
+constexpr int kVictimStoreSchemaVersion = 3;
 
 }  // namespace rescue_victim

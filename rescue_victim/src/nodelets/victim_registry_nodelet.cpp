@@ -191,7 +191,17 @@ class VictimRegistryNodelet : public nodelet::Nodelet {
     if (id == 0 && !req.agent.empty())
       error = "no victim holds report " + req.agent + "/" + std::to_string(req.id);
     else if (registry_->review(id, req.action, req.note, &error)) {
-      if (store_.isOpen()) store_.saveReview(*registry_->find(id), &error);
+      // Not acknowledged before it is stored: with a store that fails, the review stands in memory but the caller
+      // hears that it is not durable.
+      if (store_.isOpen() && !store_.saveReview(*registry_->find(id), ros::Time::now().toSec(), &error)) {
+        NODELET_ERROR("victim_registry: review of victim %u not stored: %s", id, error.c_str());
+        res.success = false;
+        res.report = toMsg(*registry_->find(id));
+        res.message = "victim " + std::to_string(id) + " reviewed but not stored: " + error;
+        dirty_ = true;
+        publishLocked();
+        return true;
+      }
       res.success = true;
       res.report = toMsg(*registry_->find(id));
       res.message = "victim " + std::to_string(id) + (req.action == 1 ? " confirmed" : " discarded");
