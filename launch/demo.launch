@@ -42,10 +42,11 @@
     <arg name="global_map_prefix" value="$(arg map_dir)/global_grid"/>
     <arg name="monitoring" value="true"/>
     <arg name="monitored_robots" value="[zerg1, zerg2, lurker1]"/>
-    <arg name="victim_robots" value="[zerg1, zerg2, lurker1]"/>
+    <arg name="victim_robots" value="[zerg1, zerg2, lurker1, responder1, responder2]"/>
     <arg name="annotations_file" value="$(arg map_dir)/map_annotations.yaml"/>
     <arg name="mission_database" value="$(arg map_dir)/mission.db"/>
     <arg name="command_post_port" value="$(arg command_post_port)"/>
+    <arg name="export_dir" value="$(arg map_dir)/../export"/>
   </include>
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
@@ -86,6 +87,11 @@
   <node unless="$(eval operator_marks == '')" pkg="rescue_mapping" type="mark_areas.py" name="operator_marks" output="screen">
     <param name="file" value="$(arg operator_marks)"/>
     <param name="delay" value="20.0"/>
+  </node>
+  <!-- The command post's status page as a browser shows it, near the end of the mission, for the report. -->
+  <node pkg="rescue_command" type="page_screenshot" name="page_screenshot" output="screen">
+    <param name="scenario" value="$(arg scenario)"/>  <!-- at 94 % of its duration -->
+    <param name="output" value="$(arg map_dir)/../status_page.png"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find rescue_launch)/rviz/demo.rviz"/>
   <!-- RoboGui's joypad mapping, and the command post's joypad itself when a device is given (joypad:=/dev/input/js0):

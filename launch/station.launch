@@ -25,6 +25,7 @@
   <arg name="devices_file" default="$(find rescue_command)/config/devices.yaml"/>  <!-- the demo's tokens -->
   <arg name="command_post_host" default="127.0.0.1"/>
   <arg name="command_post_port" default="8470"/>
+  <arg name="export_dir" default=""/>  <!-- the command post's exports at shutdown (GPX, GeoJSON, GeoTIFF) -->
   <group ns="station">
     <include if="$(arg command_post)" file="$(find rescue_command)/launch/command_post.launch">
       <arg name="team_file" value="$(arg agents_file)"/>
@@ -32,6 +33,7 @@
       <arg name="devices_file" value="$(arg devices_file)"/>
       <arg name="host" value="$(arg command_post_host)"/>
       <arg name="port" value="$(arg command_post_port)"/>
+      <arg name="export_dir" value="$(arg export_dir)"/>
     </include>
     <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="rfid_slam_station" args="load rescue_slam/RfidSlamStation manager" output="screen">

@@ -13,7 +13,7 @@ SCENARIO=${SCENARIO:-$REPO_ROOT/rescue_sim/scenarios/demo.yaml}
 RVIZ=${RVIZ:-false}
 # Only the demo's own products: out/ also holds the benches' and the fuzzers' results.
 rm -rf "$OUT/logs" "$OUT/maps" "$OUT/victims" "$OUT/demo.bag" "$OUT"/demo.bag.active "$OUT/report.md" "$OUT/map_trajectories.png" "$OUT/odometry_error.png" \
-  "$OUT/params.yaml" "$OUT/trajectories"
+  "$OUT/params.yaml" "$OUT/trajectories" "$OUT/export" "$OUT/status_page.png"
 mkdir -p "$OUT/logs" "$OUT/maps"
 # A private master on a free port, so that the demo never meets another ROS system on this machine.
 PORT=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')

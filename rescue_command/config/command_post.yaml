@@ -10,4 +10,6 @@ parse_timeout: 5.0       # s to parse, validate and store one batch before 503
 tls_cert: ""             # PEM certificate chain; with tls_key the server speaks HTTPS only
 tls_key: ""              # PEM private key
 map_frame: map           # the frame the fixes and reports are placed in (x east, y north at geo_origin)
+export_dir: ""           # at shutdown: mission.gpx, mission.geojson, global_grid.tif there ("": none)
 # database, devices_file and team_file are set by the launch file.
+review_service: /station/review_victim   # the victim registry's rescue_msgs/ReviewVictim (the status page's Confirm / Discard)

@@ -4,3 +4,6 @@
 devices:
   - {device: vest-responder1, token: demo-token-responder1-6f1c9a, agent: responder1}
   - {device: vest-responder2, token: demo-token-responder2-b27e04, agent: responder2}
+# Who may confirm or discard victims from the status page (Authorization: Bearer <token>); the demo's.
+commanders:
+  - {name: incident-commander, token: demo-commander-token-3d91f7}

@@ -7,6 +7,7 @@
   <arg name="devices_file" default="$(find rescue_command)/config/devices.yaml"/>  <!-- the demo's tokens -->
   <arg name="host" default="127.0.0.1"/>
   <arg name="port" default="8470"/>
+  <arg name="export_dir" default=""/>
   <node pkg="rescue_command" type="command_post" name="command_post" output="screen">
     <rosparam command="load" file="$(find rescue_command)/config/command_post.yaml"/>
     <param name="team_file" value="$(arg team_file)"/>
@@ -14,5 +15,6 @@
     <param name="devices_file" value="$(arg devices_file)"/>
     <param name="host" value="$(arg host)"/>
     <param name="port" value="$(arg port)"/>
+    <param name="export_dir" value="$(arg export_dir)"/>
   </node>
 </launch>

@@ -256,3 +256,87 @@ def test_the_cli_replays_a_real_track_through_the_server(tmp_path):
         assert status.stdout.startswith("pending 0")
     finally:
         p.close()
+
+
+class FakeStatus:
+    """A status source as the ROS bridge provides one, recording the reviews it is asked for."""
+    version = 1
+
+    def __init__(self):
+        self.reviews = []
+
+    def status(self):
+        return {"t": 0.0, "map": None, "agents": [], "tracks": {"zerg1": [[0.0, 0.0], [1.0, 0.0]]}, "tags": [],
+                "victims": [{"id": 7, "x": 1.0, "y": 2.0, "state": 0, "agents": ["zerg1"], "confidence": 0.8,
+                             "first_seen": T0, "detections": 1, "crops": [[True, False]]}], "reports": []}
+
+    def map_png(self):
+        return None
+
+    def crop(self, vid, n, kind):
+        return b"\x89PNG fake" if (vid, n, kind) == (7, 0, "color") else None
+
+    def review(self, vid, action, note, commander):
+        self.reviews.append((vid, action, note, commander))
+        return True, "victim %d %s" % (vid, "confirmed" if action == 1 else "discarded")
+
+
+def test_the_status_api_reviews_only_with_a_commanders_token(tmp_path):
+    store = MissionStore(str(tmp_path / "m.db"))
+    opts = ServerOptions(port=0)
+    fake = FakeStatus()
+    server = ServerThread(make_app(Ingest(store, ORIGIN, opts), load_devices(DEVICES), opts, fake,
+                                   {"cmd-token": "incident-commander"}), opts).start()
+    url = server.url()
+    try:
+        page = requests.get(url + "/", timeout=5)
+        assert page.status_code == 200 and "Rescue command post" in page.text
+        assert requests.get(url + "/static/app.js", timeout=5).status_code == 200
+        assert requests.get(url + "/static/../store.py", timeout=5).status_code == 404
+        assert requests.get(url + "/api/v1/status", timeout=5).json()["victims"][0]["id"] == 7
+        assert requests.get(url + "/api/v1/victims/7/0/color.png", timeout=5).content == b"\x89PNG fake"
+        assert requests.get(url + "/api/v1/victims/7/0/thermal.png", timeout=5).status_code == 404
+        assert requests.get(url + "/api/v1/map.png", timeout=5).status_code == 404
+        body = {"action": "confirm", "note": "seen"}
+        r = requests.post(url + "/api/v1/victims/7/review", json=body, timeout=5)
+        assert r.status_code == 401
+        r = requests.post(url + "/api/v1/victims/7/review", json=body, timeout=5,
+                          headers={"Authorization": "Bearer s3cret-1"})  # a wearable's token is not a commander's
+        assert r.status_code == 401 and fake.reviews == []
+        auth = {"Authorization": "Bearer cmd-token"}
+        r = requests.post(url + "/api/v1/victims/7/review", json={"action": "bless"}, headers=auth, timeout=5)
+        assert r.status_code == 400
+        r = requests.post(url + "/api/v1/victims/7/review", json=body, headers=auth, timeout=5)
+        assert r.status_code == 200 and r.json() == {"ok": True, "message": "victim 7 confirmed"}
+        assert fake.reviews == [(7, 1, "seen", "incident-commander")]
+        gpx = requests.get(url + "/api/v1/export/mission.gpx", timeout=5)
+        assert gpx.status_code == 200 and b"victim 7" in gpx.content
+        with requests.get(url + "/api/v1/events", stream=True, timeout=5) as ev:
+            first = next(ev.iter_lines(decode_unicode=True))
+            assert first == "event: status"
+    finally:
+        server.stop()
+        store.close()
+
+
+def test_tls_when_a_certificate_is_configured(tmp_path):
+    """With tls_cert and tls_key the server speaks HTTPS only; a wearable that trusts the certificate is served."""
+    cert, key = str(tmp_path / "cert.pem"), str(tmp_path / "key.pem")
+    r = subprocess.run(["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "1", "-subj",
+                        "/CN=127.0.0.1", "-addext", "subjectAltName=IP:127.0.0.1", "-keyout", key, "-out", cert],
+                       capture_output=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    p = Post(tmp_path, tls_cert=cert, tls_key=key)
+    try:
+        assert p.url.startswith("https://")
+        w = Wearable(WearableOptions(server=p.url, token="s3cret-1", device="vest-1", queue=str(tmp_path / "q.db"),
+                                     verify=cert, backoff_min=0.05, backoff_max=0.1), log=lambda s: None)
+        w.enqueue(gpx_document("responder1", walk(2)))
+        assert w.flush(deadline=time.time() + 10)
+        assert len(p.store.track("responder1")) == 2
+        with pytest.raises(requests.RequestException):  # plain HTTP to the TLS port
+            requests.post(p.url.replace("https://", "http://") + "/api/v1/batches", data=b"x", timeout=5)
+        with pytest.raises(requests.exceptions.SSLError):  # a client that does not trust the certificate
+            requests.get(p.url + "/api/v1/health", timeout=5)
+    finally:
+        p.close()

@@ -131,4 +131,18 @@ def section(L, out, scenario, run, t0, summary):
             out_v.append({"by": name, "error_m": e, "responder_error_m": own})
         L.append("")
         summary["responder_victim_reports"] = out_v
+    shots = [("status_page.png", "The command post's status page near the end of the mission (headless Chromium; "
+              "`rescue_command/web`), as a browser at the command post showed it:")]
+    for name, text in shots:
+        if os.path.exists(os.path.join(out, name)):
+            L.append(text + "\n")
+            L.append("![status page](%s)\n" % name)
+    exports = [n for n in ("mission.gpx", "mission.geojson", "global_grid.tif")
+               if os.path.exists(os.path.join(out, "export", n))]
+    if exports:
+        L.append("The command post's exports at the end of the mission (`export/`): %s — GPX 1.1 with the rescue "
+                 "extension (validated against the XSD before it was written), GeoJSON, the global grid as a "
+                 "GeoTIFF in the azimuthal equidistant projection about the geo origin (the map frame).\n"
+                 % ", ".join("[%s](export/%s)" % (n, n) for n in exports))
     summary["command_post"] = rows
+    summary["command_post_exports"] = exports

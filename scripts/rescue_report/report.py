@@ -429,9 +429,8 @@ def write_report(path, ctx):
     L.append("- `demo.bag`: the recorded run (all topics but images), replayable with `rosbag play --clock`")
     L.append("- `maps/mission.db`: the command post's mission store (SQLite); `maps/<responder>_wearable_queue.db`: "
              "each wearable's store-and-forward queue\n")
-    L.append("## Not in this run yet\n")
-    L.append("Still to come and so absent here: the command post's exports (GPX with the rescue extension, KML, "
-             "GeoJSON, GeoTIFF) and its status page; the operator GUIs (RoboGui, IncidentCommander) run in "
-             "`make demo-rviz`.")
+    L.append("## Not in this headless run\n")
+    L.append("The operator GUIs (RoboGui, IncidentCommander) are rviz panels: `make demo-rviz` runs this mission with "
+             "them.")
     with open(path, "w") as f:
         f.write("\n".join(L) + "\n")

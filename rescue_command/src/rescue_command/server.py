@@ -10,6 +10,18 @@
       429  over the device's rate (Retry-After)                               503  store full or failing (Retry-After)
     GET /api/v1/health        200 {"ok": true, "store": counts}  (no token)
 
+The status page for the command post (web/: index.html and its script, nothing fetched from elsewhere), when a
+status source is given (the ROS bridge; StatusSource below says what it provides):
+    GET /                                  the page
+    GET /api/v1/status                     the mission as JSON: map, team, tracks, tags, victims, reports
+    GET /api/v1/events                     server-sent events: "status" with the JSON whenever it changes
+    GET /api/v1/map.png                    the station's global grid
+    GET /api/v1/victims/<id>/<n>/<color|thermal>.png   a victim's crops
+    GET /api/v1/export/mission.gpx | mission.geojson   the mission exported (rescue_command/export.py)
+    POST /api/v1/victims/<id>/review       {"action": "confirm" | "discard", "note"}; a commander's token (401
+                                           without); 200 when the registry has stored it, 502 with its reason if not
+Reading is open to whoever reaches the server (it listens on loopback unless configured otherwise); reviewing is not.
+
 Accepted data is committed to the mission store before the answer is sent and handed to on_commit (the ROS bridge)
 after the commit. Track points are converted to the map frame; points implying more than max_speed from the
 agent's previous point, points without a time and points outside the mission area are dropped and counted; a
@@ -18,8 +30,10 @@ fix to drop).
 """
 import asyncio
 import dataclasses
+import json
 import logging
 import math
+import os
 import re
 import ssl
 import threading
@@ -33,6 +47,8 @@ from .store import BatchConflict, MissionStore, StoreFull
 
 log = logging.getLogger("rescue_command.server")
 BATCH_ID = re.compile(r"^[A-Za-z0-9._:-]{1,128}$")
+WEB_DIR = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "web"))
+STATIC_FILES = {"index.html": "text/html", "app.js": "application/javascript", "style.css": "text/css"}
 GPX_TYPES = ("application/gpx+xml", "application/xml", "text/xml")
 
 
@@ -69,6 +85,38 @@ def load_devices(entries):
             raise ValueError("token of device %s is used twice" % e["device"])
         out[str(e["token"])] = (str(e["device"]), str(e["agent"]))
     return out
+
+
+def load_commanders(entries):
+    """[{name, token}] -> {token: name}: who may confirm or discard victims from the status page."""
+    out = {}
+    for e in entries or []:
+        if not str(e.get("token", "")).strip() or not str(e.get("name", "")).strip():
+            raise ValueError("commander entry %r needs name and token" % e)
+        out[str(e["token"])] = str(e["name"])
+    return out
+
+
+class StatusSource:
+    """What the status page shows, provided by the ROS bridge (or a test). version grows whenever status() changes."""
+    version = 0
+
+    def status(self):
+        """{"t", "map": {"resolution", "origin": [x, y], "width", "height"} or None, "agents": [{name, type, state,
+        age, link}], "tracks": {agent: [[x, y], ...]}, "tags": [{uid, x, y}], "victims": [{id, x, y, state, agents,
+        confidence, first_seen, detections, crops: [[has_color, has_thermal], ...]}], "reports": [{agent, kind, x, y,
+        description, t}]}; positions in the map frame, m."""
+        raise NotImplementedError
+
+    def map_png(self):
+        return None
+
+    def crop(self, victim_id, index, kind):
+        return None
+
+    def review(self, victim_id, action, note, commander):
+        """-> (ok, message); blocking."""
+        raise NotImplementedError
 
 
 class TokenBucket:
@@ -188,8 +236,9 @@ def _json_error(status, message, problems=(), retry_after=None):
     return web.json_response(body, status=status, headers=headers)
 
 
-def make_app(ingest: Ingest, devices, options: ServerOptions):
+def make_app(ingest: Ingest, devices, options: ServerOptions, status_source: StatusSource = None, commanders=None):
     buckets = {}
+    commanders = commanders or {}
 
     async def post_batch(request):
         auth = request.headers.get("Authorization", "")
@@ -233,9 +282,94 @@ def make_app(ingest: Ingest, devices, options: ServerOptions):
     async def health(request):
         return web.json_response({"ok": True, "store": ingest.store.counts(), "stats": ingest.stats})
 
+    async def page(request):
+        name = request.match_info.get("name", "index.html")
+        if name not in STATIC_FILES:
+            raise web.HTTPNotFound()
+        with open(os.path.join(WEB_DIR, name), "rb") as f:
+            return web.Response(body=f.read(), content_type=STATIC_FILES[name],
+                                headers={"Cache-Control": "no-cache"})
+
+    async def status(request):
+        return web.json_response(status_source.status())
+
+    async def events(request):
+        resp = web.StreamResponse(headers={"Content-Type": "text/event-stream", "Cache-Control": "no-cache"})
+        await resp.prepare(request)
+        seen, quiet = -1, 0.0
+        try:
+            while True:
+                if status_source.version != seen:
+                    seen = status_source.version
+                    await resp.write(("event: status\ndata: %s\n\n" % json.dumps(status_source.status()))
+                                     .encode())
+                    quiet = 0.0
+                elif quiet >= 10.0:  # a comment keeps proxies and the browser from timing the stream out
+                    await resp.write(b": alive\n\n")
+                    quiet = 0.0
+                await asyncio.sleep(0.25)
+                quiet += 0.25
+        except (ConnectionResetError, asyncio.CancelledError):
+            pass
+        return resp
+
+    async def map_png(request):
+        png = status_source.map_png()
+        if png is None:
+            raise web.HTTPNotFound(text="no map yet")
+        return web.Response(body=png, content_type="image/png", headers={"Cache-Control": "no-cache"})
+
+    async def crop(request):
+        try:
+            vid, n = int(request.match_info["id"]), int(request.match_info["n"])
+        except ValueError:
+            raise web.HTTPBadRequest()
+        kind = request.match_info["kind"]
+        png = status_source.crop(vid, n, kind) if kind in ("color", "thermal") else None
+        if png is None:
+            raise web.HTTPNotFound()
+        return web.Response(body=png, content_type="image/png")
+
+    async def review(request):
+        auth = request.headers.get("Authorization", "")
+        token = auth[7:].strip() if auth.startswith("Bearer ") else ""
+        if token not in commanders:
+            return _json_error(401, "reviewing a victim needs a commander's token (Authorization: Bearer <token>)")
+        try:
+            vid = int(request.match_info["id"])
+            body = await request.json()
+            action = {"confirm": 1, "discard": 2}[body.get("action")]
+            note = str(body.get("note", ""))[:500]
+        except (ValueError, KeyError, TypeError, AttributeError):
+            return _json_error(400, 'expected {"action": "confirm" | "discard", "note": "..."}')
+        loop = asyncio.get_running_loop()
+        ok, message = await loop.run_in_executor(None, status_source.review, vid, action, note, commanders[token])
+        log.info("review of victim %d by %s: %s", vid, commanders[token], message)
+        return web.json_response({"ok": ok, "message": message}, status=200 if ok else 502)
+
+    async def exported(request):
+        from . import export
+        name = request.match_info["name"]
+        if name == "mission.gpx":
+            return web.Response(body=export.gpx(status_source.status(), ingest.frame), content_type="application/gpx+xml",
+                                headers={"Content-Disposition": "attachment; filename=mission.gpx"})
+        if name == "mission.geojson":
+            return web.Response(body=export.geojson(status_source.status(), ingest.frame),
+                                content_type="application/geo+json")
+        raise web.HTTPNotFound()
+
     app = web.Application(client_max_size=options.max_body_bytes)
     app.router.add_post("/api/v1/batches", post_batch)
     app.router.add_get("/api/v1/health", health)
+    if status_source is not None:
+        app.router.add_get("/", page)
+        app.router.add_get("/static/{name}", page)
+        app.router.add_get("/api/v1/status", status)
+        app.router.add_get("/api/v1/events", events)
+        app.router.add_get("/api/v1/map.png", map_png)
+        app.router.add_get("/api/v1/victims/{id}/{n}/{kind}.png", crop)
+        app.router.add_post("/api/v1/victims/{id}/review", review)
+        app.router.add_get("/api/v1/export/{name}", exported)
     return app
 
 
@@ -265,7 +399,9 @@ class ServerThread:
         try:
             self.runner = web.AppRunner(self.app, access_log=None)
             self.loop.run_until_complete(self.runner.setup())
-            site = web.TCPSite(self.runner, self.o.host, self.o.port, ssl_context=ssl_context(self.o))
+            # shutdown_timeout: the status page's event streams never end by themselves
+            site = web.TCPSite(self.runner, self.o.host, self.o.port, ssl_context=ssl_context(self.o),
+                               shutdown_timeout=1.0)
             self.loop.run_until_complete(site.start())
             self.port = site._server.sockets[0].getsockname()[1]
         except Exception as e:
@@ -275,6 +411,11 @@ class ServerThread:
         self._ready.set()
         self.loop.run_forever()
         self.loop.run_until_complete(self.runner.cleanup())
+        pending = asyncio.all_tasks(self.loop)  # event streams of pages still open
+        for t in pending:
+            t.cancel()
+        self.loop.run_until_complete(asyncio.gather(*pending, return_exceptions=True))
+        self.loop.close()
 
     def start(self, timeout=10.0):
         self._thread.start()

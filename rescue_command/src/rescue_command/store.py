@@ -141,6 +141,7 @@ class MissionStore:
                         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                         (agent, batch_id, w["t"], w["lat"], w["lon"], w["ele"], w["x"], w["y"], w.get("name", ""),
                          json.dumps(report) if report is not None else None, w.get("extension_xml", "")))
+                    w["id"] = cur.lastrowid  # for the consumers after the commit (report ids on ROS)
                     for r in (report or {}).get("rfids", []):
                         for tag in r["ids"]:
                             self._db.execute(
@@ -191,6 +192,33 @@ class MissionStore:
     def rfid_observations(self, agent=None):
         return self._all("SELECT * FROM rfid_observations" + (" WHERE agent=?" if agent else "") + " ORDER BY t, id",
                          (agent,) if agent else ())
+
+    def victim_crops(self, victim_id):
+        """[(has_color, has_thermal)] of the victim registry's detections of this victim, in their order (the
+        registry's tables; empty when it has not written any)."""
+        try:
+            rows = self._all("SELECT color IS NOT NULL AS c, thermal IS NOT NULL AS t FROM detections "
+                             "WHERE victim_id=? ORDER BY rowid", (victim_id,))
+        except sqlite3.OperationalError:  # no registry tables in this store
+            return []
+        return [(bool(r["c"]), bool(r["t"])) for r in rows]
+
+    def victim_crop(self, victim_id, index, kind):
+        """PNG bytes of one crop ("color" or "thermal") of the victim's index-th detection, None if there is none."""
+        if kind not in ("color", "thermal"):
+            raise ValueError(kind)
+        try:
+            rows = self._all("SELECT %s AS png FROM detections WHERE victim_id=? ORDER BY rowid LIMIT 1 OFFSET ?"
+                             % kind, (victim_id, index))
+        except sqlite3.OperationalError:
+            return None
+        return bytes(rows[0]["png"]) if rows and rows[0]["png"] is not None else None
+
+    def victim_reviews(self, victim_id):
+        try:
+            return self._all("SELECT state, note, t FROM victim_reviews WHERE victim_id=? ORDER BY rowid", (victim_id,))
+        except sqlite3.OperationalError:
+            return []
 
     def last_track_point(self, agent):
         rows = self._all("SELECT t, x, y FROM track_points WHERE agent=? AND t IS NOT NULL ORDER BY t DESC, id DESC "

@@ -1,0 +1,154 @@
+// The status page: draws the mission from /api/v1/status and keeps it live through /api/v1/events (server-sent
+// events; the browser reconnects by itself). A commander's token (kept in this tab only) allows Confirm / Discard.
+"use strict";
+
+const canvas = document.getElementById("map");
+const ctx = canvas.getContext("2d");
+const COLOURS = ["#e03c3c", "#2ca02c", "#3c78ff", "#ff9f00", "#c83cc8", "#17becf", "#8c564b", "#7f7f7f"];
+const STATES = ["to review", "confirmed", "discarded"];
+let mapImage = null, mapVersion = null, view = null;
+window.rescueStatus = null;
+
+// The world (map frame, m; x east, y north) to canvas pixels, fitted to the map or to what there is to show.
+function fit(status) {
+  let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+  const add = (x, y) => { x0 = Math.min(x0, x); y0 = Math.min(y0, y); x1 = Math.max(x1, x); y1 = Math.max(y1, y); };
+  if (status.map) {
+    add(status.map.origin[0], status.map.origin[1]);
+    add(status.map.origin[0] + status.map.width * status.map.resolution,
+        status.map.origin[1] + status.map.height * status.map.resolution);
+  } else {
+    Object.values(status.tracks || {}).forEach(t => t.forEach(p => add(p[0], p[1])));
+    (status.victims || []).forEach(v => add(v.x, v.y));
+    (status.reports || []).forEach(r => add(r.x, r.y));
+    if (!isFinite(x0)) { x0 = 0; y0 = 0; x1 = 10; y1 = 10; }
+    const m = 2; x0 -= m; y0 -= m; x1 += m; y1 += m;
+  }
+  const s = Math.min(canvas.width / (x1 - x0), canvas.height / (y1 - y0));
+  return { x0: x0, y0: y0, s: s, h: (y1 - y0) * s };
+}
+window.toCanvas = function (x, y) { return [(x - view.x0) * view.s, view.h - (y - view.y0) * view.s]; };
+
+function draw(status) {
+  view = fit(status);
+  ctx.clearRect(0, 0, canvas.width, canvas.height);
+  if (status.map && mapImage && mapImage.complete && mapImage.naturalWidth) {
+    const [px, py] = toCanvas(status.map.origin[0], status.map.origin[1] + status.map.height * status.map.resolution);
+    ctx.drawImage(mapImage, px, py, status.map.width * status.map.resolution * view.s,
+                  status.map.height * status.map.resolution * view.s);
+  }
+  Object.keys(status.tracks || {}).sort().forEach((agent, i) => {
+    const t = status.tracks[agent];
+    ctx.strokeStyle = COLOURS[i % COLOURS.length];
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    t.forEach((p, k) => { const [x, y] = toCanvas(p[0], p[1]); if (k) ctx.lineTo(x, y); else ctx.moveTo(x, y); });
+    ctx.stroke();
+  });
+  ctx.fillStyle = "#26f";
+  (status.tags || []).forEach(t => { const [x, y] = toCanvas(t.x, t.y); ctx.fillRect(x - 3, y - 3, 6, 6); });
+  ctx.fillStyle = "#c60";
+  (status.reports || []).forEach(r => {
+    const [x, y] = toCanvas(r.x, r.y);
+    ctx.beginPath(); ctx.arc(x, y, 4, 0, 2 * Math.PI); ctx.fill();
+  });
+  (status.victims || []).forEach(v => {
+    const [x, y] = toCanvas(v.x, v.y);
+    ctx.strokeStyle = v.state === 1 ? "#2a2" : v.state === 2 ? "#999" : "#d00";
+    ctx.lineWidth = 4;
+    ctx.beginPath(); ctx.moveTo(x - 8, y); ctx.lineTo(x + 8, y); ctx.moveTo(x, y - 8); ctx.lineTo(x, y + 8);
+    ctx.stroke();
+    ctx.fillStyle = "#000";
+    ctx.font = "bold 13px sans-serif";
+    ctx.fillText(String(v.id), x + 9, y - 9);
+  });
+}
+
+function cell(tr, text) { const td = document.createElement("td"); td.textContent = text; tr.appendChild(td); }
+
+function lists(status) {
+  const team = document.querySelector("#team tbody");
+  team.innerHTML = "";
+  (status.agents || []).forEach(a => {
+    const tr = document.createElement("tr");
+    tr.id = "agent-" + a.name;
+    if (a.link !== "up") tr.className = "stale";
+    cell(tr, a.name); cell(tr, a.type); cell(tr, a.state);
+    cell(tr, a.age === null ? "never" : a.age.toFixed(1) + " s ago"); cell(tr, a.link);
+    team.appendChild(tr);
+  });
+  const ol = document.getElementById("victims");
+  ol.innerHTML = "";
+  (status.victims || []).forEach(v => {
+    const li = document.createElement("li");
+    li.id = "victim-" + v.id;
+    li.className = "state-" + v.state;
+    const head = document.createElement("div");
+    head.textContent = "#" + v.id + " at (" + v.x.toFixed(1) + ", " + v.y.toFixed(1) + ") m, " + STATES[v.state] +
+      ", found by " + v.agents.join(", ") + ", confidence " + v.confidence.toFixed(2) + ", " + v.detections +
+      " detection(s)";
+    li.appendChild(head);
+    (v.crops || []).forEach((c, n) => ["color", "thermal"].forEach((kind, k) => {
+      if (!c[k]) return;
+      const img = document.createElement("img");
+      img.alt = kind + " crop " + n;
+      img.src = "/api/v1/victims/" + v.id + "/" + n + "/" + kind + ".png";
+      li.appendChild(img);
+    }));
+    ["confirm", "discard"].forEach(action => {
+      const b = document.createElement("button");
+      b.textContent = action[0].toUpperCase() + action.slice(1);
+      b.className = action;
+      b.onclick = () => review(v.id, action);
+      li.appendChild(b);
+    });
+    ol.appendChild(li);
+  });
+  const ul = document.getElementById("reports");
+  ul.innerHTML = "";
+  (status.reports || []).forEach(r => {
+    const li = document.createElement("li");
+    li.textContent = r.agent + ": " + r.kind + (r.description ? " (" + r.description + ")" : "") + " at (" +
+      r.x.toFixed(1) + ", " + r.y.toFixed(1) + ")";
+    ul.appendChild(li);
+  });
+}
+
+async function review(id, action) {
+  const msg = document.getElementById("review-message");
+  const token = document.getElementById("token").value || sessionStorage.getItem("commanderToken") || "";
+  sessionStorage.setItem("commanderToken", token);
+  msg.textContent = "sending " + action + " of victim " + id + "…";
+  try {
+    const r = await fetch("/api/v1/victims/" + id + "/review", {
+      method: "POST", headers: { "Content-Type": "application/json", "Authorization": "Bearer " + token },
+      body: JSON.stringify({ action: action, note: "from the status page" }) });
+    const body = await r.json();
+    msg.textContent = r.ok ? body.message : "refused (" + r.status + "): " + (body.error || body.message);
+  } catch (e) {
+    msg.textContent = "not sent: " + e;
+  }
+}
+
+function show(status) {
+  window.rescueStatus = status;
+  if (status.map && status.map.version !== mapVersion) {
+    mapVersion = status.map.version;
+    mapImage = new Image();
+    mapImage.onload = () => draw(window.rescueStatus);
+    mapImage.src = "/api/v1/map.png?v=" + mapVersion;
+  }
+  draw(status);
+  lists(status);
+  document.getElementById("updated").textContent = "updated " + new Date().toLocaleTimeString();
+}
+
+function connect() {
+  const conn = document.getElementById("connection");
+  const es = new EventSource("/api/v1/events");
+  es.addEventListener("status", e => { conn.textContent = "live"; conn.className = "up"; show(JSON.parse(e.data)); });
+  es.onerror = () => { conn.textContent = "reconnecting…"; conn.className = "down"; };
+}
+
+fetch("/api/v1/status").then(r => r.json()).then(show).catch(() => {});
+connect();
