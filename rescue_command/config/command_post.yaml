@@ -10,6 +10,10 @@ parse_timeout: 5.0       # s to parse, validate and store one batch before 503
 tls_cert: ""             # PEM certificate chain; with tls_key the server speaks HTTPS only
 tls_key: ""              # PEM private key
 map_frame: map           # the frame the fixes and reports are placed in (x east, y north at geo_origin)
+edge_agents: []          # agents whose wearable's tag reads become RFID-SLAM edges (wearables outside ROS)
+edge_k_distance: 0.05    # edge position std grows by this per m walked between two reads (PDR-like)
+edge_sigma0: 0.10        # m, edge position std of a read itself
+edge_sigma_theta: 0.5    # rad, edge heading std (a GPX fix has no heading: the reads' frames are the odom axes)
 export_dir: ""           # at shutdown: mission.gpx, mission.geojson, global_grid.tif there ("": none)
 # database, devices_file and team_file are set by the launch file.
 review_service: /station/review_victim   # the victim registry's rescue_msgs/ReviewVictim (the status page's Confirm / Discard)

@@ -2,7 +2,7 @@
 """rostest node of command_post.test: a wearable's batch (a short walk, a "victim found" 3 m east of the responder,
 a tag read) arrives on ROS: the fixes as a ResponderTrack and a map-frame Path, the report as a RescueWaypoint and a
 red marker where the report puts the victim; an invalid batch is refused and publishes nothing; a retry publishes
-nothing again."""
+nothing again; the tag read becomes responder1's first RFID-SLAM edge, from its entry pose, in its odom frame."""
 import os
 import tempfile
 import threading
@@ -17,7 +17,7 @@ from visualization_msgs.msg import MarkerArray
 
 from rescue_command.geo import MapFrame
 from rescue_command.wearable import Wearable, WearableOptions, gpx_document, victim_found
-from rescue_msgs.msg import RescueWaypoint, ResponderTrack
+from rescue_msgs.msg import RescueWaypoint, ResponderTrack, RfidEdge
 
 
 class CommandPost(unittest.TestCase):
@@ -35,6 +35,8 @@ class CommandPost(unittest.TestCase):
         rospy.Subscriber("/station/responders/responder1/gpx_path", Path, keep("path"))
         rospy.Subscriber("/station/responders/waypoints", RescueWaypoint, keep("wpt"))
         rospy.Subscriber("/station/responders/markers", MarkerArray, keep("markers"))
+        got["edges"] = []
+        rospy.Subscriber("/responder1/rfid/edges", RfidEdge, keep("edges"))
         deadline = time.time() + 20
         while not rospy.has_param("/station/command_post/url") and time.time() < deadline:
             time.sleep(0.1)
@@ -73,6 +75,15 @@ class CommandPost(unittest.TestCase):
             self.assertAlmostEqual(reds[0].pose.position.x, 13.0, places=2)  # 3 m east of the waypoint
             self.assertAlmostEqual(reds[0].pose.position.y, 9.0, places=2)
             n_wpt, n_track = len(got["wpt"]), len(got["track"])
+            # The edge: from the entry (18.72, 12.08) facing north to the read at (10, 9) in the map, i.e. in
+            # responder1's odom frame (x ahead = north, y left = west): (12.08 - 9 ... ) = (-3.08, 8.72).
+            self.assertEqual(len(got["edges"]), 1)
+            e = got["edges"][0]
+            self.assertEqual((e.from_uid, e.to_uid), ("start/responder1", "0123456789ABCDEF"))
+            self.assertAlmostEqual(e.displacement.x, -3.08, places=2)
+            self.assertAlmostEqual(e.displacement.y, 8.72, places=2)
+            self.assertAlmostEqual(e.t_to.to_sec(), t0 + 4.5, places=3)
+            self.assertGreater(e.covariance[0], 0.01)
         # Refused (a waypoint in Freiburg, outside the mission area) and retried: nothing more on ROS.
         w.enqueue(gpx_document("responder1", [], [victim_found(t0 + 9, 47.99, 7.85, "responder1")]))
         w.flush(deadline=time.time() + 10)

@@ -1,6 +1,7 @@
 """The command post's exports: the GPX validates and puts everything where the map frame says, the GeoJSON too, and
 the GeoTIFF's georeferencing takes a pixel to the same WGS84 point as the map frame does."""
 import io
+import math
 import json
 import os
 import sys
@@ -85,3 +86,22 @@ def test_a_grid_renders_north_up_with_unknown_grey():
     assert [img.getpixel((x, 0)) for x in range(3)] == [127, 255, 200]
     with pytest.raises(ValueError):
         export.grid_png(3, 2, (0, 0, 0))
+
+
+def test_tag_reads_become_edges_in_the_responders_odom_frame():
+    from rescue_command.edges import EdgeMaker
+    # The responder entered at (10, 5) facing north (pi/2): its odom x axis is the map's +y.
+    m = EdgeMaker("responder1", (10.0, 5.0, math.pi / 2), k_distance=0.05, sigma0=0.1)
+    for y in (5.0, 6.0, 7.0, 8.0):
+        m.fix(10.0, y)
+    e = m.read("A1", 100.0, 10.0, 8.0)  # 3 m north of the entry = 3 m ahead in odom
+    assert e["from_uid"] == "start/responder1" and e["to_uid"] == "A1"
+    assert e["displacement"] == (pytest.approx(3.0), pytest.approx(0.0, abs=1e-12), 0.0)
+    assert e["covariance"][0] == pytest.approx(0.1 ** 2 + (0.05 * 3.0) ** 2)
+    assert m.read("A1", 101.0, 10.0, 8.2) is None  # the same tag again, still there
+    for x in (10.0, 9.0, 8.0):
+        m.fix(x, 8.0)
+    e = m.read("A2", 110.0, 8.0, 8.0)  # 2 m west in the map = 2 m to the left (+y) in odom
+    assert e["from_uid"] == "A1" and (e["t_from"], e["t_to"]) == (100.0, 110.0)
+    assert e["displacement"][:2] == (pytest.approx(0.0, abs=1e-12), pytest.approx(2.0))
+    assert e["covariance"][4] == pytest.approx(0.1 ** 2 + (0.05 * 2.0) ** 2)
