@@ -90,7 +90,7 @@
   </node>
   <!-- The command post's status page as a browser shows it, near the end of the mission, for the report. -->
   <node pkg="rescue_command" type="page_screenshot" name="page_screenshot" output="screen">
-    <param name="scenario" value="$(arg scenario)"/>  <!-- at 94 % of its duration -->
+    <param name="scenario" value="$(arg scenario)"/>  <!-- at 90 % of its duration -->
     <param name="output" value="$(arg map_dir)/../status_page.png"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find rescue_launch)/rviz/demo.rviz"/>

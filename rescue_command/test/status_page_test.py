@@ -68,6 +68,14 @@ class StatusPage(unittest.TestCase):
         grid.data = cells
         grid_pub = rospy.Publisher("/station/global_grid", OccupancyGrid, queue_size=1, latch=True)
         grid_pub.publish(grid)
+        # The station republishes its grid as it grows, faster than a page may load it: keep it coming.
+        stop_grid = threading.Event()
+
+        def republish():
+            while not stop_grid.wait(0.2):
+                grid.header.seq += 1
+                grid_pub.publish(grid)
+        threading.Thread(target=republish, daemon=True).start()
         d = browser()
         try:
             d.get(url + "/")
@@ -80,7 +88,7 @@ class StatusPage(unittest.TestCase):
             self.assertEqual(len(rows), 5)  # the demo scenario's team
             deadline = time.time() + 10
             while time.time() < deadline and not d.execute_script(
-                    "return !!(window.rescueStatus && window.rescueStatus.map && mapImage && mapImage.complete)"):
+                    "return !!(window.rescueStatus && window.rescueStatus.map && mapImage && mapImage.naturalWidth)"):
                 time.sleep(0.1)
             time.sleep(0.5)
             self.assertEqual(d.execute_script("return window.rescueStatus.map.width"), 40)
@@ -160,6 +168,7 @@ class StatusPage(unittest.TestCase):
             if shot:
                 d.save_screenshot(shot)
         finally:
+            stop_grid.set()
             d.quit()
 
 

@@ -150,8 +150,20 @@ def test_body_limit_and_rate_limit(tmp_path):
         assert len(big) > 4096
         r = p.post(big, "big")
         assert r.status_code == 413
+
+        def endless():  # chunked, no Content-Length: the limit must hold while reading, and quickly
+            for _ in range(20000):
+                yield b"<a>" * 1000
+        t0 = time.time()
+        try:  # the answer is 413, or the server closes the connection under a client still sending
+            r = requests.post(p.url + "/api/v1/batches", data=endless(), timeout=30, headers={
+                "Authorization": "Bearer s3cret-1", "X-Batch-Id": "stream", "Content-Type": "application/gpx+xml"})
+            assert r.status_code == 413
+        except requests.ConnectionError:
+            pass
+        assert time.time() - t0 < 10.0 and p.store.counts()["batches"] == 0
         codes = [p.post(gpx_document("responder1", walk(1, t0=T0 + i)), "r%d" % i).status_code for i in range(5)]
-        assert codes[:2] == [201, 201] and codes[-1] == 429  # the 413 took the first token
+        assert codes[:1] == [201] and codes[-1] == 429  # the two 413s took the first tokens
         r = p.post(gpx_document("responder1", walk(1, t0=T0 + 50)), "r50")
         assert r.status_code == 429 and int(r.headers["Retry-After"]) >= 1
         assert p.post(gpx_document("responder1", walk(1)), "other", token="s3cret-2").status_code == 201  # per device

@@ -6,7 +6,7 @@ const canvas = document.getElementById("map");
 const ctx = canvas.getContext("2d");
 const COLOURS = ["#e03c3c", "#2ca02c", "#3c78ff", "#ff9f00", "#c83cc8", "#17becf", "#8c564b", "#7f7f7f"];
 const STATES = ["to review", "confirmed", "discarded"];
-let mapImage = null, mapVersion = null, view = null;
+let mapImage = null, mapVersion = null, loading = false, view = null;
 window.rescueStatus = null;
 
 // The world (map frame, m; x east, y north) to canvas pixels, fitted to the map or to what there is to show.
@@ -32,10 +32,10 @@ window.toCanvas = function (x, y) { return [(x - view.x0) * view.s, view.h - (y 
 function draw(status) {
   view = fit(status);
   ctx.clearRect(0, 0, canvas.width, canvas.height);
-  if (status.map && mapImage && mapImage.complete && mapImage.naturalWidth) {
-    const [px, py] = toCanvas(status.map.origin[0], status.map.origin[1] + status.map.height * status.map.resolution);
-    ctx.drawImage(mapImage, px, py, status.map.width * status.map.resolution * view.s,
-                  status.map.height * status.map.resolution * view.s);
+  if (mapImage && mapImage.naturalWidth) {
+    const m = mapImage.info;
+    const [px, py] = toCanvas(m.origin[0], m.origin[1] + m.height * m.resolution);
+    ctx.drawImage(mapImage, px, py, m.width * m.resolution * view.s, m.height * m.resolution * view.s);
   }
   Object.keys(status.tracks || {}).sort().forEach((agent, i) => {
     const t = status.tracks[agent];
@@ -74,7 +74,7 @@ function lists(status) {
     tr.id = "agent-" + a.name;
     if (a.link !== "up") tr.className = "stale";
     cell(tr, a.name); cell(tr, a.type); cell(tr, a.state);
-    cell(tr, a.age === null ? "never" : a.age.toFixed(1) + " s ago"); cell(tr, a.link);
+    cell(tr, a.age === null ? "never" : Math.max(0, a.age).toFixed(1) + " s ago"); cell(tr, a.link);
     team.appendChild(tr);
   });
   const ol = document.getElementById("victims");
@@ -132,11 +132,16 @@ async function review(id, action) {
 
 function show(status) {
   window.rescueStatus = status;
-  if (status.map && status.map.version !== mapVersion) {
+  // A new grid is loaded beside the one shown, which stays until the new one is there (the station's grid changes
+  // more often than a slow link loads it).
+  if (status.map && status.map.version !== mapVersion && !loading) {
     mapVersion = status.map.version;
-    mapImage = new Image();
-    mapImage.onload = () => draw(window.rescueStatus);
-    mapImage.src = "/api/v1/map.png?v=" + mapVersion;
+    const next = new Image();
+    next.info = status.map;  // the grid's geometry as this image has it (the grid grows)
+    loading = true;
+    next.onload = () => { mapImage = next; loading = false; draw(window.rescueStatus); };
+    next.onerror = () => { loading = false; mapVersion = null; };
+    next.src = "/api/v1/map.png?v=" + mapVersion;
   }
   draw(status);
   lists(status);

@@ -307,8 +307,10 @@ def make_app(ingest: Ingest, devices, options: ServerOptions, status_source: Sta
                 elif quiet >= 10.0:  # a comment keeps proxies and the browser from timing the stream out
                     await resp.write(b": alive\n\n")
                     quiet = 0.0
-                await asyncio.sleep(0.25)
-                quiet += 0.25
+                # Changes within half a second go out as one (a mission changes many times a second; a browser
+                # redrawing each would load the command post's machine for nothing).
+                await asyncio.sleep(0.5)
+                quiet += 0.5
         except (ConnectionResetError, asyncio.CancelledError):
             pass
         return resp
@@ -397,7 +399,8 @@ class ServerThread:
     def _run(self):
         asyncio.set_event_loop(self.loop)
         try:
-            self.runner = web.AppRunner(self.app, access_log=None)
+            # lingering_time: after a refused oversized body, drain at most 1 s of it (aiohttp: 10 s) before closing
+            self.runner = web.AppRunner(self.app, access_log=None, lingering_time=1.0)
             self.loop.run_until_complete(self.runner.setup())
             # shutdown_timeout: the status page's event streams never end by themselves
             site = web.TCPSite(self.runner, self.o.host, self.o.port, ssl_context=ssl_context(self.o),

@@ -1,6 +1,7 @@
 #include "incident_commander_panel.h"
 
 #include <QApplication>
+#include <QDateTime>
 #include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -291,14 +292,17 @@ void IncidentCommanderPanel::showSelected() {
     }
   QString agents;
   for (const auto& a : v->agents) agents += (agents.isEmpty() ? "" : ", ") + QString::fromStdString(a);
-  details_->setText(QString("#%1 %2 at (%3, %4) m; confidence %5; found by %6 at t = %7 s; %8 detections")
+  // The time of day (UTC) of the first detection: what a commander compares with the radio log, not epoch seconds.
+  const QString when =
+      QDateTime::fromMSecsSinceEpoch(static_cast<qint64>(v->first_seen * 1000.0), Qt::UTC).toString("HH:mm:ss");
+  details_->setText(QString("#%1 %2 at (%3, %4) m; confidence %5; found by %6 at %7 UTC; %8 detections")
                         .arg(v->id)
                         .arg(QString::fromStdString(victimStateName(v->state)))
                         .arg(v->x, 0, 'f', 2)
                         .arg(v->y, 0, 'f', 2)
                         .arg(v->confidence, 0, 'f', 2)
                         .arg(agents)
-                        .arg(v->first_seen, 0, 'f', 0)
+                        .arg(when)
                         .arg(v->detections));
 }
 
