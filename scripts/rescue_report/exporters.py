@@ -5,32 +5,33 @@ Frames: the simulator's map frame has x east and y north at the scenario's geo_o
 WGS84 by solving the direct geodesic problem from that origin (GeographicLib), not by a flat-earth approximation."""
 import csv
 import datetime
-import math
 import os
+
+import sys
 
 import gpxpy.gpx
 import simplekml
-from geographiclib.geodesic import Geodesic
 
-from .metrics import trajectory
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "rescue_command", "src"))
+from rescue_command.geo import MapFrame  # noqa: E402
+
+from .metrics import trajectory  # noqa: E402
 
 COLOURS = ["#e03c3c", "#2ca02c", "#3c78ff", "#ff9f00", "#c83cc8", "#17becf", "#8c564b", "#7f7f7f"]
 
 
 class Geo:
-    """Map (x east, y north, m) to WGS84 (lat, lon in degrees) around the scenario's geo_origin."""
+    """Map (x east, y north, m) to WGS84 (lat, lon in degrees) around the scenario's geo_origin: the command post's
+    MapFrame (rescue_command/geo.py), so that the report and the command post place everything alike."""
 
     def __init__(self, origin):
         self.lat0 = origin.get("latitude", 47.99)
         self.lon0 = origin.get("longitude", 7.85)
         self.alt0 = origin.get("altitude", 0.0)
+        self._frame = MapFrame(self.lat0, self.lon0, self.alt0)
 
     def __call__(self, x, y):
-        d = math.hypot(x, y)
-        if d == 0.0:
-            return self.lat0, self.lon0
-        r = Geodesic.WGS84.Direct(self.lat0, self.lon0, math.degrees(math.atan2(x, y)), d)
-        return r["lat2"], r["lon2"]
+        return self._frame.to_wgs84(x, y)
 
 
 def utc(t):
