@@ -123,6 +123,14 @@ class StatusPage(unittest.TestCase):
                 time.sleep(0.05)
             self.assertIsNotNone(item, "the victim was not on the page within 2 s")
             self.assertIn("responder1", item.text)
+            # The page updates its lists in place: the item under the commander's pointer stays the same element while
+            # status events arrive (the grid is republished every 0.2 s), so a click on it is never lost.
+            updated = d.find_element(By.ID, "updated").text
+            deadline = time.time() + 5
+            while time.time() < deadline and d.find_element(By.ID, "updated").text == updated:
+                time.sleep(0.1)
+            time.sleep(1.0)
+            self.assertTrue(item.is_displayed())  # a StaleElementReferenceException if it had been rebuilt
             self.assertAlmostEqual(v.position.point.x, 20.72, delta=0.05)  # 2 m east of the waypoint
             self.assertAlmostEqual(v.position.point.y, 16.08, delta=0.05)
             st = d.execute_script("return window.rescueStatus.victims[0];")

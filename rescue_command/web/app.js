@@ -64,37 +64,41 @@ function draw(status) {
   });
 }
 
-function cell(tr, text) { const td = document.createElement("td"); td.textContent = text; tr.appendChild(td); }
+// The lists are updated in place, keyed by id: an element the commander is pointing at (a Confirm button being
+// clicked) stays the same element across updates, and crops already shown are not fetched again.
+function keyed(id, tag, make) {
+  let el = document.getElementById(id);
+  if (!el) {
+    el = document.createElement(tag);
+    el.id = id;
+    make(el);
+  }
+  return el;
+}
 
-function lists(status) {
-  const team = document.querySelector("#team tbody");
-  team.innerHTML = "";
-  (status.agents || []).forEach(a => {
-    const tr = document.createElement("tr");
-    tr.id = "agent-" + a.name;
-    if (a.link !== "up") tr.className = "stale";
-    cell(tr, a.name); cell(tr, a.type); cell(tr, a.state);
-    cell(tr, a.age === null ? "never" : Math.max(0, a.age).toFixed(1) + " s ago"); cell(tr, a.link);
-    team.appendChild(tr);
+// Puts `wanted` (in order) as the children of `parent`, moving only what is out of place.
+function arrange(parent, wanted) {
+  const keep = new Set(wanted);
+  Array.from(parent.children).forEach(c => { if (!keep.has(c)) parent.removeChild(c); });
+  wanted.forEach((el, i) => { if (parent.children[i] !== el) parent.insertBefore(el, parent.children[i] || null); });
+}
+
+function setText(el, text) { if (el.textContent !== text) el.textContent = text; }
+
+function agentRow(a) {
+  const tr = keyed("agent-" + a.name, "tr", tr => {
+    for (let i = 0; i < 5; ++i) tr.appendChild(document.createElement("td"));
   });
-  const ol = document.getElementById("victims");
-  ol.innerHTML = "";
-  (status.victims || []).forEach(v => {
-    const li = document.createElement("li");
-    li.id = "victim-" + v.id;
-    li.className = "state-" + v.state;
-    const head = document.createElement("div");
-    head.textContent = "#" + v.id + " at (" + v.x.toFixed(1) + ", " + v.y.toFixed(1) + ") m, " + STATES[v.state] +
-      ", found by " + v.agents.join(", ") + ", confidence " + v.confidence.toFixed(2) + ", " + v.detections +
-      " detection(s)";
-    li.appendChild(head);
-    (v.crops || []).forEach((c, n) => ["color", "thermal"].forEach((kind, k) => {
-      if (!c[k]) return;
-      const img = document.createElement("img");
-      img.alt = kind + " crop " + n;
-      img.src = "/api/v1/victims/" + v.id + "/" + n + "/" + kind + ".png";
-      li.appendChild(img);
-    }));
+  tr.className = a.link !== "up" ? "stale" : "";
+  const text = [a.name, a.type, a.state, a.age === null ? "never" : Math.max(0, a.age).toFixed(1) + " s ago", a.link];
+  text.forEach((t, i) => setText(tr.children[i], t));
+  return tr;
+}
+
+function victimItem(v) {
+  const li = keyed("victim-" + v.id, "li", li => {
+    li.appendChild(document.createElement("div"));
+    li.appendChild(document.createElement("span")).className = "crops";
     ["confirm", "discard"].forEach(action => {
       const b = document.createElement("button");
       b.textContent = action[0].toUpperCase() + action.slice(1);
@@ -102,16 +106,36 @@ function lists(status) {
       b.onclick = () => review(v.id, action);
       li.appendChild(b);
     });
-    ol.appendChild(li);
   });
+  li.className = "state-" + v.state;
+  setText(li.children[0], "#" + v.id + " at (" + v.x.toFixed(1) + ", " + v.y.toFixed(1) + ") m, " + STATES[v.state] +
+    ", found by " + v.agents.join(", ") + ", confidence " + v.confidence.toFixed(2) + ", " + v.detections +
+    " detection(s)");
+  const crops = li.children[1];
+  const srcs = [];
+  (v.crops || []).forEach((c, n) => ["color", "thermal"].forEach((kind, k) => {
+    if (c[k]) srcs.push([kind + " crop " + n, "/api/v1/victims/" + v.id + "/" + n + "/" + kind + ".png"]);
+  }));
+  if (crops.dataset.srcs !== JSON.stringify(srcs)) {
+    crops.dataset.srcs = JSON.stringify(srcs);
+    crops.replaceChildren(...srcs.map(([alt, src]) => {
+      const img = document.createElement("img");
+      img.alt = alt;
+      img.src = src;
+      return img;
+    }));
+  }
+  return li;
+}
+
+function lists(status) {
+  arrange(document.querySelector("#team tbody"), (status.agents || []).map(agentRow));
+  arrange(document.getElementById("victims"), (status.victims || []).map(victimItem));
   const ul = document.getElementById("reports");
-  ul.innerHTML = "";
-  (status.reports || []).forEach(r => {
-    const li = document.createElement("li");
-    li.textContent = r.agent + ": " + r.kind + (r.description ? " (" + r.description + ")" : "") + " at (" +
-      r.x.toFixed(1) + ", " + r.y.toFixed(1) + ")";
-    ul.appendChild(li);
-  });
+  const text = (status.reports || []).map(r => r.agent + ": " + r.kind +
+    (r.description ? " (" + r.description + ")" : "") + " at (" + r.x.toFixed(1) + ", " + r.y.toFixed(1) + ")");
+  while (ul.children.length > text.length) ul.removeChild(ul.lastChild);
+  text.forEach((t, i) => setText(ul.children[i] || ul.appendChild(document.createElement("li")), t));
 }
 
 async function review(id, action) {

@@ -32,7 +32,9 @@ bool DrfidAgent::detected(const std::string& uid, double t, std::vector<std::str
     if (it->first != uid && it->second.t_to + o_.give_up_after < t && !underway_.count(it->first)) {
       ++stats_.given_up;
       if (given_up) given_up->push_back(it->first);
-      it = pending_.erase(it);
+      const std::string gone = it->first;
+      ++it;
+      keepUnwritten(gone);
     } else {
       ++it;
     }
@@ -74,7 +76,7 @@ std::optional<std::vector<uint8_t>> DrfidAgent::afterRead(const Visit& v, bool o
     if (err.find("CRC") == std::string::npos) {
       ++stats_.foreign_skipped;
       underway_.erase(u);
-      pending_.erase(p);
+      keepUnwritten(e.to_uid);
       return std::nullopt;
     }
     image = DrfidTagImage();
@@ -109,8 +111,19 @@ bool DrfidAgent::afterWrite(const Visit& v, bool ok) {
 }
 
 bool DrfidAgent::commitWithoutTag(const std::string& uid) {
+  if (!pending_.count(uid) || underway_.count(uid)) return false;
+  mergeOwn(uid);
+  return true;
+}
+
+void DrfidAgent::keepUnwritten(const std::string& uid) {
+  if (!pending_.count(uid)) return;
+  ++stats_.kept_unwritten;
+  mergeOwn(uid);
+}
+
+void DrfidAgent::mergeOwn(const std::string& uid) {
   auto p = pending_.find(uid);
-  if (p == pending_.end() || underway_.count(uid)) return false;
   const DrfidOwnEdge& e = p->second;
   Eigen::Vector3d d = e.d;
   Eigen::Matrix3d cov = e.covariance;
@@ -122,14 +135,13 @@ bool DrfidAgent::commitWithoutTag(const std::string& uid) {
   drfidVisit(&blank, drfidKey(e.from_uid), d, cov, &graph_, drfidCapacity(o_.tag_memory_bytes));
   pending_.erase(p);
   correct(drfidKey(uid));
-  return true;
 }
 
 void DrfidAgent::abandon(const Visit& v) {
   auto u = underway_.find(v.uid);
   if (u == underway_.end() || u->second.token != v.token) return;
   underway_.erase(u);
-  pending_.erase(v.uid);
+  keepUnwritten(v.uid);
 }
 
 size_t DrfidAgent::receive(const std::vector<DrfidEntry>& entries, const std::map<uint32_t, std::string>& names) {

@@ -60,14 +60,20 @@ int RfidSlamGraph::addEdge(const std::string& agent, const std::string& uid, dou
     PoseGraphEdge loop;
     loop.from = first->second;
     loop.to = id;
-    const Eigen::Vector3d& xi = graph_.vertices.at(first->second);
-    // Zero offset; the heading difference is the current estimate's, so the edge says little about heading.
-    loop.measurement = Eigen::Vector3d(0.0, 0.0, wrapAngle(guess.z() - xi.z()));
+    // Zero offset. A tag has no heading: the heading difference is the dead-reckoned one (a function of the stored
+    // edges and starts only, not of the solves so far, so a station restarted from its store rebuilds this graph
+    // exactly), weighted so little (loop_sigma_theta) that it says next to nothing about heading.
+    loop.measurement = Eigen::Vector3d(0.0, 0.0, loopHeading(first->second, id));
     loop.information = Eigen::Vector3d(1.0 / (s * s), 1.0 / (s * s), 1.0 / (st * st)).asDiagonal();
+    loop_edge_index_.push_back(graph_.edges.size());
     graph_.edges.push_back(loop);
     ++loop_edges_;
   }
   return id;
+}
+
+double RfidSlamGraph::loopHeading(int first, int later) const {
+  return wrapAngle(dead_reckoned_.at(later).z() - dead_reckoned_.at(first).z());
 }
 
 bool RfidSlamGraph::setStart(const std::string& agent, const Eigen::Vector3d& start_in_map) {
@@ -87,6 +93,11 @@ bool RfidSlamGraph::setStart(const std::string& agent, const Eigen::Vector3d& st
         dead_reckoned_[vs[k]] = composePose(dead_reckoned_.at(vs[k - 1]), e.measurement);
         break;
       }
+  }
+  // The dead-reckoned headings moved: so do the loop edges' (as if the agent had started there).
+  for (size_t k : loop_edge_index_) {
+    PoseGraphEdge& e = graph_.edges[k];
+    e.measurement.z() = loopHeading(e.from, e.to);
   }
   force_full_solve_ = true;
   return true;

@@ -105,7 +105,7 @@ TEST(DrfidAgent, FailedReadsAndWritesLeaveTheEdgePendingAndNothingMerged) {
 TEST(DrfidAgent, ADamagedImageIsRewrittenAForeignOneLeftAlone) {
   Tags tags;
   DrfidAgent a(options("zerg1", 0, 0, 0));
-  // A valid image of another tag (copied memory) is not ours to overwrite: the edge is dropped.
+  // A valid image of another tag (copied memory) is not ours to overwrite: the edge is not written there.
   DrfidTagImage other;
   other.tag = drfidKey(kA2);
   tags[kA1] = encodeDrfid(other, 256);
@@ -115,6 +115,7 @@ TEST(DrfidAgent, ADamagedImageIsRewrittenAForeignOneLeftAlone) {
   EXPECT_EQ(tags[kA1], foreign);
   EXPECT_FALSE(a.pending(kA1));
   EXPECT_EQ(a.stats().foreign_skipped, 1u);
+  EXPECT_EQ(a.stats().kept_unwritten, 1u);  // in the agent's own graph, on no tag
   // A damaged image of this tag (CRC) is rewritten with what the agent knows.
   DrfidTagImage own;
   own.tag = drfidKey(kA2);
@@ -139,6 +140,11 @@ TEST(DrfidAgent, PendingEdgesOfOtherTagsAreGivenUpAfterTheirTime) {
   EXPECT_EQ(given_up[0], kA1);
   EXPECT_FALSE(a.pending(kA1));
   EXPECT_EQ(a.stats().given_up, 1u);
+  // The agent's own measurement is not lost with the write: the edge is in its graph, and its tag placed.
+  EXPECT_EQ(a.stats().kept_unwritten, 1u);
+  ASSERT_EQ(a.graph().entries().size(), 1u);
+  EXPECT_EQ(a.graph().entries()[0].to, drfidKey(kA1));
+  EXPECT_TRUE(a.corrected().count(drfidKey(kA1)));
   EXPECT_FALSE(a.addEdge(edge("start/zerg1", kA1, std::nan(""), std::nan(""))));
 }
 

@@ -146,6 +146,65 @@ TEST(RfidSlamGraph, IncrementalResolveMatchesFullSolve) {
     EXPECT_LT((inc.pose(kv.first).head<2>() - kv.second.head<2>()).norm(), 1e-3) << "vertex " << kv.first;
 }
 
+TEST(RfidSlamGraph, RebuiltFromItsEdgesTheGraphIsTheSame) {
+  // A station restarted from its mission store adds the stored edges in one go, applies the last alignments and
+  // solves once; the live station solved after every edge and had an alignment in the middle. Same edges, same
+  // starts: the same graph (every measurement) and the same chi2.
+  const std::vector<Eigen::Vector2d> tags = {{2, 0}, {4, 0}, {4, 2}, {4, 4}, {2, 4}, {0, 4}, {0, 2}, {0, 0.2}};
+  RfidSlamGraph live, rebuilt;
+  for (RfidSlamGraph* g : {&live, &rebuilt}) {
+    g->addAgent("a", Eigen::Vector3d::Zero(), false);
+    g->addAgent("b", Eigen::Vector3d::Zero(), true);
+  }
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::map<std::string, Eigen::Vector3d> prev{{"a", Eigen::Vector3d::Zero()}, {"b", Eigen::Vector3d::Zero()}};
+  const std::vector<int> oa = {0, 1, 2, 3, 4, 5, 6, 7}, ob = {6, 5, 4, 3, 2, 1, 0, 7};
+  struct Edge {
+    std::string agent, uid;
+    Eigen::Vector3d d;
+    Eigen::Matrix3d cov;
+  };
+  std::vector<Edge> edges;
+  const Eigen::Vector3d aligned(0.3, -0.2, 0.1);  // an operator's alignment of b, halfway through
+  for (size_t k = 0; k < oa.size(); ++k) {
+    for (const std::string agent : {"a", "b"}) {
+      const int tag = agent == "a" ? oa[k] : ob[k];
+      Eigen::Vector3d truth(tags[tag].x(), tags[tag].y(), 0.0);
+      truth.z() = std::atan2(truth.y() - prev[agent].y(), truth.x() - prev[agent].x());
+      Eigen::Vector3d d = rescue_common::relativePose(prev[agent], truth);
+      d.z() += (agent == "a" ? 0.05 : -0.05) + 0.01 * n(rng);
+      d.head<2>() += 0.03 * Eigen::Vector2d(n(rng), n(rng));
+      const double len = d.head<2>().norm();
+      const Eigen::Matrix3d cov = Eigen::Vector3d(0.0025 * len, 0.0025 * len, 0.03 * 0.03).asDiagonal();
+      prev[agent] = truth;
+      edges.push_back({agent, "T" + std::to_string(tag), d, cov});
+      ASSERT_GE(live.addEdge(agent, edges.back().uid, 0.0, d, cov), 0);
+      live.optimize();
+    }
+    if (k == 3) {
+      ASSERT_TRUE(live.setStart("b", aligned));
+      live.optimize();
+    }
+  }
+  for (const Edge& e : edges) ASSERT_GE(rebuilt.addEdge(e.agent, e.uid, 0.0, e.d, e.cov), 0);
+  ASSERT_TRUE(rebuilt.setStart("b", aligned));
+  const auto rr = rebuilt.optimize();
+  const auto rl = live.optimize();  // nothing new: the live graph's own chi2
+  EXPECT_GT(live.loopEdges(), 6u);
+  ASSERT_EQ(live.graph().edges.size(), rebuilt.graph().edges.size());
+  for (size_t k = 0; k < live.graph().edges.size(); ++k) {
+    const auto &a = live.graph().edges[k], &b = rebuilt.graph().edges[k];
+    EXPECT_EQ(a.from, b.from);
+    EXPECT_EQ(a.to, b.to);
+    EXPECT_LT((a.measurement - b.measurement).norm(), 1e-12) << "edge " << k;
+    EXPECT_TRUE(a.information.isApprox(b.information)) << "edge " << k;
+  }
+  EXPECT_NEAR(rl.final_chi2, rr.final_chi2, 1e-6 + 1e-6 * rr.final_chi2);
+  for (const auto& kv : rebuilt.graph().vertices)
+    EXPECT_LT((live.pose(kv.first) - kv.second).norm(), 1e-3) << "vertex " << kv.first;
+}
+
 TEST(RfidSlamGraph, AManualAlignmentMovesAnAgentsMapRigidlyUnlessTagsHoldIt) {
   Eigen::Matrix3d cov = Eigen::Vector3d(0.01, 0.01, 1e-4).asDiagonal();
   // Alone: agent a reads T1 2 m ahead and T2 2 m further. Its start moved to (1, 1) turned 90 degrees left: the

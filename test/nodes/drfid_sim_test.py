@@ -74,8 +74,13 @@ class DrfidSim(unittest.TestCase):
             with lock:
                 truth[m.uid] = (m.pose.pose.position.x, m.pose.pose.position.y)
 
+        last_corrected = [time.time()]
+
         def on_corrected(agent, m):
             with lock:
+                old = corrected.get(agent)
+                if old is None or sorted(n.uid for n in old.nodes) != sorted(n.uid for n in m.nodes):
+                    last_corrected[0] = time.time()  # it knows another tag (republished unchanged otherwise)
                 corrected[agent] = m
 
         # The read-back over the agents' own rfid/read: right after each write (the agent publishes its image once
@@ -120,6 +125,14 @@ class DrfidSim(unittest.TestCase):
             with lock:
                 if rospy.Time.now().to_sec() - 1767225600.0 > 19.5:
                     break
+        # The scenario's end: the agents still work through what they were sent last (edges follow the reads); the
+        # graphs are taken once neither agent's correction learned a tag for 2 s (10 s at most).
+        settle = time.time() + 10.0
+        while time.time() < settle:
+            with lock:
+                if time.time() - last_corrected[0] > 2.0:
+                    break
+            time.sleep(0.2)  # wall time: the simulated clock stops with the scenario
         with lock:
             self.assertIn("zerg1", graphs, "the Zerg's DRFID agent published no graph")
             self.assertIn("responder1", graphs, "the responder's DRFID agent published no graph")
@@ -175,7 +188,8 @@ class DrfidSim(unittest.TestCase):
             rospy.loginfo("drfid_sim: %s places %d known tags", a, checked)
             with lock:
                 seen = list(warnings)
-            self.assertGreaterEqual(checked, minimum[a], "%s placed %d tags: %s; warnings: %s" % (a, checked, placed[a], seen))
+            self.assertGreaterEqual(checked, minimum[a], "%s placed %d tags: %s; its graph: %s; warnings: %s"
+                                    % (a, checked, placed[a], keys.get(a), seen))
 
 
 if __name__ == "__main__":

@@ -6,7 +6,9 @@
 //   afterRead(visit, bytes)    -> the image to write (our managed entry + what the tag lacks), or nothing
 //   afterWrite(visit, ok)      -> on success, what the tag knew becomes ours (never before the tag knows ours)
 // A failed read or write leaves the edge pending: it is tried again at the next read of the tag, and given up
-// give_up_after seconds after the tag was reached. ROS-free.
+// give_up_after seconds after the tag was reached. An edge whose tag was never written (given up, a foreign image, no
+// reader) still joins the agent's own graph: its own measurement is never lost, only the tag does not carry it.
+// ROS-free.
 #pragma once
 
 #include <cstdint>
@@ -43,7 +45,8 @@ struct DrfidOwnEdge {
 struct DrfidAgentStats {
   unsigned long writes = 0, rejected_images = 0, read_retries = 0, write_retries = 0, given_up = 0, radio_entries = 0,
                 corrections = 0, foreign_skipped = 0;
-  double last_shift = 0.0;  // m the last local correction moved the tag just written
+  unsigned long kept_unwritten = 0;  // own edges in the agent's graph that no tag holds (given up, foreign, no reader)
+  double last_shift = 0.0;           // m the last local correction moved the tag just written
 };
 
 class DrfidAgent {
@@ -53,7 +56,8 @@ class DrfidAgent {
   // An own edge arrived: it waits until its tag has been read and written. Non-finite edges are refused (false).
   bool addEdge(const DrfidOwnEdge& edge);
   // The reader saw `uid` at time t. True if an edge of that tag waits (start a visit now). Edges of other tags
-  // older than give_up_after are given up; their tags are appended to *given_up.
+  // older than give_up_after are given up (kept in the agent's graph, unwritten); their tags are appended to
+  // *given_up.
   bool detected(const std::string& uid, double t, std::vector<std::string>* given_up = nullptr);
   bool pending(const std::string& uid) const { return pending_.count(uid) != 0; }
   size_t pendingCount() const { return pending_.size(); }
@@ -67,7 +71,7 @@ class DrfidAgent {
   std::optional<Visit> beginVisit(const std::string& uid);
   // The read failed (ok false: retried at the next detection), or gave the tag's memory. Returns the bytes to
   // write, or nothing: a corrupt image (CRC) is ours to rewrite, any other invalid image (another system's data, an
-  // image copied from another tag) is left alone and the edge dropped; *why says which.
+  // image copied from another tag) is left alone and the edge kept unwritten; *why says which.
   std::optional<std::vector<uint8_t>> afterRead(const Visit& visit, bool ok, const std::vector<uint8_t>& memory,
                                                 std::string* why);
   // The write's outcome. True if committed: the edge is done, the tag's entries joined the agent's graph, and the
@@ -76,7 +80,7 @@ class DrfidAgent {
   // Without tag memory (options().tag_memory false): the pending edge of uid goes into the graph as this agent's
   // managed entry, nothing read or written. True if there was one.
   bool commitWithoutTag(const std::string& uid);
-  // Abandons a visit whose I/O could not even be attempted (no reader): the edge is dropped.
+  // Abandons a visit whose I/O could not even be attempted (no reader): the edge is kept unwritten.
   void abandon(const Visit& visit);
 
   // Entries heard by radio from an agent in range (union by key). Returns how many were new; non-finite ones are
@@ -96,6 +100,8 @@ class DrfidAgent {
 
  private:
   void correct(uint32_t at_tag);
+  void keepUnwritten(const std::string& uid);  // a pending edge given up on its tag: into the graph all the same
+  void mergeOwn(const std::string& uid);       // the pending edge of uid into the graph, as a blank tag's visit
 
   DrfidAgentOptions o_;
   DrfidGraph graph_;

@@ -1,6 +1,7 @@
 // The joint RFID graph at the station (thesis 4.3.1, SPEC 3.7, 3.10), in the per-observation variant: one vertex per
 // tag detection (the agent's pose at that moment), a chain of pose-tracking edges per agent from its start vertex,
-// and a loop pseudo-edge from every later observation of a tag to its first one (sensor model, eq 4.46). Start
+// and a loop pseudo-edge from every later observation of a tag to its first one (sensor model, eq 4.46). The graph is
+// a function of the edges added and the agents' starts alone, not of when it was optimised in between. Start
 // vertices (the agents' known entry poses in the map) fix the gauge. Optimised by PoseGraphOptimizer (sparse GN/LM on
 // CHOLMOD); marginal covariances of every vertex for display. ROS-free.
 #pragma once
@@ -81,6 +82,7 @@ class RfidSlamGraph {
   bool optimized() const { return optimized_; }
 
  private:
+  double loopHeading(int first, int later) const;  // rad, the loop edge first -> later's heading measurement
   struct Agent {
     int last_vertex = -1;
     bool human = false;
@@ -92,6 +94,7 @@ class RfidSlamGraph {
   std::map<int, Eigen::Vector3d> dead_reckoned_;
   std::map<std::string, Agent> agents_;
   std::map<std::string, int> first_observation_;    // uid -> vertex
+  std::vector<size_t> loop_edge_index_;             // into graph_.edges
   size_t edges_at_solve_ = 0, loops_at_solve_ = 0;  // graph size at the last optimisation
   size_t loop_edges_ = 0;
   bool optimized_ = false;

@@ -104,9 +104,24 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
       go = agent_->detected(d->uid, d->header.stamp.toSec(), &given_up);
     }
     for (const auto& g : given_up)
-      NODELET_WARN("drfid: gave up writing tag %s (out of reach since the read)", g.c_str());
+      NODELET_WARN("drfid: gave up writing tag %s (out of reach since the read); the edge stays in the own graph",
+                   g.c_str());
+    if (!given_up.empty()) publishKnowledge();
     if (go) attempt(d->uid);
     pace_.processed(d->header.stamp);
+  }
+
+  // The agent's graph and local correction, after a change that no visit published.
+  void publishKnowledge() {
+    rescue_msgs::RfidGraphPtr graph, corrected;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      const ros::Time stamp = ros::Time::now();
+      graph = graphMsg(stamp);
+      corrected = correctedMsg(stamp);
+    }
+    graph_pub_.publish(graph);
+    if (corrected) corrected_pub_.publish(corrected);
   }
 
   // One visit: read, merge, write. The service calls wait for the reader, so no lock is held across them; a second
@@ -132,10 +147,13 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     }
     if (!visit) return;
     if (!read_.exists()) {
-      std::lock_guard<std::mutex> l(mutex_);
-      ++service_failures_;
-      agent_->abandon(*visit);
+      {
+        std::lock_guard<std::mutex> l(mutex_);
+        ++service_failures_;
+        agent_->abandon(*visit);
+      }
       NODELET_WARN_THROTTLE(10.0, "drfid: no tag reader service %s", read_.getService().c_str());
+      publishKnowledge();
       return;
     }
     rescue_msgs::ReadTag rd;
@@ -149,9 +167,10 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> l(mutex_);
       bytes = agent_->afterRead(*visit, read_ok, rd.response.memory.data, &why);
     }
-    if (read_ok && !bytes)
+    if (read_ok && !bytes) {
       NODELET_WARN("drfid: tag %s holds no valid DRFID image (%s); left as it is", uid.c_str(), why.c_str());
-    else if (read_ok && !why.empty())
+      publishKnowledge();  // the edge joined the own graph unwritten
+    } else if (read_ok && !why.empty())
       NODELET_WARN("drfid: tag %s: %s; rewritten", uid.c_str(), why.c_str());
     if (!bytes) return;
     rescue_msgs::WriteTag wr;
@@ -297,6 +316,7 @@ class DrfidAgentNodelet : public nodelet::Nodelet {
     s.add("read retries", st.read_retries);
     s.add("write retries", st.write_retries);
     s.add("tags given up", st.given_up);
+    s.add("own edges on no tag (kept in the own graph)", st.kept_unwritten);
     s.add("tags pending", agent_->pendingCount());
     s.add("edges dropped (non-finite)", bad_edges_);
     s.add("entries received by radio", st.radio_entries);
