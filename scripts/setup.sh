@@ -21,6 +21,7 @@ PACKAGES=(
   python3-scipy python3-pandas python3-seaborn python3-natsort python3-numexpr python3-argcomplete python3-colorama
   python3-pygments python3-packaging python3-pil python3-gpxpy python3-lxml
   python3-aiohttp python3-xmlschema python3-requests python3-sensor-msgs
+  mosquitto python3-paho-mqtt iproute2
   chromium chromium-driver python3-selenium python3-gdal openssl
   python3-flake8 clang-format
   xvfb xauth x11-apps imagemagick
@@ -40,6 +41,27 @@ venv() {
   fi
 }
 
+tools() {
+  # Toxiproxy (a TCP fault proxy: latency, bandwidth), for bench/radio_faults only: the kernel here has no netem.
+  # Built from the Go module proxy into .tools/bin; without Go the bench runs its other faults and says so.
+  local root go
+  root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+  [ -x "$root/.tools/bin/toxiproxy-server" ] && return 0
+  go="$(command -v go || true)"
+  [ -z "$go" ] && [ -x /usr/local/go/bin/go ] && go=/usr/local/go/bin/go
+  if [ -z "$go" ]; then
+    echo "setup: no Go toolchain: Toxiproxy not built (bench/radio_faults runs without latency and bandwidth faults)"
+    return 0
+  fi
+  echo "setup: building Toxiproxy v2.11.0 into .tools/bin (Go module proxy)"
+  mkdir -p "$root/.tools/bin"
+  if GOBIN="$root/.tools/bin" GOFLAGS=-mod=mod "$go" install github.com/Shopify/toxiproxy/v2/cmd/server@v2.11.0; then
+    mv "$root/.tools/bin/server" "$root/.tools/bin/toxiproxy-server"
+  else
+    echo "setup: Toxiproxy did not build (bench/radio_faults runs without latency and bandwidth faults)"
+  fi
+}
+
 missing=()
 for p in "${PACKAGES[@]}"; do
   # dpkg-query prints "install ok installed" only for a fully installed package.
@@ -49,6 +71,7 @@ for p in "${PACKAGES[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   venv
+  tools
   exit 0
 fi
 
@@ -58,4 +81,5 @@ echo "setup: installing ${#missing[@]} missing Debian packages: ${missing[*]}"
 $SUDO apt-get update -q
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 venv
+tools
 echo "setup: done"

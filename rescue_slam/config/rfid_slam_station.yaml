@@ -19,3 +19,5 @@ map_frame: map
 odom_frame: odom                # the agents' odometry frames are <agent>/odom
 path_period: 2.0                # s between corrected-path updates when no edge arrives
 tf_rate: 10.0                   # Hz of map -> <agent>/odom
+graph_period: 0.5               # s (wall), at most one graph / marker publication per period (the last within one)
+edge_queue: 10000               # messages per agent's edge subscription (a link's backlog arrives as a burst)

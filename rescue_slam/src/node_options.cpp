@@ -149,6 +149,8 @@ rescue_common::ParameterSet<RfidSlamStationNodeOptions> rfidSlamStationParameter
   p.add("odom_frame", &O::odom_frame);
   p.add("path_period", &O::path_period).positive().unit("s");
   p.add("tf_rate", &O::tf_rate).positive().unit("Hz");
+  p.add("graph_period", &O::graph_period).positive().unit("s");
+  p.add("edge_queue", &O::edge_queue).positive().unit("messages");
   p.add("database", &O::database).optional();
   return p;
 }

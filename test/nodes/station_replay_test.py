@@ -91,6 +91,25 @@ class StationReplay(unittest.TestCase):
             if a == "responder1":
                 self.assertLess(after, before - rospy.get_param("~min_improvement_responder1"),
                                 "the correction must help the responder's PDR: %.3f m against %.3f m" % (after, before))
+        # A subscriber that comes late (a team-link bridge restarted, a station started late) gets each agent's whole
+        # chain from its start, in order: the chain the station holds.
+        for a in AGENTS:
+            late, late_lock = [], threading.Lock()
+            sub = rospy.Subscriber("/%s/rfid/edges" % a, RfidEdge,
+                                   lambda m: (late_lock.acquire(), late.append(m), late_lock.release()), queue_size=1000)
+            held = [(e.from_uid, e.to_uid) for e in g.edges if e.kind == RfidEdge.ODOMETRY and e.agent == a]
+            deadline = time.time() + 10.0
+            while time.time() < deadline:
+                with late_lock:
+                    if len(late) >= len(held):
+                        break
+                time.sleep(0.1)
+            sub.unregister()
+            with late_lock:
+                chain = [(e.from_uid, e.to_uid) for e in late]
+            self.assertGreater(len(held), 0)
+            self.assertEqual(chain, held, "%s's late subscriber got another chain than the station holds" % a)
+            self.assertEqual(chain[0][0], "start/" + a)
 
 
 if __name__ == "__main__":

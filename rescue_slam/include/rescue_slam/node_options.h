@@ -73,7 +73,12 @@ struct RfidSlamStationNodeOptions {
   std::string odom_frame = "odom";  // the agents' odometry frames are <agent>/odom
   double path_period = 2.0;         // s between corrected-path updates when no edge arrives
   double tf_rate = 10.0;            // Hz of map -> <agent>/odom
-  std::string database;             // the mission store (SQLite; rescue_slam/station_store.h); "": memory only
+  // s (wall), at most one graph and marker publication per period: its marginal covariances cost O(n^2) in the
+  // vertices, and a burst of edges after an outage must not queue a solve-and-publish each; the last state goes out
+  // within one period.
+  double graph_period = 0.5;
+  int edge_queue = 10000;  // messages, per agent's edge subscription: a link's backlog arrives as one burst
+  std::string database;    // the mission store (SQLite; rescue_slam/station_store.h); "": memory only
 };
 rescue_common::ParameterSet<RfidSlamStationNodeOptions> rfidSlamStationParameters();
 

@@ -34,7 +34,13 @@ class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
     noise_ = o.noise;
     estimator_.reset(new TimeAlignedEdgeEstimator(o.estimator));
     agent_ = tfPrefix(pnh, nh.getNamespace());
-    pub_ = nh.advertise<rescue_msgs::RfidEdge>("rfid/edges", 50, true);
+    // Every subscriber gets the agent's whole chain when it connects (not only what follows): a team-link bridge
+    // restarted after a crash, or a station started late, would otherwise miss the edges of the meantime, and a
+    // chain with a gap cannot be placed. Receivers drop edges they hold (agent, tag, time).
+    ros::AdvertiseOptions ao = ros::AdvertiseOptions::create<rescue_msgs::RfidEdge>(
+        "rfid/edges", 50, [this](const ros::SingleSubscriberPublisher& p) { replay(p); },
+        ros::SubscriberStatusCallback(), ros::VoidConstPtr(), nullptr);
+    pub_ = nh.advertise(ao);
     disp_sub_ = nh.subscribe("displacement", 1000, &RfidEdgeEstimatorNodelet::onDisplacement, this);
     det_sub_ = nh.subscribe("rfid/detections", 100, &RfidEdgeEstimatorNodelet::onDetection, this);
     pace_.init(nh, getName(), det_sub_, 0.0);  // lock-step: each read's edge goes out before the simulator moves on
@@ -91,8 +97,16 @@ class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
       out->t_to = ros::Time(e.t_to);
       out->kind = rescue_msgs::RfidEdge::ODOMETRY;
       pub_.publish(out);
+      if (history_.size() < kHistoryMax) history_.push_back(out);
       ++edges_;
     }
+  }
+
+  // A new subscriber: the chain so far, to it alone.
+  void replay(const ros::SingleSubscriberPublisher& p) {
+    std::lock_guard<std::mutex> l(mutex_);
+    for (const auto& e : history_) p.publish(*e);
+    replays_ += history_.empty() ? 0 : 1;
   }
 
   // The start pose is the first node of the agent's chain.
@@ -109,6 +123,7 @@ class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
     else
       s.summary(diagnostic_msgs::DiagnosticStatus::OK, "integrating since " + estimator_->estimator().currentTag());
     s.add("edges published", edges_);
+    s.add("chains replayed to new subscribers", replays_);
     s.add("tag reads", detections_);
     s.add("reads waiting for their increment", estimator_->waiting());
     s.add("reads taken late (older than the last increment)", estimator_->lateReads());
@@ -120,7 +135,9 @@ class RfidEdgeEstimatorNodelet : public nodelet::Nodelet {
   std::string agent_;
   bool started_ = false;
   std::mutex mutex_;
-  unsigned long edges_ = 0, detections_ = 0, dropped_ = 0;
+  unsigned long edges_ = 0, detections_ = 0, dropped_ = 0, replays_ = 0;
+  static constexpr size_t kHistoryMax = 100000;         // edges kept for new subscribers (hours of a mission)
+  std::vector<rescue_msgs::RfidEdgeConstPtr> history_;  // every edge published, in order
   ros::Publisher pub_;
   ros::Subscriber disp_sub_, det_sub_;
   rescue_common::PaceReporter pace_;

@@ -77,7 +77,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
       t.start = a.start;
       t.path_pub = nh.advertise<nav_msgs::Path>(name + "/corrected_path", 2, true);
       subs_.push_back(nh.subscribe<rescue_msgs::RfidEdge>(
-          "/" + name + "/rfid/edges", 100, [this](const rescue_msgs::RfidEdge::ConstPtr& m) { onEdge(m); }));
+          "/" + name + "/rfid/edges", o.edge_queue, [this](const rescue_msgs::RfidEdge::ConstPtr& m) { onEdge(m); }));
       subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
           "/" + name + "/odom", 200, [this, name](const nav_msgs::Odometry::ConstPtr& m) { onOdom(name, m); }));
     }
@@ -92,6 +92,11 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
         nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
     tf_timer_ = nh.createTimer(ros::Duration(1.0 / tf_rate_), [this](const ros::TimerEvent&) { publishTf(); });
     path_timer_ = nh.createTimer(ros::Duration(path_period_), [this](const ros::TimerEvent&) { publishPaths(); });
+    graph_period_ = o.graph_period;
+    graph_timer_ = nh.createWallTimer(ros::WallDuration(graph_period_), [this](const ros::WallTimerEvent&) {
+      std::lock_guard<std::mutex> l(mutex_);
+      if (graph_stale_) publishGraph(graph_stamp_);
+    });
     if (!o.database.empty()) openStore(o.database);
     store_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
       std::lock_guard<std::mutex> l(mutex_);
@@ -251,7 +256,11 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
       if (!store_.saveSolution(last_chi2_, vs, stamp.toSec(), &error)) storeError("solution", error);
     }
     updateCorrections();
-    publishGraph(stamp);
+    graph_stamp_ = stamp;
+    if ((ros::WallTime::now() - last_graph_pub_).toSec() >= graph_period_)
+      publishGraph(stamp);
+    else
+      graph_stale_ = true;                                 // the graph timer publishes it
     for (auto& kv : tracks_) kv.second.path_stale = true;  // every corrected read may have moved
     publishPathsLocked();
   }
@@ -372,6 +381,8 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
   }
 
   void publishGraph(const ros::Time& stamp) {
+    graph_stale_ = false;
+    last_graph_pub_ = ros::WallTime::now();
     const auto marg = graph_->marginalCovariances();
     rescue_msgs::RfidGraphPtr g(new rescue_msgs::RfidGraph);
     g->header.stamp = stamp;
@@ -486,8 +497,13 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
   PoseGraphOptimizerOptions optimizer_;
   std::map<std::string, Track> tracks_;
   std::string map_frame_ = "map", odom_frame_ = "odom";
-  double path_period_ = 2.0;  // s between corrected-path updates without new edges
-  double tf_rate_ = 10.0;     // Hz of map -> <agent>/odom
+  double path_period_ = 2.0;   // s between corrected-path updates without new edges
+  double tf_rate_ = 10.0;      // Hz of map -> <agent>/odom
+  double graph_period_ = 0.5;  // s (wall) between graph publications at most
+  bool graph_stale_ = false;   // solved since the last graph publication
+  ros::Time graph_stamp_;
+  ros::WallTime last_graph_pub_;
+  ros::WallTimer graph_timer_;
   double last_chi2_ = 0.0, last_solve_s_ = 0.0;
   unsigned long edges_ = 0, rejected_ = 0, alignments_ = 0, alignments_refused_ = 0;
   unsigned long duplicate_edges_ = 0, restored_edges_ = 0, store_errors_ = 0;
