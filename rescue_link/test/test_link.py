@@ -231,7 +231,9 @@ def test_queues_alone(tmp_path):
     assert [r[3] for r in o.due(20.0, 5.0)] == [1, 2, 3]
     o.mark_sent([r[0] for r in o.due(20.0, 5.0)], 20.0)
     assert o.due(21.0, 5.0) == [] and len(o.due(26.0, 5.0)) == 3  # resent after resend_after
-    assert o.ack("b", "s", 2) == 1 and o.depth() == 2 and o.oldest_age(20.0) == 10.0
+    assert o.ack("b", "s", 2) == (1, 20.0) and o.depth() == 2 and o.oldest_age(20.0) == 10.0
+    assert [r[3] for r in o.overdue("b", 30.0, 5.0, 10, sent_before=19.0)] == []  # none sent before the acked one
+    assert [r[3] for r in o.overdue("b", 30.0, 5.0, 10, sent_before=21.0)] == [1, 3]
     with pytest.raises(ValueError):
         o.put("b", "s", b"", mode="sometimes")
     i = Inbox(str(tmp_path / "i.db"))
@@ -257,6 +259,32 @@ def test_a_peer_whose_clock_is_seconds_off_is_reported(broker, tmp_path):
         assert abs(a.clock_offsets()["station"] + 3.0) < 0.2, a.clock_offsets()
         assert abs(b.clock_offsets()["zerg1"] - 3.0) < 0.2, b.clock_offsets()
         assert set(a.clock_problems()) == {"station"}
+    finally:
+        a.stop()
+        b.stop()
+
+
+def test_a_refused_message_goes_again_while_the_rest_flows(broker, tmp_path):
+    # The receiver refuses #3 once (as a bridge does while its subscribers connect); the stream goes on at 20 Hz.
+    # #3 must go again resend_after after it was sent, not only once the acknowledgements of the rest stop.
+    rx = Receiver(fail_once=[3])
+    b = link(broker, tmp_path, "station", rx)
+    a = link(broker, tmp_path, "zerg1", Receiver(), resend_after=1.0)
+    try:
+        assert wait(lambda: a.connected and b.connected)
+        t0 = time.time()
+
+        def produce():
+            for i in range(1, 201):
+                a.send("station", "s", str(i).encode())
+                time.sleep(0.05)
+        t = threading.Thread(target=produce)
+        t.start()
+        assert wait(lambda: len(rx.seqs()) >= 3, 8.0), "#3 waited for the stream to end"
+        assert time.time() - t0 < 5.0
+        t.join()
+        assert wait(lambda: len(rx.seqs()) == 200)
+        assert rx.seqs() == list(range(1, 201))
     finally:
         a.stop()
         b.stop()

@@ -82,6 +82,7 @@ class TeamLink:
         self._clock_samples = {}  # agent -> recent (receipt - send) s
         self._stop = threading.Event()
         self._last_ack = {}    # receiver -> when its last acknowledgement came (this clock)
+        self._acked_sent = {}  # receiver -> the latest send time of a message it acknowledged
         self._sent_once = set()  # outbox ids sent at least once by this process (for the resend count)
         self._lock = threading.Lock()
         c = mqtt.Client(client_id=options.name, clean_session=False, protocol=mqtt.MQTTv311)
@@ -150,6 +151,10 @@ class TeamLink:
         for dest in self.outbox.destinations():
             if now - self._last_ack.get(dest, 0.0) >= self.o.resend_after:
                 rows += self.outbox.overdue(dest, now, self.o.resend_after, self.o.batch)
+            elif dest in self._acked_sent:
+                # Acknowledgements flow, but a message sent before one that was acknowledged is still waiting: the
+                # receiver did not take it (refused, lost with a broker); it goes again, alone, not the whole window.
+                rows += self.outbox.overdue(dest, now, self.o.resend_after, self.o.batch, self._acked_sent[dest])
             room = self.o.window - self.outbox.in_flight(dest)
             if room > 0:
                 rows += self.outbox.unsent(dest, min(room, self.o.batch))
@@ -217,7 +222,10 @@ class TeamLink:
             return  # for an outbox this agent no longer has
         self._last_ack[receiver] = self.clock()
         for stream, seq in body["acks"]:
-            self.stats.acked += self.outbox.ack(receiver, stream, int(seq))
+            gone, sent = self.outbox.ack(receiver, stream, int(seq))
+            self.stats.acked += gone
+            if sent is not None:
+                self._acked_sent[receiver] = max(self._acked_sent.get(receiver, 0.0), sent)
 
     def _on_data(self, sender, payload):
         head, body = _split(payload)

@@ -92,12 +92,14 @@ class Outbox:
                 "SELECT id, dest, stream, seq, mode, type, payload, created FROM outbox WHERE dest=? AND sent IS NULL "
                 "ORDER BY id LIMIT ?", (dest, limit)).fetchall()
 
-    def overdue(self, dest, now, resend_after, limit):
-        """Messages for dest sent more than resend_after s ago and not acknowledged, oldest first."""
+    def overdue(self, dest, now, resend_after, limit, sent_before=None):
+        """Messages for dest sent more than resend_after s ago (and before sent_before, when given) and not
+        acknowledged, oldest first."""
+        cutoff = now - resend_after if sent_before is None else min(now - resend_after, sent_before)
         with self._lock:
             return self._db.execute(
                 "SELECT id, dest, stream, seq, mode, type, payload, created FROM outbox WHERE dest=? AND sent < ? "
-                "ORDER BY id LIMIT ?", (dest, now - resend_after, limit)).fetchall()
+                "ORDER BY id LIMIT ?", (dest, cutoff, limit)).fetchall()
 
     def in_flight(self, dest):
         """Messages for dest sent and not yet acknowledged."""
@@ -119,10 +121,13 @@ class Outbox:
             self._db.execute("UPDATE outbox SET sent=NULL")
 
     def ack(self, dest, stream, seq):
-        """The receiver holds (dest, stream, seq): gone from the outbox. Returns how many rows went."""
+        """The receiver holds (dest, stream, seq): gone from the outbox. Returns (rows gone, when the message was last
+        sent or None)."""
         with self._lock:
+            row = self._db.execute("SELECT MAX(sent) FROM outbox WHERE dest=? AND stream=? AND seq=?",
+                                   (dest, stream, seq)).fetchone()
             c = self._db.execute("DELETE FROM outbox WHERE dest=? AND stream=? AND seq=?", (dest, stream, seq))
-            return c.rowcount
+            return c.rowcount, row[0] if row else None
 
     def depth(self):
         with self._lock:

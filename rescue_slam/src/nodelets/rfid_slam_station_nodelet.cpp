@@ -11,6 +11,7 @@
 // re-solves before it takes new data; an edge delivered again (a latched topic after a restart) is recognised by
 // (agent, tag, time of the read) and skipped, with or without a store. Thin glue around RfidSlamGraph,
 // interpolateTrajectory and StationStore.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -95,7 +96,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     graph_period_ = o.graph_period;
     graph_timer_ = nh.createWallTimer(ros::WallDuration(graph_period_), [this](const ros::WallTimerEvent&) {
       std::lock_guard<std::mutex> l(mutex_);
-      if (graph_stale_) publishGraph(graph_stamp_);
+      if (graph_stale_ && graphDue()) publishGraph(graph_stamp_);
     });
     if (!o.database.empty()) openStore(o.database);
     store_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
@@ -257,7 +258,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     }
     updateCorrections();
     graph_stamp_ = stamp;
-    if ((ros::WallTime::now() - last_graph_pub_).toSec() >= graph_period_)
+    if (graphDue())
       publishGraph(stamp);
     else
       graph_stale_ = true;                                 // the graph timer publishes it
@@ -380,9 +381,24 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     lines->points.push_back(pb);
   }
 
+  // A graph publication is due graph_period after the last, and never before four times its own cost has passed
+  // (its marginal covariances grow as n^2: on a large graph the edges that keep coming get at least 80 % of the time).
+  bool graphDue() const {
+    return (ros::WallTime::now() - last_graph_pub_).toSec() >= std::max(graph_period_, 4.0 * last_graph_cost_);
+  }
+
   void publishGraph(const ros::Time& stamp) {
     graph_stale_ = false;
-    last_graph_pub_ = ros::WallTime::now();
+    const ros::WallTime started = ros::WallTime::now();
+    struct Cost {  // measured whichever way the function returns
+      const ros::WallTime& t0;
+      double* cost;
+      ros::WallTime* end;
+      ~Cost() {
+        *end = ros::WallTime::now();
+        *cost = (*end - t0).toSec();
+      }
+    } cost{started, &last_graph_cost_, &last_graph_pub_};
     const auto marg = graph_->marginalCovariances();
     rescue_msgs::RfidGraphPtr g(new rescue_msgs::RfidGraph);
     g->header.stamp = stamp;
@@ -481,6 +497,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     s.add("vertices", graph_ ? graph_->vertices().size() : 0);
     s.add("last chi2", last_chi2_);
     s.add("last solve (s)", last_solve_s_);
+    s.add("last graph publication (s)", last_graph_cost_);
     s.add("rejected edges", rejected_);
     s.add("manual alignments", alignments_);
     s.add("manual alignments refused", alignments_refused_);
@@ -503,6 +520,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
   bool graph_stale_ = false;   // solved since the last graph publication
   ros::Time graph_stamp_;
   ros::WallTime last_graph_pub_;
+  double last_graph_cost_ = 0.0;  // s (wall) the last graph publication took
   ros::WallTimer graph_timer_;
   double last_chi2_ = 0.0, last_solve_s_ = 0.0;
   unsigned long edges_ = 0, rejected_ = 0, alignments_ = 0, alignments_refused_ = 0;
