@@ -3,60 +3,16 @@ and once, the broker killed with -9 mid-stream and restarted, a receiver that is
 restarted on its outbox, `latest` streams, a payload over the limit, an apply that fails, presence, a peer's clock
 that is seconds off."""
 import os
-import shutil
-import signal
-import socket
-import subprocess
 import threading
 import time
 
 import pytest
 
+from mosquitto_broker import MOSQUITTO, Broker  # beside this file
 from rescue_link.link import LinkOptions, TeamLink
 from rescue_link.queues import LATEST, Inbox, Outbox
 
-MOSQUITTO = shutil.which("mosquitto") or "/usr/sbin/mosquitto"
 pytestmark = pytest.mark.skipif(not os.path.exists(MOSQUITTO), reason="mosquitto is not installed (make setup)")
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
-
-
-class Broker:
-    def __init__(self, directory):
-        self.port = free_port()
-        self.conf = os.path.join(directory, "mosquitto.conf")
-        os.makedirs(os.path.join(directory, "db"), exist_ok=True)
-        with open(self.conf, "w") as f:
-            f.write("listener %d 127.0.0.1\nallow_anonymous true\npersistence true\npersistence_location %s/\n"
-                    "log_dest stderr\nlog_type error\n" % (self.port, os.path.join(directory, "db")))
-        self.proc = None
-        self.start()
-
-    def start(self):
-        self.proc = subprocess.Popen([MOSQUITTO, "-c", self.conf], stderr=subprocess.DEVNULL)
-        deadline = time.time() + 10
-        while time.time() < deadline:
-            try:
-                socket.create_connection(("127.0.0.1", self.port), 0.2).close()
-                return
-            except OSError:
-                time.sleep(0.05)
-        raise RuntimeError("mosquitto did not come up")
-
-    def kill(self):
-        self.proc.send_signal(signal.SIGKILL)
-        self.proc.wait()
-
-    def stop(self):
-        if self.proc and self.proc.poll() is None:
-            self.proc.terminate()
-            self.proc.wait()
 
 
 @pytest.fixture

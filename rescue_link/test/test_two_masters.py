@@ -6,7 +6,6 @@ way. Each process gets its own free ports; nothing is shared with other tests.""
 import os
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import threading
@@ -15,31 +14,14 @@ import time
 import pytest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from mosquitto_broker import MOSQUITTO, Broker, free_port, wait_port  # noqa: E402  (beside this file)
+
 PKG = os.path.dirname(HERE)
-MOSQUITTO = shutil.which("mosquitto") or "/usr/sbin/mosquitto"
 N = 80
 
 pytestmark = pytest.mark.skipif(not os.path.exists(MOSQUITTO) or not shutil.which("rosmaster", path="/usr/bin"),
                                 reason="needs mosquitto and rosmaster (make setup)")
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
-
-
-def wait_port(port, timeout=15.0):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        try:
-            socket.create_connection(("127.0.0.1", port), 0.2).close()
-            return True
-        except OSError:
-            time.sleep(0.05)
-    return False
 
 
 class Host:
@@ -80,23 +62,6 @@ class Host:
         self.log.close()
 
 
-class Broker:
-    def __init__(self, tmp):
-        self.port = free_port()
-        self.conf = os.path.join(tmp, "mosquitto.conf")
-        with open(self.conf, "w") as f:
-            f.write("listener %d 127.0.0.1\nallow_anonymous true\npersistence false\n" % self.port)
-        self.proc = None
-
-    def start(self):
-        self.proc = subprocess.Popen([MOSQUITTO, "-c", self.conf], stderr=subprocess.DEVNULL)
-        assert wait_port(self.port), "mosquitto did not come up"
-
-    def kill(self):
-        self.proc.send_signal(signal.SIGKILL)
-        self.proc.wait()
-
-
 def publish_edges(n):
     """Run in the robot's host: n RfidEdge messages at 10 Hz, counter = 1..n."""
     import rospy
@@ -114,7 +79,7 @@ def publish_edges(n):
 
 def test_edges_cross_between_two_masters_through_outages(tmp_path):
     tmp = str(tmp_path)
-    broker = Broker(tmp)
+    broker = Broker(os.path.join(tmp, "broker"), persistence=False, start=False)
     robot, post = Host(tmp, "zerg1"), Host(tmp, "station")
     try:
         robot.bridge("zerg1", "robot.yaml", ["station"], broker)  # the broker is not up yet: it must cope

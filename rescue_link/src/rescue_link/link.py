@@ -83,7 +83,6 @@ class TeamLink:
         self._stop = threading.Event()
         self._last_ack = {}    # receiver -> when its last acknowledgement came (this clock)
         self._acked_sent = {}  # receiver -> the latest send time of a message it acknowledged
-        self._sent_once = set()  # outbox ids sent at least once by this process (for the resend count)
         self._lock = threading.Lock()
         c = mqtt.Client(client_id=options.name, clean_session=False, protocol=mqtt.MQTTv311)
         c.on_connect = self._on_connect
@@ -147,14 +146,18 @@ class TeamLink:
         # acknowledgements have stopped for resend_after (while they come, the rest is on its way, only slower:
         # resending it would flood a slow receiver with duplicates and slow it down further).
         now = self.clock()
-        rows = []
+        rows, resends = [], set()
         for dest in self.outbox.destinations():
             if now - self._last_ack.get(dest, 0.0) >= self.o.resend_after:
-                rows += self.outbox.overdue(dest, now, self.o.resend_after, self.o.batch)
+                again = self.outbox.overdue(dest, now, self.o.resend_after, self.o.batch)
             elif dest in self._acked_sent:
                 # Acknowledgements flow, but a message sent before one that was acknowledged is still waiting: the
                 # receiver did not take it (refused, lost with a broker); it goes again, alone, not the whole window.
-                rows += self.outbox.overdue(dest, now, self.o.resend_after, self.o.batch, self._acked_sent[dest])
+                again = self.outbox.overdue(dest, now, self.o.resend_after, self.o.batch, self._acked_sent[dest])
+            else:
+                again = []
+            rows += again
+            resends.update(r[0] for r in again)
             room = self.o.window - self.outbox.in_flight(dest)
             if room > 0:
                 rows += self.outbox.unsent(dest, min(room, self.o.batch))
@@ -170,8 +173,7 @@ class TeamLink:
         if sent:
             self.outbox.mark_sent(sent, now)
             self.stats.sent += len(sent)
-            self.stats.resent += sum(1 for r in rows[:len(sent)] if r[0] in self._sent_once)
-            self._sent_once.update(sent)
+            self.stats.resent += sum(1 for rid in sent if rid in resends)
 
     # -- MQTT callbacks (network thread) ------------------------------------------------------------------------
     def _on_connect(self, client, userdata, flags, rc):

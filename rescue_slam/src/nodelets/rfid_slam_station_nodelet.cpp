@@ -390,15 +390,6 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
   void publishGraph(const ros::Time& stamp) {
     graph_stale_ = false;
     const ros::WallTime started = ros::WallTime::now();
-    struct Cost {  // measured whichever way the function returns
-      const ros::WallTime& t0;
-      double* cost;
-      ros::WallTime* end;
-      ~Cost() {
-        *end = ros::WallTime::now();
-        *cost = (*end - t0).toSec();
-      }
-    } cost{started, &last_graph_cost_, &last_graph_pub_};
     const auto marg = graph_->marginalCovariances();
     rescue_msgs::RfidGraphPtr g(new rescue_msgs::RfidGraph);
     g->header.stamp = stamp;
@@ -481,6 +472,8 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     before.markers.push_back(points);
     before.markers.push_back(edges);
     uncorrected_pub_.publish(before);
+    last_graph_pub_ = ros::WallTime::now();
+    last_graph_cost_ = (last_graph_pub_ - started).toSec();
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
