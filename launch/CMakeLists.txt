@@ -8,6 +8,9 @@ if(CATKIN_ENABLE_TESTING)
   foreach(f zerg.launch lurker.launch station.launch pedestrian.launch sim.launch record.launch demo.launch drivers.launch teleop.launch)
     roslaunch_add_file_check(${f})
   endforeach()
+  # No robot or command-post node of any launch file reads the simulator's /sim/* topics.
+  catkin_run_tests_target("pytest" no_sim_topics "pytest-no_sim_topics.xml"
+    COMMAND "${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-no_sim_topics.xml ${PROJECT_SOURCE_DIR}/test/test_no_sim_topics.py")
 endif()
 install(FILES zerg.launch lurker.launch station.launch pedestrian.launch sim.launch record.launch demo.launch drivers.launch teleop.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -20,12 +20,25 @@
   <arg name="command_post_port" default="8470"/>
   <arg name="responder_reports" default="$(find rescue_launch)/config/demo_responder_reports.yaml"/>
   <arg name="joypad" default=""/>  <!-- the command post's joypad device for RoboGui, e.g. /dev/input/js0 -->
+  <!-- Radio-true operation (rescue_link): every agent's RFID edges, odometry and victim reports reach the command
+       post only through its team_link bridge over MQTT (Mosquitto on broker_port), and only while the simulated radio
+       links the agent to the command post (the radio gate opens and closes each agent's proxy on
+       first_proxy_port + i). A perfect-link station beside the real one hears the agents directly: the report compares
+       the two graphs. radio_link:=false: everything over the one ROS master, as before. -->
+  <arg name="radio_link" default="true"/>
+  <arg name="broker_port" default="18830"/>
+  <arg name="first_proxy_port" default="18840"/>
+  <arg name="toxiproxy_port" default="8474"/>
+  <arg name="toxiproxy_server" default="$(optenv TOXIPROXY_SERVER '')"/>
+  <arg name="link_dir" default="$(arg map_dir)/link"/>
+  <arg name="team" value="[zerg1, zerg2, lurker1, responder1, responder2]"/>
 
   <include file="$(find rescue_launch)/sim.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
     <arg name="publish_images" value="$(arg publish_images)"/>
     <arg name="shutdown_when_finished" value="true"/>
+    <arg name="required" value="$(eval not radio_link)"/>  <!-- with the link, the radio gate ends the run -->
     <arg name="truth_odom_agents" value="[]"/>
     <arg name="publish_start_transforms" value="false"/>  <!-- the station publishes map -> <agent>/odom -->
     <arg name="device_agents" value="$(eval '[zerg1, zerg2, lurker1]' if emulated_drivers else '[]')"/>
@@ -47,15 +60,46 @@
     <arg name="mission_database" value="$(arg map_dir)/mission.db"/>
     <arg name="command_post_port" value="$(arg command_post_port)"/>
     <arg name="export_dir" value="$(arg map_dir)/../export"/>
+    <arg name="team_link" value="$(arg radio_link)"/>
+    <arg name="link_peers" value="$(arg team)"/>
+    <arg name="link_routes" value="$(find rescue_link)/config/routes/sim_station.yaml"/>
+    <arg name="broker_port" value="$(arg broker_port)"/>
+    <arg name="link_dir" value="$(arg link_dir)"/>
+    <arg name="agent_topic_prefix" value="$(eval '/link' if radio_link else '')"/>
   </include>
+  <group if="$(arg radio_link)">
+    <node pkg="rescue_link" type="broker" name="team_broker" args="--port $(arg broker_port) --dir $(arg link_dir)/broker" output="screen"/>
+    <node pkg="rescue_sim" type="radio_gate" name="radio_gate" output="screen" required="true">
+      <rosparam command="load" file="$(find rescue_sim)/config/radio_gate.yaml"/>
+      <rosparam param="agents" subst_value="true">$(arg team)</rosparam>
+      <param name="broker_port" value="$(arg broker_port)"/>
+      <param name="first_port" value="$(arg first_proxy_port)"/>
+      <param name="toxiproxy_port" value="$(arg toxiproxy_port)"/>
+      <param name="toxiproxy_server" value="$(arg toxiproxy_server)"/>
+      <rosparam param="settle_topics">[/station/rfid_graph, /perfect_link/rfid_graph]</rosparam>
+    </node>
+    <!-- The reference: the station as it would be with a perfect link (every agent's own topics, no tf, no store). -->
+    <group ns="perfect_link">
+      <node pkg="nodelet" type="nodelet" name="rfid_slam_station" args="standalone rescue_slam/RfidSlamStation" output="screen">
+        <rosparam command="load" file="$(find rescue_slam)/config/rfid_slam_station.yaml"/>
+        <param name="team_file" value="$(arg scenario)"/>
+        <param name="publish_tf" value="false"/>
+        <param name="graph_period" value="2.0"/>
+      </node>
+    </group>
+  </group>
 
   <!-- Pose tracking: slip-sensitive wheel odometry + scan matching on the Zergs, visual odometry on the Lurker,
        PDR on the responders. -->
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="radio_links_topic" value="/sim/radio"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2, lurker1]"/></include>
-  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="radio_links_topic" value="/sim/radio"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2, lurker1]"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg1"/><arg name="team_link" value="$(arg radio_link)"/><arg name="broker_port" value="$(eval first_proxy_port + 0)"/><arg name="link_routes" value="$(find rescue_link)/config/routes/sim_agent.yaml"/><arg name="link_dir" value="$(arg link_dir)"/><arg name="link_reconnect_max" value="0.5"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2, lurker1]"/></include>
+  <include file="$(find rescue_launch)/zerg.launch"><arg name="agent" value="zerg2"/><arg name="team_link" value="$(arg radio_link)"/><arg name="broker_port" value="$(eval first_proxy_port + 1)"/><arg name="link_routes" value="$(find rescue_link)/config/routes/sim_agent.yaml"/><arg name="link_dir" value="$(arg link_dir)"/><arg name="link_reconnect_max" value="0.5"/><arg name="agents_file" value="$(arg scenario)"/><arg name="emulate" value="$(arg emulated_drivers)"/><arg name="explore" value="true"/><arg name="teammates" value="[zerg1, zerg2, lurker1]"/></include>
   <include file="$(find rescue_launch)/lurker.launch">
     <arg name="agent" value="lurker1"/>
-    <arg name="radio_links_topic" value="/sim/radio"/>
+    <arg name="team_link" value="$(arg radio_link)"/>
+    <arg name="broker_port" value="$(eval first_proxy_port + 2)"/>
+    <arg name="link_routes" value="$(find rescue_link)/config/routes/sim_agent.yaml"/>
+    <arg name="link_dir" value="$(arg link_dir)"/>
+    <arg name="link_reconnect_max" value="0.5"/>
     <arg name="agents_file" value="$(arg scenario)"/>
     <arg name="emulate" value="$(arg emulated_drivers)"/>
     <arg name="elevation_image_prefix" value="$(arg map_dir)/lurker1_elevation"/>
@@ -63,8 +107,8 @@
     <arg name="explore" value="$(arg lurker_explore)"/>
     <arg name="teammates" value="[zerg1, zerg2, lurker1]"/>
   </include>
-  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder1"/><arg name="radio_links_topic" value="/sim/radio"/><arg name="agents_file" value="$(arg scenario)"/></include>
-  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder2"/><arg name="radio_links_topic" value="/sim/radio"/><arg name="agents_file" value="$(arg scenario)"/></include>
+  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder1"/><arg name="team_link" value="$(arg radio_link)"/><arg name="broker_port" value="$(eval first_proxy_port + 3)"/><arg name="link_routes" value="$(find rescue_link)/config/routes/sim_agent.yaml"/><arg name="link_dir" value="$(arg link_dir)"/><arg name="link_reconnect_max" value="0.5"/><arg name="agents_file" value="$(arg scenario)"/></include>
+  <include file="$(find rescue_launch)/pedestrian.launch"><arg name="agent" value="responder2"/><arg name="team_link" value="$(arg radio_link)"/><arg name="broker_port" value="$(eval first_proxy_port + 4)"/><arg name="link_routes" value="$(find rescue_link)/config/routes/sim_agent.yaml"/><arg name="link_dir" value="$(arg link_dir)"/><arg name="link_reconnect_max" value="0.5"/><arg name="agents_file" value="$(arg scenario)"/></include>
   <!-- The responders' wearables: their PDR track, tag reads and reports to the command post over the GPX protocol
        (tokens: rescue_command/config/devices.yaml). -->
   <include file="$(find rescue_command)/launch/wearable_feed.launch">

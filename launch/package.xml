@@ -17,5 +17,6 @@
   <exec_depend>rviz</exec_depend>
   <exec_depend>rescue_gui</exec_depend>
   <exec_depend>rescue_command</exec_depend>
+  <exec_depend>rescue_link</exec_depend>
   <test_depend>roslaunch</test_depend>
 </package>

@@ -2,10 +2,18 @@
      + compass heading -> displacement) and Kalman dead reckoning (-> <agent>/odom -> <agent>/base_link).
      roslaunch rescue_launch pedestrian.launch agent:=responder1 -->
 <launch>
-  <!-- The radio's link report for the DRFID agent's exchange (rescue_msgs/RadioLinks; /sim/radio in the simulator).
-       Empty: every agent counts as linked. -->
-  <arg name="radio_links_topic" default=""/>
   <arg name="agent" default="responder1"/>
+  <!-- The team link (rescue_link): this agent's bridge to the command post over MQTT, started with team_link:=true;
+       on a real team, with the robot's own ROS master. Its routes file says what crosses; link_dir holds its outbox. -->
+  <arg name="team_link" default="false"/>
+  <arg name="broker_host" default="127.0.0.1"/>  <!-- the command post's broker (through the simulator's radio gate in the demo) -->
+  <arg name="broker_port" default="1883"/>
+  <arg name="link_routes" default="$(find rescue_link)/config/routes/responder.yaml"/>
+  <arg name="link_dir" default="$(env HOME)/.ros/rescue_link"/>
+  <arg name="link_reconnect_max" default="5.0"/>  <!-- s, longest wait between connection attempts -->
+  <!-- Who is in reach, for the DRFID agent's exchange (rescue_msgs/RadioLinks): by default the bridge's report when
+       there is a bridge; empty: every agent counts as linked. Robot components never read the simulator's /sim/radio. -->
+  <arg name="radio_links_topic" default="$(eval '/' + agent + '/team_link/links' if team_link else '')"/>
   <arg name="manager" default="manager"/>
   <arg name="drfid" default="true"/>
   <!-- A team list (e.g. the rescue_sim scenario) giving this agent's start in the map, for DRFID's local correction;
@@ -34,4 +42,12 @@
       <param if="$(eval agents_file != '')" name="team_file" value="$(arg agents_file)"/>
     </node>
   </group>
+  <include if="$(arg team_link)" file="$(find rescue_link)/launch/team_link.launch">
+    <arg name="agent" value="$(arg agent)"/>
+    <arg name="routes_file" value="$(arg link_routes)"/>
+    <arg name="broker_host" value="$(arg broker_host)"/>
+    <arg name="broker_port" value="$(arg broker_port)"/>
+    <arg name="link_dir" value="$(arg link_dir)"/>
+    <arg name="reconnect_max" value="$(arg link_reconnect_max)"/>
+  </include>
 </launch>

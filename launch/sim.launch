@@ -5,6 +5,9 @@
   <arg name="realtime_factor" default="1.0"/>
   <arg name="publish_images" default="true"/>
   <arg name="shutdown_when_finished" default="false"/>
+  <!-- The run ends with the simulator (its manager required); false when another node ends it (the demo's radio gate,
+       which first lets the team link deliver what the mission queued). -->
+  <arg name="required" default="$(arg shutdown_when_finished)"/>
   <!-- Agents without a pose tracker yet get odom -> base_link from ground truth, so that rviz can place their sensors. -->
   <arg name="truth_odom_agents" default="[]"/>
   <!-- Static map -> <agent>/odom at each start pose; off when an RFID-SLAM station publishes these transforms. -->
@@ -27,7 +30,7 @@
   <!-- Where the stack's nodes report their progress (rescue_common/ros_pace.h): set only in a paced simulation. -->
   <param if="$(arg pace)" name="/pace_topic" value="/sim/pace"/>
   <group ns="sim">
-    <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="$(arg shutdown_when_finished)"/>
+    <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="$(arg required)"/>
     <node pkg="nodelet" type="nodelet" name="simulator" args="load rescue_sim/Simulator manager" output="screen">
       <rosparam command="load" file="$(find rescue_sim)/config/simulator.yaml"/>
       <param name="scenario" value="$(arg scenario)"/>

@@ -26,6 +26,18 @@
   <arg name="command_post_host" default="127.0.0.1"/>
   <arg name="command_post_port" default="8470"/>
   <arg name="export_dir" default=""/>  <!-- the command post's exports at shutdown (GPX, GeoJSON, GeoTIFF) -->
+  <!-- The team link (rescue_link): the command post's bridge (/station/team_link) to the agents' bridges over MQTT,
+       team_link:=true, with link_peers the agents it hears ("[zerg1, responder1]"). agent_topic_prefix: where the
+       station and the victim registry hear the agents' topics ("": their own names; the simulator's one-master demo
+       uses /link, where its bridge publishes them). The monitoring agent then learns who is in reach from it. -->
+  <arg name="team_link" default="false"/>
+  <arg name="link_peers" default="[]"/>
+  <arg name="link_routes" default="$(find rescue_link)/config/routes/station.yaml"/>
+  <arg name="broker_host" default="127.0.0.1"/>
+  <arg name="broker_port" default="1883"/>
+  <arg name="link_dir" default="$(env HOME)/.ros/rescue_link"/>
+  <arg name="agent_topic_prefix" default=""/>
+  <arg name="radio_links_topic" default="$(eval '/station/team_link/links' if team_link else '')"/>
   <group ns="station">
     <include if="$(arg command_post)" file="$(find rescue_command)/launch/command_post.launch">
       <arg name="team_file" value="$(arg agents_file)"/>
@@ -40,6 +52,7 @@
       <rosparam command="load" file="$(find rescue_slam)/config/rfid_slam_station.yaml"/>
       <param name="team_file" value="$(arg agents_file)"/>  <!-- only its `agents` list is read -->
       <param name="database" value="$(arg mission_database)"/>
+      <param name="agent_topic_prefix" value="$(arg agent_topic_prefix)"/>
     </node>
     <!-- The global occupancy grid from the robots' scans along the corrected trajectories. -->
     <node pkg="nodelet" type="nodelet" name="global_grid" args="load rescue_mapping/GlobalGrid manager" output="screen">
@@ -51,6 +64,7 @@
       <rosparam command="load" file="$(find rescue_victim)/config/victim_registry.yaml"/>
       <rosparam param="agents" subst_value="true">$(arg victim_robots)</rosparam>
       <param name="database" value="$(arg victim_database)"/>
+      <param name="agent_topic_prefix" value="$(arg agent_topic_prefix)"/>
       <param name="team_file" value="$(arg agents_file)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="map_annotations" args="load rescue_mapping/MapAnnotations manager" output="screen">
@@ -59,7 +73,16 @@
     </node>
     <node if="$(arg monitoring)" pkg="nodelet" type="nodelet" name="monitoring_agent" args="load rescue_explore/MonitoringAgent manager" output="screen">
       <rosparam command="load" file="$(find rescue_explore)/config/monitoring_agent.yaml"/>
+      <param name="radio_links_topic" value="$(arg radio_links_topic)"/>
       <rosparam param="robots" subst_value="true">$(arg monitored_robots)</rosparam>
     </node>
   </group>
+  <include if="$(arg team_link)" file="$(find rescue_link)/launch/team_link.launch">
+    <arg name="agent" value="station"/>
+    <arg name="peers" value="$(arg link_peers)"/>
+    <arg name="routes_file" value="$(arg link_routes)"/>
+    <arg name="broker_host" value="$(arg broker_host)"/>
+    <arg name="broker_port" value="$(arg broker_port)"/>
+    <arg name="link_dir" value="$(arg link_dir)"/>
+  </include>
 </launch>

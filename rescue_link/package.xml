@@ -12,6 +12,7 @@
   <exec_depend>roslib</exec_depend>
   <exec_depend>rescue_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>actionlib_msgs</exec_depend>
   <exec_depend>python3-paho-mqtt</exec_depend>
   <exec_depend>mosquitto</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

@@ -54,6 +54,7 @@ install(TARGETS rescue_sim_core rescue_sim_ros rescue_sim_nodelets record_scenar
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/radio_gate DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config scenarios maps launch rviz textures DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

@@ -27,6 +27,8 @@
   <depend>diagnostic_updater</depend>
   <depend>yaml-cpp</depend>
   <depend>libopencv-dev</depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
   <test_depend>rostest</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

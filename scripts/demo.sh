@@ -21,8 +21,30 @@ export ROS_MASTER_URI=http://127.0.0.1:$PORT ROS_HOSTNAME=127.0.0.1 ROS_LOG_DIR=
 echo "demo: running $(basename "$SCENARIO") (master on port $PORT, logs in out/logs)"
 set +e
 COMMAND_PORT=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+# The team link's ports: the broker, Toxiproxy's API and five agents' proxies (consecutive), all free now.
+read -r BROKER_PORT TOXI_PORT PROXY_PORT < <(/usr/bin/python3 - <<'PY'
+import random, socket
+def free(p):
+    s = socket.socket()
+    try:
+        s.bind(("127.0.0.1", p)); return True
+    except OSError:
+        return False
+    finally:
+        s.close()
+ports = []
+while len(ports) < 3:
+    base = random.randrange(20000, 32000)  # below the ephemeral ports: a connection attempt cannot take one
+    if all(free(base + i) for i in range(5)) and not any(abs(base - q) < 8 for q in ports):
+        ports.append(base)
+print(*ports)
+PY
+)
+# Toxiproxy as make setup builds it; without it the radio gate relays the links itself (and the report says so).
+[ -x "$REPO_ROOT/.tools/bin/toxiproxy-server" ] && export TOXIPROXY_SERVER="$REPO_ROOT/.tools/bin/toxiproxy-server"
 roslaunch -p "$PORT" rescue_launch demo.launch scenario:="$SCENARIO" bag:="$OUT/demo.bag" rviz:="$RVIZ" map_dir:="$OUT/maps" \
   emulated_drivers:="$EMULATED_DRIVERS" command_post_port:="$COMMAND_PORT" \
+  broker_port:="$BROKER_PORT" toxiproxy_port:="$TOXI_PORT" first_proxy_port:="$PROXY_PORT" \
   > "$OUT/logs/roslaunch.log" 2>&1 &
 LAUNCH=$!
 # The parameters the stack runs with, for the report: roslaunch sets them all before it starts the first node.
@@ -32,7 +54,7 @@ LAUNCH=$!
    sleep 0.2
  done) &
 tail -n +1 -f "$OUT/logs/roslaunch.log" --pid=$LAUNCH 2>/dev/null \
-  | grep --line-buffered -E 'rescue_sim: |ERROR|FATAL' \
+  | grep --line-buffered -E 'rescue_sim: |radio_gate: |ERROR|FATAL' \
   | sed -u -E 's/\x1b\[[0-9;]*m//g; s/^\[ *([A-Z]+)\] \[[^]]*\]: /\1 /; s/^INFO //'
 wait $LAUNCH
 set -e

@@ -12,7 +12,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from rescue_report import coverage, exporters, metrics, readers, report  # noqa: E402
+from rescue_report import coverage, exporters, link_delivery, metrics, readers, report  # noqa: E402
 
 
 def main():
@@ -108,13 +108,17 @@ def main():
                "tags_dropped": len(run.drops), "tags_preplaced": len(sc.get("tags", [])),
                "radio_connected_fraction": metrics.radio_connected_fraction(run.radio)}
     facts = report.Facts(params, drivers, run.tilts)
+    link = link_delivery.read(a.bag)
     report.write_report(os.path.join(a.out, "report.md"), {
         "scenario": sc, "scenario_path": a.scenario, "agents": agents, "run": run, "summary": summary, "rows": rows,
         "rfid_rows": rfid_rows, "drivers": drivers, "emulated": emulated, "facts": facts, "height": height,
-        "geo": geo, "out": a.out, "exploration": exploration, "t0": t0})
+        "geo": geo, "out": a.out, "exploration": exploration, "t0": t0, "link": link})
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)
     print("demo_report: wrote %s" % os.path.join(a.out, "report.md"))
+    for r in summary.get("team_link", {}).get("agents", []):
+        print("  %-11s team link: produced %d, delivered %d (%d late, max %.1f s), lost %d" % (
+            r["agent"], r["produced"], r["delivered"], r["late"], r["max_delay_s"], r["lost"]))
     for r in rows:
         if "ate_rms_m" in r:
             print("  %-11s ATE RMS %.3f m over %.1f m" % (r["agent"], r["ate_rms_m"], r["distance_m"]))

@@ -21,7 +21,7 @@ PACKAGES=(
   python3-scipy python3-pandas python3-seaborn python3-natsort python3-numexpr python3-argcomplete python3-colorama
   python3-pygments python3-packaging python3-pil python3-gpxpy python3-lxml
   python3-aiohttp python3-xmlschema python3-requests python3-sensor-msgs
-  mosquitto python3-paho-mqtt iproute2
+  mosquitto python3-paho-mqtt iproute2 python3-psutil
   chromium chromium-driver python3-selenium python3-gdal openssl
   python3-flake8 clang-format
   xvfb xauth x11-apps imagemagick

@@ -4,7 +4,7 @@
 Counts <testcase> elements, so gtest's nested <testsuites> and rostest's wrapper files do not count twice: a rostest
 writes rostest-*.xml (the launch as a whole) and rosunit-*.xml (the test node's cases); only the cases are counted, and
 a rostest file counts as one case of its own only when it reports a failure (e.g. a node that crashed or timed out).
-Prints one line per failing case and a closing line 'N passed, N failed'. Exits 1 on any failure, on a MISSING-*.xml
+Prints one line per skipped case (with its reason), one per failing case and a closing line 'N passed, N failed'. Exits 1 on any failure, on a MISSING-*.xml
 (a runner that wrote no result), or when no test ran at all.
 """
 import os
@@ -16,12 +16,12 @@ def cases(path):
     root = ET.parse(path).getroot()
     for tc in root.iter("testcase"):
         bad = [c for c in tc if c.tag in ("failure", "error")]
-        skipped = any(c.tag == "skipped" for c in tc)
+        skipped = [(c.get("message") or c.text or "skipped").strip() for c in tc if c.tag == "skipped"]
         yield tc.get("classname", ""), tc.get("name", ""), bad, skipped
 
 
 def main(folder):
-    passed, failed, skipped, failures = 0, 0, 0, []
+    passed, failed, skipped, failures, skips = 0, 0, 0, [], []
     if not os.path.isdir(folder):
         print("test summary: no results folder %s" % folder)
         return 1
@@ -51,8 +51,11 @@ def main(folder):
                     continue  # the rosunit file of the same test holds its cases
                 elif skip:
                     skipped += 1
+                    skips.append("%s/%s: %s.%s: %s" % (pkg, f, cls, name, skip[0].splitlines()[0][:200]))
                 else:
                     passed += 1
+    for line in skips:
+        print("SKIPPED " + line)  # why, so that a skip is never mistaken for a pass
     for line in failures:
         print("FAILED " + line)
     total = passed + failed

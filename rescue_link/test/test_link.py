@@ -244,3 +244,66 @@ def test_a_refused_message_goes_again_while_the_rest_flows(broker, tmp_path):
     finally:
         a.stop()
         b.stop()
+
+
+def test_delivery_table_counts_live_and_late_in_mission_time(broker, tmp_path):
+    # Mission time is a clock the test moves: messages applied within late_after of their production are live, the
+    # ones held while the receiver was away are late, with their delay.
+    mission = [100.0]
+
+    def clock():
+        return mission[0]
+
+    rx = Receiver()
+    o = dict(port=broker.port, resend_after=0.5, keepalive=1.0, reconnect_min=0.1, reconnect_max=0.5, late_after=2.0)
+    a = TeamLink(LinkOptions("zerg1", **o), str(tmp_path / "a_out.db"), str(tmp_path / "a_in.db"), Receiver(),
+                 log=lambda m: None, mission_clock=clock)
+    b = TeamLink(LinkOptions("station", **o), str(tmp_path / "b_out.db"), str(tmp_path / "b_in.db"), rx,
+                 log=lambda m: None, mission_clock=clock)
+    a.start()
+    b.start()
+    try:
+        assert wait(lambda: a.connected and b.connected)
+        for i in range(1, 6):
+            a.send("station", "s", str(i).encode())
+        assert wait(lambda: len(rx.seqs()) == 5)
+        b.stop()
+        for i in range(6, 9):  # produced at mission time 100 while the station is away ...
+            a.send("station", "s", str(i).encode())
+        mission[0] = 130.0     # ... and applied 30 s later
+        rx2 = Receiver()
+        b = TeamLink(LinkOptions("station", **o), str(tmp_path / "b_out.db"), str(tmp_path / "b_in.db"), rx2,
+                     log=lambda m: None, mission_clock=clock)
+        b.start()
+        assert wait(lambda: len(rx2.seqs()) == 3) and wait(lambda: a.queue_depth() == 0)
+        t = b.delivery_table()["from"]["zerg1"]
+        assert (t["applied"], t["live"], t["late"]) == (3, 0, 3)  # a new process counts what it applied itself
+        assert t["max_delay_s"] == pytest.approx(30.0) and t["mean_late_delay_s"] == pytest.approx(30.0)
+        sent = a.delivery_table()["to"]["station"]
+        assert sent == {"produced": 8, "acknowledged": 8}
+    finally:
+        a.stop()
+        b.stop()
+
+
+def test_an_outbox_written_before_mission_time_is_read(tmp_path):
+    # A robot's outbox from the version without the mission column: opened, the column added, its messages kept.
+    import sqlite3
+    path = str(tmp_path / "old.db")
+    db = sqlite3.connect(path)
+    db.executescript("""
+        CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT); INSERT INTO meta VALUES('epoch', 'e1');
+        CREATE TABLE streams(dest TEXT, stream TEXT, last_seq INTEGER, PRIMARY KEY(dest, stream));
+        CREATE TABLE outbox(id INTEGER PRIMARY KEY AUTOINCREMENT, dest TEXT, stream TEXT, seq INTEGER, mode TEXT,
+                            type TEXT, payload BLOB, created REAL, sent REAL, attempts INTEGER DEFAULT 0);
+        INSERT INTO streams VALUES('station', 's', 1);
+        INSERT INTO outbox(dest, stream, seq, mode, type, payload, created) VALUES('station', 's', 1, 'reliable', '', x'31', 5.0);
+    """)
+    db.commit()
+    db.close()
+    o = Outbox(path)
+    assert o.epoch == "e1" and o.depth() == 1
+    assert o.put("station", "s", b"2", now=6.0, mission=42.0) == 2
+    rows = o.unsent("station", 10)
+    assert [(r[3], r[8]) for r in rows] == [(1, None), (2, 42.0)]
+    o.close()

@@ -52,3 +52,14 @@ def test_a_route_declared_twice_is_refused():
     e = {"topic": "/{agent}/x", "type": "std_msgs/String", "direction": "out"}
     with pytest.raises(ValueError, match="twice"):
         expand([e, dict(e)], "zerg1", ["station"])
+
+
+def test_the_simulator_tables_mirror_each_other_and_publish_under_link():
+    agent = expand(load("sim_agent.yaml"), "responder1", ["station"])
+    station = expand(load("sim_station.yaml"), "station", ["zerg1", "responder1"])
+    out = {(r.topic, r.type) for r in agent if r.direction == "out"}
+    into = {(r.topic, r.type) for r in station if r.direction == "in" and r.peer == "responder1"}
+    assert out == into and all(r.local == r.topic for r in agent)
+    edges = [r for r in station if r.topic == "/responder1/rfid/edges"][0]
+    assert edges.local == "/link/responder1/rfid/edges", "on the demo's one master the station hears the link's copy"
+    assert not any(r.direction == "out" for r in station), "nothing goes back: it would loop on one master"

@@ -2,7 +2,7 @@
 only by a Mosquitto broker. On the robot's master a node publishes 80 RFID edges (10 Hz); on the command post's this
 test subscribes to them. The broker is down when the robot starts, is killed -9 in the middle, and the command post's
 bridge is killed -9 and restarted: every edge must arrive, in order, repeated at most once at that kill. Then a high-level command goes the other
-way. Each process gets its own free ports; nothing is shared with other tests."""
+way, and the GotoRfid action makes a round trip (goal there, result back). Each process gets its own free ports; nothing is shared with other tests."""
 import os
 import shutil
 import signal
@@ -131,6 +131,17 @@ def test_edges_cross_between_two_masters_through_outages(tmp_path):
         time.sleep(2.0)
         pub.publish(HighLevelCommand(robot="zerg1", type=HighLevelCommand.BEHAVIOR, behavior="go_home"))
         assert probe.wait(20) == 0, "the command did not reach the robot's master"
+        # Request and response: the monitoring agent's GotoRfid action, server on the robot, client here, through
+        # the two bridges (actionlib's goal, cancel, status, feedback and result topics are routes).
+        robot.run([sys.executable, os.path.abspath(__file__), "--goto-server"])
+        import actionlib
+        from rescue_msgs.msg import GotoRfidAction, GotoRfidGoal, GotoRfidResult
+        client = actionlib.SimpleActionClient("/zerg1/explore/goto_rfid", GotoRfidAction)
+        assert client.wait_for_server(rospy.Duration(30)), "the robot's action server not seen through the link"
+        client.send_goal(GotoRfidGoal(uid="E007000000000042"))
+        assert client.wait_for_result(rospy.Duration(30)), "no result came back through the link"
+        result = client.get_result()
+        assert result.status == GotoRfidResult.ACCOMPLISHED and result.reason == "reached E007000000000042"
     finally:
         robot.close()
         post.close()
@@ -146,8 +157,26 @@ def expect_command():
     sys.exit(0 if m.type == HighLevelCommand.BEHAVIOR and m.behavior == "go_home" else 3)
 
 
+def goto_server():
+    """Run in the robot's host: a GotoRfid server that reaches every tag at once."""
+    import actionlib
+    import rospy
+    from rescue_msgs.msg import GotoRfidAction, GotoRfidResult
+    rospy.init_node("goto_server")
+    server = None
+
+    def execute(goal):
+        server.set_succeeded(GotoRfidResult(status=GotoRfidResult.ACCOMPLISHED, reason="reached " + goal.uid))
+
+    server = actionlib.SimpleActionServer("/zerg1/explore/goto_rfid", GotoRfidAction, execute, auto_start=False)
+    server.start()
+    rospy.spin()
+
+
 if __name__ == "__main__":
-    if sys.argv[1] == "--publish":
+    if sys.argv[1] == "--goto-server":
+        goto_server()
+    elif sys.argv[1] == "--publish":
         publish_edges(int(sys.argv[2]))
     elif sys.argv[1] == "--expect-command":
         expect_command()

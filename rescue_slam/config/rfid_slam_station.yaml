@@ -19,5 +19,10 @@ map_frame: map
 odom_frame: odom                # the agents' odometry frames are <agent>/odom
 path_period: 2.0                # s between corrected-path updates when no edge arrives
 tf_rate: 10.0                   # Hz of map -> <agent>/odom
+publish_tf: true                # false for a second station beside the real one (the demo's perfect-link reference)
+agent_topic_prefix: ""          # edges and odometry from <prefix>/<agent>/rfid/edges, .../odom ("": the agents' own
+                                # topics; the one-master demo hears the team link's copies under /link)
 graph_period: 0.5               # s (wall), at most one graph / marker publication per period (the last within one)
 edge_queue: 10000               # messages per agent's edge subscription (a link's backlog arrives as a burst)
+settle_after: 2.0               # s (wall) without an edge, then one full solve from the linear solution (0: never):
+                                # the graph then depends on the edges alone, not on how a link delayed them

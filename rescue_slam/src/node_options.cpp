@@ -149,8 +149,11 @@ rescue_common::ParameterSet<RfidSlamStationNodeOptions> rfidSlamStationParameter
   p.add("odom_frame", &O::odom_frame);
   p.add("path_period", &O::path_period).positive().unit("s");
   p.add("tf_rate", &O::tf_rate).positive().unit("Hz");
+  p.add("publish_tf", &O::publish_tf);
+  p.add("agent_topic_prefix", &O::agent_topic_prefix).optional();
   p.add("graph_period", &O::graph_period).positive().unit("s");
   p.add("edge_queue", &O::edge_queue).positive().unit("messages");
+  p.add("settle_after", &O::settle_after).min(0.0).unit("s");
   p.add("database", &O::database).optional();
   return p;
 }

@@ -49,27 +49,50 @@ int RfidSlamGraph::addEdge(const std::string& agent, const std::string& uid, dou
   a.last_vertex = id;
   a.vertices.push_back(id);
 
-  auto first = first_observation_.find(uid);
-  if (first == first_observation_.end()) {
-    first_observation_[uid] = id;
+  // Loop edges: every observation of a tag to its earliest (by time, then agent), so that the graph is a function of
+  // the edges alone, not of the order they arrived in (a link that held an agent's edges back delivers a tag's
+  // earliest observation after later ones). A new earliest observation takes over the tag's loop edges.
+  auto tag = tags_.find(uid);
+  if (tag == tags_.end()) {
+    tags_[uid].center = id;
+  } else if (earlier(id, tag->second.center)) {
+    const int old = tag->second.center;
+    for (size_t k : tag->second.loops) {
+      graph_.edges[k].from = id;
+      graph_.edges[k].measurement.z() = loopHeading(id, graph_.edges[k].to);
+    }
+    tag->second.loops.push_back(addLoopEdge(id, old));
+    tag->second.center = id;
   } else {
-    // Eq 4.46: the two observations lie within the reader's footprint of each other, at any heading.
-    const double dm = a.human ? o_.detection_radius_human : o_.detection_radius_robot;
-    const double s = o_.loop_sigma_scale * dm;
-    const double st = a.human ? o_.loop_sigma_theta_human : o_.loop_sigma_theta_robot;
-    PoseGraphEdge loop;
-    loop.from = first->second;
-    loop.to = id;
-    // Zero offset. A tag has no heading: the heading difference is the dead-reckoned one (a function of the stored
-    // edges and starts only, not of the solves so far, so a station restarted from its store rebuilds this graph
-    // exactly), weighted so little (loop_sigma_theta) that it says next to nothing about heading.
-    loop.measurement = Eigen::Vector3d(0.0, 0.0, loopHeading(first->second, id));
-    loop.information = Eigen::Vector3d(1.0 / (s * s), 1.0 / (s * s), 1.0 / (st * st)).asDiagonal();
-    loop_edge_index_.push_back(graph_.edges.size());
-    graph_.edges.push_back(loop);
-    ++loop_edges_;
+    tag->second.loops.push_back(addLoopEdge(tag->second.center, id));
   }
   return id;
+}
+
+bool RfidSlamGraph::earlier(int a, int b) const {
+  const RfidVertex &va = vertices_[a], &vb = vertices_[b];
+  return va.t != vb.t ? va.t < vb.t : va.agent != vb.agent ? va.agent < vb.agent : a < b;
+}
+
+size_t RfidSlamGraph::addLoopEdge(int first, int later) {
+  // Eq 4.46: the two observations lie within the reader's footprint of each other, at any heading; the footprint is
+  // that of the later observation's reader.
+  const bool human = agents_.at(vertices_[later].agent).human;
+  const double dm = human ? o_.detection_radius_human : o_.detection_radius_robot;
+  const double s = o_.loop_sigma_scale * dm;
+  const double st = human ? o_.loop_sigma_theta_human : o_.loop_sigma_theta_robot;
+  PoseGraphEdge loop;
+  loop.from = first;
+  loop.to = later;
+  // Zero offset. A tag has no heading: the heading difference is the dead-reckoned one (a function of the stored
+  // edges and starts only, not of the solves so far, so a station restarted from its store rebuilds this graph
+  // exactly), weighted so little (loop_sigma_theta) that it says next to nothing about heading.
+  loop.measurement = Eigen::Vector3d(0.0, 0.0, loopHeading(first, later));
+  loop.information = Eigen::Vector3d(1.0 / (s * s), 1.0 / (s * s), 1.0 / (st * st)).asDiagonal();
+  loop_edge_index_.push_back(graph_.edges.size());
+  graph_.edges.push_back(loop);
+  ++loop_edges_;
+  return graph_.edges.size() - 1;
 }
 
 double RfidSlamGraph::loopHeading(int first, int later) const {
@@ -135,7 +158,10 @@ PoseGraphOptimizerResult RfidSlamGraph::optimize(const PoseGraphOptimizerOptions
   if (few && loops_at_solve_ > 0) o.linear_initialization = false;
   PoseGraphOptimizer opt(o);
   auto r = opt.optimize(&graph_);
-  if (few && loops_at_solve_ > 0) r.message = "incremental (warm start): " + r.message;
+  if (few && loops_at_solve_ > 0)
+    r.message = "incremental (warm start): " + r.message;
+  else
+    full_solve_edges_ = graph_.edges.size();
   optimized_ = true;
   edges_at_solve_ = graph_.edges.size();
   loops_at_solve_ = loop_edges_;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <string>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -237,4 +239,68 @@ TEST(RfidSlamGraph, AManualAlignmentMovesAnAgentsMapRigidlyUnlessTagsHoldIt) {
   h.optimize();
   // Along y: a's read at 1 - e, b's at e', with e / 0.01 = (1 - e - e') / 0.16 = e' / 0.01: e = e' = 1 / 18.
   EXPECT_NEAR(h.pose(a1).y(), 1.0 - 1.0 / 18.0, 1e-3);
+}
+
+TEST(RfidSlamGraph, SettledGraphDoesNotDependOnTheArrivalOrder) {
+  // Live, agent b's edges arrive interleaved with a's, a solve after each (chain extensions, warm starts); through a
+  // link that held b back, a's come first and b's in one burst after the outage. Once the edges stop, each graph gets
+  // one full solve: the same edges give the same graph, vertex for vertex.
+  const std::vector<Eigen::Vector2d> tags = {{2, 0}, {4, 0}, {4, 2}, {4, 4}, {2, 4}, {0, 4}, {0, 2}, {0, 0.2}};
+  struct Edge {
+    std::string agent, uid;
+    double t;
+    Eigen::Vector3d d;
+    Eigen::Matrix3d cov;
+  };
+  std::vector<Edge> a_edges, b_edges;
+  std::mt19937 rng(23);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::map<std::string, Eigen::Vector3d> prev{{"a", Eigen::Vector3d::Zero()}, {"b", Eigen::Vector3d::Zero()}};
+  const std::vector<int> oa = {0, 1, 2, 3, 4, 5, 6, 7, 0, 1}, ob = {6, 5, 4, 3, 2, 1, 0, 7, 6, 5};
+  for (size_t k = 0; k < oa.size(); ++k) {
+    for (const std::string agent : {"a", "b"}) {
+      const int tag = agent == "a" ? oa[k] : ob[k];
+      Eigen::Vector3d truth(tags[tag].x(), tags[tag].y(), 0.0);
+      truth.z() = std::atan2(truth.y() - prev[agent].y(), truth.x() - prev[agent].x());
+      Eigen::Vector3d d = rescue_common::relativePose(prev[agent], truth);
+      d.z() += (agent == "a" ? 0.15 : -0.12) + 0.05 * n(rng);  // strong heading drift: a non-convex problem
+      d.head<2>() += 0.08 * Eigen::Vector2d(n(rng), n(rng));
+      const double len = d.head<2>().norm();
+      const Eigen::Matrix3d cov = Eigen::Vector3d(0.0025 * len, 0.0025 * len, 0.03 * 0.03).asDiagonal();
+      prev[agent] = truth;
+      (agent == "a" ? a_edges : b_edges).push_back({agent, "T" + std::to_string(tag), double(k), d, cov});
+    }
+  }
+  RfidSlamGraph live, delayed;
+  for (RfidSlamGraph* g : {&live, &delayed}) {
+    g->addAgent("a", Eigen::Vector3d::Zero(), false);
+    g->addAgent("b", Eigen::Vector3d(0.1, -0.1, 0.05), true);
+  }
+  for (size_t k = 0; k < a_edges.size(); ++k)
+    for (const Edge* e : {&a_edges[k], &b_edges[k]}) {
+      ASSERT_GE(live.addEdge(e->agent, e->uid, e->t, e->d, e->cov), 0);
+      live.optimize();
+    }
+  for (const Edge& e : a_edges) {
+    ASSERT_GE(delayed.addEdge(e.agent, e.uid, e.t, e.d, e.cov), 0);
+    delayed.optimize();
+  }
+  for (const Edge& e : b_edges) ASSERT_GE(delayed.addEdge(e.agent, e.uid, e.t, e.d, e.cov), 0);
+  delayed.optimize();
+  for (RfidSlamGraph* g : {&live, &delayed}) {
+    g->requireFullSolve();
+    if (g == &live) EXPECT_FALSE(g->fullySolved()) << "the live graph's last solve was incremental";
+    const auto r = g->optimize();
+    EXPECT_TRUE(r.error.empty()) << r.error;
+    EXPECT_TRUE(g->fullySolved());
+  }
+  std::map<std::tuple<std::string, std::string, double>, Eigen::Vector3d> by_key;
+  for (const auto& v : live.vertices()) by_key[std::make_tuple(v.agent, v.uid, v.t)] = live.pose(v.id);
+  ASSERT_EQ(live.vertices().size(), delayed.vertices().size());
+  for (const auto& v : delayed.vertices()) {
+    const auto it = by_key.find(std::make_tuple(v.agent, v.uid, v.t));
+    ASSERT_NE(it, by_key.end()) << v.agent << " " << v.uid;
+    EXPECT_LT((it->second.head<2>() - delayed.pose(v.id).head<2>()).norm(), 1e-6) << v.agent << " " << v.uid;
+    EXPECT_LT(std::abs(rescue_common::wrapAngle(it->second.z() - delayed.pose(v.id).z())), 1e-6);
+  }
 }

@@ -74,6 +74,7 @@ rescue_common::ParameterSet<VictimRegistryNodeOptions> victimRegistryParameters(
   p.add<double>("merge_distance", [](O& o) -> double& { return o.registry.merge_distance; }).positive().unit("m");
   p.add<std::vector<std::string>>("agents", &O::agents);
   p.add<std::string>("database", &O::database);
+  p.add<std::string>("agent_topic_prefix", &O::agent_topic_prefix).optional();
   p.add<std::string>("graph_topic", &O::graph_topic);
   p.add<std::string>("corrected_path_topic", &O::corrected_path_topic);
   p.add<double>("trajectory_tolerance", [](O& o) -> double& { return o.registry.trajectory_tolerance; })

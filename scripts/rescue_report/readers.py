@@ -61,7 +61,9 @@ def read_bag(path):
     run = Run()
     with rosbag.Bag(path) as bag:
         topics = bag.get_type_and_topic_info().topics
-        wanted = [t for t in topics if t.endswith(("/ground_truth", "/odom", "/wheel_odom", "/rfid/detections", "/pose3d")) or
+        # /link/...: the team link's copies of the agents' topics at the command post (the demo's one master).
+        wanted = [t for t in topics if not t.startswith("/link/") and
+                  t.endswith(("/ground_truth", "/odom", "/wheel_odom", "/rfid/detections", "/pose3d")) or
                   (t.startswith("/station/") and t.endswith("/corrected_path")) or t in MISC_TOPICS]
         for topic, m, _ in bag.read_messages(topics=wanted):
             if topic.endswith("/ground_truth"):

@@ -7,7 +7,7 @@ import os
 
 import numpy as np
 
-from . import command_post, metrics
+from . import command_post, link_delivery, metrics
 from .metrics import rms
 
 ESTIMATORS = {"zerg": "slip-sensitive wheel odometry + IMU yaw, scan matching (Hokuyo, 4 m)",
@@ -413,6 +413,8 @@ def write_report(path, ctx):
     tracking_table(L, ctx["rows"])
     drivers_section(L, ctx["drivers"], ctx["emulated"], facts, summary)
     rfid_section(L, ctx["rfid_rows"], facts)
+    if ctx.get("link") is not None:
+        link_delivery.section(L, ctx["link"], summary, summary["radio_connected_fraction"])
     exploration_section(L, ctx.get("exploration"), summary)
     annotations_section(L, ctx["run"], [a for a in ("zerg1", "zerg2", "lurker1") if a in ctx["run"].truth],
                         ctx.get("t0", 0.0), summary)

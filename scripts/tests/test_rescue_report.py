@@ -9,7 +9,7 @@ import pytest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-from rescue_report import exporters, metrics, readers, report  # noqa: E402
+from rescue_report import exporters, link_delivery, metrics, readers, report  # noqa: E402
 
 T0 = 1767225600.0
 
@@ -242,3 +242,36 @@ def test_command_post_section_counts_the_store_and_places_the_responders_victims
     assert summary["command_post"]["responder1"]["track_error_rms_m"] == pytest.approx(0.3)
     assert summary["responder_victim_reports"] == [{"by": "responder1", "error_m": pytest.approx(0.2),
                                                     "responder_error_m": pytest.approx(0.3)}]
+
+
+def _link(station_graph, perfect_graph, queued=0):
+    delivery_to = {"to": {"station": {"produced": 10, "acknowledged": 10 - queued}}, "from": {}}
+    bridges = {"zerg1": {"queue depth": str(queued), "disconnects": "2", "delivery": delivery_to},
+               "station": {"queue depth": "0", "duplicates (not applied again)": "1",
+                           "delivery": {"to": {}, "from": {"zerg1": {"applied": 10 - queued - 1, "live": 6, "late": 3,
+                                                                     "max_delay_s": 40.0, "mean_late_delay_s": 20.0}}}}}
+    return {"bridges": bridges, "gate": None, "graphs": {"station": station_graph, "perfect_link": perfect_graph},
+            "chi2": {"station": 1.0, "perfect_link": 1.0}, "station": "station"}
+
+
+def test_the_delivery_table_counts_what_is_neither_delivered_nor_queued_as_lost():
+    rows = link_delivery.table(_link({}, {}, queued=2))
+    assert len(rows) == 1 and rows[0]["agent"] == "zerg1"
+    r = rows[0]
+    assert (r["produced"], r["delivered"], r["queued_at_end"], r["lost"]) == (10, 7, 2, 1)
+    assert (r["live"], r["late"], r["max_delay_s"], r["disconnects"]) == (6, 3, 40.0, 2)
+
+
+def test_graphs_compare_by_tag_whatever_order_the_observations_came_in():
+    a = {"T1": [(0.0, 0.0), (1.0, 0.0)], "T2": [(5.0, 5.0)]}
+    b = {"T1": [(1.0, 0.0), (0.0, 0.0)], "T2": [(5.0, 5.3)], "T3": [(9.0, 9.0)]}
+    d = link_delivery.graph_difference(_link(a, b))
+    assert d["tags"] == 2 and d["observations"] == 3
+    assert d["max_distance_m"] == pytest.approx(0.3)  # T1's two orders agree; T2 moved 0.3 m
+    assert d["only_perfect_link"] == ["T3"] and d["only_station"] == [] and d["observations_differ"] == []
+    assert link_delivery.graph_difference(_link(a, dict(a, T2=[(5.0, 5.0), (5.0, 5.0)])))["observations_differ"] == ["T2"]
+    L, summary = [], {}
+    link_delivery.section(L, _link(a, a), summary, {"zerg1": 0.5})
+    text = "\n".join(L)
+    assert "| zerg1 | 50 % | 10 | 9 | 6 | 3 |" in text and "**0.0000 m**" in text
+    assert summary["team_link"]["agents"][0]["lost"] == 1

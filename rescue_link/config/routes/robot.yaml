@@ -10,3 +10,10 @@ routes:
   - {topic: "/{agent}/local_grid", type: nav_msgs/OccupancyGrid, direction: out, mode: latest, max_rate: 0.2}
   # From the command post: the commander's high-level commands.
   - {topic: "/{agent}/high_level_command", type: rescue_msgs/HighLevelCommand, direction: in, mode: reliable}
+  # The monitoring agent's GotoRfid action (rescue_explore, /<robot>/explore/goto_rfid) in actionlib's topic form:
+  # goals and cancels come, status and feedback go as latest-only, the result goes in order.
+  - {topic: "/{agent}/explore/goto_rfid/goal", type: rescue_msgs/GotoRfidActionGoal, direction: in, mode: reliable}
+  - {topic: "/{agent}/explore/goto_rfid/cancel", type: actionlib_msgs/GoalID, direction: in, mode: reliable}
+  - {topic: "/{agent}/explore/goto_rfid/status", type: actionlib_msgs/GoalStatusArray, direction: out, mode: latest, max_rate: 1.0}
+  - {topic: "/{agent}/explore/goto_rfid/feedback", type: rescue_msgs/GotoRfidActionFeedback, direction: out, mode: latest, max_rate: 1.0}
+  - {topic: "/{agent}/explore/goto_rfid/result", type: rescue_msgs/GotoRfidActionResult, direction: out, mode: reliable}

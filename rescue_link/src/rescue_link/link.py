@@ -27,7 +27,7 @@ from rescue_link.queues import Inbox, Outbox, RELIABLE
 class LinkOptions:
     def __init__(self, name, host="127.0.0.1", port=1883, root="rescue", keepalive=5.0, resend_after=5.0,
                  max_message_bytes=256 * 1024, pump_period=0.05, batch=50, reconnect_min=0.2, reconnect_max=5.0,
-                 clock_period=2.0, clock_tolerance=0.5, clock_window=10, window=200):
+                 clock_period=2.0, clock_tolerance=0.5, clock_window=10, window=200, late_after=2.0):
         self.name = name                            # this agent; its MQTT client id
         self.host, self.port = host, port           # the broker
         self.root = root
@@ -41,6 +41,8 @@ class LinkOptions:
         self.clock_period = clock_period            # s between clock messages
         self.clock_tolerance = clock_tolerance      # s, a peer's clock offset beyond this is reported
         self.clock_window = clock_window            # clock messages an offset estimate looks at
+        # s of mission time: a message applied later than this after it was produced was delivered late (an outage)
+        self.late_after = late_after
 
 
 class LinkStats:
@@ -59,6 +61,22 @@ class LinkStats:
         self.max_delay = 0.0     # s, longest production-to-application time (both clocks of this machine in tests)
 
 
+class PeerDelivery:
+    """What one peer sent this agent and what was applied of it, in mission time (the clock given as mission_clock:
+    ROS time, simulated in the simulator; wall time otherwise)."""
+
+    def __init__(self):
+        self.applied = 0
+        self.live = 0            # applied within late_after of being produced
+        self.late = 0
+        self.max_delay = 0.0     # s
+        self.delay_sum = 0.0     # s, over the late ones
+
+    def as_dict(self):
+        return {"applied": self.applied, "live": self.live, "late": self.late, "max_delay_s": round(self.max_delay, 3),
+                "mean_late_delay_s": round(self.delay_sum / self.late, 3) if self.late else 0.0}
+
+
 def _split(payload):
     i = payload.index(b"\0")
     return json.loads(payload[:i].decode("utf-8")), payload[i + 1:]
@@ -69,8 +87,12 @@ class TeamLink:
     from the MQTT network thread; it must not block for long. It returns nothing; an exception is logged and the
     message is applied again when it is resent (not acknowledged)."""
 
-    def __init__(self, options, outbox_path, inbox_path, apply, log=print, clock=time.time):
+    def __init__(self, options, outbox_path, inbox_path, apply, log=print, clock=time.time, mission_clock=None):
         self.o = options
+        self.mission_clock = mission_clock or clock
+        self.produced = {}  # receiver -> messages stored for it by this process (what the delivery table counts)
+        self.delivery = {}  # sender -> PeerDelivery
+        self.acked_by = {}  # receiver -> messages it acknowledged
         self.outbox = Outbox(outbox_path)
         self.inbox = Inbox(inbox_path)
         self.apply = apply
@@ -125,7 +147,10 @@ class TeamLink:
         if len(payload) > self.o.max_message_bytes:
             self.stats.refused_large += 1
             raise ValueError("%d bytes on %s: over the link's limit of %d" % (len(payload), stream, self.o.max_message_bytes))
-        return self.outbox.put(dest, stream, payload, mode, type_name, self.clock() if created is None else created)
+        seq = self.outbox.put(dest, stream, payload, mode, type_name, self.clock() if created is None else created,
+                              self.mission_clock())
+        self.produced[dest] = self.produced.get(dest, 0) + 1
+        return seq
 
     def _run_pump(self):
         next_clock = 0.0
@@ -162,9 +187,9 @@ class TeamLink:
             if room > 0:
                 rows += self.outbox.unsent(dest, min(room, self.o.batch))
         sent = []
-        for rid, dest, stream, seq, mode, type_name, payload, created in rows:
+        for rid, dest, stream, seq, mode, type_name, payload, created, mission in rows:
             head = json.dumps({"epoch": self.outbox.epoch, "stream": stream, "seq": seq, "mode": mode,
-                               "type": type_name, "created": created}).encode("utf-8")
+                               "type": type_name, "created": created, "mission": mission}).encode("utf-8")
             info = self._client.publish("%s/%s/data/%s" % (self.o.root, dest, self.o.name), head + b"\0" + bytes(payload),
                                         qos=1)
             if info.rc != mqtt.MQTT_ERR_SUCCESS:
@@ -226,6 +251,7 @@ class TeamLink:
         for stream, seq in body["acks"]:
             gone, sent = self.outbox.ack(receiver, stream, int(seq))
             self.stats.acked += gone
+            self.acked_by[receiver] = self.acked_by.get(receiver, 0) + gone
             if sent is not None:
                 self._acked_sent[receiver] = max(self._acked_sent.get(receiver, 0.0), sent)
 
@@ -234,10 +260,11 @@ class TeamLink:
         epoch, stream, seq = head["epoch"], head["stream"], int(head["seq"])
         self.stats.received += 1
         ready, duplicate = self.inbox.offer(sender, epoch, stream, seq, head.get("mode", RELIABLE),
-                                            head.get("type", ""), body, float(head.get("created", 0.0)))
+                                            head.get("type", ""), body, float(head.get("created", 0.0)),
+                                            head.get("mission"))
         if duplicate:
             self.stats.duplicates += 1
-        for s, type_name, data, created in ready:
+        for s, type_name, data, created, mission in ready:
             try:
                 self.apply(sender, stream, type_name, data, created)
             except Exception as e:
@@ -249,8 +276,22 @@ class TeamLink:
             self.inbox.applied(sender, epoch, stream, s)
             self.stats.applied += 1
             self.stats.max_delay = max(self.stats.max_delay, self.clock() - created)
+            self._count_delivery(sender, mission)
         ack = json.dumps({"epoch": epoch, "acks": [[stream, seq]]}).encode("utf-8")
         self._client.publish("%s/%s/ack/%s" % (self.o.root, sender, self.o.name), ack, qos=1)
+
+    def _count_delivery(self, sender, mission):
+        d = self.delivery.setdefault(sender, PeerDelivery())
+        d.applied += 1
+        if mission is None:
+            return  # from an older sender: no mission time to measure against
+        delay = max(0.0, self.mission_clock() - float(mission))
+        d.max_delay = max(d.max_delay, delay)
+        if delay <= self.o.late_after:
+            d.live += 1
+        else:
+            d.late += 1
+            d.delay_sum += delay
 
     # -- state ----------------------------------------------------------------------------------------------------
     def clock_offsets(self):
@@ -261,6 +302,12 @@ class TeamLink:
     def clock_problems(self):
         """Peers whose clocks are off by more than clock_tolerance: {peer: offset s}."""
         return {p: d for p, d in self.clock_offsets().items() if abs(d) > self.o.clock_tolerance}
+
+    def delivery_table(self):
+        """{"to": {receiver: {"produced", "acknowledged"}}, "from": {sender: PeerDelivery.as_dict()}}: what this
+        process produced for each receiver and what each sender's messages became here."""
+        return {"to": {d: {"produced": n, "acknowledged": self.acked_by.get(d, 0)} for d, n in sorted(self.produced.items())},
+                "from": {p: d.as_dict() for p, d in sorted(self.delivery.items())}}
 
     def queue_depth(self):
         return self.outbox.depth()

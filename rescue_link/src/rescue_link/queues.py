@@ -32,6 +32,16 @@ def _connect(path):
     return db
 
 
+def _add_column(db, table, column):
+    """A file written by an older version lacks the column: added (NULL in the old rows)."""
+    if column.split()[0] not in [r[1] for r in db.execute("PRAGMA table_info(%s)" % table)]:
+        db.execute("ALTER TABLE %s ADD COLUMN %s" % (table, column))
+
+
+# The columns of an outbox row as the senders' queries return them.
+_ROW = "id, dest, stream, seq, mode, type, payload, created, mission"
+
+
 class Outbox:
     """Messages not yet acknowledged by their receiver, in order, on disk."""
 
@@ -45,9 +55,10 @@ class Outbox:
                                                    PRIMARY KEY(dest, stream));
                 CREATE TABLE IF NOT EXISTS outbox(id INTEGER PRIMARY KEY AUTOINCREMENT, dest TEXT, stream TEXT,
                                                   seq INTEGER, mode TEXT, type TEXT, payload BLOB, created REAL,
-                                                  sent REAL, attempts INTEGER DEFAULT 0);
+                                                  sent REAL, attempts INTEGER DEFAULT 0, mission REAL);
                 CREATE INDEX IF NOT EXISTS outbox_stream ON outbox(dest, stream, seq);
             """)
+            _add_column(self._db, "outbox", "mission REAL")
             row = self._db.execute("SELECT value FROM meta WHERE key='epoch'").fetchone()
             if row is None:
                 self.epoch = uuid.uuid4().hex[:12]
@@ -55,8 +66,9 @@ class Outbox:
             else:
                 self.epoch = row[0]
 
-    def put(self, dest, stream, payload, mode=RELIABLE, type_name="", now=0.0):
-        """Stores a message for dest; returns its seq (committed when this returns)."""
+    def put(self, dest, stream, payload, mode=RELIABLE, type_name="", now=0.0, mission=None):
+        """Stores a message for dest, produced at `now` (wall clock) and `mission` (mission time, for the delivery
+        figures); returns its seq (committed when this returns)."""
         if mode not in MODES:
             raise ValueError("mode %r is not one of %s" % (mode, MODES))
         with self._lock:
@@ -68,9 +80,9 @@ class Outbox:
                 self._db.execute("INSERT OR REPLACE INTO streams VALUES(?, ?, ?)", (dest, stream, seq))
                 if mode == LATEST:  # superseded: the receiver would drop it anyway
                     self._db.execute("DELETE FROM outbox WHERE dest=? AND stream=?", (dest, stream))
-                self._db.execute("INSERT INTO outbox(dest, stream, seq, mode, type, payload, created) "
-                                 "VALUES(?, ?, ?, ?, ?, ?, ?)",
-                                 (dest, stream, seq, mode, type_name, sqlite3.Binary(payload), now))
+                self._db.execute("INSERT INTO outbox(dest, stream, seq, mode, type, payload, created, mission) "
+                                 "VALUES(?, ?, ?, ?, ?, ?, ?, ?)",
+                                 (dest, stream, seq, mode, type_name, sqlite3.Binary(payload), now, mission))
                 self._db.execute("COMMIT")
             except BaseException:
                 self._db.execute("ROLLBACK")
@@ -79,17 +91,17 @@ class Outbox:
 
     def due(self, now, resend_after, limit=100):
         """Messages to send now: never sent, or sent more than resend_after s ago and not acknowledged. Oldest
-        first: [(id, dest, stream, seq, mode, type, payload, created)]."""
+        first: [(id, dest, stream, seq, mode, type, payload, created, mission)]."""
         with self._lock:
             return self._db.execute(
-                "SELECT id, dest, stream, seq, mode, type, payload, created FROM outbox "
+                "SELECT " + _ROW + " FROM outbox "
                 "WHERE sent IS NULL OR sent < ? ORDER BY id LIMIT ?", (now - resend_after, limit)).fetchall()
 
     def unsent(self, dest, limit):
         """Messages for dest never sent, oldest first (same rows as due())."""
         with self._lock:
             return self._db.execute(
-                "SELECT id, dest, stream, seq, mode, type, payload, created FROM outbox WHERE dest=? AND sent IS NULL "
+                "SELECT " + _ROW + " FROM outbox WHERE dest=? AND sent IS NULL "
                 "ORDER BY id LIMIT ?", (dest, limit)).fetchall()
 
     def overdue(self, dest, now, resend_after, limit, sent_before=None):
@@ -98,7 +110,7 @@ class Outbox:
         cutoff = now - resend_after if sent_before is None else min(now - resend_after, sent_before)
         with self._lock:
             return self._db.execute(
-                "SELECT id, dest, stream, seq, mode, type, payload, created FROM outbox WHERE dest=? AND sent < ? "
+                "SELECT " + _ROW + " FROM outbox WHERE dest=? AND sent < ? "
                 "ORDER BY id LIMIT ?", (dest, cutoff, limit)).fetchall()
 
     def in_flight(self, dest):
@@ -155,16 +167,18 @@ class Inbox:
                 CREATE TABLE IF NOT EXISTS applied(sender TEXT, epoch TEXT, stream TEXT, last_seq INTEGER,
                                                    PRIMARY KEY(sender, epoch, stream));
                 CREATE TABLE IF NOT EXISTS parked(sender TEXT, epoch TEXT, stream TEXT, seq INTEGER, type TEXT,
-                                                  payload BLOB, created REAL, PRIMARY KEY(sender, epoch, stream, seq));
+                                                  payload BLOB, created REAL, mission REAL,
+                                                  PRIMARY KEY(sender, epoch, stream, seq));
             """)
+            _add_column(self._db, "parked", "mission REAL")
 
     def _last(self, sender, epoch, stream):
         row = self._db.execute("SELECT last_seq FROM applied WHERE sender=? AND epoch=? AND stream=?",
                                (sender, epoch, stream)).fetchone()
         return row[0] if row else 0
 
-    def offer(self, sender, epoch, stream, seq, mode, type_name, payload, created):
-        """A message arrived. Returns (ready, duplicate): ready = [(seq, type, payload, created)] to apply now, in
+    def offer(self, sender, epoch, stream, seq, mode, type_name, payload, created, mission=None):
+        """A message arrived. Returns (ready, duplicate): ready = [(seq, type, payload, created, mission)] to apply now, in
         order (each followed by applied()); duplicate = it was applied or parked before. A message that comes early
         is parked on disk (ready empty). The caller acknowledges the message in every case once this returns."""
         with self._lock:
@@ -172,18 +186,19 @@ class Inbox:
             if seq <= last:
                 return [], True
             if mode == LATEST:
-                return [(seq, type_name, payload, created)], False
+                return [(seq, type_name, payload, created, mission)], False
             if seq > last + 1:
-                c = self._db.execute("INSERT OR IGNORE INTO parked VALUES(?, ?, ?, ?, ?, ?, ?)",
-                                     (sender, epoch, stream, seq, type_name, sqlite3.Binary(payload), created))
+                c = self._db.execute("INSERT OR IGNORE INTO parked(sender, epoch, stream, seq, type, payload, created, "
+                                     "mission) VALUES(?, ?, ?, ?, ?, ?, ?, ?)",
+                                     (sender, epoch, stream, seq, type_name, sqlite3.Binary(payload), created, mission))
                 return [], c.rowcount == 0
-            ready = [(seq, type_name, payload, created)]
-            rows = self._db.execute("SELECT seq, type, payload, created FROM parked WHERE sender=? AND epoch=? AND "
-                                    "stream=? AND seq>? ORDER BY seq", (sender, epoch, stream, seq)).fetchall()
+            ready = [(seq, type_name, payload, created, mission)]
+            rows = self._db.execute("SELECT seq, type, payload, created, mission FROM parked WHERE sender=? AND "
+                                    "epoch=? AND stream=? AND seq>? ORDER BY seq", (sender, epoch, stream, seq)).fetchall()
             for r in rows:
                 if r[0] != ready[-1][0] + 1:
                     break
-                ready.append((r[0], r[1], bytes(r[2]), r[3]))
+                ready.append((r[0], r[1], bytes(r[2]), r[3], r[4]))
             return ready, False
 
     def applied(self, sender, epoch, stream, seq):

@@ -9,14 +9,18 @@ A route:
   mode: reliable | latest           reliable: every message in order; latest: only the newest (poses, status)
   max_rate: 0                       Hz, out routes: at most this many messages a second (0: all)
   latch: false                      in routes: publish latched
+  local: /link/{peer}/rfid/edges    the ROS topic on this master, when it is not `topic` (the name that crosses):
+                                    the simulator's demo runs every agent on one master, where the command post
+                                    must not hear the robots' own topics
 """
 from rescue_link.queues import MODES, RELIABLE
 
 
 class Route:
-    def __init__(self, topic, type_name, direction, peer, mode=RELIABLE, max_rate=0.0, latch=False):
+    def __init__(self, topic, type_name, direction, peer, mode=RELIABLE, max_rate=0.0, latch=False, local=None):
         self.topic, self.type, self.direction, self.peer = topic, type_name, direction, peer
         self.mode, self.max_rate, self.latch = mode, float(max_rate), bool(latch)
+        self.local = local or topic  # the ROS topic on this master
 
     def __repr__(self):
         return "Route(%s %s %s %s %s)" % (self.direction, self.topic, self.peer, self.type, self.mode)
@@ -49,8 +53,10 @@ def expand(entries, agent, peers):
         if rate < 0:
             raise ValueError("%s: max_rate must be >= 0" % where)
         for p in names:
-            topic = e["topic"].replace("{agent}", agent).replace("{peer}", p)
-            out.append(Route(topic, e["type"], e["direction"], p, mode, rate, e.get("latch", False)))
+            def sub(name):
+                return name.replace("{agent}", agent).replace("{peer}", p) if name else name
+            out.append(Route(sub(e["topic"]), e["type"], e["direction"], p, mode, rate, e.get("latch", False),
+                             sub(e.get("local"))))
     keys = [(r.direction, r.topic, r.peer) for r in out]
     dup = {k for k in keys if keys.count(k) > 1}
     if dup:

@@ -73,12 +73,19 @@ struct RfidSlamStationNodeOptions {
   std::string odom_frame = "odom";  // the agents' odometry frames are <agent>/odom
   double path_period = 2.0;         // s between corrected-path updates when no edge arrives
   double tf_rate = 10.0;            // Hz of map -> <agent>/odom
+  bool publish_tf = true;           // false: a second station beside the real one (the demo's perfect-link reference)
+  // Where the agents' edges and odometry are heard: "<prefix>/<agent>/rfid/edges" and ".../odom". "": the agents'
+  // own topics; the simulator's one-master demo puts the team link's copies under "/link".
+  std::string agent_topic_prefix;
   // s (wall), at most one graph and marker publication per period: its marginal covariances cost O(n^2) in the
   // vertices, and a burst of edges after an outage must not queue a solve-and-publish each; the last state goes out
   // within one period.
   double graph_period = 0.5;
   int edge_queue = 10000;  // messages, per agent's edge subscription: a link's backlog arrives as one burst
-  std::string database;    // the mission store (SQLite; rescue_slam/station_store.h); "": memory only
+  // s (wall) without a new edge after which the graph gets one full solve from the linear solution (0: never), so
+  // that it depends on the edges alone and not on the order and batches a link delivered them in.
+  double settle_after = 2.0;
+  std::string database;  // the mission store (SQLite; rescue_slam/station_store.h); "": memory only
 };
 rescue_common::ParameterSet<RfidSlamStationNodeOptions> rfidSlamStationParameters();
 

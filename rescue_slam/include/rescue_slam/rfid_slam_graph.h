@@ -59,7 +59,7 @@ class RfidSlamGraph {
   Eigen::Vector3d start(const std::string& agent) const;  // NaN for an unknown agent
   // The agent read tag uid at time t; d is the pose of the new observation in the frame of the agent's previous one
   // (its start for the first), with covariance cov. Returns the new vertex id, or -1 for an unknown agent or
-  // non-finite input. A tag seen before (by anyone) also gets a loop edge to its first observation.
+  // non-finite input. A tag seen before (by anyone) also gets a loop edge to its earliest observation (by time).
   int addEdge(const std::string& agent, const std::string& uid, double t, const Eigen::Vector3d& d,
               const Eigen::Matrix3d& cov);
 
@@ -67,6 +67,12 @@ class RfidSlamGraph {
   // solution (or the current estimate without linear_initialization). Returns the optimiser's report; iterations
   // 0 and message "incremental: chains extended" when no solve was needed.
   PoseGraphOptimizerResult optimize(const PoseGraphOptimizerOptions& options = PoseGraphOptimizerOptions());
+  // The next optimize() is a full solve from the linear solution, whatever came before: its result depends on the
+  // edges alone, not on the order and the batches in which they arrived (warm starts do). The station asks for it
+  // once the edges stop coming, so a graph fed through a link that held them back ends as a perfect link's would.
+  void requireFullSolve() { force_full_solve_ = true; }
+  // The last optimize() was a full solve and no edge came after it.
+  bool fullySolved() const { return optimized_ && full_solve_edges_ == graph_.edges.size(); }
   // Marginal covariance of every vertex at the current estimate (inverse of the information matrix, blockwise);
   // zero for fixed vertices.
   std::map<int, Eigen::Matrix3d> marginalCovariances() const;
@@ -83,6 +89,8 @@ class RfidSlamGraph {
 
  private:
   double loopHeading(int first, int later) const;  // rad, the loop edge first -> later's heading measurement
+  bool earlier(int a, int b) const;                // vertex a observed before b (time, then agent, then id)
+  size_t addLoopEdge(int first, int later);        // returns its index in graph_.edges
   struct Agent {
     int last_vertex = -1;
     bool human = false;
@@ -93,12 +101,17 @@ class RfidSlamGraph {
   std::vector<RfidVertex> vertices_;
   std::map<int, Eigen::Vector3d> dead_reckoned_;
   std::map<std::string, Agent> agents_;
-  std::map<std::string, int> first_observation_;    // uid -> vertex
+  struct TagObservations {
+    int center = -1;            // the earliest observation: every other one has a loop edge from it
+    std::vector<size_t> loops;  // into graph_.edges
+  };
+  std::map<std::string, TagObservations> tags_;     // by uid
   std::vector<size_t> loop_edge_index_;             // into graph_.edges
   size_t edges_at_solve_ = 0, loops_at_solve_ = 0;  // graph size at the last optimisation
   size_t loop_edges_ = 0;
   bool optimized_ = false;
-  bool force_full_solve_ = false;  // after a manual alignment
+  bool force_full_solve_ = false;  // after a manual alignment, or asked for (requireFullSolve)
+  size_t full_solve_edges_ = 0;    // edges at the last full solve
 };
 
 }  // namespace rescue_slam

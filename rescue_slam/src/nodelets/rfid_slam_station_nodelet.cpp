@@ -77,10 +77,11 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
       Track& t = tracks_[name];
       t.start = a.start;
       t.path_pub = nh.advertise<nav_msgs::Path>(name + "/corrected_path", 2, true);
+      const std::string heard = o.agent_topic_prefix + "/" + name;
       subs_.push_back(nh.subscribe<rescue_msgs::RfidEdge>(
-          "/" + name + "/rfid/edges", o.edge_queue, [this](const rescue_msgs::RfidEdge::ConstPtr& m) { onEdge(m); }));
+          heard + "/rfid/edges", o.edge_queue, [this](const rescue_msgs::RfidEdge::ConstPtr& m) { onEdge(m); }));
       subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
-          "/" + name + "/odom", 200, [this, name](const nav_msgs::Odometry::ConstPtr& m) { onOdom(name, m); }));
+          heard + "/odom", 200, [this, name](const nav_msgs::Odometry::ConstPtr& m) { onOdom(name, m); }));
     }
     alignment_sub_ = nh.subscribe("map_alignment", 5, &RfidSlamStationNodelet::onAlignment, this);
     graph_pub_ = nh.advertise<rescue_msgs::RfidGraph>("rfid_graph", 2, true);
@@ -91,11 +92,21 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     diagnostics_->add("rfid slam", this, &RfidSlamStationNodelet::diagnose);
     diag_timer_ =
         nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
-    tf_timer_ = nh.createTimer(ros::Duration(1.0 / tf_rate_), [this](const ros::TimerEvent&) { publishTf(); });
+    if (o.publish_tf)
+      tf_timer_ = nh.createTimer(ros::Duration(1.0 / tf_rate_), [this](const ros::TimerEvent&) { publishTf(); });
     path_timer_ = nh.createTimer(ros::Duration(path_period_), [this](const ros::TimerEvent&) { publishPaths(); });
     graph_period_ = o.graph_period;
+    settle_after_ = o.settle_after;
     graph_timer_ = nh.createWallTimer(ros::WallDuration(graph_period_), [this](const ros::WallTimerEvent&) {
       std::lock_guard<std::mutex> l(mutex_);
+      // The edges have stopped: one full solve, so that the graph depends on the edges alone (not on how a link
+      // delayed and batched them), then published.
+      if (settle_after_ > 0 && edges_ > 0 && !graph_->fullySolved() &&
+          (ros::WallTime::now() - last_edge_).toSec() >= settle_after_) {
+        graph_->requireFullSolve();
+        ++settle_solves_;
+        reoptimize(graph_stamp_);
+      }
       if (graph_stale_ && graphDue()) publishGraph(graph_stamp_);
     });
     if (!o.database.empty()) openStore(o.database);
@@ -236,6 +247,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     seen_edges_.insert(key);
     tracks_[m->agent].anchors.emplace_back(m->t_to.toSec(), v);
     ++edges_;
+    last_edge_ = ros::WallTime::now();
     reoptimize(m->t_to);
   }
 
@@ -382,9 +394,14 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
   }
 
   // A graph publication is due graph_period after the last, and never before four times its own cost has passed
-  // (its marginal covariances grow as n^2: on a large graph the edges that keep coming get at least 80 % of the time).
+  // (its marginal covariances grow as n^2: on a large graph the edges that keep coming get at least 80 % of the time),
+  // unless no edge has come for graph_period: then nothing waits behind it, and the last state goes out now.
   bool graphDue() const {
-    return (ros::WallTime::now() - last_graph_pub_).toSec() >= std::max(graph_period_, 4.0 * last_graph_cost_);
+    const ros::WallTime now = ros::WallTime::now();
+    const double since_publication = (now - last_graph_pub_).toSec();
+    const bool idle = (now - last_edge_).toSec() >= graph_period_;
+    return since_publication >= std::max(graph_period_, 4.0 * last_graph_cost_) ||
+           (idle && since_publication >= graph_period_);
   }
 
   void publishGraph(const ros::Time& stamp) {
@@ -491,6 +508,7 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
     s.add("last chi2", last_chi2_);
     s.add("last solve (s)", last_solve_s_);
     s.add("last graph publication (s)", last_graph_cost_);
+    s.add("full solves once the edges stopped", settle_solves_);
     s.add("rejected edges", rejected_);
     s.add("manual alignments", alignments_);
     s.add("manual alignments refused", alignments_refused_);
@@ -513,6 +531,9 @@ class RfidSlamStationNodelet : public nodelet::Nodelet {
   bool graph_stale_ = false;   // solved since the last graph publication
   ros::Time graph_stamp_;
   ros::WallTime last_graph_pub_;
+  ros::WallTime last_edge_;  // when the last edge was solved in
+  double settle_after_ = 2.0;
+  long settle_solves_ = 0;
   double last_graph_cost_ = 0.0;  // s (wall) the last graph publication took
   ros::WallTimer graph_timer_;
   double last_chi2_ = 0.0, last_solve_s_ = 0.0;

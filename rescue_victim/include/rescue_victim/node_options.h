@@ -45,6 +45,8 @@ struct VictimRegistryNodeOptions {
   RegistryOptions registry;
   std::vector<std::string> agents;         // robots whose "/<agent>/victim/detections" are collected
   std::string database;                    // SQLite file of the registry ("": in memory only, lost on restart)
+  std::string agent_topic_prefix;          // detections from "<prefix>/<agent>/victim/detections" ("": the agents'
+                                           // own; the one-master demo hears the team link's copies under /link)
   std::string graph_topic = "rfid_graph";  // rescue_msgs/RfidGraph of RFID-SLAM (corrected tag positions)
   std::string corrected_path_topic = "corrected_path";  // nav_msgs/Path of RFID-SLAM per agent: "<agent>/<this>"
   std::string map_frame = "map";

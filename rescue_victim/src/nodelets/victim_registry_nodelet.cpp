@@ -62,7 +62,8 @@ class VictimRegistryNodelet : public nodelet::Nodelet {
     list_pub_ = nh.advertise<rescue_msgs::VictimList>("victims", 2, true);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("victims/markers", 2, true);
     for (const std::string& a : o_.agents) {
-      subs_.push_back(nh.subscribe("/" + a + "/victim/detections", 20, &VictimRegistryNodelet::onReport, this));
+      subs_.push_back(nh.subscribe(o_.agent_topic_prefix + "/" + a + "/victim/detections", 20,
+                                   &VictimRegistryNodelet::onReport, this));
       subs_.push_back(nh.subscribe<nav_msgs::Path>(a + "/" + o_.corrected_path_topic, 2,
                                                    [this, a](const nav_msgs::PathConstPtr& m) { onPath(a, m); }));
     }
