@@ -307,3 +307,23 @@ def test_an_outbox_written_before_mission_time_is_read(tmp_path):
     rows = o.unsent("station", 10)
     assert [(r[3], r[8]) for r in rows] == [(1, None), (2, 42.0)]
     o.close()
+
+
+def test_a_compressed_stream_carries_large_data_under_the_limit(broker, tmp_path):
+    # A local grid: 200 KB, mostly unknown cells, over a 64 KB link limit raw, well under it compressed.
+    got = []
+    a = link(broker, tmp_path, "zerg1", Receiver(), max_message_bytes=64 * 1024)
+    b = link(broker, tmp_path, "station", lambda s, st, t, p, c: got.append((st, p)))
+    try:
+        assert wait(lambda: a.connected and b.connected)
+        grid = bytes([255]) * 150000 + bytes(range(256)) * 200
+        with pytest.raises(ValueError):
+            a.send("station", "grid_raw", grid, LATEST)
+        a.compress("grid")
+        a.send("station", "grid", grid, LATEST)
+        assert wait(lambda: len(got) == 1)
+        assert got[0] == ("grid", grid), "decompressed to the very bytes"
+        assert a.stats.refused_large == 1
+    finally:
+        a.stop()
+        b.stop()

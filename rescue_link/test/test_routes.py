@@ -23,10 +23,13 @@ def test_robot_and_station_tables_mirror_each_other():
     assert {(r.topic, r.type) for r in robot if r.direction == "in"} == \
         {(r.topic, r.type) for r in station if r.direction == "out" and r.peer == "zerg1"}
     assert any(r.topic == "/zerg2/rfid/edges" and r.peer == "zerg2" for r in station)
+    goal = [r for r in station if r.topic == "/zerg2/explore/goto_rfid/goal"][0]
+    assert goal.direction == "out" and goal.type == "rescue_msgs/GotoRfidActionGoal", "the monitoring agent's action"
+
     edges = [r for r in robot if r.topic == "/zerg1/rfid/edges"][0]
     assert edges.mode == "reliable" and edges.peer == "station"
     grid = [r for r in robot if r.topic == "/zerg1/local_grid"][0]
-    assert grid.mode == "latest" and grid.max_rate == 0.2
+    assert grid.mode == "latest" and grid.max_rate == 0.2 and grid.compress and not edges.compress
 
 
 def test_responders_send_a_subset_of_the_robots_routes():

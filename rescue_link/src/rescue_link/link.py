@@ -8,7 +8,8 @@ order per stream. So a broker killed with -9 (losing what it had not saved), a b
 down for minutes lose nothing and apply nothing twice.
 
 Topics on the broker (`<root>` is "rescue"):
-  <root>/<receiver>/data/<sender>   a message: a JSON header, a NUL byte, the payload (a serialized ROS message)
+  <root>/<receiver>/data/<sender>   a message: a JSON header, a NUL byte, the payload (a serialized ROS message,
+                                    zlib-compressed when the header's codec says so)
   <root>/<sender>/ack/<receiver>    the receiver's acknowledgements: JSON {"epoch": ..., "acks": [[stream, seq]]}
   <root>/presence/<agent>           retained "1" while connected, "0" (the last will) when the link is gone
   <root>/clock/<agent>              the agent's wall clock every clock_period s (QoS 0): each peer's clock offset is
@@ -18,6 +19,7 @@ Topics on the broker (`<root>` is "rescue"):
 import json
 import threading
 import time
+import zlib
 
 import paho.mqtt.client as mqtt
 
@@ -93,6 +95,7 @@ class TeamLink:
         self.produced = {}  # receiver -> messages stored for it by this process (what the delivery table counts)
         self.delivery = {}  # sender -> PeerDelivery
         self.acked_by = {}  # receiver -> messages it acknowledged
+        self.compressed = set()  # streams sent zlib-compressed (large data: grids, images)
         self.outbox = Outbox(outbox_path)
         self.inbox = Inbox(inbox_path)
         self.apply = apply
@@ -142,11 +145,17 @@ class TeamLink:
         self.inbox.close()
 
     # -- sending ------------------------------------------------------------------------------------------------
+    def compress(self, stream):
+        """stream's messages cross zlib-compressed (the limit applies to what crosses)."""
+        self.compressed.add(stream)
+
     def send(self, dest, stream, payload, mode=RELIABLE, type_name="", created=None):
         """Stores the message for dest (on disk when this returns) and lets the pump send it. Returns its seq."""
-        if len(payload) > self.o.max_message_bytes:
+        size = len(zlib.compress(payload)) if stream in self.compressed else len(payload)
+        if size > self.o.max_message_bytes:
             self.stats.refused_large += 1
-            raise ValueError("%d bytes on %s: over the link's limit of %d" % (len(payload), stream, self.o.max_message_bytes))
+            raise ValueError("%d bytes%s on %s: over the link's limit of %d" % (
+                size, " compressed" if stream in self.compressed else "", stream, self.o.max_message_bytes))
         seq = self.outbox.put(dest, stream, payload, mode, type_name, self.clock() if created is None else created,
                               self.mission_clock())
         self.produced[dest] = self.produced.get(dest, 0) + 1
@@ -188,10 +197,13 @@ class TeamLink:
                 rows += self.outbox.unsent(dest, min(room, self.o.batch))
         sent = []
         for rid, dest, stream, seq, mode, type_name, payload, created, mission in rows:
-            head = json.dumps({"epoch": self.outbox.epoch, "stream": stream, "seq": seq, "mode": mode,
-                               "type": type_name, "created": created, "mission": mission}).encode("utf-8")
-            info = self._client.publish("%s/%s/data/%s" % (self.o.root, dest, self.o.name), head + b"\0" + bytes(payload),
-                                        qos=1)
+            fields = {"epoch": self.outbox.epoch, "stream": stream, "seq": seq, "mode": mode, "type": type_name,
+                      "created": created, "mission": mission}
+            body = bytes(payload)
+            if stream in self.compressed:
+                body, fields["codec"] = zlib.compress(body), "zlib"
+            head = json.dumps(fields).encode("utf-8")
+            info = self._client.publish("%s/%s/data/%s" % (self.o.root, dest, self.o.name), head + b"\0" + body, qos=1)
             if info.rc != mqtt.MQTT_ERR_SUCCESS:
                 break  # not connected after all: the rest waits
             sent.append(rid)
@@ -257,6 +269,11 @@ class TeamLink:
 
     def _on_data(self, sender, payload):
         head, body = _split(payload)
+        if head.get("codec") == "zlib":
+            try:
+                body = zlib.decompress(body)
+            except zlib.error as e:
+                raise ValueError("undecodable zlib payload: %s" % e)
         epoch, stream, seq = head["epoch"], head["stream"], int(head["seq"])
         self.stats.received += 1
         ready, duplicate = self.inbox.offer(sender, epoch, stream, seq, head.get("mode", RELIABLE),

@@ -9,6 +9,7 @@ A route:
   mode: reliable | latest           reliable: every message in order; latest: only the newest (poses, status)
   max_rate: 0                       Hz, out routes: at most this many messages a second (0: all)
   latch: false                      in routes: publish latched
+  compress: false                   out routes: zlib-compress what crosses (large data: grids, images)
   local: /link/{peer}/rfid/edges    the ROS topic on this master, when it is not `topic` (the name that crosses):
                                     the simulator's demo runs every agent on one master, where the command post
                                     must not hear the robots' own topics
@@ -17,9 +18,10 @@ from rescue_link.queues import MODES, RELIABLE
 
 
 class Route:
-    def __init__(self, topic, type_name, direction, peer, mode=RELIABLE, max_rate=0.0, latch=False, local=None):
+    def __init__(self, topic, type_name, direction, peer, mode=RELIABLE, max_rate=0.0, latch=False, local=None,
+                 compress=False):
         self.topic, self.type, self.direction, self.peer = topic, type_name, direction, peer
-        self.mode, self.max_rate, self.latch = mode, float(max_rate), bool(latch)
+        self.mode, self.max_rate, self.latch, self.compress = mode, float(max_rate), bool(latch), bool(compress)
         self.local = local or topic  # the ROS topic on this master
 
     def __repr__(self):
@@ -56,7 +58,7 @@ def expand(entries, agent, peers):
             def sub(name):
                 return name.replace("{agent}", agent).replace("{peer}", p) if name else name
             out.append(Route(sub(e["topic"]), e["type"], e["direction"], p, mode, rate, e.get("latch", False),
-                             sub(e.get("local"))))
+                             sub(e.get("local")), e.get("compress", False)))
     keys = [(r.direction, r.topic, r.peer) for r in out]
     dup = {k for k in keys if keys.count(k) > 1}
     if dup:
