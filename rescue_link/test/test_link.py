@@ -40,10 +40,11 @@ class Receiver:
             return [q for _, s, q in self.got if s == stream]
 
 
-def link(broker, tmp_path, name, apply, **kw):
+def link(broker, tmp_path, name, apply, mission_clock=None, **kw):
     o = LinkOptions(name, port=broker.port, resend_after=kw.pop("resend_after", 0.5), keepalive=1.0,
                     reconnect_min=0.1, reconnect_max=0.5, **kw)
-    t = TeamLink(o, str(tmp_path / (name + "_out.db")), str(tmp_path / (name + "_in.db")), apply, log=lambda m: None)
+    t = TeamLink(o, str(tmp_path / (name + "_out.db")), str(tmp_path / (name + "_in.db")), apply, log=lambda m: None,
+                 mission_clock=mission_clock)
     t.start()
     return t
 
@@ -255,13 +256,8 @@ def test_delivery_table_counts_live_and_late_in_mission_time(broker, tmp_path):
         return mission[0]
 
     rx = Receiver()
-    o = dict(port=broker.port, resend_after=0.5, keepalive=1.0, reconnect_min=0.1, reconnect_max=0.5, late_after=2.0)
-    a = TeamLink(LinkOptions("zerg1", **o), str(tmp_path / "a_out.db"), str(tmp_path / "a_in.db"), Receiver(),
-                 log=lambda m: None, mission_clock=clock)
-    b = TeamLink(LinkOptions("station", **o), str(tmp_path / "b_out.db"), str(tmp_path / "b_in.db"), rx,
-                 log=lambda m: None, mission_clock=clock)
-    a.start()
-    b.start()
+    a = link(broker, tmp_path, "zerg1", Receiver(), mission_clock=clock, late_after=2.0)
+    b = link(broker, tmp_path, "station", rx, mission_clock=clock, late_after=2.0)
     try:
         assert wait(lambda: a.connected and b.connected)
         for i in range(1, 6):
@@ -272,9 +268,7 @@ def test_delivery_table_counts_live_and_late_in_mission_time(broker, tmp_path):
             a.send("station", "s", str(i).encode())
         mission[0] = 130.0     # ... and applied 30 s later
         rx2 = Receiver()
-        b = TeamLink(LinkOptions("station", **o), str(tmp_path / "b_out.db"), str(tmp_path / "b_in.db"), rx2,
-                     log=lambda m: None, mission_clock=clock)
-        b.start()
+        b = link(broker, tmp_path, "station", rx2, mission_clock=clock, late_after=2.0)  # on the same inbox
         assert wait(lambda: len(rx2.seqs()) == 3) and wait(lambda: a.queue_depth() == 0)
         t = b.delivery_table()["from"]["zerg1"]
         assert (t["applied"], t["live"], t["late"]) == (3, 0, 3)  # a new process counts what it applied itself
