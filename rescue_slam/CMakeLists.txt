@@ -26,6 +26,7 @@ add_library(rescue_slam_core
   src/pedestrian_dead_reckoning.cpp
   src/rfid_slam.cpp
   src/scan_matcher.cpp
+  src/laser_loop_closure.cpp
   src/slip_classifier.cpp
   src/rfid_slam_graph.cpp
   src/drfid.cpp
@@ -101,6 +102,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_rfid_slam rescue_slam_core)
   catkin_add_gtest(test_scan_matcher test/test_scan_matcher.cpp test/gtest_main.cpp)
   target_link_libraries(test_scan_matcher rescue_slam_core)
+  catkin_add_gtest(test_laser_loop_closure test/test_laser_loop_closure.cpp test/gtest_main.cpp)
+  target_link_libraries(test_laser_loop_closure rescue_slam_core)
   catkin_add_gtest(test_slip_classifier test/test_slip_classifier.cpp test/gtest_main.cpp)
   target_link_libraries(test_slip_classifier rescue_slam_core)
   target_compile_definitions(test_slip_classifier PRIVATE RESCUE_SLAM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -20,9 +20,10 @@ PORT=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0
 export ROS_MASTER_URI=http://127.0.0.1:$PORT ROS_HOSTNAME=127.0.0.1 ROS_LOG_DIR="$OUT/logs"
 echo "demo: running $(basename "$SCENARIO") (master on port $PORT, logs in out/logs)"
 set +e
-COMMAND_PORT=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-# The team link's ports: the broker, Toxiproxy's API and five agents' proxies (consecutive), all free now.
-read -r BROKER_PORT TOXI_PORT PROXY_PORT < <(/usr/bin/python3 - <<'PY'
+# The team link's ports: the broker, Toxiproxy's API and five agents' proxies (consecutive), and the command post's
+# GPX server, all free now and below the ephemeral range (a node's own ephemeral bind once took the command post's
+# port before it started: "address already in use").
+read -r BROKER_PORT TOXI_PORT PROXY_PORT COMMAND_PORT < <(/usr/bin/python3 - <<'PY'
 import random, socket
 def free(p):
     s = socket.socket()
@@ -33,7 +34,7 @@ def free(p):
     finally:
         s.close()
 ports = []
-while len(ports) < 3:
+while len(ports) < 4:
     base = random.randrange(20000, 32000)  # below the ephemeral ports: a connection attempt cannot take one
     if all(free(base + i) for i in range(5)) and not any(abs(base - q) < 8 for q in ports):
         ports.append(base)
@@ -59,6 +60,13 @@ tail -n +1 -f "$OUT/logs/roslaunch.log" --pid=$LAUNCH 2>/dev/null \
 wait $LAUNCH
 set -e
 for i in $(seq 50); do [ -f "$OUT/demo.bag" ] && break; sleep 0.2; done   # rosbag renames .active on close
+if [ ! -f "$OUT/demo.bag" ] && [ -f "$OUT/demo.bag.active" ]; then
+  # The recorder was killed before it closed the bag (roslaunch escalates to SIGKILL on a loaded machine): what it
+  # wrote is all there, only the index is missing.
+  echo "demo: the recorder did not close the bag; reindexing it" >&2
+  rosbag reindex -q "$OUT/demo.bag.active" > /dev/null 2>&1 \
+    && mv "$OUT/demo.bag.active" "$OUT/demo.bag" && rm -f "$OUT/demo.bag.orig.active"
+fi
 if [ ! -f "$OUT/demo.bag" ]; then
   echo "demo: no bag was recorded; see $OUT/logs/roslaunch.log" >&2
   exit 1

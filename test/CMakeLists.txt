@@ -30,6 +30,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(rescue_slam REQUIRED)   # the nodelets under test must be built first
   find_package(rescue_sim REQUIRED)
+  find_package(rescue_mapping REQUIRED)
 
   # 1. Nodelets under a manager, checked on their topics by a Python test node.
   add_rostest(tests/dead_reckoning_nodelet.test DEPENDENCIES rescue_slam_nodelets)
@@ -39,6 +40,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(tests/explore_sim.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets rescue_explore_nodelets)
   add_rostest(tests/monitoring_agent.test DEPENDENCIES rescue_explore_nodelets)
   add_rostest(tests/drivers_emulated.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets rescue_drivers_nodelets)
+  add_rostest(tests/global_grid_loops.test DEPENDENCIES rescue_mapping_nodelets)
 
   # 2. Bag replay: a bag generated at build time by a script of this package, played into a nodelet.
   set(DR_BAG ${PROJECT_BINARY_DIR}/dead_reckoning_circle.bag)

@@ -11,3 +11,16 @@ map_frame: map
 path_namespace: /station  # corrected paths on <path_namespace>/<robot>/corrected_path
 # robots: [zerg1, zerg2, lurker1]   the robots whose scans are mapped; unset: the robots of team_file
 # team_file: a team file (rescue_common/team.h; a rescue_sim scenario is one); station.launch sets it
+# Laser loop closure (rescue_slam LaserLoopCloser): the keyframes become a pose graph (path edges from each robot's
+# odometry between them, the corrected paths as priors every 5 m of travel); loops between keyframes near each other
+# (of any robots) are verified by a scan-to-submap match; the grid is rendered from the result, and also without it
+# (<prefix>_without_loops.*) for comparison.
+loop_closure: true
+loop_closure_period: 60.0     # s between loop-closure runs (in their own thread, at low priority)
+loop_sigma_d: 0.05            # m/sqrt(m): odometry between keyframes (the path edges)
+loop_sigma_theta: 0.02        # rad/sqrt(m)
+loop_prior_sigma_xy: 1.0      # m: the corrected paths as priors
+loop_prior_sigma_theta: 0.1   # rad
+loop_candidate_radius: 5.0    # m between keyframe estimates for a loop candidate
+loop_search_xy: 2.0           # m, half-width of the match's search window
+loop_min_score: 0.6           # mean likelihood-field value (0..1) for a loop edge

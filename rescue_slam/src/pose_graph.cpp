@@ -192,6 +192,11 @@ void edgeJacobians(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, const E
   (*jj)(2, 2) = 1.0;
 }
 
+double robustCost(double chi2, double huber_width) {
+  if (huber_width <= 0.0 || chi2 <= huber_width * huber_width) return chi2;
+  return 2.0 * huber_width * std::sqrt(chi2) - huber_width * huber_width;
+}
+
 double chi2(const PoseGraph2D& g) {
   double sum = 0.0;
   for (const auto& e : g.edges) {
@@ -646,7 +651,7 @@ PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
     double s = 0.0;
     for (const EdgeRef& r : edges) {
       const Eigen::Vector3d err = error(r, nullptr, nullptr);
-      s += err.dot(r.e->information * err);
+      s += robustCost(err.dot(r.e->information * err), r.e->huber_width);
     }
     return s;
   };
@@ -698,7 +703,12 @@ PoseGraphOptimizerResult PoseGraphOptimizer::optimize(PoseGraph2D* graph) {
         local(cs[r.vi], &ji);
         local(cs[r.vj], &jj);
       }
-      const Eigen::Matrix3d& om = r.e->information;
+      // Iteratively reweighted least squares for a Huber edge: its information scaled by rho'(chi2).
+      Eigen::Matrix3d om = r.e->information;
+      if (r.e->huber_width > 0.0) {
+        const double c2 = err.dot(om * err), w = r.e->huber_width;
+        if (c2 > w * w) om *= w / std::sqrt(c2);
+      }
       const Eigen::Matrix3d oji = om * ji, ojj = om * jj;
       const Eigen::Vector3d oe = om * err;
       auto add = [&](const int* at, const Eigen::Matrix3d& blk) {

@@ -304,3 +304,34 @@ TEST(SparseSpdSolver, EachSolvesAnSpdSystemAndRefusesAnIndefiniteOne) {
     EXPECT_FALSE(t->solve(upper(1, 2, 1), rhs, &x)) << s->name() << " took an indefinite matrix";
   }
 }
+
+// The Huber kernel: quadratic up to the width, linear beyond with matching value and slope; an outlier edge between
+// two free vertices pulls them only as far as its linear cost allows.
+TEST(PoseGraph, HuberCostAndARobustOutlier) {
+  EXPECT_DOUBLE_EQ(rescue_slam::robustCost(4.0, 0.0), 4.0);
+  EXPECT_DOUBLE_EQ(rescue_slam::robustCost(0.25, 1.0), 0.25);
+  EXPECT_DOUBLE_EQ(rescue_slam::robustCost(9.0, 1.0), 2.0 * 3.0 - 1.0);  // 2 w sqrt(chi2) - w^2
+  // Vertex 0 fixed; an edge of information 10 says vertex 1 is at x = 1, an outlier edge of information 1 says 11.
+  // Least squares: x = (10 * 1 + 11) / 11 = 1.909. Huber (width 1): the outlier's gradient is capped at 1 beyond
+  // the width, so 10 (x - 1) = 1: x = 1.1.
+  for (double width : {0.0, 1.0}) {
+    rescue_slam::PoseGraph2D g;
+    g.vertices[0] = Eigen::Vector3d::Zero();
+    g.vertices[1] = Eigen::Vector3d(1.0, 0.0, 0.0);
+    rescue_slam::PoseGraphEdge good, outlier;
+    good.from = outlier.from = 0;
+    good.to = outlier.to = 1;
+    good.measurement = Eigen::Vector3d(1.0, 0.0, 0.0);
+    good.information = 10.0 * Eigen::Matrix3d::Identity();
+    outlier.measurement = Eigen::Vector3d(11.0, 0.0, 0.0);
+    outlier.information = Eigen::Matrix3d::Identity();
+    outlier.huber_width = width;
+    g.edges = {good, outlier};
+    rescue_slam::PoseGraphOptimizerOptions o;
+    o.linear_initialization = false;
+    rescue_slam::PoseGraphOptimizer opt(o);
+    const auto r = opt.optimize(&g);
+    EXPECT_TRUE(r.error.empty()) << r.error;
+    EXPECT_NEAR(g.vertices[1].x(), width > 0 ? 1.1 : 21.0 / 11.0, 1e-4) << "width " << width;
+  }
+}

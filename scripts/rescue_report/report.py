@@ -7,7 +7,7 @@ import os
 
 import numpy as np
 
-from . import command_post, link_delivery, metrics
+from . import command_post, link_delivery, map_quality, metrics
 from .metrics import rms
 
 ESTIMATORS = {"zerg": "slip-sensitive wheel odometry + IMU yaw, scan matching (Hokuyo, 4 m)",
@@ -302,7 +302,50 @@ def annotations_section(L, run, robots, t0, summary, grace=5.0):
     summary["annotations"] = rows
 
 
-def maps_section(L, out, facts, height, summary):
+def truth_map_yaml(ctx):
+    """The scenario's true building map (its YAML path), or None."""
+    m = ctx["scenario"].get("map")
+    if not m:
+        return None
+    path = m if os.path.isabs(m) else os.path.join(os.path.dirname(os.path.abspath(ctx["scenario_path"])), m)
+    return path if os.path.exists(path) else None
+
+
+def map_quality_table(L, maps, truth_yaml, summary):
+    """Precision and recall of the global grid's occupied cells against the true map (map_quality), with laser loop
+    closure (global_grid) and without it (global_grid_without_loops, when the station wrote one)."""
+    grids = [("with laser loop closure", "global_grid.yaml"), ("without (RFID-SLAM alone)", "global_grid_without_loops.yaml")]
+    grids = [(name, os.path.join(maps, f)) for name, f in grids if os.path.exists(os.path.join(maps, f))]
+    if len(grids) == 1:
+        grids = [("RFID-SLAM", grids[0][1])]
+    rows = []
+    for name, grid in grids:
+        for tol in (1, 2):
+            try:
+                rows.append((name, map_quality.map_quality(grid, truth_yaml, tolerance=tol)))
+            except (OSError, ValueError, KeyError) as e:
+                L.append("Map quality not measured: %s.\n" % e)
+                return
+    L.append("Map quality: the global grid against the true building map (`%s`), both in the map frame (aligned by "
+             "the agents' known start poses). Precision: built occupied cells with a true wall within the tolerance; "
+             "recall: true wall cells bordering what the grid saw free that the grid marks occupied within it "
+             "(`bench/global_map_quality` reruns it on any run's output):\n" % os.path.basename(truth_yaml))
+    L.append("| grid | tolerance | precision | recall | built occupied cells | true wall cells seen |")
+    L.append("|---|---|---:|---:|---:|---:|")
+    for name, r in rows:
+        L.append("| %s | %d cell%s (%.2f m) | %.3f | %.3f | %d | %d |" % (
+            name, r["tolerance_cells"], "" if r["tolerance_cells"] == 1 else "s",
+            r["tolerance_cells"] * r["resolution_m"], r["precision"], r["recall"], r["built_occupied_cells"],
+            r["true_occupied_seen_cells"]))
+    L.append("")
+    q = {"precision": rows[0][1]["precision"], "recall": rows[0][1]["recall"],
+         "precision_2_cells": rows[1][1]["precision"], "recall_2_cells": rows[1][1]["recall"]}
+    if len(rows) == 4:
+        q.update({"precision_without_loops": rows[2][1]["precision"], "recall_without_loops": rows[2][1]["recall"]})
+    summary["map_quality"] = q
+
+
+def maps_section(L, out, facts, height, summary, truth_yaml=None):
     L.append("## Maps\n")
     maps = os.path.join(out, "maps")
 
@@ -310,9 +353,14 @@ def maps_section(L, out, facts, height, summary):
         return os.path.exists(os.path.join(maps, name))
     if have("global_grid.png"):
         L.append("Global occupancy grid at the station: every robot's laser scans (a keyframe every %s of travel), "
-                 "rendered with log-odds (eq 5.2) along the trajectories corrected by RFID-SLAM (`maps/global_grid.pgm` "
-                 "+ `.yaml` load in map_server):\n" % _fmt(facts.keyframe_distance, "m"))
+                 "rendered with log-odds (eq 5.2) along the trajectories corrected by RFID-SLAM%s (`maps/global_grid.pgm` "
+                 "+ `.yaml` load in map_server):\n" % (
+                     _fmt(facts.keyframe_distance, "m"),
+                     " and then by laser loop closure over the keyframes (rescue_slam LaserLoopCloser; "
+                     "`maps/global_grid_without_loops.*` without it)" if have("global_grid_without_loops.yaml") else ""))
         L.append("![global grid](maps/global_grid.png)\n")
+        if truth_yaml and have("global_grid.yaml"):
+            map_quality_table(L, maps, truth_yaml, summary)
     else:
         L.append("The station's global grid wrote no image in this run.\n")
     if have("lurker1_elevation_height.png"):
@@ -420,7 +468,7 @@ def write_report(path, ctx):
                         ctx.get("t0", 0.0), summary)
     victims_section(L, ctx["out"], sc, ctx["run"], ctx.get("t0", 0.0), summary)
     command_post.section(L, ctx["out"], sc, ctx["run"], ctx.get("t0", 0.0), summary)
-    maps_section(L, ctx["out"], facts, ctx["height"], summary)
+    maps_section(L, ctx["out"], facts, ctx["height"], summary, truth_map_yaml(ctx))
     geo = ctx["geo"]
     L.append("## Files\n")
     L.append("- `trajectories/*.csv`: ground truth and estimates per agent (t, x, y, yaw; estimates with variances)")

@@ -9,7 +9,7 @@ import pytest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-from rescue_report import exporters, link_delivery, metrics, readers, report  # noqa: E402
+from rescue_report import exporters, link_delivery, map_quality, metrics, readers, report  # noqa: E402
 
 T0 = 1767225600.0
 
@@ -275,3 +275,52 @@ def test_graphs_compare_by_tag_whatever_order_the_observations_came_in():
     text = "\n".join(L)
     assert "| zerg1 | 50 % | 10 | 9 | 6 | 3 |" in text and "**0.0000 m**" in text
     assert summary["team_link"]["agents"][0]["lost"] == 1
+
+
+def write_map(path, occupied, free, resolution=0.05, origin=(0.0, 0.0)):
+    """A map_server PGM + YAML: occupied cells black, free white, the rest grey (row 0 of the arrays at the lowest y)."""
+    from PIL import Image
+    img = np.full(occupied.shape, 205, dtype=np.uint8)
+    img[free] = 254
+    img[occupied] = 0
+    Image.fromarray(img[::-1]).save(str(path) + ".pgm")
+    with open(str(path) + ".yaml", "w") as f:
+        f.write("image: %s.pgm\nresolution: %g\norigin: [%g, %g, 0.0]\nnegate: 0\noccupied_thresh: 0.65\n"
+                "free_thresh: 0.196\n" % (os.path.basename(str(path)), resolution, origin[0], origin[1]))
+    return str(path) + ".yaml"
+
+
+def test_map_quality_counts_walls_within_the_tolerance(tmp_path):
+    # A true room: walls on rows 10 and 30 of columns 10..30 (21 cells each), free between them.
+    occ = np.zeros((40, 40), dtype=bool)
+    occ[10, 10:31] = occ[30, 10:31] = True
+    free = np.zeros_like(occ)
+    free[11:30, 10:31] = True
+    truth = write_map(tmp_path / "truth", occ, free)
+    # Built: the lower wall one row off (right within one cell), the upper wall three rows off (right only within
+    # three), a stray 5-cell wall in the middle (wrong); seen free only in the lower half (rows 10..19), so of the
+    # true walls only the lower one was in view.
+    b_occ = np.zeros_like(occ)
+    b_occ[9, 10:31] = True
+    b_occ[27, 10:31] = True
+    b_occ[20, 15:20] = True
+    b_free = np.zeros_like(occ)
+    b_free[10:20, 10:31] = True
+
+    def built(name, o, f):
+        # On a raster 2 cells larger each way, its origin moved by as much: the cells land where they were.
+        so, sf = np.zeros((44, 44), dtype=bool), np.zeros((44, 44), dtype=bool)
+        so[2:42, 2:42], sf[2:42, 2:42] = o, f
+        return write_map(tmp_path / name, so, sf, origin=(-0.1, -0.1))
+    q = map_quality.map_quality(built("built", b_occ, b_free), truth, tolerance=1)
+    assert q["built_occupied_cells"] == 47
+    assert q["precision"] == pytest.approx(21 / 47)
+    assert q["true_occupied_seen_cells"] == 21  # the lower wall only
+    assert q["recall"] == pytest.approx(1.0)
+    q3 = map_quality.map_quality(built("built", b_occ, b_free), truth, tolerance=3)
+    assert q3["precision"] == pytest.approx(42 / 47)
+    # Half the lower wall missing: columns 10..19 built, so true columns 10..20 are found within one cell.
+    b_occ[9, 20:31] = False
+    q = map_quality.map_quality(built("half", b_occ, b_free), truth, tolerance=1)
+    assert q["recall"] == pytest.approx(11 / 21)
+    assert q["precision"] == pytest.approx(10 / 36)

@@ -89,8 +89,11 @@ class ExploreGoto(unittest.TestCase):
                                               for t, k in self.targets), 20.0), "not exploring again")
 
         # 3. Lost radio mid-plan: the client goes away right after its goal; the robot finishes and explores again.
-        pick = self.pick_tag(exclude=(uid,))
-        self.assertIsNotNone(pick)
+        # The robot explores on after case 2: wait until a second tag is 1.5-6 m away (in CI once none was at the
+        # very moment of asking); the first tag itself serves once the robot has left it.
+        self.wait(lambda: self.pick_tag(exclude=(uid,)) is not None, 30.0)
+        pick = self.pick_tag(exclude=(uid,)) or self.pick_tag()
+        self.assertIsNotNone(pick, "no tag 1.5-6 m away among %d after 30 s" % len(self.tags()))
         _, uid2, (gx2, gy2) = pick
         lost = actionlib.SimpleActionClient("/zerg1/explore/goto_rfid", GotoRfidAction)
         self.assertTrue(lost.wait_for_server(rospy.Duration(10.0)))

@@ -59,6 +59,16 @@ struct GlobalGridNodeOptions {
   std::string path_namespace = "/station";  // corrected paths on <path_namespace>/<robot>/corrected_path
   std::vector<std::string> robots;          // the robots whose scans are mapped; empty: the robots of team_file
   std::string team_file;                    // rescue_common/team.h (pedestrians are skipped)
+  // Laser loop closure (rescue_slam LaserLoopCloser) over the keyframes placed by the corrected paths.
+  bool loop_closure = true;
+  double loop_closure_period = 60.0;    // s between loop-closure runs (in their own thread, at low priority)
+  double loop_sigma_d = 0.05;           // m/sqrt(m): odometry between keyframes (the path edges)
+  double loop_sigma_theta = 0.02;       // rad/sqrt(m)
+  double loop_prior_sigma_xy = 1.0;     // m: the corrected paths as priors, one every 5 m of travel
+  double loop_prior_sigma_theta = 0.1;  // rad
+  double loop_candidate_radius = 5.0;  // m between keyframe estimates for a loop candidate
+  double loop_search_xy = 2.0;         // m, half-width of the match's search window
+  double loop_min_score = 0.6;         // mean likelihood-field value for a loop edge
 };
 rescue_common::ParameterSet<GlobalGridNodeOptions> globalGridParameters();
 

@@ -1,13 +1,24 @@
 // The global occupancy grid at the station (thesis 4.4 / Fig. 4.5, SPEC 4.4): every robot's laser scans are kept as
 // keyframes with their odometry poses, and the grid is rendered again from the station's corrected trajectories
 // ("/station/<agent>/corrected_path", nav_msgs/Path, from RFID-SLAM) every ~render_period: each keyframe goes in at
-// corrected base pose x (odometry base pose)^-1 x (odometry laser pose) at its stamp. Out: "global_grid"
-// (nav_msgs/OccupancyGrid, map frame, latched) and, under ~save_prefix, map_server PGM + YAML and a PNG.
+// corrected base pose x (odometry base pose)^-1 x (odometry laser pose) at its stamp. With ~loop_closure a thread
+// puts those placed keyframes (every robot's) into rescue_slam's LaserLoopCloser every ~loop_closure_period: loops
+// verified by scan-to-submap matches bend the placement further (each keyframe keeps the correction it got, applied
+// to its corrected-path pose at later renders). Out: "global_grid" (nav_msgs/OccupancyGrid, map frame, latched;
+// loop-closed once a run has finished) and, under ~save_prefix, map_server PGM + YAML and a PNG, and the same without
+// the loop closure under <save_prefix>_without_loops.
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <thread>
+
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -26,6 +37,7 @@
 #include "rescue_mapping/map_images.h"
 #include "rescue_mapping/node_options.h"
 #include "rescue_mapping/occupancy_grid.h"
+#include "rescue_slam/laser_loop_closure.h"
 
 namespace rescue_mapping {
 
@@ -39,6 +51,15 @@ using rescue_common::inversePose;
 
 class GlobalGridNodelet : public nodelet::Nodelet {
  public:
+  ~GlobalGridNodelet() override {
+    {
+      std::lock_guard<std::mutex> l(loop_wait_mutex_);
+      stop_ = true;
+    }
+    loop_wait_.notify_all();
+    if (loop_thread_.joinable()) loop_thread_.join();
+  }
+
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
@@ -53,6 +74,7 @@ class GlobalGridNodelet : public nodelet::Nodelet {
     save_prefix_ = o.save_prefix;
     map_frame_ = o.map_frame;
     const std::string& path_ns = o.path_namespace;
+    loop_options_ = o;
     // The robots with a planar laser: ~robots, or the robots of the team file (responders carry no laser).
     std::vector<std::string> robots = o.robots;
     if (robots.empty() && !o.team_file.empty())
@@ -86,6 +108,7 @@ class GlobalGridNodelet : public nodelet::Nodelet {
         nh.createWallTimer(ros::WallDuration(render_period_), [this](const ros::WallTimerEvent&) { render(); });
     diag_timer_ =
         nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    if (o.loop_closure) loop_thread_ = std::thread([this]() { loopClosureThread(); });
   }
 
  private:
@@ -159,22 +182,73 @@ class GlobalGridNodelet : public nodelet::Nodelet {
     return out->allFinite();
   }
 
-  void render() {
-    std::vector<std::pair<Eigen::Vector3d, const Keyframe*>> placed;
-    std::unique_lock<std::mutex> l(mutex_);
-    Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+  // Every keyframe with a corrected-path pose at its stamp, as (laser pose in the map frame, keyframe, robot, index).
+  struct Placed {
+    Eigen::Vector3d laser;
+    const Keyframe* k;
+    const std::string* robot;
+    size_t index;
+  };
+  std::vector<Placed> placeKeyframes() const {
+    std::vector<Placed> placed;
     for (const auto& kv : robots_) {
       if (!kv.second.path) continue;
-      for (const auto& k : kv.second.keyframes) {
+      for (size_t i = 0; i < kv.second.keyframes.size(); ++i) {
+        const Keyframe& k = kv.second.keyframes[i];
         Eigen::Vector3d corrected;
         if (!poseAt(*kv.second.path, k.t, &corrected)) continue;
-        const Eigen::Vector3d laser = composePose(corrected, composePose(inversePose(k.odom_base), k.odom_laser));
-        placed.emplace_back(laser, &k);
-        lo = lo.cwiseMin(laser.head<2>() - Eigen::Vector2d::Constant(k.range_max));
-        hi = hi.cwiseMax(laser.head<2>() + Eigen::Vector2d::Constant(k.range_max));
+        placed.push_back(
+            {composePose(corrected, composePose(inversePose(k.odom_base), k.odom_laser)), &k, &kv.first, i});
       }
     }
+    return placed;
+  }
+
+  void render() {
+    std::unique_lock<std::mutex> l(mutex_);
+    std::vector<Placed> placed = placeKeyframes();
     if (placed.empty()) return;
+    const auto t0 = ros::WallTime::now();
+    // The grid without loop closure: every render until loop closure has run, then once per run (for comparison).
+    const bool plain_due = loop_corrections_.empty() || plain_saved_run_ != loop_runs_;
+    std::unique_ptr<OccupancyGrid> plain;
+    if (plain_due) plain.reset(new OccupancyGrid(renderGrid(placed)));
+    plain_saved_run_ = loop_runs_;
+    bool looped = false;
+    if (!loop_corrections_.empty()) {
+      // Each keyframe's loop-closure correction (the last one of its robot for keyframes newer than the last run).
+      for (Placed& p : placed) {
+        const auto it = loop_corrections_.find(*p.robot);
+        if (it == loop_corrections_.end() || it->second.empty()) continue;
+        const Eigen::Vector3d& d = p.index < it->second.size() ? it->second[p.index] : it->second.back();
+        p.laser = composePose(d, p.laser);
+      }
+      looped = true;
+    }
+    const OccupancyGrid grid = looped ? renderGrid(placed) : *plain;  // not looped: no corrections, plain is due
+    render_s_ = (ros::WallTime::now() - t0).toSec();
+    rendered_ = placed.size();
+    l.unlock();
+    publish(grid);
+    if (!save_prefix_.empty()) {
+      save(grid, save_prefix_);
+      if (loop_options_.loop_closure && plain) save(*plain, save_prefix_ + "_without_loops");
+    }
+  }
+
+  void save(const OccupancyGrid& grid, const std::string& prefix) {
+    std::string err;
+    if (!grid.writeMapServer(prefix + ".pgm", prefix + ".yaml", &err) ||
+        !writePng(prefix + ".png", occupancyImage(grid), &err))
+      NODELET_ERROR_THROTTLE(30.0, "global_grid: %s", err.c_str());
+  }
+
+  OccupancyGrid renderGrid(const std::vector<Placed>& placed) const {
+    Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (const Placed& p : placed) {
+      lo = lo.cwiseMin(p.laser.head<2>() - Eigen::Vector2d::Constant(p.k->range_max));
+      hi = hi.cwiseMax(p.laser.head<2>() + Eigen::Vector2d::Constant(p.k->range_max));
+    }
     OccupancyGridOptions o = options_;
     o.width = static_cast<int>(std::ceil((hi.x() - lo.x()) / o.resolution));
     o.height = static_cast<int>(std::ceil((hi.y() - lo.y()) / o.resolution));
@@ -182,14 +256,14 @@ class GlobalGridNodelet : public nodelet::Nodelet {
     const Eigen::Vector2d origin(std::floor(lo.x() / o.resolution) * o.resolution,
                                  std::floor(lo.y() / o.resolution) * o.resolution);
     OccupancyGrid grid(o, origin);
-    const auto t0 = ros::WallTime::now();
-    for (const auto& p : placed) {
-      const Keyframe& k = *p.second;
-      grid.insertScan(p.first, k.ranges, k.angle_min, k.angle_increment, k.range_min, k.range_max);
-    }
-    render_s_ = (ros::WallTime::now() - t0).toSec();
-    rendered_ = placed.size();
-    l.unlock();
+    for (const Placed& p : placed)
+      grid.insertScan(p.laser, p.k->ranges, p.k->angle_min, p.k->angle_increment, p.k->range_min, p.k->range_max);
+    return grid;
+  }
+
+  void publish(const OccupancyGrid& grid) {
+    const OccupancyGridOptions& o = grid.options();
+    const Eigen::Vector2d origin = grid.origin();
     nav_msgs::OccupancyGrid g;
     g.header.stamp = ros::Time::now();
     g.header.frame_id = map_frame_;
@@ -202,11 +276,87 @@ class GlobalGridNodelet : public nodelet::Nodelet {
     g.info.origin.orientation.w = 1.0;
     g.data = grid.occupancyValues();
     grid_pub_.publish(g);
-    if (!save_prefix_.empty()) {
-      std::string err;
-      if (!grid.writeMapServer(save_prefix_ + ".pgm", save_prefix_ + ".yaml", &err) ||
-          !writePng(save_prefix_ + ".png", occupancyImage(grid), &err))
-        NODELET_ERROR_THROTTLE(30.0, "global_grid: %s", err.c_str());
+  }
+
+  // Every loop_closure_period: the keyframes as placed now, through a fresh LaserLoopCloser (laser poses as its
+  // "base", so robots with different laser mounts share it), and per keyframe the correction it made.
+  void loopClosureThread() {
+    // Below the mission's own work: on a loaded station the grid's loop closure waits, the trackers do not.
+    if (setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 15) != 0)
+      NODELET_WARN("global_grid: could not lower the loop-closure thread's priority");
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> w(loop_wait_mutex_);
+        loop_wait_.wait_for(w, std::chrono::duration<double>(loop_options_.loop_closure_period),
+                            [this]() { return stop_.load(); });
+        if (stop_) return;
+      }
+      struct Input {
+        std::string robot;
+        size_t index;
+        double t;
+        Eigen::Vector3d laser, odom_laser;  // placed by the corrected path; in the robot's odom frame
+        rescue_slam::LaserScan2D scan;
+      };
+      std::vector<Input> inputs;
+      std::map<std::string, size_t> counts;
+      {
+        std::lock_guard<std::mutex> l(mutex_);
+        for (const Placed& p : placeKeyframes()) {
+          rescue_slam::LaserScan2D s;
+          s.angle_min = p.k->angle_min, s.angle_increment = p.k->angle_increment;
+          s.range_min = p.k->range_min, s.range_max = p.k->range_max;
+          s.ranges = p.k->ranges;
+          inputs.push_back({*p.robot, p.index, p.k->t, p.laser, p.k->odom_laser, std::move(s)});
+        }
+        for (const auto& kv : robots_) counts[kv.first] = kv.second.keyframes.size();
+      }
+      if (inputs.empty()) continue;
+      const auto t0 = ros::WallTime::now();
+      rescue_slam::LaserLoopClosureOptions lo;
+      lo.max_usable_range = max_range_;
+      lo.candidate_radius = loop_options_.loop_candidate_radius;
+      lo.search_xy = loop_options_.loop_search_xy;
+      lo.min_score = loop_options_.loop_min_score;
+      rescue_slam::LaserLoopCloser closer(lo);
+      std::map<std::string, Eigen::Vector3d> last;
+      rescue_slam::LaserPosePrior prior;
+      prior.covariance = Eigen::Vector3d(loop_options_.loop_prior_sigma_xy * loop_options_.loop_prior_sigma_xy,
+                                         loop_options_.loop_prior_sigma_xy * loop_options_.loop_prior_sigma_xy,
+                                         loop_options_.loop_prior_sigma_theta * loop_options_.loop_prior_sigma_theta)
+                             .asDiagonal();
+      for (const Input& in : inputs) {  // per robot in stamp order (placeKeyframes keeps each robot's order)
+        // Path edges from the robot's own odometry (exact at each scan's stamp; the corrected path is sampled
+        // sparsely), the corrected path as the priors that place them.
+        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+        const auto it = last.find(in.robot);
+        if (it != last.end()) {
+          const Eigen::Vector3d inc = rescue_common::relativePose(it->second, in.odom_laser);
+          const double d = inc.head<2>().norm();
+          cov(0, 0) = cov(1, 1) = loop_options_.loop_sigma_d * loop_options_.loop_sigma_d * d;
+          cov(2, 2) = loop_options_.loop_sigma_theta * loop_options_.loop_sigma_theta * d + 0.0025 * inc.z() * inc.z();
+        }
+        last[in.robot] = in.odom_laser;
+        prior.pose = in.laser;
+        closer.addScan(in.robot, in.t, in.odom_laser, cov, in.scan, &prior);
+      }
+      closer.optimize();
+      std::map<std::string, std::vector<Eigen::Vector3d>> corrections;
+      for (const auto& c : counts) corrections[c.first].assign(c.second, Eigen::Vector3d::Zero());
+      for (const Input& in : inputs) {
+        const Eigen::Vector3d looped = closer.correct(in.robot, in.t, in.odom_laser);
+        corrections[in.robot][in.index] = composePose(looped, inversePose(in.laser));
+      }
+      // Keyframes without a corrected-path pose keep the correction of the one before them.
+      for (auto& c : corrections)
+        for (size_t i = 1; i < c.second.size(); ++i)
+          if (c.second[i].isZero(0.0) && !c.second[i - 1].isZero(0.0)) c.second[i] = c.second[i - 1];
+      std::lock_guard<std::mutex> l(mutex_);
+      loop_corrections_ = std::move(corrections);
+      loop_stats_ = closer.stats();
+      loop_kept_ = closer.loopEdges().size();
+      loop_s_ = (ros::WallTime::now() - t0).toSec();
+      ++loop_runs_;
     }
   }
 
@@ -224,6 +374,17 @@ class GlobalGridNodelet : public nodelet::Nodelet {
     s.add("scans dropped: no transform", missing_tf_);
     s.add("scans dropped: invalid pose", bad_);
     for (const auto& kv : robots_) s.add(kv.first + ": corrected path", kv.second.path ? "yes" : "no");
+    s.add("loop closure", loop_options_.loop_closure ? "on" : "off");
+    if (loop_options_.loop_closure) {
+      s.add("loop closure runs", loop_runs_);
+      s.add("loop closure keyframes", loop_stats_.keyframes);
+      s.add("loop closure keyframes skipped (few points)", loop_stats_.skipped_few_points);
+      s.add("loop matches tried", loop_stats_.attempts);
+      s.add("loop edges accepted", loop_stats_.accepted);
+      s.add("loop edges removed as inconsistent", loop_stats_.rejected_consistency);
+      s.add("loop edges kept", loop_kept_);
+      s.add("last loop closure (s)", loop_s_);
+    }
   }
 
   OccupancyGridOptions options_;
@@ -242,6 +403,17 @@ class GlobalGridNodelet : public nodelet::Nodelet {
   ros::Publisher grid_pub_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   ros::WallTimer drain_timer_, render_timer_, diag_timer_;
+  // Loop closure (its own thread; results under mutex_).
+  GlobalGridNodeOptions loop_options_;
+  std::map<std::string, std::vector<Eigen::Vector3d>> loop_corrections_;  // per robot, per keyframe index
+  rescue_slam::LaserLoopClosureStats loop_stats_;
+  size_t loop_kept_ = 0;
+  unsigned long loop_runs_ = 0, plain_saved_run_ = ~0ul;
+  double loop_s_ = 0.0;
+  std::thread loop_thread_;
+  std::atomic<bool> stop_{false};
+  std::mutex loop_wait_mutex_;
+  std::condition_variable loop_wait_;
 };
 
 }  // namespace rescue_mapping

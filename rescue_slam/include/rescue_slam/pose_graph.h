@@ -19,6 +19,10 @@ struct PoseGraphEdge {
   int from = 0, to = 0;                                   // vertex ids
   Eigen::Vector3d measurement = Eigen::Vector3d::Zero();  // pose of `to` in the frame of `from`: x, y (m), theta (rad)
   Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
+  // Huber kernel on this edge: beyond a Mahalanobis error of huber_width (sqrt of e^T Omega e) the edge's cost grows
+  // linearly, not quadratically, so one false loop closure cannot bend the whole graph. 0: plain least squares.
+  // (Not part of the g2o text format.)
+  double huber_width = 0.0;
 };
 
 struct PoseGraph2D {
@@ -48,6 +52,8 @@ void edgeJacobians(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, const E
                    Eigen::Matrix3d* jj);
 // Sum over edges of e^T Omega e (g2o's chi2).
 double chi2(const PoseGraph2D& graph);
+// The cost an edge of Mahalanobis error chi2 = e^T Omega e adds under its kernel (huber_width 0: chi2 itself).
+double robustCost(double chi2, double huber_width);
 
 // Solves H dx = b for a symmetric positive definite sparse H given by its upper triangle (CHOLMOD's layout: a
 // lower one costs a second transpose per factorisation). A solver keeps what it can between calls with the same
@@ -83,8 +89,8 @@ struct PoseGraphOptimizerOptions {
 };
 
 struct PoseGraphOptimizerResult {
-  double initial_chi2 = 0.0, final_chi2 = 0.0;
-  int iterations = 0;  // linear solves
+  double initial_chi2 = 0.0, final_chi2 = 0.0;  // sums of robustCost() over the edges
+  int iterations = 0;                           // linear solves
   int accepted_steps = 0;
   bool converged = false;
   std::string message;

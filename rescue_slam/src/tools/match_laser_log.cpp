@@ -2,10 +2,15 @@
 // one line "t x y theta" (s, m, m, rad) per scan, for bench/relations and bench/corrected_log.
 //   match_laser_log LOG [--out TRAJ.txt] [--fov RAD] [--max-range M] [--sigma-d M_PER_SQRT_M]
 //                   [--sigma-theta RAD_PER_SQRT_RAD] [--sigma-theta-floor RAD] [--scans N] [--cell M]
-//                   [--revisit-radius M] [--laser-x M] [--odometry-only]
+//                   [--revisit-radius M] [--laser-x M] [--odometry-only] [--loop-closure]
+//                   [--loop-min-score S] [--loop-radius M] [--loop-travel M] [--loops-out LOOPS.txt]
 // LOG is plain text ("-" reads stdin, so gzipped logs can be piped through zcat). Odometry is the FLASER line's
 // odom_x odom_y odom_theta; its increments between scans get the stated noise model as covariance. Prints a JSON
-// line with scans, seconds of computation, log duration and status counts.
+// line with scans, seconds of computation, log duration and status counts. --loop-closure puts the matcher's poses
+// (or, with --odometry-only, the odometry's) into LaserLoopCloser's keyframe graph and writes the trajectory it
+// corrects, smoothed over the whole log; the JSON then has a "loop_closure" object (accepted, rejected, seconds).
+// --loops-out writes the loop edges kept, "t_from t_to dx dy dtheta score sigma_xy ambiguity" per line (the stamps of
+// the two scans).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +23,7 @@
 #include <vector>
 
 #include "rescue_common/se2.h"
+#include "rescue_slam/laser_loop_closure.h"
 #include "rescue_slam/scan_matcher.h"
 
 namespace {
@@ -60,11 +66,12 @@ int main(int argc, char** argv) {
            "       [--sigma-theta-floor S] [--scans N] [--cell M] [--odometry-only]\n";
     return 2;
   }
-  std::string path = argv[1], out_path;
+  std::string path = argv[1], out_path, loops_path;
   // Default odometry noise: what the MIT CSAIL log's wheel odometry needs (its heading errs by up to half a fast turn).
   double fov = M_PI, sensor_max = 81.0, sigma_d = 0.1, sigma_theta = 0.3, sigma_theta_floor = 0.002;
-  bool odometry_only = false;
+  bool odometry_only = false, loop_closure = false;
   rescue_slam::ScanMatcherOptions o;
+  rescue_slam::LaserLoopClosureOptions lo;
   for (int i = 2; i < argc; ++i) {
     const std::string k = argv[i];
     auto next = [&]() -> double {
@@ -102,6 +109,38 @@ int main(int argc, char** argv) {
       o.laser_pose.x() = next();
     else if (k == "--odometry-only")
       odometry_only = true;
+    else if (k == "--loops-out")
+      loops_path = i + 1 < argc ? argv[++i] : "";
+    else if (k == "--loop-closure")
+      loop_closure = true;
+    else if (k == "--loop-min-score")
+      lo.min_score = next();
+    else if (k == "--loop-radius")
+      lo.candidate_radius = next();
+    else if (k == "--loop-travel")
+      lo.min_loop_travel = next();
+    else if (k == "--loop-window")
+      lo.search_xy = next();
+    else if (k == "--loop-sigma-xy")
+      lo.loop_sigma_xy = next();
+    else if (k == "--loop-sigma-theta")
+      lo.loop_sigma_theta = next();
+    else if (k == "--loop-fine-cell")
+      lo.fine_cell = next();
+    else if (k == "--loop-fine-sigma")
+      lo.fine_sigma = next();
+    else if (k == "--loop-keyframe-distance")
+      lo.keyframe_distance = next();
+    else if (k == "--loop-submap")
+      lo.submap_keyframes = static_cast<int>(next());
+    else if (k == "--loop-max-chi2")
+      lo.max_loop_chi2 = next();
+    else if (k == "--loop-huber")
+      lo.huber_width = next();
+    else if (k == "--loop-max-ambiguity")
+      lo.max_ambiguity = next();
+    else if (k == "--loop-attempts")
+      lo.max_attempts = static_cast<int>(next());
     else {
       std::cerr << "unknown option " << k << "\n";
       return 2;
@@ -141,6 +180,11 @@ int main(int argc, char** argv) {
   traj.setf(std::ios::fixed);
   traj.precision(6);
 
+  lo.laser_pose = o.laser_pose;
+  lo.max_usable_range = o.max_usable_range;
+  rescue_slam::LaserLoopCloser closer(lo);
+  std::vector<Eigen::Vector3d> poses;
+  poses.reserve(scans.size());
   rescue_slam::ScanMatcher matcher(o, rescue_slam::Pose2D{scans[0].odom.x(), scans[0].odom.y(), scans[0].odom.z()});
   std::map<std::string, int> counts;
   const auto t0 = std::chrono::steady_clock::now();
@@ -152,6 +196,7 @@ int main(int argc, char** argv) {
     cov(0, 0) = cov(1, 1) = sigma_d * sigma_d * d + 1e-8;
     cov(2, 2) = sigma_theta * sigma_theta * std::abs(inc.z()) + sigma_theta_floor * sigma_theta_floor;
     Eigen::Vector3d pose;
+    Eigen::Matrix3d increment_covariance = cov;
     if (odometry_only) {
       pose = scans[i].odom;
       ++counts["odometry"];
@@ -159,11 +204,27 @@ int main(int argc, char** argv) {
       const auto r = matcher.update(scans[i].scan, inc, cov);
       ++counts[rescue_slam::toString(r.status)];
       pose = Eigen::Vector3d(r.pose.x, r.pose.y, r.pose.theta);
+      if (i > 0) increment_covariance = r.increment_covariance;
     }
-    traj << scans[i].t << " " << pose.x() << " " << pose.y() << " " << pose.z() << "\n";
+    if (loop_closure) closer.addScan("robot", scans[i].t, pose, increment_covariance, scans[i].scan);
+    poses.push_back(pose);
+  }
+  if (loop_closure) closer.optimize();
+  for (size_t i = 0; i < scans.size(); ++i) {
+    const Eigen::Vector3d p = loop_closure ? closer.correct("robot", scans[i].t, poses[i]) : poses[i];
+    traj << scans[i].t << " " << p.x() << " " << p.y() << " " << p.z() << "\n";
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   traj.flush();
+  if (loop_closure && !loops_path.empty()) {
+    std::ofstream loops(loops_path);
+    loops.setf(std::ios::fixed);
+    loops.precision(6);
+    for (const auto& l : closer.loopEdges())
+      loops << closer.keyframes()[l.from].stamp << " " << closer.keyframes()[l.to].stamp << " " << l.measurement.x()
+            << " " << l.measurement.y() << " " << l.measurement.z() << " " << l.score << " " << l.sigma_xy << " "
+            << l.ambiguity << "\n";
+  }
   std::ostringstream js;
   js << "{\"scans\": " << scans.size() << ", \"malformed\": " << malformed << ", \"seconds\": " << secs
      << ", \"log_duration_s\": " << (scans.back().t - scans.front().t) << ", \"status\": {";
@@ -172,7 +233,18 @@ int main(int argc, char** argv) {
     js << (first ? "" : ", ") << "\"" << kv.first << "\": " << kv.second;
     first = false;
   }
-  js << "}}";
+  js << "}";
+  if (loop_closure) {
+    const auto& st = closer.stats();
+    js << ", \"loop_closure\": {\"keyframes\": " << st.keyframes
+       << ", \"skipped_few_points\": " << st.skipped_few_points << ", \"candidates\": " << st.candidates
+       << ", \"attempts\": " << st.attempts << ", \"accepted\": " << st.accepted
+       << ", \"rejected_score\": " << st.rejected_score << ", \"rejected_consistency\": " << st.rejected_consistency
+       << ", \"kept\": " << closer.loopEdges().size() << ", \"optimisations\": " << st.optimisations
+       << ", \"seconds_matching\": " << st.seconds_matching << ", \"seconds_optimising\": " << st.seconds_optimising
+       << "}";
+  }
+  js << "}";
   std::cerr << js.str() << std::endl;
   return 0;
 }

@@ -1,0 +1,80 @@
+"""How well a built occupancy grid matches the true building map (issue 19, part 4).
+
+Both maps are map_server images with their YAML (resolution, origin, thresholds, negate); the built grid is in the
+map frame, which the station aligns with the simulator's world through the agents' known start poses, so no further
+alignment is made. On the true map's raster (each of its cells looks up the built grid's cell under its centre):
+
+- precision: of the cells the built grid calls occupied, the share with a truly occupied cell within `tolerance`
+  cells (a wall drawn where there is none, doubled or smeared, counts against it);
+- recall: of the truly occupied cells the robots could have seen (within `tolerance` cells of a cell the built grid
+  calls free: the walls bordering explored space), the share with a built occupied cell within `tolerance` cells.
+
+Unknown cells of either map count as neither.
+"""
+import os
+
+import numpy as np
+import yaml
+from PIL import Image
+
+
+def load_map(yaml_path):
+    """(occupied, free, resolution, origin_xy) of a map_server map; row 0 of the arrays is the map's lowest y."""
+    with open(yaml_path) as f:
+        meta = yaml.safe_load(f)
+    image = meta["image"]
+    if not os.path.isabs(image):
+        image = os.path.join(os.path.dirname(os.path.abspath(yaml_path)), image)
+    pixels = np.asarray(Image.open(image).convert("L"), dtype=float)[::-1, :]
+    p = pixels / 255.0 if meta.get("negate", 0) else (255.0 - pixels) / 255.0  # occupancy probability
+    occupied = p > float(meta.get("occupied_thresh", 0.65))
+    free = p < float(meta.get("free_thresh", 0.196))
+    origin = meta.get("origin", [0.0, 0.0, 0.0])
+    if abs(float(origin[2])) > 1e-9:
+        raise ValueError("%s: a rotated map origin is not supported" % yaml_path)
+    return occupied, free, float(meta["resolution"]), (float(origin[0]), float(origin[1]))
+
+
+def dilate(mask, cells):
+    """Cells within `cells` (Chebyshev distance) of a set cell."""
+    out = mask.copy()
+    h, w = mask.shape
+    for dy in range(-cells, cells + 1):
+        for dx in range(-cells, cells + 1):
+            if dx == 0 and dy == 0:
+                continue
+            src = mask[max(0, -dy):h - max(0, dy), max(0, -dx):w - max(0, dx)]
+            out[max(0, dy):h - max(0, -dy), max(0, dx):w - max(0, -dx)] |= src
+    return out
+
+
+def resample(mask, resolution, origin, shape, to_resolution, to_origin):
+    """The mask looked up at the centres of a raster of `shape` cells of to_resolution at to_origin (False outside)."""
+    ys = to_origin[1] + (np.arange(shape[0]) + 0.5) * to_resolution
+    xs = to_origin[0] + (np.arange(shape[1]) + 0.5) * to_resolution
+    iy = np.floor((ys - origin[1]) / resolution).astype(int)
+    ix = np.floor((xs - origin[0]) / resolution).astype(int)
+    vy = (iy >= 0) & (iy < mask.shape[0])
+    vx = (ix >= 0) & (ix < mask.shape[1])
+    out = np.zeros(shape, dtype=bool)
+    out[np.ix_(vy, vx)] = mask[np.ix_(iy[vy], ix[vx])]
+    return out
+
+
+def map_quality(built_yaml, truth_yaml, tolerance=1):
+    """dict(precision, recall, built_occupied, truth_seen, ...) of the built grid against the true map."""
+    t_occ, _t_free, t_res, t_origin = load_map(truth_yaml)
+    b_occ, b_free, b_res, b_origin = load_map(built_yaml)
+    occ = resample(b_occ, b_res, b_origin, t_occ.shape, t_res, t_origin)
+    free = resample(b_free, b_res, b_origin, t_occ.shape, t_res, t_origin)
+    # Built cells outside the true map's raster cannot be right.
+    outside = int(b_occ.sum()) - int(occ.sum()) if b_res == t_res else 0
+    near_truth = dilate(t_occ, tolerance)
+    true_hits = int((occ & near_truth).sum())
+    built = int(occ.sum()) + max(0, outside)
+    seen = t_occ & dilate(free, tolerance)
+    found = int((seen & dilate(occ, tolerance)).sum())
+    return {"precision": true_hits / built if built else float("nan"),
+            "recall": found / int(seen.sum()) if seen.any() else float("nan"),
+            "built_occupied_cells": built, "true_occupied_seen_cells": int(seen.sum()),
+            "tolerance_cells": tolerance, "resolution_m": t_res}
