@@ -189,64 +189,16 @@ void LaserLoopCloser::findLoops(int id) {
     tried.push_back(n.second);
     ++stats_.attempts;
     LaserLoopEdge edge;
-    if (!matchSubmap(n.second, id, &edge)) {
+    if (matchSubmap(n.second, id, &edge)) {
+      loops_.push_back(edge);
+      ++stats_.accepted;
+      added = true;
+    } else {
       ++stats_.rejected_score;
-      continue;
-    }
-    if (o_.confirm_keyframes <= 0) {
-      loops_.push_back(edge);
-      ++stats_.accepted;
-      added = true;
-      continue;
-    }
-    // Confirmed by an earlier match (pending or kept) that agrees with it: both become edges.
-    bool confirmed = false;
-    for (auto it = pending_.begin(); it != pending_.end();) {
-      if (confirms(*it, edge)) {
-        loops_.push_back(*it);
-        ++stats_.accepted;
-        it = pending_.erase(it);
-        confirmed = true;
-      } else {
-        ++it;
-      }
-    }
-    for (size_t i = 0; !confirmed && i < loops_.size(); ++i) confirmed = !loops_[i].forced && confirms(loops_[i], edge);
-    if (confirmed) {
-      loops_.push_back(edge);
-      ++stats_.accepted;
-      added = true;
-    } else {
-      pending_.push_back(edge);
-    }
-  }
-  // Matches their agent has left confirm_keyframes behind without a second one are dropped.
-  for (auto it = pending_.begin(); it != pending_.end();) {
-    const LaserKeyframe& t = keyframes_[it->to];
-    if (t.agent == k.agent && k.index - t.index > o_.confirm_keyframes) {
-      ++stats_.unconfirmed;
-      it = pending_.erase(it);
-    } else {
-      ++it;
     }
   }
   stats_.seconds_matching += seconds(t0);
   if (added) optimize();
-}
-
-bool LaserLoopCloser::confirms(const LaserLoopEdge& a, const LaserLoopEdge& b) const {
-  const LaserKeyframe &ac = keyframes_[a.from], &ak = keyframes_[a.to];
-  const LaserKeyframe &bc = keyframes_[b.from], &bk = keyframes_[b.to];
-  if (ac.agent != bc.agent || ak.agent != bk.agent || (a.from == b.from && a.to == b.to)) return false;
-  if (std::abs(ac.index - bc.index) > o_.confirm_keyframes + o_.submap_keyframes ||
-      std::abs(ak.index - bk.index) > o_.confirm_keyframes)
-    return false;
-  // b's measurement as a's predicts it: from b's candidate to a's (graph, locally the path), a's measurement, then
-  // from a's new keyframe to b's.
-  const Eigen::Vector3d predicted =
-      composePose(composePose(relativePose(bc.pose, ac.pose), a.measurement), relativePose(ak.pose, bk.pose));
-  const Eigen::Vector3d e = relativePose(predicted, b.measurement);
-  return e.head<2>().norm() <= o_.confirm_xy && std::abs(e.z()) <= o_.confirm_theta;
 }
 
 bool LaserLoopCloser::matchSubmap(int candidate, int id, LaserLoopEdge* edge) {

@@ -71,12 +71,6 @@ struct LaserLoopClosureOptions {
   // infinite-corridor: ATE 6.2 m against 4.5 m).
   double max_loop_chi2 = 100.0;
   double prior_spacing = 5.0;  // m of an agent's travel between keyframes whose pose prior becomes an edge
-  // Pairwise confirmation: a matched loop becomes an edge only once a second match nearby on both paths (within
-  // confirm_keyframes keyframes of each end) agrees with it through the graph, to confirm_xy and confirm_theta; a
-  // match unconfirmed after confirm_keyframes more keyframes of its agent is dropped. 0 keyframes: no confirmation.
-  int confirm_keyframes = 10;
-  double confirm_xy = 0.2;       // m
-  double confirm_theta = 0.035;  // rad (2 deg)
 };
 
 // A pose in the common frame, with its covariance, for addScan (e.g. the RFID-SLAM-corrected pose).
@@ -95,7 +89,6 @@ struct LaserLoopClosureStats {
   int rejected_score = 0;        // matches below min_score or degenerate
   int accepted = 0;              // loop edges added
   int rejected_consistency = 0;  // loop edges removed after optimisation (error above max_loop_chi2)
-  int unconfirmed = 0;           // matches no second match confirmed (dropped)
   int optimisations = 0;
   double seconds_matching = 0.0, seconds_optimising = 0.0;
 };
@@ -166,8 +159,6 @@ class LaserLoopCloser {
   std::vector<PoseGraphEdge> prior_edges_;  // from kWorld (a fixed vertex at the origin) to keyframes
   static constexpr int kWorld = -1;
   std::vector<LaserLoopEdge> loops_;
-  std::vector<LaserLoopEdge> pending_;  // matches waiting for confirmation
-  bool confirms(const LaserLoopEdge& a, const LaserLoopEdge& b) const;
   LaserLoopClosureStats stats_;
 };
 

@@ -137,8 +137,6 @@ int main(int argc, char** argv) {
       lo.max_loop_chi2 = next();
     else if (k == "--loop-huber")
       lo.huber_width = next();
-    else if (k == "--loop-confirm")
-      lo.confirm_keyframes = static_cast<int>(next());
     else if (k == "--loop-max-ambiguity")
       lo.max_ambiguity = next();
     else if (k == "--loop-attempts")
