@@ -4,12 +4,15 @@
 #   EMULATED_DRIVERS=false      the robots' sensor topics straight from the simulator instead of through the real
 #                               drivers and their device emulators (launch/drivers.launch)
 #   DEMO_OUT=dir                where the report, bag, maps and logs go (default out/; its demo products are replaced)
+#   SCENARIO=file.yaml          another scenario (rescue_sim/scenarios/*.yaml; default demo.yaml)
 set -eo pipefail
 source "$(dirname "$0")/env.sh"
 source_workspace
-OUT=${DEMO_OUT:-$REPO_ROOT/out}
+# Paths as the caller gave them, made absolute: the nodes run in other working directories.
+OUT=$(realpath -m "${DEMO_OUT:-$REPO_ROOT/out}")
 EMULATED_DRIVERS=${EMULATED_DRIVERS:-true}
-SCENARIO=${SCENARIO:-$REPO_ROOT/rescue_sim/scenarios/demo.yaml}
+SCENARIO=$(realpath -m "${SCENARIO:-$REPO_ROOT/rescue_sim/scenarios/demo.yaml}")
+if [ ! -f "$SCENARIO" ]; then echo "demo: no scenario file $SCENARIO" >&2; exit 2; fi
 RVIZ=${RVIZ:-false}
 # Only the demo's own products: out/ also holds the benches' and the fuzzers' results.
 rm -rf "$OUT/logs" "$OUT/maps" "$OUT/victims" "$OUT/demo.bag" "$OUT"/demo.bag.active "$OUT/report.md" "$OUT/map_trajectories.png" "$OUT/odometry_error.png" \
