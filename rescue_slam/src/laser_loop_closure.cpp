@@ -37,7 +37,8 @@ ScanMatcherOptions fineSearchOptions(const LaserLoopClosureOptions& o) {
   return m;
 }
 
-// Correlative search over a grid of poses around centre (+-xy in steps of the field's coarse cell, +-theta in
+// Correlative search over a grid of poses around centre (ScanMatcher::search's loop, which returns the best pose only;
+// the ambiguity test needs the runner-up as well) (+-xy in steps of the field's coarse cell, +-theta in
 // theta_step): the best pose, its score (sum of cell values at the points) and the best score of the poses at least
 // apart_xy or apart_theta from it (the runner-up: a second basin).
 Eigen::Vector3d correlativeSearch(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& points,
@@ -75,6 +76,12 @@ Eigen::Vector3d correlativeSearch(const LikelihoodField& field, const std::vecto
   *best_score = best;
   *runner_up = second;
   return Eigen::Vector3d(centre.x() + bx * cell, centre.y() + by * cell, wrapAngle(centre.z() + bt * theta_step));
+}
+
+Eigen::Matrix3d loopInformation(const LaserLoopClosureOptions& o) {
+  return Eigen::Vector3d(1.0 / (o.loop_sigma_xy * o.loop_sigma_xy), 1.0 / (o.loop_sigma_xy * o.loop_sigma_xy),
+                         1.0 / (o.loop_sigma_theta * o.loop_sigma_theta))
+      .asDiagonal();
 }
 
 double seconds(std::chrono::steady_clock::time_point since) {
@@ -274,9 +281,7 @@ void LaserLoopCloser::optimizeOnce() {
     g.fixed.push_back(kWorld);
     g.edges.insert(g.edges.end(), prior_edges_.begin(), prior_edges_.end());
   }
-  Eigen::Matrix3d loop_information = Eigen::Matrix3d::Zero();
-  loop_information(0, 0) = loop_information(1, 1) = 1.0 / (o_.loop_sigma_xy * o_.loop_sigma_xy);
-  loop_information(2, 2) = 1.0 / (o_.loop_sigma_theta * o_.loop_sigma_theta);
+  const Eigen::Matrix3d loop_information = loopInformation(o_);
   for (const auto& l : loops_) {
     PoseGraphEdge e;
     e.from = l.from;
@@ -299,9 +304,7 @@ void LaserLoopCloser::optimizeOnce() {
 
 void LaserLoopCloser::optimize() {
   const auto t0 = std::chrono::steady_clock::now();
-  Eigen::Matrix3d loop_information = Eigen::Matrix3d::Zero();
-  loop_information(0, 0) = loop_information(1, 1) = 1.0 / (o_.loop_sigma_xy * o_.loop_sigma_xy);
-  loop_information(2, 2) = 1.0 / (o_.loop_sigma_theta * o_.loop_sigma_theta);
+  const Eigen::Matrix3d loop_information = loopInformation(o_);
   // Optimise, then drop the worst loop edge while any still disagrees with the rest of the graph.
   for (int round = 0; round < 20; ++round) {
     optimizeOnce();
