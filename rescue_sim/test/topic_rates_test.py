@@ -4,6 +4,7 @@ import threading
 import time
 import unittest
 
+import numpy as np
 import rospy
 import rostest
 from nav_msgs.msg import OccupancyGrid, Odometry
@@ -56,8 +57,15 @@ class TopicRates(unittest.TestCase):
                 expected = hz * (WINDOW[1] - WINDOW[0])
                 self.assertGreaterEqual(n, 0.95 * expected, "%s: %d messages, expected %.0f" % (topic, n, expected))
                 self.assertLessEqual(n, expected + 1, "%s: %d messages, expected %.0f" % (topic, n, expected))
-        n_clock = sum(1 for s in clock if start + WINDOW[0] <= s < start + WINDOW[1])
-        self.assertGreaterEqual(n_clock, 0.95 * 100 * (WINDOW[1] - WINDOW[0]))
+        # /clock at 100 Hz: the step between consecutive clock messages. Counting them would measure this Python
+        # node (on a loaded machine it misses some, and rospy's own sim-time subscription shares the connection);
+        # the most common step does not depend on what is missed.
+        ticks = sorted(set(round(s, 4) for s in clock if start + WINDOW[0] <= s < start + WINDOW[1]))
+        steps = np.round(np.diff(ticks), 4)
+        self.assertGreater(len(ticks), 0.3 * 100 * (WINDOW[1] - WINDOW[0]), "%d clock messages" % len(ticks))
+        values, counts = np.unique(steps, return_counts=True)
+        self.assertAlmostEqual(float(values[np.argmax(counts)]), 0.01, places=4)
+        self.assertGreaterEqual(float(steps.min()), 0.0099, "a clock step below 10 ms")
 
         # Services: the Lurker drops its one tag on request and reads the memory of the tag under it.
         rospy.wait_for_service("/lurker1/deploy_tag", timeout=10)

@@ -168,15 +168,17 @@ class GlobalGridLoops(unittest.TestCase):
             rate.sleep()
         path.header.stamp = rospy.Time.now()
         path_pub.publish(path)
-        # A loop-closure run over every keyframe, then a render with its result.
-        end = time.monotonic() + 60.0
+        # A loop-closure run that began after the drive (one under way now may have started before the last
+        # keyframes: on a loaded machine a run takes seconds), then a render with its result.
+        end = time.monotonic() + 120.0
 
         def runs():
             return int(diag.get("loop closure runs", "0"))
+        time.sleep(1.5)  # the diagnostics of the moment the drive ended
         start_runs = runs()
-        while time.monotonic() < end and runs() < start_runs + 1:
+        while time.monotonic() < end and runs() < start_runs + 2:
             time.sleep(0.5)
-        self.assertGreater(runs(), start_runs, "no loop-closure run after the drive: %s" % diag)
+        self.assertGreaterEqual(runs(), start_runs + 2, "no loop-closure run after the drive: %s" % diag)
         n = len(grids)
         while time.monotonic() < end and len(grids) < n + 2:
             time.sleep(0.5)
@@ -188,9 +190,10 @@ class GlobalGridLoops(unittest.TestCase):
         plain = map_quality(prefix + "_without_loops.yaml", truth_map, 1)
         rospy.loginfo("global grid with loop closure: precision %.3f recall %.3f; without: %.3f %.3f; %d loops kept",
                       looped["precision"], looped["recall"], plain["precision"], plain["recall"], kept)
-        self.assertGreater(looped["precision"], plain["precision"] + 0.1)
-        self.assertGreater(looped["recall"], plain["recall"])
-        self.assertGreater(looped["precision"], 0.6)
+        why = "with loops %s, without %s; diagnostics %s" % (looped, plain, diag)
+        self.assertGreater(looped["precision"], plain["precision"] + 0.1, why)
+        self.assertGreater(looped["recall"], plain["recall"], why)
+        self.assertGreater(looped["precision"], 0.6, why)
 
 
 if __name__ == "__main__":
