@@ -21,6 +21,7 @@ catkin_package(
 add_library(rescue_slam_core
   src/dead_reckoning.cpp
   src/wheel_odometry.cpp
+  src/heading_filter.cpp
   src/pose_graph.cpp
   src/step_detector.cpp
   src/pedestrian_dead_reckoning.cpp
@@ -122,4 +123,6 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_step_detector rescue_slam_core)
   catkin_add_gtest(test_wheel_odometry test/test_wheel_odometry.cpp)
   target_link_libraries(test_wheel_odometry rescue_slam_core)
+  catkin_add_gtest(test_heading_filter test/test_heading_filter.cpp test/gtest_main.cpp)
+  target_link_libraries(test_heading_filter rescue_slam_core)
 endif()

@@ -10,6 +10,10 @@ catkin_package()
 add_executable(rfid_slam_sweep src/rfid_slam_sweep.cpp)
 target_include_directories(rfid_slam_sweep PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(rfid_slam_sweep ${catkin_LIBRARIES} Eigen3::Eigen)
+# Every pose tracker on every shipped scenario against ground truth (bench/scenario_sweep).
+add_executable(scenario_sweep src/scenario_sweep.cpp)
+target_include_directories(scenario_sweep PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(scenario_sweep ${catkin_LIBRARIES} Eigen3::Eigen)
 add_executable(drfid_orders src/drfid_orders.cpp)
 target_include_directories(drfid_orders PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(drfid_orders ${catkin_LIBRARIES} Eigen3::Eigen)
@@ -34,6 +38,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # 1. Nodelets under a manager, checked on their topics by a Python test node.
   add_rostest(tests/dead_reckoning_nodelet.test DEPENDENCIES rescue_slam_nodelets)
+  add_rostest(tests/pdr_heading.test DEPENDENCIES rescue_slam_nodelets)
   add_rostest(tests/scan_matcher_nodelet.test DEPENDENCIES rescue_slam_nodelets)
   add_rostest(tests/drfid_sim.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets)
   add_rostest(tests/drfid_radio.test DEPENDENCIES rescue_slam_nodelets rescue_sim_nodelets)

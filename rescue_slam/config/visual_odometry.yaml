@@ -17,3 +17,12 @@ sigma_d: 0.15               # m/sqrt(m), distance noise (VO errs 13-22 cm/m in 3
 sigma_alpha: 0.02           # rad/sqrt(rad), IMU turn noise
 sigma_alpha_floor: 0.0005   # rad per frame
 imu_timeout: 0.2            # s: an older IMU yaw is not used
+# The IMU yaw through a gyro + compass filter (rescue_slam/heading_filter.h): a compass jump the gyro does not see
+# (a magnetic disturbance) is rejected and the rotation comes from the gyro through it.
+heading_filter: true
+compass_sigma_deg: 0.5              # deg, noise of one IMU yaw (the Xsens's fused heading)
+gyro_noise_density: 0.001           # rad/sqrt(s), heading random walk from the gyro's noise
+gyro_bias_random_walk: 0.0001       # rad/s/sqrt(s), drift of the gyro bias
+heading_gate_sigmas: 4.0            # a yaw this many innovation sigmas off the gyro's prediction is rejected
+min_magnetic_disturbance: 0.1       # s of rejection before the compass counts as disturbed (diagnostics)
+max_magnetic_disturbance: 120.0     # s, after this much rejection the compass is taken again

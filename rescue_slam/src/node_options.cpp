@@ -22,6 +22,31 @@ rescue_common::ParameterSet<DeadReckoningNodeOptions> deadReckoningParameters() 
   return p;
 }
 
+namespace {
+// The heading filter's keys, the same in every nodelet that has one.
+template <class O>
+void addHeadingParameters(rescue_common::ParameterSet<O>& p) {
+  p.add("heading_filter", &O::heading_filter);
+  p.template add<double>("compass_sigma_deg", [](O& o) -> double& { return o.heading.compass_sigma; })
+      .positive()
+      .scale(M_PI / 180.0)
+      .unit("deg");
+  p.template add<double>("gyro_noise_density", [](O& o) -> double& { return o.heading.gyro_noise_density; })
+      .min(0.0)
+      .unit("rad/sqrt(s)");
+  p.template add<double>("gyro_bias_random_walk", [](O& o) -> double& { return o.heading.gyro_bias_random_walk; })
+      .min(0.0)
+      .unit("rad/s/sqrt(s)");
+  p.template add<double>("heading_gate_sigmas", [](O& o) -> double& { return o.heading.gate_sigmas; }).positive();
+  p.template add<double>("min_magnetic_disturbance", [](O& o) -> double& { return o.heading.min_disturbance; })
+      .min(0.0)
+      .unit("s");
+  p.template add<double>("max_magnetic_disturbance", [](O& o) -> double& { return o.heading.max_disturbance; })
+      .positive()
+      .unit("s");
+}
+}  // namespace
+
 rescue_common::ParameterSet<WheelOdometryNodeOptions> wheelOdometryParameters() {
   using O = WheelOdometryNodeOptions;
   using W = WheelOdometryOptions;
@@ -42,6 +67,7 @@ rescue_common::ParameterSet<WheelOdometryNodeOptions> wheelOdometryParameters() 
   p.add("slip_speed_window", &O::slip, &SlipClassifierOptions::speed_window).min(1).unit("samples");
   p.add("slip_vote_window", &O::slip, &SlipClassifierOptions::vote_window).min(1).unit("samples");
   p.add("slip_vote_needed", &O::slip, &SlipClassifierOptions::vote_needed).min(1).unit("samples");
+  addHeadingParameters(p);
   return p;
 }
 
@@ -61,6 +87,7 @@ rescue_common::ParameterSet<PdrNodeOptions> pdrParameters() {
       .min(0.0)
       .unit("(m/s^2)^2");
   p.add("imu_timeout", &O::imu_timeout).positive().unit("s");
+  addHeadingParameters(p);
   return p;
 }
 
@@ -120,6 +147,7 @@ rescue_common::ParameterSet<VisualOdometryNodeOptions> visualOdometryParameters(
   p.add<double>("sigma_alpha_floor", [](O& o) -> double& { return o.vo.noise.sigma_alpha_floor; }).min(0.0).unit("rad");
   p.add("imu_timeout", &O::imu_timeout).positive().unit("s");
   p.add("model", &O::model).optional();
+  addHeadingParameters(p);
   return p;
 }
 

@@ -9,6 +9,7 @@
 
 #include "rescue_common/parameters.h"
 #include "rescue_slam/dead_reckoning.h"
+#include "rescue_slam/heading_filter.h"
 #include "rescue_slam/pedestrian_dead_reckoning.h"
 #include "rescue_slam/rfid_slam.h"
 #include "rescue_slam/rfid_slam_graph.h"
@@ -31,12 +32,22 @@ struct WheelOdometryNodeOptions {
   WheelOdometryOptions odometry;
   SlipClassifierOptions slip;
   std::string slip_model;  // path of the slip decision tree (YAML); empty: no slip detection
+  // The IMU yaw through a gyro + compass filter that rejects magnetic disturbances (false: the IMU's own yaw).
+  bool heading_filter = true;
+  HeadingFilterOptions heading = xsensHeading();
+  static HeadingFilterOptions xsensHeading() {
+    HeadingFilterOptions h;
+    h.compass_sigma = 0.5 * M_PI / 180.0;  // rad: the Xsens's own fused yaw
+    return h;
+  }
 };
 rescue_common::ParameterSet<WheelOdometryNodeOptions> wheelOdometryParameters();
 
 struct PdrNodeOptions {
   PdrOptions pdr;
-  double imu_timeout = 0.5;  // s of IMU silence reported as a gap
+  double imu_timeout = 0.5;    // s of IMU silence reported as a gap
+  bool heading_filter = true;  // the step heading through a gyro + compass filter (false: the IMU's compass yaw)
+  HeadingFilterOptions heading;
 };
 rescue_common::ParameterSet<PdrNodeOptions> pdrParameters();
 
@@ -56,6 +67,8 @@ struct VisualOdometryNodeOptions {
   double translational_speed = 0.25;  // m/s, v_T: the Lurker's speed on its relays (eq 3.16)
   double imu_timeout = 0.2;           // s: an older IMU yaw is not used
   std::string model;                  // path of the tile-coding motion classifier (required)
+  bool heading_filter = true;         // the IMU yaw through a gyro + compass filter (false: the IMU's own yaw)
+  HeadingFilterOptions heading = WheelOdometryNodeOptions::xsensHeading();
 };
 rescue_common::ParameterSet<VisualOdometryNodeOptions> visualOdometryParameters();
 

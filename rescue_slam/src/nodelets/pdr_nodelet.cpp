@@ -16,6 +16,7 @@
 #include "rescue_common/ros_frames.h"
 #include "rescue_common/ros_pace.h"
 #include "rescue_common/ros_parameters.h"
+#include "imu_heading.h"
 #include "rescue_slam/node_options.h"
 #include "rescue_slam/pedestrian_dead_reckoning.h"
 
@@ -32,6 +33,7 @@ class PdrNodelet : public nodelet::Nodelet {
     const PdrNodeOptions options = rescue_common::loadParameters(pnh, pdrParameters());
     imu_timeout_ = options.imu_timeout;
     pdr_.reset(new PedestrianDeadReckoning(options.pdr));
+    heading_.reset(new ImuHeading(options.heading_filter, options.heading));
     const std::string prefix = tfPrefix(pnh, nh.getNamespace());
     agent_ = prefix;
     base_frame_ = prefixedFrame(prefix, "base_link");
@@ -71,7 +73,7 @@ class PdrNodelet : public nodelet::Nodelet {
     }
     last_t_ = t;
     PdrStep step;
-    if (!pdr_->add(t, a.x, a.y, a.z, tf2::getYaw(q), &step)) return;
+    if (!pdr_->add(t, a.x, a.y, a.z, heading_->yaw(*m), &step)) return;
     ++steps_;
     rescue_msgs::Displacement2DPtr d(new rescue_msgs::Displacement2D);
     d->header.stamp = ros::Time(step.stamp);
@@ -98,9 +100,11 @@ class PdrNodelet : public nodelet::Nodelet {
     s.add("dropped: bad", bad_);
     s.add("dropped: out of order", out_of_order_);
     s.add("IMU gaps", gaps_);
+    heading_->diagnose(s);
   }
 
   std::unique_ptr<PedestrianDeadReckoning> pdr_;
+  std::unique_ptr<ImuHeading> heading_;
   std::string agent_, base_frame_;
   rescue_common::PaceReporter pace_;
   double imu_timeout_ = 0.5;  // s without IMU data that counts as a gap

@@ -21,6 +21,7 @@
 #include "rescue_common/ros_frames.h"
 #include "rescue_common/ros_pace.h"
 #include "rescue_common/ros_parameters.h"
+#include "imu_heading.h"
 #include "rescue_slam/node_options.h"
 #include "rescue_slam/visual_odometry.h"
 
@@ -35,6 +36,7 @@ class VisualOdometryNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     const VisualOdometryNodeOptions options = rescue_common::loadParameters(pnh, visualOdometryParameters());
+    heading_.reset(new ImuHeading(options.heading_filter, options.heading));
     const VisualOdometryOptions& o = options.vo;
     speed_ = options.translational_speed;
     imu_timeout_ = options.imu_timeout;
@@ -70,7 +72,7 @@ class VisualOdometryNodelet : public nodelet::Nodelet {
     }
     const double t = m->header.stamp.toSec();
     if (!yaws_.empty() && t < yaws_.back().first) return;  // out of order
-    yaws_.emplace_back(t, tf2::getYaw(q));
+    yaws_.emplace_back(t, heading_->yaw(*m));
     while (yaws_.size() > 2 && t - yaws_.front().first > 2.0) yaws_.pop_front();
     drain(false);
   }
@@ -185,9 +187,11 @@ class VisualOdometryNodelet : public nodelet::Nodelet {
     s.add("dropped images", bad_images_);
     s.add("frames without IMU yaw", without_imu_);
     s.add("dropped IMU messages", bad_imu_);
+    heading_->diagnose(s);
   }
 
   std::unique_ptr<VisualOdometry> vo_;
+  std::unique_ptr<ImuHeading> heading_;
   VisualOdometryOptions options_;
   std::string model_error_, agent_, base_frame_;
   double speed_ = 0.25;                               // m/s, v_T: the Lurker's relay speed

@@ -16,6 +16,7 @@
 
 #include "rescue_common/ros_frames.h"
 #include "rescue_common/ros_parameters.h"
+#include "imu_heading.h"
 #include "rescue_slam/node_options.h"
 #include "rescue_slam/wheel_odometry.h"
 
@@ -31,6 +32,7 @@ class WheelOdometryNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     const WheelOdometryNodeOptions options = rescue_common::loadParameters(pnh, wheelOdometryParameters());
     odometry_.reset(new WheelOdometry(options.odometry));
+    heading_.reset(new ImuHeading(options.heading_filter, options.heading));
     // Slip-sensitive when a model is given (zerg.launch passes config/slip_tree.yaml); a broken model is an error
     // the user must see, and the odometry then runs without slip detection rather than not at all.
     const std::string& model = options.slip_model;
@@ -68,7 +70,7 @@ class WheelOdometryNodelet : public nodelet::Nodelet {
       return;
     }
     std::lock_guard<std::mutex> l(mutex_);
-    odometry_->imuYaw(m->header.stamp.toSec(), tf2::getYaw(q));
+    odometry_->imuYaw(m->header.stamp.toSec(), heading_->yaw(*m));
     drain(false);
   }
 
@@ -145,9 +147,11 @@ class WheelOdometryNodelet : public nodelet::Nodelet {
     s.add("dropped: bad stamp", rejected_time_);
     s.add("dropped: tick jump", rejected_jump_);
     s.add("dropped: bad IMU", bad_imu_);
+    heading_->diagnose(s);
   }
 
   std::unique_ptr<WheelOdometry> odometry_;
+  std::unique_ptr<ImuHeading> heading_;
   bool slip_enabled_ = false;
   std::string slip_model_error_;
   unsigned long slip_increments_ = 0;

@@ -1,0 +1,44 @@
+// The heading of a sensor_msgs/Imu for the nodelets that use one (wheel odometry, PDR): its orientation's yaw, or,
+// with the heading filter on, that yaw fused with the gyro's rate about the vertical (rescue_slam/heading_filter.h),
+// so that a magnetic disturbance is ridden through on the gyro. ROS side.
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <sensor_msgs/Imu.h>
+#include <tf2/utils.h>
+
+#include "rescue_common/ros_conversions.h"
+#include "rescue_slam/heading_filter.h"
+
+namespace rescue_slam {
+
+class ImuHeading {
+ public:
+  ImuHeading(bool enabled, const HeadingFilterOptions& options) : enabled_(enabled), filter_(options) {}
+
+  // rad; the orientation must be a unit quaternion (the caller checks). An IMU without a gyro (REP 145: angular
+  // velocity covariance -1) gives its yaw unfiltered.
+  double yaw(const sensor_msgs::Imu& m) {
+    const double compass = tf2::getYaw(m.orientation);
+    if (!enabled_ || m.angular_velocity_covariance[0] == -1.0) return compass;
+    filter_.update(m.header.stamp.toSec(), rescue_common::verticalRate(m.orientation, m.angular_velocity), compass);
+    return filter_.initialized() ? filter_.heading() : compass;
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) const {
+    s.add("heading filter", enabled_ ? "on" : "off");
+    if (!enabled_) return;
+    s.add("magnetic disturbance now", filter_.disturbed() ? "yes" : "no");
+    s.add("magnetic disturbances", filter_.disturbances());
+    s.add("compass readings rejected", filter_.rejected());
+    s.add("compass taken again after a long disturbance", filter_.reacquired());
+    s.add("gyro bias (deg/s)", filter_.gyroBias() * 180.0 / M_PI);
+    s.add("heading sigma (deg)", filter_.headingSigma() * 180.0 / M_PI);
+  }
+
+ private:
+  bool enabled_;
+  HeadingFilter filter_;
+};
+
+}  // namespace rescue_slam
