@@ -25,6 +25,7 @@ bool HeadingFilter::update(double t, double gyro_z, double compass) {
   if (!initialized_) {
     bias_ = 0.0;
     reset(t, compass);
+    start_known_ = true;
     return true;
   }
   const double dt = t - t_;
@@ -33,6 +34,7 @@ bool HeadingFilter::update(double t, double gyro_z, double compass) {
   if (dt <= o_.max_gyro_gap) {
     // Predict: heading += (gyro - bias) dt; F = [1 -dt; 0 1].
     heading_ += (gyro_z - bias_) * dt;
+    turned_ += (gyro_z - bias_) * dt;
     const double q0 = o_.gyro_noise_density * o_.gyro_noise_density * dt;
     const double q1 = o_.gyro_bias_random_walk * o_.gyro_bias_random_walk * dt;
     const double n00 = p00_ - 2.0 * dt * p01_ + dt * dt * p11_ + q0;
@@ -41,6 +43,7 @@ bool HeadingFilter::update(double t, double gyro_z, double compass) {
   } else {
     // Over a gap the turn is unknown: the compass alone places the heading again.
     p00_ += M_PI * M_PI;
+    start_known_ = false;
   }
   const double r = o_.compass_sigma * o_.compass_sigma;
   const double innovation = wrap(compass - heading_);
@@ -57,6 +60,7 @@ bool HeadingFilter::update(double t, double gyro_z, double compass) {
     }
     if (t - rejecting_since_ > o_.max_disturbance) {
       ++reacquired_;
+      start_known_ = false;
       rejecting_since_ = -1.0;
       reset(t, compass);
     }
@@ -72,6 +76,12 @@ bool HeadingFilter::update(double t, double gyro_z, double compass) {
 }
 
 double HeadingFilter::heading() const { return wrap(heading_); }
+
+bool HeadingFilter::startHeading(double* heading) const {
+  if (!initialized_ || !start_known_) return false;
+  *heading = wrap(heading_ - turned_);
+  return true;
+}
 double HeadingFilter::headingSigma() const { return std::sqrt(std::max(0.0, p00_)); }
 
 }  // namespace rescue_slam

@@ -114,3 +114,15 @@ TEST(HeadingFilter, AGapLetsTheCompassPlaceTheHeadingAgain) {
   EXPECT_FALSE(f.disturbed());
   EXPECT_NEAR(f.heading(), 0.5 + M_PI / 2, 0.01);
 }
+
+TEST(HeadingFilter, KnowsTheStartHeadingBetterAsTimeGoesOn) {
+  // The heading at the first sample, from the current estimate turned back by the gyro: every compass reading since
+  // informs it (one reading's noise is 2 degrees). A gap ends that knowledge.
+  HeadingFilter f;
+  simulate(&f, 30.0, 0.0, [](double) { return 0.0; });
+  double start = 0.0;
+  ASSERT_TRUE(f.startHeading(&start));
+  EXPECT_NEAR(wrap(start - 3.0), 0.0, 0.01);  // simulate() starts at 3.0 rad
+  f.update(40.0, 0.0, 0.0);                   // 10 s after its last sample
+  EXPECT_FALSE(f.startHeading(&start));
+}

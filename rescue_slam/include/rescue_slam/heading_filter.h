@@ -37,6 +37,9 @@ class HeadingFilter {
   double heading() const;       // rad in (-pi, pi]
   double headingSigma() const;  // rad
   double gyroBias() const { return bias_; }
+  // The heading at the first sample, as known now: the current estimate turned back by the gyro's (bias-corrected)
+  // turn since then, so every compass reading so far informs it. False after a gap or a re-acquisition.
+  bool startHeading(double* heading) const;
   // The compass has been rejected for min_disturbance or longer up to the last reading.
   bool disturbed() const { return rejecting_since_ >= 0.0 && t_ - rejecting_since_ >= o_.min_disturbance; }
   unsigned long rejected() const { return rejected_; }          // compass readings rejected so far
@@ -48,7 +51,9 @@ class HeadingFilter {
   HeadingFilterOptions o_;
   bool initialized_ = false;
   double t_ = 0.0;
-  double heading_ = 0.0, bias_ = 0.0;         // rad (unwrapped), rad/s
+  double heading_ = 0.0, bias_ = 0.0;  // rad (unwrapped), rad/s
+  double turned_ = 0.0;                // rad turned by the gyro since the first sample
+  bool start_known_ = false;
   double p00_ = 0.0, p01_ = 0.0, p11_ = 0.0;  // covariance of (heading, bias)
   double rejecting_since_ = -1.0;             // s, first reading of the current rejection; < 0: none
   bool counted_ = false;                      // the current stretch is counted as a disturbance

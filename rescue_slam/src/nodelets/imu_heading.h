@@ -20,9 +20,20 @@ class ImuHeading {
   // velocity covariance -1) gives its yaw unfiltered.
   double yaw(const sensor_msgs::Imu& m) {
     const double compass = tf2::getYaw(m.orientation);
+    if (!have_first_) {
+      have_first_ = true;
+      first_ = compass;
+    }
     if (!enabled_ || m.angular_velocity_covariance[0] == -1.0) return compass;
     filter_.update(m.header.stamp.toSec(), rescue_common::verticalRate(m.orientation, m.angular_velocity), compass);
     return filter_.initialized() ? filter_.heading() : compass;
+  }
+
+  // rad, the heading at the first message: the filter's estimate of it, or the first yaw without the filter.
+  bool startHeading(double* heading) const {
+    if (enabled_ && filter_.startHeading(heading)) return true;
+    *heading = first_;
+    return have_first_;
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) const {
@@ -39,6 +50,8 @@ class ImuHeading {
  private:
   bool enabled_;
   HeadingFilter filter_;
+  bool have_first_ = false;
+  double first_ = 0.0;
 };
 
 }  // namespace rescue_slam

@@ -73,7 +73,25 @@ class PdrNodelet : public nodelet::Nodelet {
     }
     last_t_ = t;
     PdrStep step;
+    if (first_t_ < 0) first_t_ = t;
     if (!pdr_->add(t, a.x, a.y, a.z, heading_->yaw(*m), &step)) return;
+    double start_heading = 0.0;
+    if (steps_ == 0 && heading_->startHeading(&start_heading)) {
+      // Before the first step, a step of length zero with the heading the wearer had at the start: the dead
+      // reckoning aligns its odom frame's x axis with its first message's heading, and the station places that frame
+      // by the agent's start pose. The first step's own heading would rotate the whole track by whatever the wearer
+      // turned before it (7 degrees, 2.8 m of ATE, in a demo run).
+      rescue_msgs::Displacement2DPtr d0(new rescue_msgs::Displacement2D);
+      d0->header.stamp = ros::Time(first_t_);
+      d0->header.frame_id = base_frame_;
+      d0->agent = agent_;
+      d0->d = 0.0;
+      d0->alpha = start_heading;
+      d0->absolute_heading = true;
+      d0->covariance[0] = 1e-12;
+      d0->covariance[3] = step.covariance(1, 1);
+      pub_.publish(d0);
+    }
     ++steps_;
     rescue_msgs::Displacement2DPtr d(new rescue_msgs::Displacement2D);
     d->header.stamp = ros::Time(step.stamp);
@@ -110,6 +128,7 @@ class PdrNodelet : public nodelet::Nodelet {
   double imu_timeout_ = 0.5;  // s without IMU data that counts as a gap
   std::mutex mutex_;
   double last_t_ = 0.0;
+  double first_t_ = -1.0;  // s, stamp of the first IMU message
   unsigned long steps_ = 0, bad_ = 0, out_of_order_ = 0, gaps_ = 0;
   ros::Publisher pub_;
   ros::Subscriber sub_;
