@@ -126,3 +126,11 @@ TEST(HeadingFilter, KnowsTheStartHeadingBetterAsTimeGoesOn) {
   f.update(40.0, 0.0, 0.0);                   // 10 s after its last sample
   EXPECT_FALSE(f.startHeading(&start));
 }
+
+TEST(HeadingFilter, VerticalRateOfATiltedImu) {
+  const Eigen::Vector3d about_body_y(0.0, 0.3, 0.0);
+  EXPECT_NEAR(rescue_slam::verticalRate(Eigen::Quaterniond::Identity(), about_body_y), 0.0, 1e-12);
+  // Rolled 90 degrees: the body's y axis points up, so a turn about it is a turn of the heading.
+  const Eigen::Quaterniond rolled(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
+  EXPECT_NEAR(rescue_slam::verticalRate(rolled, about_body_y), 0.3, 1e-12);
+}

@@ -14,6 +14,7 @@
 // --tum writes every track and the ground truth as TUM files (DIR/<scenario>_<agent>_<estimator>.tum) for evo.
 // One JSON line per scenario; the last line sums up (worst case over scenarios of each estimator's ratio to the
 // wheels / raw-yaw baselines).
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <fstream>
@@ -94,13 +95,10 @@ Errors errors(const Track& tr, const Truth& truth) {
   return e;
 }
 
-// Rate of turn about the world vertical of a body rotating at gyro (body frame) with this roll, pitch, yaw.
-double verticalRate(const rescue_sim::ImuOut& o) {
-  const Eigen::Matrix3d r =
-      (Eigen::AngleAxisd(o.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(o.pitch, Eigen::Vector3d::UnitY()) *
-       Eigen::AngleAxisd(o.roll, Eigen::Vector3d::UnitX()))
-          .toRotationMatrix();
-  return (r * Eigen::Vector3d(o.gyro[0], o.gyro[1], o.gyro[2])).z();
+// The body's orientation from the simulated IMU's roll, pitch, yaw (ZYX).
+Eigen::Quaterniond orientation(const rescue_sim::ImuOut& o) {
+  return Eigen::AngleAxisd(o.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(o.pitch, Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(o.roll, Eigen::Vector3d::UnitX());
 }
 
 // The IMU heading as a nodelet sees it: filtered (the default) or the raw compass yaw.
@@ -110,7 +108,8 @@ struct Heading {
   Heading(bool f, const rescue_slam::HeadingFilterOptions& o) : filtered(f), filter(o) {}
   double yaw(const rescue_sim::ImuOut& o) {
     if (!filtered) return o.yaw;
-    filter.update(o.stamp, verticalRate(o), o.yaw);
+    filter.update(o.stamp, rescue_slam::verticalRate(orientation(o), Eigen::Vector3d(o.gyro[0], o.gyro[1], o.gyro[2])),
+                  o.yaw);
     return filter.initialized() ? filter.heading() : o.yaw;
   }
 };

@@ -21,15 +21,6 @@ inline geometry_msgs::Quaternion yawQuaternion(double yaw) {
   return tf2::toMsg(q);
 }
 
-// Rate of turn about the world vertical (rad/s) of an IMU with this orientation and body angular velocity: the
-// heading's rate also when the IMU is tilted (a body-worn one, a robot on a ramp).
-inline double verticalRate(const geometry_msgs::Quaternion& orientation,
-                           const geometry_msgs::Vector3& angular_velocity) {
-  tf2::Quaternion q;
-  tf2::fromMsg(orientation, q);
-  return tf2::quatRotate(q, tf2::Vector3(angular_velocity.x, angular_velocity.y, angular_velocity.z)).z();
-}
-
 // (x, y, yaw) of a pose; yaw by tf2::getYaw.
 inline Eigen::Vector3d planarPose(const geometry_msgs::Pose& p) {
   return Eigen::Vector3d(p.position.x, p.position.y, tf2::getYaw(p.orientation));

@@ -12,7 +12,15 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 namespace rescue_slam {
+
+// Rate of turn about the world vertical (rad/s) of an IMU with this orientation and body angular velocity: the
+// heading's rate also when the IMU is tilted (a body-worn one, a robot on a ramp).
+inline double verticalRate(const Eigen::Quaterniond& orientation, const Eigen::Vector3d& angular_velocity) {
+  return (orientation * angular_velocity).z();
+}
 
 struct HeadingFilterOptions {
   double compass_sigma = 2.0 * M_PI / 180.0;  // rad, white noise of one compass heading

@@ -7,7 +7,6 @@
 #include <sensor_msgs/Imu.h>
 #include <tf2/utils.h>
 
-#include "rescue_common/ros_conversions.h"
 #include "rescue_slam/heading_filter.h"
 
 namespace rescue_slam {
@@ -25,7 +24,9 @@ class ImuHeading {
       first_ = compass;
     }
     if (!enabled_ || m.angular_velocity_covariance[0] == -1.0) return compass;
-    filter_.update(m.header.stamp.toSec(), rescue_common::verticalRate(m.orientation, m.angular_velocity), compass);
+    const Eigen::Quaterniond q(m.orientation.w, m.orientation.x, m.orientation.y, m.orientation.z);
+    const Eigen::Vector3d w(m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z);
+    filter_.update(m.header.stamp.toSec(), verticalRate(q, w), compass);
     return filter_.initialized() ? filter_.heading() : compass;
   }
 
