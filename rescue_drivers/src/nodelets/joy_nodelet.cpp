@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <poll.h>
+#include <sys/stat.h>
 #include <thread>
 #include <unistd.h>
 
@@ -108,6 +109,13 @@ class JoyNodelet : public nodelet::Nodelet {
         lost("device hung up");
         continue;
       }
+      if (std::chrono::steady_clock::now() - last_check_ > std::chrono::seconds(1)) {
+        last_check_ = std::chrono::steady_clock::now();
+        if (!stillThere()) {
+          lost("device name gone or replaced");
+          continue;
+        }
+      }
       const bool repeat = autorepeat_rate_ > 0 && std::chrono::steady_clock::now() - last_pub_ >
                                                       std::chrono::duration<double>(1.0 / autorepeat_rate_);
       if (state_.changed || (repeat && (!state_.axes.empty() || !state_.buttons.empty()))) {
@@ -115,6 +123,14 @@ class JoyNodelet : public nodelet::Nodelet {
         publish();
       }
     }
+  }
+
+  // Whether the device name still refers to the file that is open: a pad unplugged and plugged again can come back
+  // as a new node under the same name while the old descriptor hangs without an error (seen with named pipes).
+  bool stillThere() const {
+    struct stat named, open;
+    if (::stat(device_.c_str(), &named) != 0 || ::fstat(fd_, &open) != 0) return false;
+    return named.st_dev == open.st_dev && named.st_ino == open.st_ino && named.st_rdev == open.st_rdev;
   }
 
   void lost(const std::string& why) {
@@ -149,7 +165,7 @@ class JoyNodelet : public nodelet::Nodelet {
   Backoff backoff_;
   std::atomic<int> fd_{-1};
   joystick::State state_;
-  std::chrono::steady_clock::time_point last_pub_;
+  std::chrono::steady_clock::time_point last_pub_, last_check_;
   std::atomic<bool> running_{false};
   unsigned long published_ = 0, ignored_ = 0, connects_ = 0, disconnects_ = 0;
   std::mutex mutex_;

@@ -55,9 +55,11 @@ class JoystickEmulator {
   }
 
   void unplug() {
+    // The name goes first: a driver that sees end of file and reopens at once must find no pipe, not the old one
+    // (an orphaned pipe that never gets a writer again; a pulled pad's /dev/input/js* also vanishes at once).
+    ::unlink(path_.c_str());
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
-    ::unlink(path_.c_str());
   }
 
   void write(const joystick::Event& e) {
