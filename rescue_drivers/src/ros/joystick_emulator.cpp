@@ -1,8 +1,8 @@
 // A joypad that is not there: a named pipe at ~path that delivers Linux joystick records (js_event) as
 // /dev/input/js* does: the initial state of ~axes axes and ~buttons buttons (0x80 bit) when the pipe is created,
 // then one record per change of the sensor_msgs/Joy it is fed on "joy_in". Faults on "~fault": "unplug S" (the
-// pipe disappears for S seconds, as a pulled USB pad; the driver sees end of file), "garbage N" (N records of an
-// unknown type).
+// pipe disappears for S seconds, as a pulled USB pad; the driver sees end of file), "replace" (a new pipe under the
+// same name while the old one stays open and silent), "garbage N" (N records of an unknown type).
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -36,7 +36,10 @@ class JoystickEmulator {
       }
     });
   }
-  ~JoystickEmulator() { unplug(); }
+  ~JoystickEmulator() {
+    unplug();
+    if (stale_fd_ >= 0) ::close(stale_fd_);
+  }
 
  private:
   void plug() {
@@ -78,6 +81,13 @@ class JoystickEmulator {
     if (what == "unplug") {
       unplug();
       replug_at_ = ros::WallTime::now() + ros::WallDuration(v);
+    } else if (what == "replace") {
+      // A new pad under the same name while the old node stays open without an error: the old pipe keeps its
+      // writer (so its reader sees no end of file) and gets nothing more.
+      if (stale_fd_ >= 0) ::close(stale_fd_);
+      stale_fd_ = fd_;
+      fd_ = -1;
+      plug();
     } else if (what == "garbage") {
       for (int i = 0; i < static_cast<int>(v); ++i) write(joystick::Event{0, 123, 0x04, 1});
     } else {
@@ -101,7 +111,7 @@ class JoystickEmulator {
   }
 
   std::string path_ = "/tmp/joystick_emulator";
-  int axes_ = 6, buttons_ = 12, fd_ = -1;
+  int axes_ = 6, buttons_ = 12, fd_ = -1, stale_fd_ = -1;
   sensor_msgs::Joy last_;
   ros::WallTime replug_at_;
   ros::Subscriber joy_sub_, fault_sub_;

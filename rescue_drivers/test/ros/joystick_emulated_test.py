@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest node of joystick_emulated.test: nothing drives without the dead man; with it the stick gives cmd_vel and
 the Lurker's track relays; releasing it sends one stop; unknown records are ignored; after the pad is unplugged the
-teleop stops the robot and the driver reads the pad again when it is back."""
+teleop stops the robot and the driver reads the pad again when it is back, and a pad replaced under the same name."""
 import threading
 import time
 import unittest
@@ -84,6 +84,24 @@ class JoystickEmulated(unittest.TestCase):
             with lock:
                 late = [m for t, m in cmds if t > t_unplug + 4.0]
         self.assertTrue(late and late[-1].linear.x > 0.3, "the pad is back but nothing drives")
+        # A new pad under the same name, the old one open and silent: the driver notices the name now refers to
+        # another file (checked every second) and reads the new one, which starts released.
+        fault.publish(String(data="replace"))
+        t_replace = time.time()
+        released = []
+        until = time.time() + 10.0
+        while time.time() < until and not released:
+            time.sleep(0.1)
+            with lock:
+                released = [m for t, m in cmds if t > t_replace and m.linear.x == 0.0]
+        self.assertTrue(released, "no stop after the pad was replaced (still reading the old one?)")
+        again = []
+        until = time.time() + 10.0
+        while time.time() < until and not (again and again[-1].linear.x > 0.3):
+            press(axes, buttons, 0.5)
+            with lock:
+                again = [m for t, m in cmds if t > t_replace]
+        self.assertTrue(again and again[-1].linear.x > 0.3, "the replaced pad does not drive")
 
 
 if __name__ == "__main__":
