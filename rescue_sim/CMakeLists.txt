@@ -15,7 +15,7 @@ catkin_package(
   CATKIN_DEPENDS rescue_msgs sensor_msgs nav_msgs geometry_msgs visualization_msgs)
 
 # ROS-free core: the world, agents, sensors. OpenCV reads map images and gives the distance transform; yaml-cpp reads scenarios.
-add_library(rescue_sim_core src/map.cpp src/scenario.cpp src/planner.cpp src/simulator.cpp src/render.cpp src/node_options.cpp)
+add_library(rescue_sim_core src/map.cpp src/scenario.cpp src/wheel_ground.cpp src/planner.cpp src/simulator.cpp src/render.cpp src/node_options.cpp)
 target_include_directories(rescue_sim_core PUBLIC include)
 target_link_libraries(rescue_sim_core PUBLIC ${OpenCV_LIBS} yaml-cpp rescue_common_core)
 target_compile_definitions(rescue_sim_core PRIVATE RESCUE_SIM_TEXTURE_DIR="${PROJECT_SOURCE_DIR}/textures")
@@ -59,7 +59,7 @@ install(DIRECTORY config scenarios maps launch rviz textures DESTINATION ${CATKI
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  catkin_add_gtest(test_sim_core test/gtest_main.cpp test/test_map.cpp test/test_simulator.cpp test/test_scenarios.cpp
+  catkin_add_gtest(test_sim_core test/gtest_main.cpp test/test_map.cpp test/test_simulator.cpp test/test_wheel_ground.cpp test/test_scenarios.cpp
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/test)
   target_link_libraries(test_sim_core rescue_sim_core)
   target_compile_definitions(test_sim_core PRIVATE RESCUE_SIM_DIR="${PROJECT_SOURCE_DIR}")

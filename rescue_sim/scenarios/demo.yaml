@@ -18,8 +18,8 @@ heights:
   - {type: stairs, x: [32.5, 34.5], y: [16.4, 18.3], axis: -x, rise: 0.34, step_height: 0.17}
 
 slippery:
-  - {x: [22.0, 26.0], y: [5.4, 7.1], slip_ratio_sigma: 0.3}     # wet floor
-  - {x: [40.0, 44.0], y: [13.5, 16.5], slip_ratio_sigma: 0.2}   # debris on tiles
+  - {x: [22.0, 26.0], y: [5.4, 7.1], surface: wet_floor}
+  - {x: [40.0, 44.0], y: [13.5, 16.5], surface: loose_debris}   # debris on tiles
 magnetic:
   - {x: [25.0, 29.0], y: [16.0, 18.6], heading_bias: 0.3}       # steel beams of a collapsed ceiling
 

@@ -7,7 +7,7 @@ map: ../maps/willow.yaml
 geo_origin: {latitude: 37.4806, longitude: -122.1820, altitude: 10.0}
 station: [19.52, 17.32]
 slippery:
-  - {x: [22.0, 26.0], y: [5.4, 7.1], slip_ratio_sigma: 0.3}
+  - {x: [22.0, 26.0], y: [5.4, 7.1], surface: wet_floor}
 magnetic:
   - {x: [45.0, 53.0], y: [20.0, 30.0], heading_bias: 0.35}
 tags:

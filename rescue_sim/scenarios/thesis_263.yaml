@@ -7,7 +7,7 @@ map: ../maps/willow_small.yaml
 geo_origin: {latitude: 37.4806, longitude: -122.1818, altitude: 10.0}
 station: [3.52, 12.13]
 slippery:
-  - {x: [6.0, 10.0], y: [0.2, 1.9], slip_ratio_sigma: 0.3}
+  - {x: [6.0, 10.0], y: [0.2, 1.9], surface: wet_floor}
 tags:
   - {uid: E00700000263A001, x: 3.52, y: 12.13}
   - {uid: E00700000263A002, x: 19.27, y: 12.13}

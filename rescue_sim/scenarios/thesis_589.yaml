@@ -7,7 +7,7 @@ map: ../maps/willow_medium.yaml
 geo_origin: {latitude: 37.4807, longitude: -122.1819, altitude: 10.0}
 station: [7.53, 8.12]
 slippery:
-  - {x: [26.0, 32.0], y: [4.0, 7.5], slip_ratio_sigma: 0.25}
+  - {x: [26.0, 32.0], y: [4.0, 7.5], surface: paper_sheets}
 magnetic:
   - {x: [13.0, 17.0], y: [7.0, 9.3], heading_bias: 0.3}
 tags:

@@ -151,6 +151,22 @@ Rect rect(const YAML::Node& n, const Reader& r, const std::string& where) {
   return out;
 }
 
+// A floor: a preset by name (surface: wet_floor), each number of it overridable.
+void surface(const YAML::Node& n, const Reader& r, const std::string& where, Surface* out) {
+  if (n["surface"]) {
+    std::string name;
+    r.get(n, "surface", &name, where);
+    if (!surfacePreset(name.c_str(), out))
+      r.fail(n["surface"], where + ".surface",
+             "'" + name + "' is not dry_concrete, wet_floor, loose_debris, paper_sheets, steel_plate or sand");
+  }
+  r.number(n, "friction", &out->friction, where, 0.0, 5.0, true);
+  r.number(n, "rolling_resistance", &out->rolling_resistance, where, 0.0, 1.0);
+  r.number(n, "patchiness", &out->patchiness, where, 0.0, 5.0);
+  r.number(n, "patch_length", &out->patch_length, where, 0.0, 100.0, true);
+  r.number(n, "slip_constant", &out->slip_constant, where, 0.0, 10.0, true);
+}
+
 LaserSpec laser(const YAML::Node& n, LaserSpec l, const Reader& r, const std::string& w) {
   r.keys(n, w,
          {"model", "name", "range_max", "range_min", "fov", "beams", "rate", "range_sigma", "dropout_probability", "x",
@@ -328,9 +344,29 @@ Scenario loadScenario(const std::string& yaml_path) {
   }
   if (!y.IsMap()) r.fail("file", "a scenario is a map of keys (name, map, agents, ...)");
   r.keys(y, "",
-         {"name",           "map",        "unknown_is_free", "seed",    "duration", "start_time", "tag_memory_bytes",
-          "tag_block_size", "geo_origin", "station",         "heights", "slippery", "magnetic",   "radio",
-          "tags",           "victims",    "fakes",           "agents",  "noise",    "rates",      "camera"});
+         {"name",
+          "map",
+          "unknown_is_free",
+          "seed",
+          "duration",
+          "start_time",
+          "tag_memory_bytes",
+          "tag_block_size",
+          "geo_origin",
+          "station",
+          "heights",
+          "slippery",
+          "ground",
+          "wheels",
+          "magnetic",
+          "radio",
+          "tags",
+          "victims",
+          "fakes",
+          "agents",
+          "noise",
+          "rates",
+          "camera"});
   Scenario s;
   r.get(y, "name", &s.name, "");
   if (!y["map"]) r.fail("map", "missing (path of a map_server YAML, relative to the scenario)");
@@ -392,10 +428,17 @@ Scenario loadScenario(const std::string& yaml_path) {
   k = 0;
   for (const YAML::Node& z : r.sequence(y["slippery"], "slippery")) {
     const std::string w = "slippery[" + std::to_string(k++) + "]";
-    r.keys(z, w, {"x", "y", "slip_ratio_sigma"});
+    if (z.IsMap() && z["slip_ratio_sigma"])
+      r.fail(z["slip_ratio_sigma"], w + ".slip_ratio_sigma",
+             "is gone: slip now follows from the surface; give surface: wet_floor, loose_debris, paper_sheets, "
+             "steel_plate, sand or dry_concrete, or friction / rolling_resistance / patchiness / patch_length");
+    r.keys(z, w,
+           {"x", "y", "surface", "friction", "rolling_resistance", "patchiness", "patch_length", "slip_constant"});
     SlipperyZone sz;
     sz.area = rect(z, r, w);
-    r.number(z, "slip_ratio_sigma", &sz.slip_ratio_sigma, w, 0.0, 10.0);
+    if (!z["surface"] && !z["friction"] && !z["rolling_resistance"])
+      r.fail(z, w, "needs a surface (a preset name) or its friction / rolling_resistance");
+    surface(z, r, w, &sz.surface);
     s.slippery.push_back(sz);
   }
   k = 0;
@@ -406,6 +449,22 @@ Scenario loadScenario(const std::string& yaml_path) {
     mz.area = rect(z, r, w);
     r.number(z, "heading_bias", &mz.heading_bias, w, -M_PI, M_PI);
     s.magnetic.push_back(mz);
+  }
+  if (const YAML::Node n = y["ground"]) {
+    r.keys(n, "ground", {"surface", "friction", "rolling_resistance", "patchiness", "patch_length", "slip_constant"});
+    surface(n, r, "ground", &s.ground);
+  }
+  if (const YAML::Node n = y["wheels"]) {
+    r.keys(n, "wheels",
+           {"axle_distance", "com_height", "motor_speed_drop", "scrub_speed", "reference_speed", "max_traction_use",
+            "slip_threshold"});
+    r.number(n, "axle_distance", &s.wheels.axle_distance, "wheels", 0.0, 10.0, true);
+    r.number(n, "com_height", &s.wheels.com_height, "wheels", 0.0, 10.0);
+    r.number(n, "motor_speed_drop", &s.wheels.motor_speed_drop, "wheels", 0.0, 100.0);
+    r.number(n, "scrub_speed", &s.wheels.scrub_speed, "wheels", 0.0, 10.0, true);
+    r.number(n, "reference_speed", &s.wheels.reference_speed, "wheels", 0.0, 10.0, true);
+    r.number(n, "max_traction_use", &s.wheels.max_traction_use, "wheels", 0.0, 0.999999, true);
+    r.number(n, "slip_threshold", &s.slip_threshold, "wheels", 0.0, 10.0);
   }
   if (const YAML::Node n = y["radio"]) {
     r.keys(n, "radio",
@@ -420,10 +479,9 @@ Scenario loadScenario(const std::string& yaml_path) {
   }
   if (const YAML::Node n = y["noise"]) {
     r.keys(n, "noise",
-           {"wheel_sigma_d", "slip_correlation_time", "ticks_per_meter", "wheel_base", "imu_yaw_sigma",
-            "imu_tilt_sigma", "imu_gyro_sigma", "imu_accel_sigma", "compass_sigma"});
+           {"wheel_sigma_d", "ticks_per_meter", "wheel_base", "imu_yaw_sigma", "imu_tilt_sigma", "imu_gyro_sigma",
+            "imu_accel_sigma", "compass_sigma"});
     r.number(n, "wheel_sigma_d", &s.noise.wheel_sigma_d, "noise", 0.0);
-    r.number(n, "slip_correlation_time", &s.noise.slip_correlation_time, "noise", 0.0, kInf, true);
     r.number(n, "ticks_per_meter", &s.noise.ticks_per_meter, "noise", 0.0, 1e7, true);
     r.number(n, "wheel_base", &s.noise.wheel_base, "noise", 0.0, 10.0, true);
     r.number(n, "imu_yaw_sigma", &s.noise.imu_yaw_sigma, "noise", 0.0);

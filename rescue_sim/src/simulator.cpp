@@ -76,10 +76,12 @@ struct Simulator::AgentState {
   bool route_done = false;
   double cmd_v = 0, cmd_omega = 0, cmd_until = -1;  // external velocity command
   double accel = 0.0;                               // m/s^2 forward, last step
-  // Wheels (Zerg): accumulated measured distance per wheel and the Gauss-Markov slip states.
+  // Wheels (Zerg): accumulated measured distance per wheel, the friction patch each wheel is on (unit Gauss-Markov
+  // state over the distance it travelled) and the slip the contact model gave last step (ground truth).
   double wheel_distance[4] = {0, 0, 0, 0};
   double wheel_distance_at_last_output[4] = {0, 0, 0, 0};
-  double slip_state[4] = {0, 0, 0, 0};
+  double patch_state[4] = {0, 0, 0, 0};
+  double slip_ratio[4] = {0, 0, 0, 0};
   bool slipping = false;
   double last_wheel_stamp = 0.0;
   // Lurker
@@ -347,26 +349,40 @@ void Simulator::recoverFromStuck(AgentState& a) {
   }
 }
 
-// Zerg wheels: measured wheel travel = true side travel x (1 + slip) + encoder noise.
+// Zerg wheels: each wheel's speed from the wheel-ground contact model (wheel_ground.h) on the floor under that
+// wheel, plus encoder noise. The body's motion is the commanded one; the model says what it costs each wheel.
 void Simulator::turnWheels(AgentState& a, double v, double omega, double dt) {
   const Pose3D& p = a.truth.pose;
-  const SlipperyZone* zone = nullptr;
-  for (const SlipperyZone& z : scenario_.slippery)
-    if (z.area.contains(p.x, p.y)) zone = &z;
-  const double tau = scenario_.noise.slip_correlation_time;
-  const double phi = std::exp(-dt / tau);
-  a.slipping = zone != nullptr && std::abs(v) + std::abs(omega) > 1e-6;
-  const double half_base = 0.5 * scenario_.noise.wheel_base;
-  const double side[4] = {v - omega * half_base, v + omega * half_base, v - omega * half_base, v + omega * half_base};
+  WheelGroundOptions o = scenario_.wheels;
+  o.wheel_base = scenario_.noise.wheel_base;
+  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+  std::array<WheelContact, 4> contact;
   for (int w = 0; w < 4; ++w) {
-    // First-order Gauss-Markov process with stationary std sigma inside the zone, decaying to 0 outside.
-    const double sigma = zone ? zone->slip_ratio_sigma : 0.0;
-    a.slip_state[w] = phi * a.slip_state[w] + sigma * std::sqrt(1.0 - phi * phi) * gauss(a.rng_wheels);
-    const double slip = a.slipping ? std::abs(a.slip_state[w]) : 0.0;
-    const double travel = side[w] * dt;
+    // Where this wheel touches the floor: front pair ahead by L/2, left side by B/2 (LF, RF, LR, RR).
+    const double fx = (w < 2 ? 0.5 : -0.5) * o.axle_distance, fy = (w % 2 == 0 ? 0.5 : -0.5) * o.wheel_base;
+    const double wx = p.x + c * fx - s * fy, wy = p.y + s * fx + c * fy;
+    const Surface* floor = &scenario_.ground;
+    for (const SlipperyZone& z : scenario_.slippery)
+      if (z.area.contains(wx, wy)) floor = &z.surface;
+    const double ground_travel = std::abs(v + (w % 2 == 0 ? -0.5 : 0.5) * omega * o.wheel_base) * dt;
+    const double phi = std::exp(-ground_travel / floor->patch_length);
+    a.patch_state[w] = phi * a.patch_state[w] + std::sqrt(1.0 - phi * phi) * gauss(a.rng_wheels);
+    contact[w].friction = floor->friction * std::max(0.1, 1.0 + floor->patchiness * a.patch_state[w]);
+    contact[w].rolling_resistance = floor->rolling_resistance;
+    contact[w].slip_constant = floor->slip_constant;
+  }
+  const WheelGroundResult g = solveWheelGround(o, v, omega, a.accel, contact);
+  // Ground truth "slipping": the distance the wheels report (their mean, as the odometry takes it) is off the body's
+  // by more than slip_threshold. A skid turn's outer and inner slips mostly cancel in it; a spinning wheel does not.
+  const double mean_speed = 0.25 * (g.wheel_speed[0] + g.wheel_speed[1] + g.wheel_speed[2] + g.wheel_speed[3]);
+  a.slipping = std::abs(mean_speed - v) > scenario_.slip_threshold * std::max(std::abs(v), o.reference_speed) &&
+               std::abs(v) + std::abs(omega) > 1e-6;
+  for (int w = 0; w < 4; ++w) {
+    a.slip_ratio[w] = g.slip[w];
+    const double travel = g.wheel_speed[w] * dt;
     // Variance sigma_d^2 per metre of travel (thesis 3.3), per wheel.
     const double noise = scenario_.noise.wheel_sigma_d * std::sqrt(std::abs(travel)) * gauss(a.rng_wheels);
-    a.wheel_distance[w] += travel * (1.0 + slip) + noise;
+    a.wheel_distance[w] += travel + noise;
   }
 }
 
@@ -608,7 +624,7 @@ void Simulator::emitWheels(AgentState& a, SimSink& sink) {
     a.wheel_distance_at_last_output[w] = a.wheel_distance[w];
   }
   o.slipping = a.slipping;
-  for (int w = 0; w < 4; ++w) o.slip_ratio[w] = a.slipping ? std::abs(a.slip_state[w]) : 0.0;
+  for (int w = 0; w < 4; ++w) o.slip_ratio[w] = a.slip_ratio[w];
   a.last_wheel_stamp = o.stamp;
   sink.wheels(o);
 }

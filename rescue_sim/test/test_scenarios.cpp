@@ -114,6 +114,30 @@ TEST(ShippedScenarios, MalformedScenariosFailWithAReason) {
   expectFailure("map: m.yaml\nagents:\n  - {name: a, mode: explore, tag_drop_distance: 2}\n",
                 "agents[0].tag_drop_distance: an agent with mode: explore releases tags");
   expectFailure("map: m.yaml\nagents:\n  - {name: a, type: pedestrian, mode: explore}\n", "only robots explore");
+  // Floors: the earlier slip model's key says what replaced it; a preset must exist; a zone needs a floor.
+  expectFailure("map: m.yaml\nslippery: [{x: [0, 1], y: [0, 1], slip_ratio_sigma: 0.3}]\nagents: [{name: a}]\n",
+                "slippery[0].slip_ratio_sigma: is gone: slip now follows from the surface");
+  expectFailure("map: m.yaml\nslippery: [{x: [0, 1], y: [0, 1], surface: ice}]\nagents: [{name: a}]\n",
+                "slippery[0].surface: 'ice' is not dry_concrete");
+  expectFailure("map: m.yaml\nslippery: [{x: [0, 1], y: [0, 1]}]\nagents: [{name: a}]\n", "needs a surface");
+  expectFailure("map: m.yaml\nground: {friction: 0}\nagents: [{name: a}]\n", "ground.friction: must be > 0");
+}
+
+TEST(ShippedScenarios, FloorsFromPresetsAndNumbers) {
+  const std::string path = ::testing::TempDir() + "floor_scenario.yaml";
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(
+      "map: m.yaml\nslippery:\n  - {x: [0, 1], y: [0, 1], surface: loose_debris, friction: 0.6}\n"
+      "ground: {surface: steel_plate}\nwheels: {axle_distance: 0.3, slip_threshold: 0.1}\nagents: [{name: a}]\n",
+      f);
+  std::fclose(f);
+  const rescue_sim::Scenario s = rescue_sim::loadScenario(path);
+  ASSERT_EQ(s.slippery.size(), 1u);
+  EXPECT_NEAR(s.slippery[0].surface.friction, 0.6, 1e-12);             // the number over the preset's 0.5
+  EXPECT_NEAR(s.slippery[0].surface.rolling_resistance, 0.12, 1e-12);  // the preset's
+  EXPECT_NEAR(s.ground.friction, 0.3, 1e-12);
+  EXPECT_NEAR(s.wheels.axle_distance, 0.3, 1e-12);
+  EXPECT_NEAR(s.slip_threshold, 0.1, 1e-12);
 }
 
 TEST(ShippedScenarios, AgentsReadAsTheTeamFileReadsThem) {

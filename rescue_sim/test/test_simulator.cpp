@@ -161,11 +161,12 @@ TEST(Laser, TiltedBeamSeesARamp) {
   EXPECT_NEAR(sim.castBeam3D(sensor, 0.0, pitch, 4.0), (x - 2.0) / std::cos(pitch), 2e-3);
 }
 
-TEST(Slip, WheelSlipStatisticsMatchTheZoneParameter) {
-  Scenario s = base(200.0);
+TEST(Slip, WheelsSlipWhereTheFloorIsLoose) {
+  // A Zerg cruises at 0.4 m/s over dry concrete, then 30 m of loose debris, then concrete again.
+  Scenario s = base(240.0);
   SlipperyZone z;
-  z.area = {0.0, 100.0, 0.0, 10.0};
-  z.slip_ratio_sigma = 0.25;
+  z.area = {30.0, 60.0, 0.0, 10.0};
+  ASSERT_TRUE(surfacePreset("loose_debris", &z.surface));
   s.slippery.push_back(z);
   s.noise.wheel_sigma_d = 0.0;
   AgentSpec a = agent("zerg1", AgentSpec::ZERG, 1.0, 5.0, 0.0);
@@ -173,21 +174,48 @@ TEST(Slip, WheelSlipStatisticsMatchTheZoneParameter) {
   a.speed = 0.4;
   s.agents.push_back(a);
   Simulator sim(s, room(100.0, 10.0));
-  Recorder r;
+  struct Sink : Recorder {
+    const Simulator* sim = nullptr;
+    std::vector<double> x;  // truth x at each encoder sample
+    void wheels(const WheelOut& o) override {
+      Recorder::wheels(o);
+      x.push_back(sim->agentTruth(0).pose.x);
+    }
+  } r;
+  r.sim = &sim;
   run(sim, r);
-  std::vector<double> ratios;
-  for (const WheelOut& w : r.wheels_out) {
-    // Slipping while cruising at 0.4 m/s (slip only adds, so cruising wheels never read less; this leaves out the
-    // acceleration at the start and the stop at the end).
-    if (!w.slipping || *std::min_element(w.velocity, w.velocity + 4) < 0.4 - 1e-9) continue;
-    for (int k = 0; k < 4; ++k) ratios.push_back(w.velocity[k] / 0.4 - 1.0);
+  const double reach = 0.5 * s.wheels.axle_distance + 0.05;  // a wheel is in the zone up to L/2 beyond the body
+  int inside = 0, inside_slipping = 0, outside_cruising = 0;
+  double inside_slip = 0.0, outside_slip = 0.0;
+  for (size_t k = 0; k < r.wheels_out.size(); ++k) {
+    const WheelOut& w = r.wheels_out[k];
+    const bool cruising = std::abs(w.velocity[0] + w.velocity[1] - 0.8) < 0.2 && r.x[k] > 3.0 && r.x[k] < 93.0;
+    if (!cruising) continue;
+    const double mean = 0.25 * (w.slip_ratio[0] + w.slip_ratio[1] + w.slip_ratio[2] + w.slip_ratio[3]);
+    if (r.x[k] > 30.0 + reach && r.x[k] < 60.0 - reach) {
+      ++inside;
+      inside_slipping += w.slipping;
+      inside_slip += mean;
+    } else if (r.x[k] < 30.0 - reach || r.x[k] > 60.0 + reach) {
+      ++outside_cruising;
+      outside_slip += mean;
+      EXPECT_FALSE(w.slipping) << "slipping on dry concrete at x = " << r.x[k];
+    }
   }
-  ASSERT_GT(ratios.size(), 2000u);
-  const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / ratios.size();
-  // The slip ratio is |x| with x Gauss-Markov of std sigma; averaged over an encoder period (50 ms << tau) it keeps
-  // the half-normal mean sigma sqrt(2 / pi).
-  EXPECT_NEAR(mean, 0.25 * std::sqrt(2.0 / M_PI), 0.03);
-  for (double v : ratios) EXPECT_GE(v, -1e-9);  // slip only ever adds wheel travel
+  ASSERT_GT(inside, 1000);
+  ASSERT_GT(outside_cruising, 1000);
+  // Cruising, a wheel pushes its rolling resistance c_rr against mu: slip s0 ln(1 / (1 - c_rr / mu)); on concrete
+  // (0.02 against 0.8, s0 0.05) 0.13 %, patches of 5 % hardly change it.
+  const Surface& d = s.ground;
+  EXPECT_NEAR(outside_slip / outside_cruising,
+              d.slip_constant * std::log(1.0 / (1.0 - d.rolling_resistance / d.friction)), 0.0005);
+  // On debris (0.12 against 0.5, s0 0.2) 5.5 % without patches, more with them (the curve is convex), but not
+  // three times as much.
+  const Surface& l = z.surface;
+  const double smooth = l.slip_constant * std::log(1.0 / (1.0 - l.rolling_resistance / l.friction));
+  EXPECT_GT(inside_slip / inside, smooth);
+  EXPECT_LT(inside_slip / inside, 3.0 * smooth);
+  EXPECT_GT(inside_slipping, inside / 50);
 }
 
 TEST(Slip, EncoderNoiseWithoutSlipMatchesSigmaD) {

@@ -8,7 +8,8 @@ TRAIN.csv comes from `slip_dataset` (rescue_sim): the six situations of thesis T
 Features (SPEC 3.2, rescue_slam::slipFeatures): |dv_left|, |dv_right|, |dv_front|, |dv_rear| (m/s) with
 dv_left = v_LF - v_LR, dv_right = v_RF - v_RR, dv_front = v_LF - v_RF, dv_rear = v_LR - v_RR, and the same four
 divided by max(|mean v|, 0.05 m/s), on wheel speeds averaged over the last 5 samples. A sample is labelled slip when
-the wheels over-report their travel by more than 5 % (ground truth of the simulator). Needs scikit-learn (python3-sklearn, installed by `make setup`).
+the simulator says so: the wheels' mean travel is off the body's by more than 5 % (rescue_sim's wheel-ground
+contact model, its slip_threshold). Needs scikit-learn (python3-sklearn, installed by `make setup`).
 """
 import argparse
 import csv
@@ -31,7 +32,6 @@ def features(v):
 
 
 SPEED_WINDOW = 5      # encoder samples averaged (rescue_slam::SlipClassifierOptions::speed_window)
-SLIP_THRESHOLD = 0.05  # a sample is "slip" when the wheels over-report by more than 5 % on average
 
 
 def windowed(rows, v, k=SPEED_WINDOW):
@@ -47,10 +47,10 @@ def windowed(rows, v, k=SPEED_WINDOW):
 
 
 def load(path):
-    """Rows, moving-averaged wheel speeds and labels (slip = in a slippery zone and over-reporting > 5 %)."""
+    """Rows, moving-averaged wheel speeds and labels (the simulator's ground-truth `slipping`)."""
     rows = list(csv.DictReader(open(path)))
     v = np.array([[float(r[k]) for k in ("v_lf", "v_rf", "v_lr", "v_rr")] for r in rows])
-    y = np.array([int(r["slipping"] == "1" and float(r["slip_ratio"]) > SLIP_THRESHOLD) for r in rows])
+    y = np.array([int(r["slipping"] == "1") for r in rows])
     return rows, windowed(rows, v), y
 
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rescue_sim/map.h"
+#include "rescue_sim/wheel_ground.h"
 
 namespace rescue_sim {
 
@@ -16,9 +17,11 @@ struct Rect {
   bool contains(double x, double y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
 };
 
+// A patch of floor that differs from the scenario's ground (wet tiles, debris, paper, steel plates): the wheels'
+// slip follows from it (wheel_ground.h). Named "slippery" in scenario files.
 struct SlipperyZone {
   Rect area;
-  double slip_ratio_sigma = 0.25;  // std of the Gauss-Markov wheel slip ratio inside the zone (unitless)
+  Surface surface;
 };
 
 struct MagneticZone {
@@ -123,15 +126,14 @@ struct AgentSpec {
 AgentSpec defaultsFor(AgentSpec::Type type);
 
 struct NoiseOptions {
-  double wheel_sigma_d = 0.00816;      // m/sqrt(m): encoder distance noise without slip (thesis 3.3)
-  double slip_correlation_time = 0.5;  // s, of the Gauss-Markov slip ratio
-  double ticks_per_meter = 20000.0;    // encoder resolution
-  double wheel_base = 0.36;            // m, left-right wheel distance of the Zerg
-  double imu_yaw_sigma = 0.0087;       // rad, white noise on the IMU yaw (0.5 deg)
-  double imu_tilt_sigma = 0.0035;      // rad, on roll and pitch
-  double imu_gyro_sigma = 0.005;       // rad/s
-  double imu_accel_sigma = 0.05;       // m/s^2
-  double compass_sigma = 0.035;        // rad, pedestrian compass heading noise (2 deg)
+  double wheel_sigma_d = 0.00816;    // m/sqrt(m): encoder distance noise without slip (thesis 3.3)
+  double ticks_per_meter = 20000.0;  // encoder resolution
+  double wheel_base = 0.36;          // m, left-right wheel distance of the Zerg
+  double imu_yaw_sigma = 0.0087;     // rad, white noise on the IMU yaw (0.5 deg)
+  double imu_tilt_sigma = 0.0035;    // rad, on roll and pitch
+  double imu_gyro_sigma = 0.005;     // rad/s
+  double imu_accel_sigma = 0.05;     // m/s^2
+  double compass_sigma = 0.035;      // rad, pedestrian compass heading noise (2 deg)
 };
 
 struct RateOptions {
@@ -188,6 +190,9 @@ struct Scenario {
   GeoOrigin geo_origin;
   std::vector<HeightPrimitive> heights;
   std::vector<SlipperyZone> slippery;
+  Surface ground;                // the floor outside the slippery zones (dry concrete)
+  WheelGroundOptions wheels;     // Zerg wheel-ground contact (its wheel_base comes from noise.wheel_base)
+  double slip_threshold = 0.05;  // ground truth "slipping": the wheels' mean speed off the body's by more (ratio)
   std::vector<MagneticZone> magnetic;
   RadioOptions radio;
   std::vector<TagSpec> tags;

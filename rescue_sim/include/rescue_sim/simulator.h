@@ -50,8 +50,8 @@ struct WheelOut {
   int32_t ticks[4] = {0, 0, 0, 0};    // LF, RF, LR, RR
   double velocity[4] = {0, 0, 0, 0};  // m/s measured over the last period
   double ticks_per_meter = 0.0;
-  bool slipping = false;                // ground truth: the agent is in a slippery zone and slips
-  double slip_ratio[4] = {0, 0, 0, 0};  // ground truth: wheel over-report now (measured / true travel - 1)
+  bool slipping = false;                // ground truth: the wheels' mean speed is off the body's by > slip_threshold
+  double slip_ratio[4] = {0, 0, 0, 0};  // ground truth per wheel: (wheel speed - ground speed) / ground speed (+ spins)
 };
 
 struct LurkerStateOut {

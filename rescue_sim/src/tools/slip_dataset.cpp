@@ -1,13 +1,16 @@
 // Labelled wheel data for the Zerg slip classifier (thesis 3.3, Table 3.1): a Zerg in an open 40 x 40 m hall drives
-// the six situations of the thesis -- slip / no slip x straight / turn / (de)acceleration -- and every encoder sample
-// is written with its ground truth. Slip comes from a slippery zone over the whole hall (the Gauss-Markov wheel slip
-// of rescue_sim), whose strength varies from run to run like the thesis's floors (newspaper, cardboard, steel).
+// the six situations of the thesis -- slippery floor / dry concrete x straight / turn / (de)acceleration -- and every
+// encoder sample is written with its ground truth. Slip comes from the wheel-ground contact model of rescue_sim
+// (wheel_ground.h): in a slip run the whole hall is one of the slippery surfaces (wet floor, loose debris, paper
+// sheets, steel plate, sand; its friction scaled by 0.8-1.2), like the thesis's floors (newspaper, cardboard, steel).
 //   slip_dataset --runs N --seed S --duration T --out FILE.csv
 //   slip_dataset --fig38 --seed S --out FILE.csv    one 30 m straight run, slippery from 10 to 20 m (thesis Fig 3.8)
 // Columns: run, situation (straight|turn|accelerate), slip_zone (0|1), t (s), ticks_lf, ticks_rf, ticks_lr,
-// ticks_rr, ticks_per_meter, v_lf, v_rf, v_lr, v_rr (m/s), imu_yaw (rad), slipping (ground truth 0|1: in a
-// slippery zone and moving), slip_ratio (ground truth mean wheel over-report, measured / true travel - 1), truth_x,
+// ticks_rr, ticks_per_meter, v_lf, v_rf, v_lr, v_rr (m/s), imu_yaw (rad), slipping (ground truth 0|1: the wheels'
+// mean speed off the body's by more than the scenario's slip_threshold, 5 %), slip_ratio (ground truth, the largest
+// |slip ratio| of a wheel), truth_x,
 // truth_y, truth_yaw (m, m, rad), truth_v (m/s).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -52,8 +55,9 @@ struct Recorder : SimSink {
                   "%d,%s,%d,%.3f,%d,%d,%d,%d,%.3f,%.5f,%.5f,%.5f,%.5f,%.6f,%d,%.4f,%.5f,%.5f,%.6f,%.5f\n", run,
                   situation.c_str(), zone, w.stamp, w.ticks[0], w.ticks[1], w.ticks[2], w.ticks[3], w.ticks_per_meter,
                   w.velocity[0], w.velocity[1], w.velocity[2], w.velocity[3], yaw, w.slipping ? 1 : 0,
-                  0.25 * (w.slip_ratio[0] + w.slip_ratio[1] + w.slip_ratio[2] + w.slip_ratio[3]), t.pose.x, t.pose.y,
-                  t.pose.yaw, t.v);
+                  std::max(std::max(std::abs(w.slip_ratio[0]), std::abs(w.slip_ratio[1])),
+                           std::max(std::abs(w.slip_ratio[2]), std::abs(w.slip_ratio[3]))),
+                  t.pose.x, t.pose.y, t.pose.yaw, t.v);
     *out << line;
   }
 };
@@ -117,7 +121,7 @@ int main(int argc, char** argv) {
     sc.agents.push_back(a);
     SlipperyZone z;
     z.area = Rect{15.0, 25.0, 0.0, 40.0};
-    z.slip_ratio_sigma = 0.3;
+    surfacePreset("paper_sheets", &z.surface);  // newspapers on the floor, as in the thesis's arena (3.6.1)
     sc.slippery.push_back(z);
     Simulator sim(sc, map);
     Recorder rec;
@@ -151,7 +155,9 @@ int main(int argc, char** argv) {
         if (zone) {
           SlipperyZone z;
           z.area = Rect{0.0, 40.0, 0.0, 40.0};
-          z.slip_ratio_sigma = 0.1 + 0.3 * uni(rng);
+          static const char* floors[] = {"wet_floor", "loose_debris", "paper_sheets", "steel_plate", "sand"};
+          surfacePreset(floors[static_cast<int>(uni(rng) * 5) % 5], &z.surface);
+          z.surface.friction *= 0.8 + 0.4 * uni(rng);
           sc.slippery.push_back(z);
         }
         Simulator sim(sc, map);

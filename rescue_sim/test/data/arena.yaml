@@ -7,7 +7,7 @@ map: lse_arena.yaml
 heights:
   - {type: ramp, x: [2.0, 2.8], y: [0.2, 1.0], axis: x, rise: 0.10}
 slippery:
-  - {x: [1.0, 1.8], y: [0.2, 1.0], slip_ratio_sigma: 0.25}
+  - {x: [1.0, 1.8], y: [0.2, 1.0], surface: wet_floor}
 magnetic:
   - {x: [0.2, 1.2], y: [2.0, 2.8], heading_bias: 0.35}
 tags:

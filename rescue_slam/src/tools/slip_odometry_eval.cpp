@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
     std::exit(1);
   };
   const int c_run = col("run"), c_sit = col("situation"), c_t = col("t"), c_tpm = col("ticks_per_meter"),
-            c_yaw = col("imu_yaw"), c_slipping = col("slipping"), c_ratio = col("slip_ratio"), c_x = col("truth_x"),
-            c_y = col("truth_y"), c_th = col("truth_yaw"), c_tick = col("ticks_lf");
+            c_yaw = col("imu_yaw"), c_slipping = col("slipping"), c_x = col("truth_x"), c_y = col("truth_y"),
+            c_th = col("truth_yaw"), c_tick = col("ticks_lf");
   std::string run = "";
   std::unique_ptr<rescue_slam::WheelOdometry> plain, sensitive;
   std::shared_ptr<rescue_slam::SlipClassifier> classifier;
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
     const bool ok_b = sensitive->encoders(t, ticks, tpm, &b) == rescue_slam::WheelOdometry::Result::OK;
     if (ok_a) dr_plain.predict(a.d, a.alpha, a.covariance);
     if (ok_b) dr_slip.predict(b.d, b.alpha, b.covariance);
-    const int label = f[c_slipping] == "1" && std::stod(f[c_ratio]) > 0.05;
+    const int label = f[c_slipping] == "1";  // the simulator's ground truth (the wheels' distance off by > 5 %)
     char buf[512];
     std::snprintf(buf, sizeof buf, "%s,%s,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%.4f,%.4f,%.6f\n", run.c_str(),
                   f[c_sit].c_str(), t, label, classifier->rawDecision() ? 1 : 0, ok_b && b.slip ? 1 : 0, x, y, dist,
