@@ -302,26 +302,44 @@ void LaserLoopCloser::optimizeOnce() {
     if (v.first != kWorld) keyframes_[v.first].pose = v.second;
 }
 
+int LaserLoopCloser::worstLoopAbove(double chi2) const {
+  const Eigen::Matrix3d loop_information = loopInformation(o_);
+  double worst = chi2;
+  int worst_at = -1;
+  for (size_t i = 0; i < loops_.size(); ++i) {
+    const Eigen::Vector3d e =
+        edgeError(keyframes_[loops_[i].from].pose, keyframes_[loops_[i].to].pose, loops_[i].measurement);
+    const double c2 = e.dot(loop_information * e);
+    if (c2 > worst) {
+      worst = c2;
+      worst_at = static_cast<int>(i);
+    }
+  }
+  return worst_at;
+}
+
 void LaserLoopCloser::optimize() {
   const auto t0 = std::chrono::steady_clock::now();
-  const Eigen::Matrix3d loop_information = loopInformation(o_);
   // Optimise, then drop the worst loop edge while any still disagrees with the rest of the graph.
   for (int round = 0; round < 20; ++round) {
     optimizeOnce();
-    double worst = o_.max_loop_chi2;
-    int worst_at = -1;
-    for (size_t i = 0; i < loops_.size(); ++i) {
-      const Eigen::Vector3d e =
-          edgeError(keyframes_[loops_[i].from].pose, keyframes_[loops_[i].to].pose, loops_[i].measurement);
-      const double c2 = e.dot(loop_information * e);
-      if (c2 > worst) {
-        worst = c2;
-        worst_at = static_cast<int>(i);
-      }
-    }
+    const int worst_at = worstLoopAbove(o_.max_loop_chi2);
     if (worst_at < 0) break;
     loops_.erase(loops_.begin() + worst_at);
     ++stats_.rejected_consistency;
+  }
+  stats_.seconds_optimising += seconds(t0);
+}
+
+void LaserLoopCloser::finish() {
+  optimize();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int round = 0; round < o_.max_final_removals; ++round) {
+    const int worst_at = worstLoopAbove(o_.final_loop_chi2);
+    if (worst_at < 0) break;
+    loops_.erase(loops_.begin() + worst_at);
+    ++stats_.rejected_final;
+    optimizeOnce();
   }
   stats_.seconds_optimising += seconds(t0);
 }

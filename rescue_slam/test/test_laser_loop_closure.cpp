@@ -255,6 +255,34 @@ TEST(LaserLoopClosure, AForcedFalseMatchIsRejected) {
   EXPECT_LT(after.max_position, before.max_position + 0.05);
 }
 
+TEST(LaserLoopClosure, TheFinalPassRemovesALoopEdgeSlightlyOff) {
+  // A match 0.5 m off (a corridor's near miss; the graph bends to it, its residual about half that): the incremental
+  // check (chi2 100) keeps it, the final pass at the end of the mission (chi2 16.3 in the converged graph) removes it.
+  std::mt19937 rng(7);
+  const auto truth = loopPath(1.25);
+  const auto odo = driftingOdometry(truth, 0.1, 1.01, truth.front());
+  LaserLoopCloser closer;
+  feed(&closer, "zerg1", 0.0, truth, odo, &rng);
+  closer.optimize();
+  const Errors before = errors(closer, {truth}, {"zerg1"});
+  const int last = static_cast<int>(closer.keyframes().size()) - 1;
+  const Eigen::Vector3d& a = closer.keyframes()[20].pose;
+  const Eigen::Vector3d& b = closer.keyframes()[last].pose;
+  // The estimated relative pose of the two keyframes, 0.5 m off sideways in a's frame.
+  const double c = std::cos(a.z()), s = std::sin(a.z());
+  const Eigen::Vector3d rel(c * (b.x() - a.x()) + s * (b.y() - a.y()), -s * (b.x() - a.x()) + c * (b.y() - a.y()),
+                            std::remainder(b.z() - a.z(), 2 * M_PI));
+  closer.addLoopEdge(20, last, rel + Eigen::Vector3d(0.0, 0.5, 0.0));
+  const size_t with_it = closer.loopEdges().size();
+  closer.optimize();
+  ASSERT_EQ(closer.loopEdges().size(), with_it) << "the incremental check already removed it";
+  closer.finish();
+  EXPECT_GE(closer.stats().rejected_final, 1);
+  for (const auto& l : closer.loopEdges()) EXPECT_FALSE(l.forced);
+  const Errors after = errors(closer, {truth}, {"zerg1"});
+  EXPECT_LT(after.max_position, before.max_position + 0.05);
+}
+
 TEST(LaserLoopClosure, TheHuberKernelLimitsWhatOneFalseEdgeBends) {
   // With the consistency check off, the kernel alone: the false edge bends the graph less than plain least squares.
   std::mt19937 rng(7);

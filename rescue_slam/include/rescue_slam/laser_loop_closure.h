@@ -70,7 +70,11 @@ struct LaserLoopClosureOptions {
   // (16.3) removed true closures of long loops that the Huber kernel had not yet pulled fully shut (CARMEN
   // infinite-corridor: ATE 6.2 m against 4.5 m).
   double max_loop_chi2 = 100.0;
-  double prior_spacing = 5.0;  // m of an agent's travel between keyframes whose pose prior becomes an edge
+  // finish() (the end of a mission or a log): once the loops are shut, a loop edge whose error in the converged graph
+  // exceeds this is removed, the worst first, the graph optimised again after each (16.27: the 3-dof 99.9 % point).
+  double final_loop_chi2 = 16.27;
+  int max_final_removals = 1000;  // bound on those rounds (each one optimisation)
+  double prior_spacing = 5.0;     // m of an agent's travel between keyframes whose pose prior becomes an edge
 };
 
 // A pose in the common frame, with its covariance, for addScan (e.g. the RFID-SLAM-corrected pose).
@@ -89,6 +93,7 @@ struct LaserLoopClosureStats {
   int rejected_score = 0;        // matches below min_score or degenerate
   int accepted = 0;              // loop edges added
   int rejected_consistency = 0;  // loop edges removed after optimisation (error above max_loop_chi2)
+  int rejected_final = 0;        // removed by finish() (error above final_loop_chi2 in the converged graph)
   int optimisations = 0;
   double seconds_matching = 0.0, seconds_optimising = 0.0;
 };
@@ -127,6 +132,10 @@ class LaserLoopCloser {
   void addLoopEdge(int from, int to, const Eigen::Vector3d& measurement);
   // Optimises the graph now and removes inconsistent loop edges (runs by itself after a keyframe added loop edges).
   void optimize();
+  // The final pass at the end of a mission: optimize(), then remove loop edges inconsistent with the converged graph
+  // (final_loop_chi2) one at a time, worst first, optimising after each. The incremental check keeps its loose bound
+  // because a long loop is not shut at once; at the end it is, and what still disagrees is a match that was off.
+  void finish();
 
   const std::vector<LaserKeyframe>& keyframes() const { return keyframes_; }
   const std::vector<LaserLoopEdge>& loopEdges() const { return loops_; }  // the loop edges kept
@@ -150,6 +159,7 @@ class LaserLoopCloser {
   void findLoops(int id);
   bool matchSubmap(int candidate, int id, LaserLoopEdge* edge);
   void optimizeOnce();
+  int worstLoopAbove(double chi2) const;  // index in loops_ of the loop edge with the largest error above chi2, or -1
 
   LaserLoopClosureOptions o_;
   ScanMatcher points_, fine_matcher_;  // point extraction; the fine search and Gauss-Newton refinement

@@ -3,7 +3,8 @@
 //   match_laser_log LOG [--out TRAJ.txt] [--fov RAD] [--max-range M] [--sigma-d M_PER_SQRT_M]
 //                   [--sigma-theta RAD_PER_SQRT_RAD] [--sigma-theta-floor RAD] [--scans N] [--cell M]
 //                   [--revisit-radius M] [--laser-x M] [--odometry-only] [--loop-closure]
-//                   [--loop-min-score S] [--loop-radius M] [--loop-travel M] [--loops-out LOOPS.txt]
+//                   [--loop-min-score S] [--loop-radius M] [--loop-travel M] [--loop-final-chi2 C]
+//                   [--loops-out LOOPS.txt]
 // LOG is plain text ("-" reads stdin, so gzipped logs can be piped through zcat). Odometry is the FLASER line's
 // odom_x odom_y odom_theta; its increments between scans get the stated noise model as covariance. Prints a JSON
 // line with scans, seconds of computation, log duration and status counts. --loop-closure puts the matcher's poses
@@ -121,6 +122,8 @@ int main(int argc, char** argv) {
       lo.min_loop_travel = next();
     else if (k == "--loop-window")
       lo.search_xy = next();
+    else if (k == "--loop-final-chi2")
+      lo.final_loop_chi2 = next();
     else if (k == "--loop-sigma-xy")
       lo.loop_sigma_xy = next();
     else if (k == "--loop-sigma-theta")
@@ -209,7 +212,7 @@ int main(int argc, char** argv) {
     if (loop_closure) closer.addScan("robot", scans[i].t, pose, increment_covariance, scans[i].scan);
     poses.push_back(pose);
   }
-  if (loop_closure) closer.optimize();
+  if (loop_closure) closer.finish();  // the end of the log: the final consistency pass
   for (size_t i = 0; i < scans.size(); ++i) {
     const Eigen::Vector3d p = loop_closure ? closer.correct("robot", scans[i].t, poses[i]) : poses[i];
     traj << scans[i].t << " " << p.x() << " " << p.y() << " " << p.z() << "\n";
@@ -240,9 +243,9 @@ int main(int argc, char** argv) {
        << ", \"skipped_few_points\": " << st.skipped_few_points << ", \"candidates\": " << st.candidates
        << ", \"attempts\": " << st.attempts << ", \"accepted\": " << st.accepted
        << ", \"rejected_score\": " << st.rejected_score << ", \"rejected_consistency\": " << st.rejected_consistency
-       << ", \"kept\": " << closer.loopEdges().size() << ", \"optimisations\": " << st.optimisations
-       << ", \"seconds_matching\": " << st.seconds_matching << ", \"seconds_optimising\": " << st.seconds_optimising
-       << "}";
+       << ", \"rejected_final\": " << st.rejected_final << ", \"kept\": " << closer.loopEdges().size()
+       << ", \"optimisations\": " << st.optimisations << ", \"seconds_matching\": " << st.seconds_matching
+       << ", \"seconds_optimising\": " << st.seconds_optimising << "}";
   }
   js << "}";
   std::cerr << js.str() << std::endl;
