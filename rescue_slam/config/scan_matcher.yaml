@@ -23,6 +23,7 @@ min_score: 0.25                # mean likelihood (0..1) below this: odometry onl
 match_sigma_xy_floor: 0.005    # m, least position std of a match
 match_sigma_theta_floor: 0.0017 # rad (0.1 deg), least heading std of a match
 match_covariance_scale: 1.0    # multiplies the inverse-Hessian covariance of a match
+residual_correlation_length: 1.0 # m: scan points this close share their errors; a match counts each such group once (0: every point)
 # Noise of displacements that arrive without a covariance (as in dead_reckoning.yaml).
 sigma_d: 0.00816               # m/sqrt(m)
 sigma_alpha: 0.02              # rad/sqrt(rad)

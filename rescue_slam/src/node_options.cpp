@@ -118,6 +118,7 @@ rescue_common::ParameterSet<ScanMatcherNodeOptions> scanMatcherParameters() {
   p.add("match_sigma_xy_floor", &O::matcher, &M::match_sigma_xy_floor).positive().unit("m");
   p.add("match_sigma_theta_floor", &O::matcher, &M::match_sigma_theta_floor).positive().unit("rad");
   p.add("match_covariance_scale", &O::matcher, &M::match_covariance_scale).positive();
+  p.add("residual_correlation_length", &O::matcher, &M::residual_correlation_length).min(0.0).unit("m");
   addNoise(p, &O::noise);
   p.add("odom_frame", &O::odom_frame);
   p.add("base_frame", &O::base_frame);

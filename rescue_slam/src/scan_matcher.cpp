@@ -225,6 +225,18 @@ Eigen::Vector3d ScanMatcher::search(const LikelihoodField& field, const std::vec
   return best_pose;
 }
 
+double pointGroupInflation(const std::vector<Eigen::Vector2d>& points, double length) {
+  if (!(length > 0.0) || points.empty()) return 1.0;
+  std::vector<std::pair<int64_t, int64_t>> cells;
+  cells.reserve(points.size());
+  for (const auto& p : points)
+    cells.emplace_back(static_cast<int64_t>(std::floor(p.x() / length)),
+                       static_cast<int64_t>(std::floor(p.y() / length)));
+  std::sort(cells.begin(), cells.end());
+  const size_t groups = std::unique(cells.begin(), cells.end()) - cells.begin();
+  return static_cast<double>(points.size()) / static_cast<double>(std::max<size_t>(groups, 1));
+}
+
 double ScanMatcher::refine(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& points,
                            Eigen::Vector3d* pose, Eigen::Matrix3d* hessian, double* residual_variance) const {
   Eigen::Vector3d x = *pose;
@@ -323,7 +335,8 @@ ScanMatchResult ScanMatcher::update(const LaserScan2D& scan, const Eigen::Vector
       res.status = ScanMatchStatus::POOR_MATCH;
     } else {
       res.status = ScanMatchStatus::MATCHED;
-      Eigen::Matrix3d cov_k = o_.match_covariance_scale * sigma2 * (h + 1e-9 * Eigen::Matrix3d::Identity()).inverse();
+      Eigen::Matrix3d cov_k = o_.match_covariance_scale * pointGroupInflation(pts, o_.residual_correlation_length) *
+                              sigma2 * (h + 1e-9 * Eigen::Matrix3d::Identity()).inverse();
       cov_k(0, 0) += o_.match_sigma_xy_floor * o_.match_sigma_xy_floor;
       cov_k(1, 1) += o_.match_sigma_xy_floor * o_.match_sigma_xy_floor;
       cov_k(2, 2) += o_.match_sigma_theta_floor * o_.match_sigma_theta_floor;

@@ -1,6 +1,7 @@
 // Scan matcher: likelihood field values and gradients, SE(2) helpers, recovery of a known motion in a synthetic room,
 // information fusion in a corridor (only the constrained direction is corrected), and the odometry fallbacks.
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -100,7 +101,9 @@ TEST(ScanMatcher, RecoversTrueMotionFromBiasedOdometry) {
                             Eigen::Vector3d(1.1 * step, 0.0, turn - (i < 1 ? 0.0524 : 0.0)), cov);
     EXPECT_EQ(r.status, ScanMatchStatus::MATCHED) << i;
   }
-  EXPECT_NEAR(m.pose().x, x, 0.02);
+  // 3 cm along x (2 cm before the match counted each metre of wall once: the odometry's claimed 2 cm per step now
+  // carries more weight against its 1 cm per step bias).
+  EXPECT_NEAR(m.pose().x, x, 0.03);
   EXPECT_NEAR(m.pose().y, 3.0, 0.02);
   EXPECT_NEAR(m.pose().theta, th, 0.005);
   // Odometry alone would be far off: the test can fail.
@@ -145,4 +148,39 @@ TEST(ScanMatcher, FarReadingsAndEmptyScansFallBackToOdometry) {
   r = m.update(none, Eigen::Vector3d(0.05, 0.0, 0.0), cov);
   EXPECT_NE(r.status, ScanMatchStatus::MATCHED);
   EXPECT_TRUE(r.covariance.allFinite());
+}
+
+TEST(ScanMatcher, PointsThatShareTheirErrorsCountOnce) {
+  std::vector<Eigen::Vector2d> pts;
+  for (int i = 0; i < 10; ++i) pts.emplace_back(0.05 + 0.08 * i, 0.5);  // 10 points along 0.8 m of one wall
+  EXPECT_DOUBLE_EQ(rescue_slam::pointGroupInflation(pts, 1.0), 10.0);   // one 1 m group: counted once
+  EXPECT_DOUBLE_EQ(rescue_slam::pointGroupInflation(pts, 0.4), 5.0);    // two groups of 0.4 m
+  EXPECT_DOUBLE_EQ(rescue_slam::pointGroupInflation(pts, 0.0), 1.0);    // off: every point independent
+  pts.emplace_back(-3.0, -3.0);                                         // a second wall far away
+  EXPECT_DOUBLE_EQ(rescue_slam::pointGroupInflation(pts, 1.0), 5.5);
+  EXPECT_DOUBLE_EQ(rescue_slam::pointGroupInflation({}, 1.0), 1.0);
+}
+
+TEST(ScanMatcher, ResidualCorrelationWidensTheMatchCovariance) {
+  // The same scans with and without the grouping: the match's covariance grows, so the fused increment leans more
+  // on the odometry (here 5 cm too long) and is less certain.
+  auto run = [](double length) {
+    ScanMatcherOptions o;
+    o.residual_correlation_length = length;
+    ScanMatcher m(o, rescue_slam::Pose2D{2.0, 3.0, 0.0});
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    cov.diagonal() << 0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01;
+    const auto walls = room();
+    m.update(castScan(walls, 2.0, 3.0, 0.0), Eigen::Vector3d::Zero(), cov);
+    return m.update(castScan(walls, 2.1, 3.0, 0.0), Eigen::Vector3d(0.15, 0.0, 0.0), cov);
+  };
+  const auto independent = run(0.0), grouped = run(1.0);
+  ASSERT_EQ(independent.status, ScanMatchStatus::MATCHED);
+  ASSERT_EQ(grouped.status, ScanMatchStatus::MATCHED);
+  std::printf("independent x %.4f var %.3g, grouped x %.4f var %.3g\n", independent.pose.x,
+              independent.increment_covariance(0, 0), grouped.pose.x, grouped.increment_covariance(0, 0));
+  EXPECT_GT(grouped.increment_covariance(0, 0), 1.5 * independent.increment_covariance(0, 0));
+  // Closer to the odometry's 2.15 than the independent fit is.
+  EXPECT_GT(grouped.pose.x, independent.pose.x);
+  EXPECT_LT(grouped.pose.x, 2.15);
 }

@@ -61,8 +61,17 @@ struct ScanMatcherOptions {
   double match_sigma_xy_floor = 0.005;      // m, lower bound on the match's position std
   double match_sigma_theta_floor = 0.0017;  // rad (0.1 deg), lower bound on the match's heading std
   double match_covariance_scale = 1.0;      // multiplies the inverse-Hessian covariance of a match
+  // Scan points closer together than this share their errors (the map's wall they fall on is off by the same amount
+  // for all of them), so the inverse-Hessian covariance, which takes every point as an independent measurement, is
+  // scaled by points / groups, a group being the points in one cell of this size (0: every point independent).
+  double residual_correlation_length = 1.0;              // m
   Eigen::Vector3d laser_pose = Eigen::Vector3d::Zero();  // laser in the base frame (x m, y m, yaw rad)
 };
+
+// Points / groups, a group being the points in one cell of side `length` (m): how many times the inverse-Hessian
+// covariance of a fit that takes every point as independent is too small when errors are shared within a group.
+// 1 when length <= 0 or there are no points.
+double pointGroupInflation(const std::vector<Eigen::Vector2d>& points, double length);
 
 enum class ScanMatchStatus {
   FIRST_SCAN,      // the scan started the local map
