@@ -79,9 +79,11 @@ class ScanMatcherNodeletTest(unittest.TestCase):
         m.header.stamp = stamp
         m.agent = "zerg1"
         m.d, m.alpha = d, 0.0
-        # Rough-terrain wheel noise, 5 cm/sqrt(m): the matcher weighs it against the scan (eqs 3.8, 3.9). With the
-        # default 0.8 cm/m the fusion would rightly trust such wheels more than one scan.
-        m.covariance = [0.05 ** 2 * abs(d), 0.0, 0.0, 0.0005 ** 2]
+        # Rough-terrain wheel noise, 10 cm/sqrt(m) (these wheels over-report by 20 %: 2 cm per 12 cm step, about half
+        # a sigma; at 5 cm/sqrt(m) the bias was more than a sigma per step, and a match that counts each metre of wall
+        # once, as the matcher does now, could not outweigh it). The matcher weighs it against the scan (eqs 3.8,
+        # 3.9); with the default 0.8 cm/m the fusion would rightly trust such wheels more than one scan.
+        m.covariance = [0.10 ** 2 * abs(d), 0.0, 0.0, 0.0005 ** 2]
         self.disp_pub.publish(m)
 
     def _wait(self, predicate, seconds=15.0):
@@ -113,6 +115,7 @@ class ScanMatcherNodeletTest(unittest.TestCase):
         with self.lock:
             last = self.odom[-1]
         x = last.pose.pose.position.x
+        print("scan_matcher_nodelet: matched x %.3f m (truth 1.5, wheels 1.8)" % x)
         # Truth: 1.5 m; wheels alone: 1.8 m. The matcher must be much nearer the truth.
         self.assertLess(abs(x - 1.5), 0.08, "matched x %.3f m (truth 1.5, wheels 1.8)" % x)
         self.assertLess(abs(last.pose.pose.position.y), 0.05)
