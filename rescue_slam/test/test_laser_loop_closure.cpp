@@ -234,13 +234,17 @@ TEST(LaserLoopClosure, RobotsWhoseClocksDifferCloseLoopsWithEachOther) {
   EXPECT_LT((b_final.head<2>() - truth.back().head<2>()).norm(), 0.5 * b_odometry);
 }
 
-TEST(LaserLoopClosure, AForcedFalseMatchIsRejected) {
+// The corridor loop driven once with drifting odometry, its loops closed: the graph the forced-edge tests start from.
+void closeTheDriftingLoop(LaserLoopCloser* closer, const std::vector<Eigen::Vector3d>& truth) {
   std::mt19937 rng(7);
+  feed(closer, "zerg1", 0.0, truth, driftingOdometry(truth, 0.1, 1.01, truth.front()), &rng);
+  closer->optimize();
+}
+
+TEST(LaserLoopClosure, AForcedFalseMatchIsRejected) {
   const auto truth = loopPath(1.25);
-  const auto odo = driftingOdometry(truth, 0.1, 1.01, truth.front());
   LaserLoopCloser closer;
-  feed(&closer, "zerg1", 0.0, truth, odo, &rng);
-  closer.optimize();
+  closeTheDriftingLoop(&closer, truth);
   const Errors before = errors(closer, {truth}, {"zerg1"});
   const size_t kept = closer.loopEdges().size();
   const int rejected = closer.stats().rejected_consistency;
@@ -258,20 +262,13 @@ TEST(LaserLoopClosure, AForcedFalseMatchIsRejected) {
 TEST(LaserLoopClosure, TheFinalPassRemovesALoopEdgeSlightlyOff) {
   // A match 0.5 m off (a corridor's near miss; the graph bends to it, its residual about half that): the incremental
   // check (chi2 100) keeps it, the final pass at the end of the mission (chi2 16.3 in the converged graph) removes it.
-  std::mt19937 rng(7);
   const auto truth = loopPath(1.25);
-  const auto odo = driftingOdometry(truth, 0.1, 1.01, truth.front());
   LaserLoopCloser closer;
-  feed(&closer, "zerg1", 0.0, truth, odo, &rng);
-  closer.optimize();
+  closeTheDriftingLoop(&closer, truth);
   const Errors before = errors(closer, {truth}, {"zerg1"});
   const int last = static_cast<int>(closer.keyframes().size()) - 1;
-  const Eigen::Vector3d& a = closer.keyframes()[20].pose;
-  const Eigen::Vector3d& b = closer.keyframes()[last].pose;
-  // The estimated relative pose of the two keyframes, 0.5 m off sideways in a's frame.
-  const double c = std::cos(a.z()), s = std::sin(a.z());
-  const Eigen::Vector3d rel(c * (b.x() - a.x()) + s * (b.y() - a.y()), -s * (b.x() - a.x()) + c * (b.y() - a.y()),
-                            std::remainder(b.z() - a.z(), 2 * M_PI));
+  // The estimated relative pose of the two keyframes, 0.5 m off sideways in the first one's frame.
+  const Eigen::Vector3d rel = rescue_common::relativePose(closer.keyframes()[20].pose, closer.keyframes()[last].pose);
   closer.addLoopEdge(20, last, rel + Eigen::Vector3d(0.0, 0.5, 0.0));
   const size_t with_it = closer.loopEdges().size();
   closer.optimize();
