@@ -340,7 +340,9 @@ class GlobalGridNodelet : public nodelet::Nodelet {
         prior.pose = in.laser;
         closer.addScan(in.robot, in.t, in.odom_laser, cov, in.scan, &prior);
       }
-      closer.optimize();
+      // Each run is a batch over every keyframe so far: its graph is complete now, so the final consistency pass
+      // (loop edges that still disagree with the converged graph are removed, worst first) applies to each run.
+      closer.finish();
       std::map<std::string, std::vector<Eigen::Vector3d>> corrections;
       for (const auto& c : counts) corrections[c.first].assign(c.second, Eigen::Vector3d::Zero());
       for (const Input& in : inputs) {
@@ -382,6 +384,7 @@ class GlobalGridNodelet : public nodelet::Nodelet {
       s.add("loop matches tried", loop_stats_.attempts);
       s.add("loop edges accepted", loop_stats_.accepted);
       s.add("loop edges removed as inconsistent", loop_stats_.rejected_consistency);
+      s.add("loop edges removed by the final pass", loop_stats_.rejected_final);
       s.add("loop edges kept", loop_kept_);
       s.add("last loop closure (s)", loop_s_);
     }
