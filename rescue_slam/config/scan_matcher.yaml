@@ -33,3 +33,15 @@ base_frame: base_link          # prefixed with the agent's namespace
 publish_tf: true               # broadcast odom -> base_link
 laser_tf_timeout: 0.5          # s to wait for base_link -> laser before skipping a scan
 max_odometry_wait: 1.0         # s: scans wait this long for odometry up to their stamp (wheel odometry lags the laser)
+# The IMU's heading aids the matcher's (a matcher integrates increments, so its heading drifts; an IMU-aided one does
+# not). Its heading filter as in wheel_odometry.yaml.
+absolute_heading: true         # take the IMU heading on imu/data (false: increments only)
+absolute_heading_gate_sigmas: 5.0 # an IMU heading this many sigmas off the matcher's is not used
+imu_timeout: 0.2               # s: no IMU heading this close to a scan's stamp, no aid for that scan
+heading_filter: true
+compass_sigma_deg: 0.5              # deg, noise of one IMU yaw (the Xsens's fused heading)
+gyro_noise_density: 0.001           # rad/sqrt(s), heading random walk from the gyro's noise
+gyro_bias_random_walk: 0.0001       # rad/s/sqrt(s), drift of the gyro bias
+heading_gate_sigmas: 4.0            # a yaw this many innovation sigmas off the gyro's prediction is rejected
+min_magnetic_disturbance: 0.1       # s of rejection before the compass counts as disturbed (diagnostics)
+max_magnetic_disturbance: 120.0     # s, after this much rejection the compass is taken again

@@ -125,6 +125,10 @@ rescue_common::ParameterSet<ScanMatcherNodeOptions> scanMatcherParameters() {
   p.add("publish_tf", &O::publish_tf);
   p.add("laser_tf_timeout", &O::laser_tf_timeout).min(0.0).unit("s");
   p.add("max_odometry_wait", &O::max_odometry_wait).min(0.0).unit("s");
+  p.add("absolute_heading", &O::absolute_heading);
+  p.add("absolute_heading_gate_sigmas", &O::matcher, &M::absolute_heading_gate_sigmas).positive();
+  p.add("imu_timeout", &O::imu_timeout).positive().unit("s");
+  addHeadingParameters(p);
   return p;
 }
 

@@ -288,8 +288,34 @@ double ScanMatcher::refine(const LikelihoodField& field, const std::vector<Eigen
   return mean;
 }
 
+void ScanMatcher::correctHeading(const HeadingObservation& heading, ScanMatchResult* res) {
+  const double r = heading.variance;
+  if (!std::isfinite(heading.heading) || !std::isfinite(r) || r <= 0.0) return;
+  const double p = covariance_(2, 2);
+  const double innovation = wrapAngle(heading.heading - pose_.theta);
+  if (std::abs(innovation) > o_.absolute_heading_gate_sigmas * std::sqrt(p + r)) {
+    res->heading_rejected = true;
+    return;
+  }
+  // The absolute headings of consecutive scans share almost all their error (a filter's output at 10 Hz), so taking
+  // each as an independent measurement would shrink the pose's heading variance towards zero. Each is taken only
+  // so far as it brings that variance down to its own: with the measurement variance r_eff = p r / (p - r) the
+  // posterior variance is exactly r (a heading already known better than the source is left alone).
+  if (p <= r) return;
+  const double r_eff = p * r / (p - r);
+  const Eigen::Vector3d gain = covariance_.col(2) / (p + r_eff);
+  Eigen::Vector3d x(pose_.x, pose_.y, pose_.theta);
+  x += gain * innovation;
+  covariance_ -= gain * covariance_.row(2);
+  covariance_ = 0.5 * (covariance_ + covariance_.transpose());
+  pose_ = Pose2D{x.x(), x.y(), wrapAngle(x.z())};
+  res->heading_used = true;
+  res->heading_correction = gain.z() * innovation;
+}
+
 ScanMatchResult ScanMatcher::update(const LaserScan2D& scan, const Eigen::Vector3d& odometry_increment,
-                                    const Eigen::Matrix3d& odometry_increment_covariance) {
+                                    const Eigen::Matrix3d& odometry_increment_covariance,
+                                    const HeadingObservation* heading) {
   ScanMatchResult res;
   const Eigen::Vector3d prev(pose_.x, pose_.y, pose_.theta);
   const std::vector<Eigen::Vector2d> pts = scanPoints(scan, &res.far_fraction);
@@ -357,6 +383,13 @@ ScanMatchResult ScanMatcher::update(const LaserScan2D& scan, const Eigen::Vector
   const Eigen::Matrix3d ja = composeJacobianA(prev, res.increment);
   covariance_ = ja * covariance_ * ja.transpose() + jb * res.increment_covariance * jb.transpose();
   pose_ = Pose2D{fused.x(), fused.y(), fused.z()};
+  if (heading) {
+    correctHeading(*heading, &res);
+    // The increment carries the correction (its consumers, the RFID edge estimator, see the same track); its
+    // covariance stays the match's.
+    fused = Eigen::Vector3d(pose_.x, pose_.y, pose_.theta);
+    res.increment = relativePose(prev, fused);
+  }
   res.pose = pose_;
   res.covariance = covariance_;
 

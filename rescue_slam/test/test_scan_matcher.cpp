@@ -1,5 +1,6 @@
 // Scan matcher: likelihood field values and gradients, SE(2) helpers, recovery of a known motion in a synthetic room,
-// information fusion in a corridor (only the constrained direction is corrected), and the odometry fallbacks.
+// information fusion in a corridor (only the constrained direction is corrected), the odometry fallbacks, and the
+// absolute heading aid.
 #include <cmath>
 #include <cstdio>
 
@@ -183,4 +184,69 @@ TEST(ScanMatcher, ResidualCorrelationWidensTheMatchCovariance) {
   // Closer to the odometry's 2.15 than the independent fit is.
   EXPECT_GT(grouped.pose.x, independent.pose.x);
   EXPECT_LT(grouped.pose.x, 2.15);
+}
+
+TEST(ScanMatcher, AbsoluteHeadingBoundsTheDriftOfTheIncrements) {
+  // No returns at all (every scan falls back to odometry) and odometry that turns 0.1 deg too far each step (half
+  // its claimed 0.2 deg): the increments alone drift by 5 deg in 50 steps; with a true absolute heading of sigma
+  // 0.5 deg at each scan the heading stays within 3 sigma of it (the steady lag of a gain 0.04 / 0.29: 0.6 deg), and
+  // its variance is the heading's own (the source's, not less).
+  const double bias = 0.1 * M_PI / 180.0, sigma = 0.5 * M_PI / 180.0;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  cov.diagonal() << 1e-4, 1e-4, (0.2 * M_PI / 180.0) * (0.2 * M_PI / 180.0);
+  ScanMatcher aided, alone;
+  const LaserScan2D empty = castScan({}, 0.0, 0.0, 0.0);
+  double true_heading = 0.0;
+  rescue_slam::ScanMatchResult r;
+  int used = 0;
+  for (int i = 0; i < 50; ++i) {
+    true_heading += 0.01;
+    const Eigen::Vector3d inc(0.1, 0.0, 0.01 + bias);
+    rescue_slam::HeadingObservation h;
+    h.heading = true_heading;
+    h.variance = sigma * sigma;
+    r = aided.update(empty, inc, cov, &h);
+    used += r.heading_used;
+    alone.update(empty, inc, cov);
+  }
+  EXPECT_NE(r.status, ScanMatchStatus::MATCHED);  // no returns: no keyframe, no match, odometry only
+  EXPECT_GT(used, 40);
+  EXPECT_NEAR(alone.pose().theta - true_heading, 50 * bias, 1e-9);
+  EXPECT_LT(std::abs(aided.pose().theta - true_heading), 3.0 * sigma);
+  EXPECT_NEAR(aided.covariance()(2, 2), sigma * sigma, 1e-12);
+  // The position follows the corrected heading: over 5 m the drifting track ends about 0.2 m off the aided one.
+  EXPECT_GT(std::hypot(alone.pose().x - aided.pose().x, alone.pose().y - aided.pose().y), 0.1);
+}
+
+TEST(ScanMatcher, AbsoluteHeadingFarOffOrLessCertainIsNotTaken) {
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  cov.diagonal() << 1e-4, 1e-4, 1e-4;  // 0.57 deg per step
+  ScanMatcher m;
+  const LaserScan2D empty = castScan({}, 0.0, 0.0, 0.0);
+  m.update(empty, Eigen::Vector3d(0.1, 0.0, 0.0), cov);
+  // 30 deg off with sigma 1 deg: beyond 5 sigma of (pose, heading), an undetected magnetic disturbance.
+  rescue_slam::HeadingObservation far;
+  far.heading = 30.0 * M_PI / 180.0;
+  far.variance = std::pow(M_PI / 180.0, 2);
+  auto r = m.update(empty, Eigen::Vector3d(0.1, 0.0, 0.0), cov, &far);
+  EXPECT_TRUE(r.heading_rejected);
+  EXPECT_FALSE(r.heading_used);
+  EXPECT_NEAR(r.pose.theta, 0.0, 1e-12);
+  // A heading less certain than the pose's own (variance 1e-2 against the pose's 2e-4): the pose is left alone.
+  rescue_slam::HeadingObservation vague;
+  vague.heading = 0.01;
+  vague.variance = 1e-2;
+  const double before = m.covariance()(2, 2);
+  r = m.update(empty, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero(), &vague);
+  EXPECT_FALSE(r.heading_used);
+  EXPECT_FALSE(r.heading_rejected);
+  EXPECT_NEAR(r.pose.theta, 0.0, 1e-12);
+  EXPECT_NEAR(m.covariance()(2, 2), before, 1e-15);
+  // Non-finite: ignored.
+  rescue_slam::HeadingObservation nan;
+  nan.heading = std::nan("");
+  nan.variance = 1e-6;
+  r = m.update(empty, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero(), &nan);
+  EXPECT_FALSE(r.heading_used);
+  EXPECT_TRUE(std::isfinite(r.pose.theta));
 }

@@ -9,7 +9,8 @@
 // odometry needs rendered camera images and is measured by bench/visual_odometry instead.
 // Errors against ground truth with the known start pose and no alignment, as the demo report computes them: position
 // RMS (ATE), final error, yaw RMS, and the share of samples whose position error lies within twice the estimator's
-// own standard deviation (sqrt(var x + var y)).
+// own standard deviation (sqrt(var x + var y)), and by the position's NEES (e^T P^-1 e): its mean and the share within
+// the 2-sigma region (<= 6.18).
 //   scenario_sweep --scenario A.yaml [--scenario B.yaml ...] --slip-model slip_tree.yaml [--seed S] [--tum DIR]
 // --tum writes every track and the ground truth as TUM files (DIR/<scenario>_<agent>_<estimator>.tum) for evo.
 // One JSON line per scenario; the last line sums up (worst case over scenarios of each estimator's ratio to the
@@ -48,10 +49,12 @@ struct Track {
   std::vector<double> t;
   std::vector<Eigen::Vector3d> pose;
   std::vector<double> sigma;  // m, sqrt(var x + var y)
+  std::vector<Eigen::Matrix2d> position_covariance;
   void add(double stamp, const Pose2D& p, const Eigen::Matrix3d& c) {
     t.push_back(stamp);
     pose.emplace_back(p.x, p.y, p.theta);
     sigma.push_back(std::sqrt(std::max(0.0, c(0, 0) + c(1, 1))));
+    position_covariance.push_back(c.topLeftCorner<2, 2>());
   }
 };
 
@@ -71,16 +74,26 @@ struct Truth {
 
 struct Errors {
   double ate = 0, final_error = 0, yaw_rms_deg = 0, within_2sigma = 0;
+  // NEES of the position (e^T P^-1 e, 2 dof): its mean (2 when the covariance is right) and the share of samples
+  // within the 2-sigma region (NEES <= 6.18, the chi2(2) 95.45 % point).
+  double nees_mean = 0, within_2sigma_nees = 0;
   size_t samples = 0;
 };
 
 Errors errors(const Track& tr, const Truth& truth) {
   Errors e;
   double s2 = 0, y2 = 0;
-  size_t inside = 0;
+  size_t inside = 0, inside_nees = 0;
+  double nees_sum = 0;
   for (size_t i = 0; i < tr.t.size(); ++i) {
     const Eigen::Vector3d& g = truth.at(tr.t[i]);
-    const double d = (tr.pose[i].head<2>() - g.head<2>()).norm();
+    const Eigen::Vector2d ep = tr.pose[i].head<2>() - g.head<2>();
+    const double d = ep.norm();
+    // A covariance that is (near) zero: the start pose, known exactly; a tiny floor keeps the NEES finite.
+    const Eigen::Matrix2d pc = tr.position_covariance[i] + 1e-10 * Eigen::Matrix2d::Identity();
+    const double nees = ep.dot(pc.ldlt().solve(ep));
+    nees_sum += nees;
+    inside_nees += nees <= 6.18;
     const double dy = rescue_common::wrapAngle(tr.pose[i].z() - g.z());
     s2 += d * d, y2 += dy * dy;
     inside += d <= 2.0 * std::max(tr.sigma[i], 1e-9);
@@ -91,6 +104,8 @@ Errors errors(const Track& tr, const Truth& truth) {
     e.ate = std::sqrt(s2 / e.samples);
     e.yaw_rms_deg = std::sqrt(y2 / e.samples) * 180.0 / M_PI;
     e.within_2sigma = static_cast<double>(inside) / e.samples;
+    e.nees_mean = nees_sum / e.samples;
+    e.within_2sigma_nees = static_cast<double>(inside_nees) / e.samples;
   }
   return e;
 }
@@ -126,6 +141,9 @@ struct ZergPipeline {
   double odometry_until = -1e300;
   Track wheels_track, matcher_track;
   std::map<std::string, unsigned long> statuses;
+  bool heading_aiding = true;      // the IMU heading aids the scan matcher (as the nodelet's default)
+  double raw_heading_sigma = 0.0;  // rad, of the raw compass yaw (the unfiltered pipeline)
+  unsigned long headings_used = 0, headings_rejected = 0;
 
   ZergPipeline(bool filtered, const Pose2D& start, std::shared_ptr<rescue_slam::SlipClassifier> slip,
                const rescue_slam::ScanMatcherOptions& mo, const rescue_slam::HeadingFilterOptions& ho)
@@ -175,8 +193,17 @@ struct ZergPipeline {
       scan.range_max = s.spec->range_max;
       scan.ranges = s.ranges;
       const Pose2D& p = since_scan.pose();
+      rescue_slam::HeadingObservation h;
+      const bool aid = heading_aiding && wheels.yawAt(s.stamp, &h.heading);
+      if (aid) {
+        const double sigma =
+            heading.filtered && heading.filter.initialized() ? heading.filter.headingSigma() : raw_heading_sigma;
+        h.variance = sigma * sigma;
+      }
       const rescue_slam::ScanMatchResult r =
-          matcher->update(scan, Eigen::Vector3d(p.x, p.y, p.theta), since_scan.covariance());
+          matcher->update(scan, Eigen::Vector3d(p.x, p.y, p.theta), since_scan.covariance(), aid ? &h : nullptr);
+      headings_used += r.heading_used;
+      headings_rejected += r.heading_rejected;
       since_scan.reset(Pose2D(), Eigen::Matrix3d::Zero());
       ++statuses[rescue_slam::toString(r.status)];
       matcher_track.add(s.stamp, r.pose, r.covariance);
@@ -248,6 +275,7 @@ std::string json(const Errors& e, double distance) {
   std::ostringstream s;
   s << std::setprecision(4) << "{\"ate_m\": " << e.ate << ", \"final_m\": " << e.final_error
     << ", \"yaw_rms_deg\": " << e.yaw_rms_deg << ", \"within_2sigma\": " << e.within_2sigma
+    << ", \"within_2sigma_nees\": " << e.within_2sigma_nees << ", \"nees_mean\": " << e.nees_mean
     << ", \"samples\": " << e.samples << ", \"distance_m\": " << distance << "}";
   return s.str();
 }
@@ -258,6 +286,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> scenarios;
   std::string slip_model, tum_dir;
   long seed = -1;
+  bool heading_aiding = true;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--scenario")
@@ -268,8 +297,11 @@ int main(int argc, char** argv) {
       seed = std::atol(v.c_str());
     else if (k == "--tum")
       tum_dir = v;
+    else if (k == "--heading-aiding")
+      heading_aiding = v != "0" && v != "false";
     else {
-      std::cerr << "usage: scenario_sweep --scenario FILE [--scenario ...] --slip-model FILE [--seed S]\n";
+      std::cerr << "usage: scenario_sweep --scenario FILE [--scenario ...] --slip-model FILE [--seed S] [--tum DIR]"
+                   " [--heading-aiding 0|1]\n";
       return 2;
     }
   }
@@ -310,9 +342,12 @@ int main(int argc, char** argv) {
         rescue_slam::ScanMatcherOptions mo;
         for (const rescue_sim::LaserSpec& l : s.lasers)
           if (l.name == "scan") mo.laser_pose = Eigen::Vector3d(l.x, l.y, 0.0);
-        for (bool filtered : {true, false})
+        for (bool filtered : {true, false}) {
           a.zerg.emplace_back(new ZergPipeline(filtered, start, std::make_shared<rescue_slam::SlipClassifier>(*tree),
                                                mo, xsens_heading));
+          a.zerg.back()->heading_aiding = heading_aiding;
+          a.zerg.back()->raw_heading_sigma = xsens_heading.compass_sigma;
+        }
       } else if (s.type == rescue_sim::AgentSpec::PEDESTRIAN) {
         for (bool filtered : {true, false}) a.pdr.emplace_back(new PdrPipeline(filtered, start, pedestrian_heading));
       }
@@ -352,7 +387,9 @@ int main(int argc, char** argv) {
           out << (f2 ? "" : ", ") << "\"" << st.first << "\": " << st.second;
           f2 = false;
         }
-        out << "}, \"magnetic_disturbances\": " << a.zerg[0]->heading.filter.disturbances();
+        out << "}, \"scan_matcher_headings_used\": " << a.zerg[0]->headings_used
+            << ", \"scan_matcher_headings_rejected\": " << a.zerg[0]->headings_rejected
+            << ", \"magnetic_disturbances\": " << a.zerg[0]->heading.filter.disturbances();
         const bool moved = dist >= 1.0;  // agents without a route of their own (the demo's explorer drives them)
         if (moved && wf.ate > 0) worst_matcher_vs_wheels = std::max(worst_matcher_vs_wheels, mf.ate / wf.ate);
         if (moved && wr.ate > 0) worst_filtered_vs_raw_wheels = std::max(worst_filtered_vs_raw_wheels, wf.ate / wr.ate);

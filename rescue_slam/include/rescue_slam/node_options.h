@@ -59,6 +59,12 @@ struct ScanMatcherNodeOptions {
   bool publish_tf = true;                // broadcast odom -> base_link
   double laser_tf_timeout = 0.5;         // s to wait for base_link -> laser before skipping a scan
   double max_odometry_wait = 1.0;        // s a scan waits for odometry up to its stamp (wheel odometry lags the laser)
+  // The IMU's heading on "imu/data" aids the matcher's (scan_matcher.h): relative to its heading at the first aided
+  // scan, with the heading filter's sigma. False: increments only.
+  bool absolute_heading = true;
+  double imu_timeout = 0.2;    // s: no IMU heading this close to a scan's stamp, no aid for that scan
+  bool heading_filter = true;  // the IMU yaw through the gyro + compass filter, as the wheel odometry takes it
+  HeadingFilterOptions heading = WheelOdometryNodeOptions::xsensHeading();
 };
 rescue_common::ParameterSet<ScanMatcherNodeOptions> scanMatcherParameters();
 

@@ -5,7 +5,9 @@
 // the bilinearly interpolated fine field refines the pose, and the inverse Hessian gives the match covariance. The
 // match k_t is fused with the odometry prediction l_t by information weighting (eqs 3.8, 3.9), so a scan that
 // constrains only some directions (a corridor) corrects only those. Scans with too little structure (mostly far
-// readings, too few points, a near-singular Hessian) fall back to odometry.
+// readings, too few points, a near-singular Hessian) fall back to odometry. An absolute heading (an IMU's gyro and
+// compass) may aid each scan: a matcher integrates increments, so its heading drifts, while an IMU-aided heading does
+// not, and over hundreds of metres a fraction of a degree of drift is metres of lateral error.
 #pragma once
 
 #include <deque>
@@ -64,8 +66,18 @@ struct ScanMatcherOptions {
   // Scan points closer together than this share their errors (the map's wall they fall on is off by the same amount
   // for all of them), so the inverse-Hessian covariance, which takes every point as an independent measurement, is
   // scaled by points / groups, a group being the points in one cell of this size (0: every point independent).
-  double residual_correlation_length = 1.0;              // m
+  double residual_correlation_length = 1.0;  // m
+  // An absolute heading whose innovation lies beyond this many sigmas (of the pose's and the heading's spreads) is
+  // not used: an undetected magnetic disturbance must not turn the matcher.
+  double absolute_heading_gate_sigmas = 5.0;
   Eigen::Vector3d laser_pose = Eigen::Vector3d::Zero();  // laser in the base frame (x m, y m, yaw rad)
+};
+
+// The base's heading in the matcher's frame from an absolute source (an IMU's heading filter, turned into that
+// frame), at the scan's stamp.
+struct HeadingObservation {
+  double heading = 0.0;   // rad
+  double variance = 0.0;  // rad^2; <= 0 or non-finite: not used
 };
 
 // Points / groups, a group being the points in one cell of side `length` (m): how many times the inverse-Hessian
@@ -94,6 +106,9 @@ struct ScanMatchResult {
   int points = 0;                                              // scan points used
   bool keyframe = false;                                       // the scan joined the local map
   bool wide_search = false;                                    // the match came from the wide heading search
+  bool heading_used = false;                                   // an absolute heading corrected the pose
+  bool heading_rejected = false;                               // an absolute heading failed the gate
+  double heading_correction = 0.0;                             // rad, what the absolute heading turned the pose by
 };
 
 // A likelihood field: exp(-d^2 / (2 sigma^2)) of the distance d to the nearest map point, truncated at 3 sigma.
@@ -121,9 +136,11 @@ class ScanMatcher {
  public:
   explicit ScanMatcher(const ScanMatcherOptions& options = ScanMatcherOptions(), const Pose2D& start = Pose2D());
 
-  // One scan, with the odometry increment since the previous scan (in the previous base frame) and its covariance.
+  // One scan, with the odometry increment since the previous scan (in the previous base frame) and its covariance,
+  // and optionally an absolute heading at the scan's stamp.
   ScanMatchResult update(const LaserScan2D& scan, const Eigen::Vector3d& odometry_increment,
-                         const Eigen::Matrix3d& odometry_increment_covariance);
+                         const Eigen::Matrix3d& odometry_increment_covariance,
+                         const HeadingObservation* heading = nullptr);
 
   const Pose2D& pose() const { return pose_; }
   const Eigen::Matrix3d& covariance() const { return covariance_; }
@@ -148,6 +165,8 @@ class ScanMatcher {
     double stamp_index = 0.0;             // order of creation
   };
   void addKeyframe(const Eigen::Vector3d& pose, const std::vector<Eigen::Vector2d>& base_points);
+  // Corrects pose_ / covariance_ by an absolute heading (see update); fills the result's heading fields.
+  void correctHeading(const HeadingObservation& heading, ScanMatchResult* res);
   void rebuildFields();
 
   ScanMatcherOptions o_;

@@ -45,6 +45,8 @@ class WheelOdometry {
   void imuYaw(double stamp, double yaw);
   // Stamp of the newest IMU yaw (s), or -inf.
   double latestImuStamp() const;
+  // The IMU yaw at stamp (rad, unwrapped), interpolated; false if no IMU sample lies within imu_timeout of it.
+  bool yawAt(double stamp, double* yaw) const;
   // Feed one encoder sample; on OK, *out holds the increment since the previous accepted sample.
   Result encoders(double stamp, const std::array<int32_t, 4>& ticks, double ticks_per_meter, WheelIncrement* out);
 
@@ -58,7 +60,6 @@ class WheelOdometry {
   bool have_ticks_ = false;
   std::array<int32_t, 4> last_ticks_{};
   double last_stamp_ = 0.0;
-  bool yawAt(double stamp, double* yaw) const;  // interpolated; false if no IMU sample within imu_timeout
   std::deque<std::pair<double, double>> yaws_;  // (stamp, unwrapped yaw)
   bool have_yaw_at_last_ = false;
   double yaw_at_last_ = 0.0;

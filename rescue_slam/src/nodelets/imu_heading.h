@@ -13,7 +13,8 @@ namespace rescue_slam {
 
 class ImuHeading {
  public:
-  ImuHeading(bool enabled, const HeadingFilterOptions& options) : enabled_(enabled), filter_(options) {}
+  ImuHeading(bool enabled, const HeadingFilterOptions& options)
+      : enabled_(enabled), filter_(options), compass_sigma_(options.compass_sigma) {}
 
   // rad; the orientation must be a unit quaternion (the caller checks). An IMU without a gyro (REP 145: angular
   // velocity covariance -1) gives its yaw unfiltered.
@@ -29,6 +30,9 @@ class ImuHeading {
     filter_.update(m.header.stamp.toSec(), verticalRate(q, w), compass);
     return filter_.initialized() ? filter_.heading() : compass;
   }
+
+  // rad, the spread of the last yaw: the filter's, or the compass's own without the filter.
+  double sigma() const { return enabled_ && filter_.initialized() ? filter_.headingSigma() : compass_sigma_; }
 
   // rad, the heading at the first message: the filter's estimate of it, or the first yaw without the filter.
   bool startHeading(double* heading) const {
@@ -51,6 +55,7 @@ class ImuHeading {
  private:
   bool enabled_;
   HeadingFilter filter_;
+  double compass_sigma_;
   bool have_first_ = false;
   double first_ = 0.0;
 };

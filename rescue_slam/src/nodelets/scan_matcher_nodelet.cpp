@@ -1,6 +1,8 @@
 // Thin ROS wrapper of ScanMatcher: sensor_msgs/LaserScan on "scan" and the odometry increments
 // (rescue_msgs/Displacement2D on "displacement", e.g. from WheelOdometry) in; nav_msgs/Odometry on "odom",
 // odom -> base_link, and the fused increments on "scan_matcher/displacement" (for the RFID edge estimator) out.
+// With absolute_heading, the IMU's heading on "imu/data" (through the same gyro + compass filter as the wheel
+// odometry's) aids the matcher's heading, taken relative to the IMU heading at the first aided scan.
 #include <cmath>
 #include <deque>
 #include <memory>
@@ -12,6 +14,7 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2/LinearMath/Matrix3x3.h>
 #include <tf2/LinearMath/Quaternion.h>
@@ -21,6 +24,7 @@
 
 #include <rescue_msgs/Displacement2D.h>
 
+#include "imu_heading.h"
 #include "rescue_common/ros_conversions.h"
 #include "rescue_common/ros_frames.h"
 #include "rescue_common/ros_pace.h"
@@ -45,6 +49,8 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     publish_tf_ = o.publish_tf;
     laser_tf_timeout_ = o.laser_tf_timeout;
     max_odometry_wait_ = o.max_odometry_wait;
+    imu_timeout_ = o.imu_timeout;
+    if (o.absolute_heading) heading_.reset(new ImuHeading(o.heading_filter, o.heading));
     const std::string &odom_frame = o.odom_frame, &base_frame = o.base_frame;
     prefix_ = tfPrefix(pnh, nh.getNamespace());
     odom_frame_ = prefixedFrame(prefix_, odom_frame);
@@ -56,17 +62,55 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     inc_pub_ = nh.advertise<rescue_msgs::Displacement2D>("scan_matcher/displacement", 50);
     disp_sub_ = nh.subscribe("displacement", 1000, &ScanMatcherNodelet::onDisplacement, this);
     scan_sub_ = nh.subscribe("scan", 20, &ScanMatcherNodelet::onScan, this);
+    if (heading_) imu_sub_ = nh.subscribe("imu/data", 200, &ScanMatcherNodelet::onImu, this);
     pace_.init(nh, getName(), scan_sub_);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     diagnostics_->setHardwareID(prefix_.empty() ? "scan_matcher" : prefix_);
     diagnostics_->add("scan matcher", this, &ScanMatcherNodelet::diagnose);
     diag_timer_ =
         nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
-    NODELET_INFO("scan_matcher: %s + %s -> %s -> %s", scan_sub_.getTopic().c_str(), disp_sub_.getTopic().c_str(),
-                 odom_frame_.c_str(), base_frame_.c_str());
+    NODELET_INFO("scan_matcher: %s + %s -> %s -> %s; heading aided by %s", scan_sub_.getTopic().c_str(),
+                 disp_sub_.getTopic().c_str(), odom_frame_.c_str(), base_frame_.c_str(),
+                 heading_ ? imu_sub_.getTopic().c_str() : "nothing (absolute_heading: false)");
   }
 
  private:
+  void onImu(const sensor_msgs::Imu::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double q2 = m->orientation.x * m->orientation.x + m->orientation.y * m->orientation.y +
+                      m->orientation.z * m->orientation.z + m->orientation.w * m->orientation.w;
+    const double t = m->header.stamp.toSec();
+    if (!std::isfinite(q2) || std::abs(q2 - 1.0) > 1e-3 || (!headings_.empty() && t <= headings_.back().t)) {
+      ++dropped_imu_;
+      NODELET_WARN_THROTTLE(5.0, "scan_matcher: dropped an IMU message with an invalid orientation or an old stamp");
+      return;
+    }
+    const double yaw = heading_->yaw(*m);
+    // Unwrapped, so that interpolating across +-pi is right.
+    const double unwrapped = headings_.empty() ? yaw : headings_.back().yaw + wrapAngle(yaw - headings_.back().yaw);
+    headings_.push_back({t, unwrapped, heading_->sigma()});
+    while (headings_.size() > 2 && headings_.front().t < t - 2.0) headings_.pop_front();
+  }
+
+  // The IMU heading at t (rad, unwrapped) and its sigma, interpolated; false without one within imu_timeout.
+  bool headingAt(double t, double* yaw, double* sigma) const {
+    if (headings_.empty() || t < headings_.front().t - imu_timeout_ || t > headings_.back().t + imu_timeout_)
+      return false;
+    if (t <= headings_.front().t || t >= headings_.back().t) {
+      const HeadingSample& h = t <= headings_.front().t ? headings_.front() : headings_.back();
+      *yaw = h.yaw, *sigma = h.sigma;
+      return true;
+    }
+    size_t k = 1;
+    while (headings_[k].t < t) ++k;
+    const HeadingSample &a = headings_[k - 1], &b = headings_[k];
+    if (b.t - a.t > imu_timeout_) return false;
+    const double f = (t - a.t) / (b.t - a.t);
+    *yaw = a.yaw + f * (b.yaw - a.yaw);
+    *sigma = std::max(a.sigma, b.sigma);
+    return true;
+  }
+
   void onDisplacement(const rescue_msgs::Displacement2D::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!std::isfinite(msg->d) || !std::isfinite(msg->alpha) || msg->absolute_heading) {
@@ -185,7 +229,14 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     integrateUpTo(msg->header.stamp.toSec());
     const Pose2D& p = since_scan_.pose();
     const Eigen::Vector3d inc(p.x, p.y, p.theta);
-    const ScanMatchResult r = matcher_->update(scan, inc, since_scan_.covariance());
+    HeadingObservation heading;
+    const bool aided = heading_ && imuHeading(msg->header.stamp.toSec(), &heading);
+    const ScanMatchResult r = matcher_->update(scan, inc, since_scan_.covariance(), aided ? &heading : nullptr);
+    headings_used_ += r.heading_used;
+    headings_rejected_ += r.heading_rejected;
+    if (r.heading_rejected)
+      NODELET_WARN_THROTTLE(5.0, "scan_matcher: an IMU heading %.1f deg off the matcher's was not used (%lu so far)",
+                            (heading.heading - r.pose.theta) * 180.0 / M_PI, headings_rejected_);
     since_scan_.reset(Pose2D(), Eigen::Matrix3d::Zero());
     have_stamp_ = true;
     last_stamp_ = msg->header.stamp;
@@ -194,6 +245,23 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     last_score_ = r.score;
     last_far_ = r.far_fraction;
     publish(msg->header.stamp, r);
+  }
+
+  // The IMU heading at the scan's stamp in the matcher's frame: relative to the IMU heading at the first aided scan,
+  // which the matcher's heading then was.
+  bool imuHeading(double t, HeadingObservation* out) {
+    double yaw = 0.0, sigma = 0.0;
+    if (!headingAt(t, &yaw, &sigma)) {
+      ++scans_without_imu_heading_;
+      return false;
+    }
+    if (!have_heading_offset_) {
+      heading_offset_ = yaw - matcher_->pose().theta;
+      have_heading_offset_ = true;
+    }
+    out->heading = wrapAngle(yaw - heading_offset_);
+    out->variance = sigma * sigma;
+    return true;
   }
 
   void publish(const ros::Time& stamp, const ScanMatchResult& r) {
@@ -241,8 +309,25 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
     stat.add("skipped scans without laser tf", dropped_no_tf_);
     stat.add("dropped displacements", dropped_displacements_);
     stat.add("NaN readings skipped", nan_readings_);
+    stat.add("heading aid", heading_ ? "IMU" : "off");
+    if (heading_) {
+      stat.add("scans aided by the IMU heading", headings_used_);
+      stat.add("IMU headings rejected (off the matcher's)", headings_rejected_);
+      stat.add("scans without an IMU heading", scans_without_imu_heading_);
+      stat.add("dropped IMU messages", dropped_imu_);
+      heading_->diagnose(stat);
+    }
   }
 
+  struct HeadingSample {
+    double t, yaw, sigma;  // s, rad (unwrapped), rad
+  };
+  std::unique_ptr<ImuHeading> heading_;  // null: absolute_heading off
+  std::deque<HeadingSample> headings_;   // the last 2 s of IMU headings
+  double imu_timeout_ = 0.2;
+  bool have_heading_offset_ = false;
+  double heading_offset_ = 0.0;  // rad, IMU heading minus the matcher's at the first aided scan
+  unsigned long headings_used_ = 0, headings_rejected_ = 0, scans_without_imu_heading_ = 0, dropped_imu_ = 0;
   rescue_common::PaceReporter pace_;
   ScanMatcherOptions options_;
   MotionNoiseOptions noise_;
@@ -270,7 +355,7 @@ class ScanMatcherNodelet : public nodelet::Nodelet {
   ScanMatchStatus last_status_ = ScanMatchStatus::FIRST_SCAN;
   double last_score_ = 0.0, last_far_ = 0.0;
   ros::Publisher odom_pub_, inc_pub_;
-  ros::Subscriber disp_sub_, scan_sub_;
+  ros::Subscriber disp_sub_, scan_sub_, imu_sub_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   tf2_ros::TransformBroadcaster tf_;
