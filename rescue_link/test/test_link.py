@@ -321,3 +321,22 @@ def test_a_compressed_stream_carries_large_data_under_the_limit(broker, tmp_path
     finally:
         a.stop()
         b.stop()
+
+
+def test_a_parked_message_that_fails_to_apply_is_not_stranded(broker, tmp_path):
+    # #3 is refused once: #4 to #8 arrive early, are parked and acknowledged. When #3 comes again the parked ones are
+    # applied after it; #5 is refused then too (a subscriber dropped for a moment). #5 was acknowledged when parked,
+    # so its sender will not send it again: the receiver itself must take it up again, or the stream stalls.
+    rx = Receiver(fail_once=[3, 5])
+    b = link(broker, tmp_path, "station", rx)
+    a = link(broker, tmp_path, "zerg1", Receiver(), resend_after=1.0)
+    try:
+        assert wait(lambda: a.connected and b.connected)
+        for i in range(1, 9):
+            a.send("station", "s", str(i).encode())
+            time.sleep(0.05)
+        assert wait(lambda: len(rx.seqs()) == 8, 15.0), "got %s" % rx.seqs()
+        assert rx.seqs() == list(range(1, 9))
+    finally:
+        a.stop()
+        b.stop()

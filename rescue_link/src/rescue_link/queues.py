@@ -183,23 +183,30 @@ class Inbox:
         is parked on disk (ready empty). The caller acknowledges the message in every case once this returns."""
         with self._lock:
             last = self._last(sender, epoch, stream)
+            # A parked message whose turn came but whose application failed (the caller then withholds this
+            # arrival's acknowledgement, so it comes again) was acknowledged when it was parked: its sender will not
+            # send it again. Every later arrival of the stream takes such a stranded run up again.
             if seq <= last:
-                return [], True
+                return self._run(sender, epoch, stream, last + 1), True
             if mode == LATEST:
                 return [(seq, type_name, payload, created, mission)], False
             if seq > last + 1:
                 c = self._db.execute("INSERT OR IGNORE INTO parked(sender, epoch, stream, seq, type, payload, created, "
                                      "mission) VALUES(?, ?, ?, ?, ?, ?, ?, ?)",
                                      (sender, epoch, stream, seq, type_name, sqlite3.Binary(payload), created, mission))
-                return [], c.rowcount == 0
-            ready = [(seq, type_name, payload, created, mission)]
-            rows = self._db.execute("SELECT seq, type, payload, created, mission FROM parked WHERE sender=? AND "
-                                    "epoch=? AND stream=? AND seq>? ORDER BY seq", (sender, epoch, stream, seq)).fetchall()
-            for r in rows:
-                if r[0] != ready[-1][0] + 1:
-                    break
-                ready.append((r[0], r[1], bytes(r[2]), r[3], r[4]))
-            return ready, False
+                return self._run(sender, epoch, stream, last + 1), c.rowcount == 0
+            return [(seq, type_name, payload, created, mission)] + self._run(sender, epoch, stream, seq + 1), False
+
+    def _run(self, sender, epoch, stream, first):
+        """The parked messages first, first + 1, ... up to the first gap."""
+        rows = self._db.execute("SELECT seq, type, payload, created, mission FROM parked WHERE sender=? AND epoch=? AND "
+                                "stream=? AND seq>=? ORDER BY seq", (sender, epoch, stream, first)).fetchall()
+        run = []
+        for r in rows:
+            if r[0] != first + len(run):
+                break
+            run.append((r[0], r[1], bytes(r[2]), r[3], r[4]))
+        return run
 
     def applied(self, sender, epoch, stream, seq):
         """seq of that stream has been applied (after the effect, so that a crash in between repeats rather than
