@@ -1,6 +1,6 @@
 # Parameters of the pdr nodelet (rescue_slam/Pdr). Defaults equal PdrOptions and StepDetectorOptions.
 step_length: 0.7            # m, until calibrated
-sigma_d2_per_m: 0.0025      # m^2 per m of step: (0.05 m)^2 d (thesis 3.5)
+sigma_d2_per_m: 0.015       # m^2 per m of step: (0.122 m)^2 d, calibrated by NEES (bench/covariance_consistency); thesis 3.5: (0.05 m)^2 d
 sigma_theta_deg: 15.0       # deg, heading standard deviation per step (thesis 3.5)
 sample_rate: 100.0          # Hz, nominal IMU rate the low-pass is designed for
 cutoff: 3.0                 # Hz, 4th-order Butterworth on the acceleration magnitude

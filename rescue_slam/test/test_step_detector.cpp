@@ -72,7 +72,9 @@ TEST(StepDetector, IgnoresNonFiniteSamples) {
 }
 
 TEST(Pdr, StepsBecomeDisplacementsWithTheThesisNoise) {
-  PedestrianDeadReckoning pdr;
+  rescue_slam::PdrOptions thesis;
+  thesis.sigma_d2_per_m = 0.0025;  // (0.05 m)^2 per m (thesis 3.5; the shipped default is calibrated wider)
+  PedestrianDeadReckoning pdr(thesis);
   int steps = 0;
   PdrStep s;
   for (int i = 0; i < 2000; ++i) {

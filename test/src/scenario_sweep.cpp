@@ -134,12 +134,15 @@ struct ZergPipeline {
   Heading heading;
   rescue_slam::WheelOdometry wheels;
   rescue_slam::KalmanDeadReckoning dead_reckoning;
+  // The same increments with the IMU heading taken as absolute (its own variance, not a sum of increments'):
+  // the covariance model a heading-aided tracker should have (bench/covariance_consistency compares the two).
+  rescue_slam::KalmanDeadReckoning absolute_heading;
   rescue_slam::KalmanDeadReckoning since_scan;
   std::unique_ptr<rescue_slam::ScanMatcher> matcher;
   std::deque<rescue_sim::WheelOut> pending_wheels;     // waiting for the IMU to reach their stamp (as the nodelet does)
   std::deque<rescue_sim::LaserScanOut> pending_scans;  // waiting for the odometry to reach their stamp
   double odometry_until = -1e300;
-  Track wheels_track, matcher_track;
+  Track wheels_track, matcher_track, absolute_track;
   std::map<std::string, unsigned long> statuses;
   bool heading_aiding = true;      // the IMU heading aids the scan matcher (as the nodelet's default)
   double raw_heading_sigma = 0.0;  // rad, of the raw compass yaw (the unfiltered pipeline)
@@ -149,6 +152,7 @@ struct ZergPipeline {
                const rescue_slam::ScanMatcherOptions& mo, const rescue_slam::HeadingFilterOptions& ho)
       : heading(filtered, ho),
         dead_reckoning(start),
+        absolute_heading(start),
         since_scan(Pose2D()),
         matcher(new rescue_slam::ScanMatcher(mo, start)) {
     if (slip) wheels.setSlipClassifier(slip);
@@ -175,6 +179,18 @@ struct ZergPipeline {
         dead_reckoning.predict(inc.d, inc.alpha, inc.covariance);
         since_scan.predict(inc.d, inc.alpha, inc.covariance);
         wheels_track.add(w.stamp, dead_reckoning.pose(), dead_reckoning.covariance());
+        double yaw = 0.0;
+        if (inc.rotation_from_imu && wheels.yawAt(w.stamp, &yaw)) {
+          const double sigma =
+              heading.filtered && heading.filter.initialized() ? heading.filter.headingSigma() : raw_heading_sigma;
+          Eigen::Matrix2d c = Eigen::Matrix2d::Zero();
+          c(0, 0) = inc.covariance(0, 0);
+          c(1, 1) = sigma * sigma;
+          absolute_heading.predictAbsoluteHeading(inc.d, yaw, c);
+        } else {
+          absolute_heading.predict(inc.d, inc.alpha, inc.covariance);
+        }
+        absolute_track.add(w.stamp, absolute_heading.pose(), absolute_heading.covariance());
       }
       odometry_until = w.stamp;
       pending_wheels.pop_front();
@@ -217,8 +233,9 @@ struct PdrPipeline {
   rescue_slam::PedestrianDeadReckoning pdr;
   rescue_slam::KalmanDeadReckoning dead_reckoning;
   Track track;
-  PdrPipeline(bool filtered, const Pose2D& start, const rescue_slam::HeadingFilterOptions& ho)
-      : heading(filtered, ho), dead_reckoning(start) {}
+  PdrPipeline(bool filtered, const Pose2D& start, const rescue_slam::HeadingFilterOptions& ho,
+              const rescue_slam::PdrOptions& po)
+      : heading(filtered, ho), pdr(po), dead_reckoning(start) {}
   void imu(const rescue_sim::ImuOut& o) {
     const double yaw = heading.yaw(o);
     rescue_slam::PdrStep step;
@@ -287,6 +304,7 @@ int main(int argc, char** argv) {
   std::string slip_model, tum_dir;
   long seed = -1;
   bool heading_aiding = true;
+  rescue_slam::PdrOptions pdr_options;  // the shipped defaults (config/pdr.yaml); overridable to study calibration
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--scenario")
@@ -297,11 +315,15 @@ int main(int argc, char** argv) {
       seed = std::atol(v.c_str());
     else if (k == "--tum")
       tum_dir = v;
+    else if (k == "--pdr-sigma-d2-per-m")
+      pdr_options.sigma_d2_per_m = std::atof(v.c_str());
+    else if (k == "--pdr-sigma-theta-deg")
+      pdr_options.sigma_theta = std::atof(v.c_str()) * M_PI / 180.0;
     else if (k == "--heading-aiding")
       heading_aiding = v != "0" && v != "false";
     else {
       std::cerr << "usage: scenario_sweep --scenario FILE [--scenario ...] --slip-model FILE [--seed S] [--tum DIR]"
-                   " [--heading-aiding 0|1]\n";
+                   " [--heading-aiding 0|1] [--pdr-sigma-d2-per-m V] [--pdr-sigma-theta-deg D]\n";
       return 2;
     }
   }
@@ -349,7 +371,8 @@ int main(int argc, char** argv) {
           a.zerg.back()->raw_heading_sigma = xsens_heading.compass_sigma;
         }
       } else if (s.type == rescue_sim::AgentSpec::PEDESTRIAN) {
-        for (bool filtered : {true, false}) a.pdr.emplace_back(new PdrPipeline(filtered, start, pedestrian_heading));
+        for (bool filtered : {true, false})
+          a.pdr.emplace_back(new PdrPipeline(filtered, start, pedestrian_heading, pdr_options));
       }
     }
     Feeder feeder;
@@ -380,6 +403,7 @@ int main(int argc, char** argv) {
         const Errors wf = errors(a.zerg[0]->wheels_track, a.truth), wr = errors(a.zerg[1]->wheels_track, a.truth);
         const Errors mf = errors(a.zerg[0]->matcher_track, a.truth), mr = errors(a.zerg[1]->matcher_track, a.truth);
         out << ", \"wheels\": " << json(wf, dist) << ", \"scan_matcher\": " << json(mf, dist)
+            << ", \"wheels_absolute_heading\": " << json(errors(a.zerg[0]->absolute_track, a.truth), dist)
             << ", \"wheels_raw_yaw\": " << json(wr, dist) << ", \"scan_matcher_raw_yaw\": " << json(mr, dist)
             << ", \"scan_matcher_status\": {";
         bool f2 = true;

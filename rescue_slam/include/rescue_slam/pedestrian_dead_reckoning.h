@@ -10,8 +10,11 @@ namespace rescue_slam {
 
 struct PdrOptions {
   StepDetectorOptions steps;
-  double step_length = 0.7;                  // m, until calibrated (e.g. from GNSS distance)
-  double sigma_d2_per_m = 0.0025;            // m^2 per m: (0.05 m)^2 d (thesis)
+  double step_length = 0.7;  // m, until calibrated (e.g. from GNSS distance)
+  // m^2 per m: (0.122 m)^2 d. The thesis's (0.05 m)^2 d left the truth inside PDR's 2-sigma region in only 54-86 %
+  // of the samples (mean NEES 5-11): with a fixed step length the error along the walk is the step's, not 5 cm/sqrt(m).
+  // Calibrated by NEES on the simulator's walkers (bench/covariance_consistency); recalibrate on real walks.
+  double sigma_d2_per_m = 0.015;
   double sigma_theta = 15.0 * M_PI / 180.0;  // rad (thesis)
 };
 
