@@ -120,13 +120,17 @@ Eigen::Quaterniond orientation(const rescue_sim::ImuOut& o) {
 struct Heading {
   bool filtered;
   rescue_slam::HeadingFilter filter;
-  Heading(bool f, const rescue_slam::HeadingFilterOptions& o) : filtered(f), filter(o) {}
+  double compass_sigma;  // rad, of the raw compass yaw
+  Heading(bool f, const rescue_slam::HeadingFilterOptions& o)
+      : filtered(f), filter(o), compass_sigma(o.compass_sigma) {}
   double yaw(const rescue_sim::ImuOut& o) {
     if (!filtered) return o.yaw;
     filter.update(o.stamp, rescue_slam::verticalRate(orientation(o), Eigen::Vector3d(o.gyro[0], o.gyro[1], o.gyro[2])),
                   o.yaw);
     return filter.initialized() ? filter.heading() : o.yaw;
   }
+  // rad, the spread of the last yaw (as ImuHeading::sigma in the nodelets).
+  double sigma() const { return filtered && filter.initialized() ? filter.headingSigma() : compass_sigma; }
 };
 
 // A Zerg: wheel odometry into a dead reckoner and, through the increments since each scan, into the scan matcher.
@@ -144,8 +148,7 @@ struct ZergPipeline {
   double odometry_until = -1e300;
   Track wheels_track, matcher_track, absolute_track;
   std::map<std::string, unsigned long> statuses;
-  bool heading_aiding = true;      // the IMU heading aids the scan matcher (as the nodelet's default)
-  double raw_heading_sigma = 0.0;  // rad, of the raw compass yaw (the unfiltered pipeline)
+  bool heading_aiding = true;  // the IMU heading aids the scan matcher (as the nodelet's default)
   unsigned long headings_used = 0, headings_rejected = 0;
 
   ZergPipeline(bool filtered, const Pose2D& start, std::shared_ptr<rescue_slam::SlipClassifier> slip,
@@ -181,8 +184,7 @@ struct ZergPipeline {
         wheels_track.add(w.stamp, dead_reckoning.pose(), dead_reckoning.covariance());
         double yaw = 0.0;
         if (inc.rotation_from_imu && wheels.yawAt(w.stamp, &yaw)) {
-          const double sigma =
-              heading.filtered && heading.filter.initialized() ? heading.filter.headingSigma() : raw_heading_sigma;
+          const double sigma = heading.sigma();
           Eigen::Matrix2d c = Eigen::Matrix2d::Zero();
           c(0, 0) = inc.covariance(0, 0);
           c(1, 1) = sigma * sigma;
@@ -212,8 +214,7 @@ struct ZergPipeline {
       rescue_slam::HeadingObservation h;
       const bool aid = heading_aiding && wheels.yawAt(s.stamp, &h.heading);
       if (aid) {
-        const double sigma =
-            heading.filtered && heading.filter.initialized() ? heading.filter.headingSigma() : raw_heading_sigma;
+        const double sigma = heading.sigma();
         h.variance = sigma * sigma;
       }
       const rescue_slam::ScanMatchResult r =
@@ -368,7 +369,6 @@ int main(int argc, char** argv) {
           a.zerg.emplace_back(new ZergPipeline(filtered, start, std::make_shared<rescue_slam::SlipClassifier>(*tree),
                                                mo, xsens_heading));
           a.zerg.back()->heading_aiding = heading_aiding;
-          a.zerg.back()->raw_heading_sigma = xsens_heading.compass_sigma;
         }
       } else if (s.type == rescue_sim::AgentSpec::PEDESTRIAN) {
         for (bool filtered : {true, false})
