@@ -77,6 +77,8 @@
       <param name="toxiproxy_port" value="$(arg toxiproxy_port)"/>
       <param name="toxiproxy_server" value="$(arg toxiproxy_server)"/>
       <rosparam param="settle_topics">[/station/rfid_graph, /perfect_link/rfid_graph]</rosparam>
+      <!-- The global grid's last loop closure, over every keyframe of the mission, on the settled corrected paths. -->
+      <rosparam param="end_services">[/station/global_grid/close_loops]</rosparam>
     </node>
     <!-- The reference: the station as it would be with a perfect link (every agent's own topics, no tf, no store). -->
     <group ns="perfect_link">

@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rescue_msgs nav_msgs geometry_msgs sensor_msgs
-  visualization_msgs tf2 tf2_ros tf2_eigen tf2_geometry_msgs diagnostic_updater pcl_conversions rescue_common rescue_slam)
+  visualization_msgs tf2 tf2_ros tf2_eigen tf2_geometry_msgs diagnostic_updater pcl_conversions rescue_common rescue_slam std_srvs)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(octomap REQUIRED)

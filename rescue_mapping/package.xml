@@ -19,6 +19,7 @@
   <depend>tf2_eigen</depend>
   <depend>tf2_geometry_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <depend>std_srvs</depend>
   <depend>rescue_slam</depend>
   <depend>pcl_conversions</depend>
   <depend>rescue_common</depend>

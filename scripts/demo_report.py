@@ -61,6 +61,16 @@ def main():
                 rfid_rows.append({"agent": name, "type": agents[name], "before_rms_m": metrics.rms(ba[0]),
                                   "after_rms_m": metrics.rms(ba[1]), "before": ba[0], "after": ba[1],
                                   "tags_read": len(run.detections.get(name, ()))})
+    # The global grid's laser loop closure, at its keyframes: odometry, RFID-SLAM, and the loop-closed placement.
+    loop_rows = []
+    for name in agents:
+        kf = run.loop_closed.get(name, [])
+        if len(kf) > 1 and name in est_map and name in run.corrected and run.truth.get(name):
+            e = metrics.at_keyframes(run.truth[name], kf, est_map[name], run.corrected[name])
+            if e is not None:
+                loop_rows.append({"agent": name, "type": agents[name], "keyframes": int(e.shape[1]),
+                                  "loop_closed_rms_m": metrics.rms(e[0]), "odometry_rms_m": metrics.rms(e[1]),
+                                  "rfid_slam_rms_m": metrics.rms(e[2]), "errors": e})
     height = metrics.height_errors(*run.heights["lurker1"]) if "lurker1" in run.heights else None
 
     # Exporters.
@@ -74,6 +84,9 @@ def main():
     for name, path in run.corrected.items():
         if len(path) > 1:
             exporters.write_tum(os.path.join(tdir, name + "_rfid_slam.tum"), path)
+    for name, path in run.loop_closed.items():
+        if len(path) > 1:
+            exporters.write_tum(os.path.join(tdir, name + "_loop_closed.tum"), path)
     exporters.plot_map(os.path.join(a.out, "map_trajectories.png"), sc, a.scenario, run.truth, est_map, run.drops)
     exporters.plot_errors(os.path.join(a.out, "odometry_error.png"), agents, errors, t0)
     geo = exporters.Geo(sc.get("geo_origin", {}))
@@ -105,13 +118,14 @@ def main():
     # The report.
     summary = {"scenario": sc.get("name"), "sim_seconds": max(tr[-1][0] for tr in run.truth.values()) - t0,
                "agents": rows, "rfid_slam": [{k: v for k, v in r.items() if k not in ("before", "after")} for r in rfid_rows],
+               "laser_loop_closure": [{k: v for k, v in r.items() if k != "errors"} for r in loop_rows],
                "tags_dropped": len(run.drops), "tags_preplaced": len(sc.get("tags", [])),
                "radio_connected_fraction": metrics.radio_connected_fraction(run.radio)}
     facts = report.Facts(params, drivers, run.tilts)
     link = link_delivery.read(a.bag)
     report.write_report(os.path.join(a.out, "report.md"), {
         "scenario": sc, "scenario_path": a.scenario, "agents": agents, "run": run, "summary": summary, "rows": rows,
-        "rfid_rows": rfid_rows, "drivers": drivers, "emulated": emulated, "facts": facts, "height": height,
+        "rfid_rows": rfid_rows, "loop_rows": loop_rows, "drivers": drivers, "emulated": emulated, "facts": facts, "height": height,
         "geo": geo, "out": a.out, "exploration": exploration, "t0": t0, "link": link})
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)

@@ -28,4 +28,5 @@
   <test_depend>rescue_explore</test_depend>
   <test_depend>visualization_msgs</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
+  <test_depend>std_srvs</test_depend>
 </package>

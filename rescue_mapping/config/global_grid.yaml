@@ -17,9 +17,17 @@ path_namespace: /station  # corrected paths on <path_namespace>/<robot>/correcte
 # (<prefix>_without_loops.*) for comparison.
 loop_closure: true
 loop_closure_period: 60.0     # s between loop-closure runs (in their own thread, at low priority)
+# The path edges' covariance: how much the robot's own odometry covariance (/<robot>/odom, nav_msgs/Odometry) grew
+# between the two keyframes (a Zerg's scan matcher with absolute heading: ~0.02 m/sqrt(m) and almost no heading
+# drift; the Lurker's visual odometry: ~0.13 m/sqrt(m), 0.05 rad/sqrt(m)); false, or no odometry message within
+# 0.5 s of a keyframe: the model below, one for every robot.
+loop_odometry_covariance: true
 loop_sigma_d: 0.05            # m/sqrt(m): odometry between keyframes (the path edges)
 loop_sigma_theta: 0.02        # rad/sqrt(m)
-loop_prior_sigma_xy: 1.0      # m: the corrected paths as priors
+# The corrected paths as priors (one every 5 m of travel): their position sigma is the robot's odometry's at that
+# keyframe (RFID-SLAM's path is about as sure as the odometry it corrects), within [min, max]; max without it.
+loop_prior_sigma_xy: 1.0      # m (max)
+loop_prior_min_sigma_xy: 0.05 # m
 loop_prior_sigma_theta: 0.1   # rad
 loop_candidate_radius: 5.0    # m between keyframe estimates for a loop candidate
 loop_search_xy: 2.0           # m, half-width of the match's search window

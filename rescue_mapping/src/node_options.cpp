@@ -92,9 +92,11 @@ rescue_common::ParameterSet<GlobalGridNodeOptions> globalGridParameters() {
   p.add("team_file", &O::team_file).optional();
   p.add("loop_closure", &O::loop_closure);
   p.add("loop_closure_period", &O::loop_closure_period).positive().unit("s");
+  p.add("loop_odometry_covariance", &O::loop_odometry_covariance);
   p.add("loop_sigma_d", &O::loop_sigma_d).positive().unit("m/sqrt(m)");
   p.add("loop_sigma_theta", &O::loop_sigma_theta).positive().unit("rad/sqrt(m)");
   p.add("loop_prior_sigma_xy", &O::loop_prior_sigma_xy).positive().unit("m");
+  p.add("loop_prior_min_sigma_xy", &O::loop_prior_min_sigma_xy).positive().unit("m");
   p.add("loop_prior_sigma_theta", &O::loop_prior_sigma_theta).positive().unit("rad");
   p.add("loop_candidate_radius", &O::loop_candidate_radius).positive().unit("m");
   p.add("loop_search_xy", &O::loop_search_xy).positive().unit("m");

@@ -11,3 +11,5 @@ drain_timeout: 120.0        # s (wall) after the mission for the bridges' outbox
 radio_topic: /sim/radio     # the simulator's radio links (rescue_msgs/RadioLinks)
 settle_topics: []           # after the outboxes empty, these topics must be quiet for settle_quiet before the end
 settle_quiet: 10.0          # s (wall); longer than the station's graph publication lags its last edge
+end_services: []            # std_srvs/Trigger services called (in order) once settled, e.g. [/station/global_grid/close_loops]
+end_service_timeout: 120.0  # s (wall) each may take before the run ends without its answer

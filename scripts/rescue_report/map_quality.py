@@ -2,14 +2,18 @@
 
 Both maps are map_server images with their YAML (resolution, origin, thresholds, negate); the built grid is in the
 map frame, which the station aligns with the simulator's world through the agents' known start poses, so no further
-alignment is made. On the true map's raster (each of its cells looks up the built grid's cell under its centre):
+alignment is made. The true walls are the cells a laser can hit in the simulated building: solid cells with an open
+cell among their 8 neighbours, where solid means occupied or, as the simulator takes a laser map's unknown cells
+unless the scenario says `unknown_is_free`, unknown (a real laser map such as Willow's has gaps in its wall lines
+with unknown cells behind them, which the simulated rays hit; half of a demo's built walls lie on such cells). On the
+true map's raster (each of its cells looks up the built grid's cell under its centre):
 
-- precision: of the cells the built grid calls occupied, the share with a truly occupied cell within `tolerance`
-  cells (a wall drawn where there is none, doubled or smeared, counts against it);
-- recall: of the truly occupied cells the robots could have seen (within `tolerance` cells of a cell the built grid
-  calls free: the walls bordering explored space), the share with a built occupied cell within `tolerance` cells.
+- precision: of the cells the built grid calls occupied, the share with a true wall cell within `tolerance` cells
+  (a wall drawn where there is none, doubled or smeared, counts against it);
+- recall: of the true wall cells the robots could have seen (within `tolerance` cells of a cell the built grid calls
+  free: the walls bordering explored space), the share with a built occupied cell within `tolerance` cells.
 
-Unknown cells of either map count as neither.
+The built grid's unknown cells count as neither.
 """
 import os
 
@@ -61,18 +65,28 @@ def resample(mask, resolution, origin, shape, to_resolution, to_origin):
     return out
 
 
-def map_quality(built_yaml, truth_yaml, tolerance=1):
-    """dict(precision, recall, built_occupied, truth_seen, ...) of the built grid against the true map."""
-    t_occ, _t_free, t_res, t_origin = load_map(truth_yaml)
+def true_walls(occupied, free, unknown_is_free=False):
+    """The cells a laser can hit: solid cells (occupied; unknown too unless unknown_is_free) beside an open one."""
+    open_cells = free | (~occupied & ~free) if unknown_is_free else free
+    solid = occupied if unknown_is_free else ~free
+    return solid & dilate(open_cells, 1)
+
+
+def map_quality(built_yaml, truth_yaml, tolerance=1, unknown_is_free=False):
+    """dict(precision, recall, built_occupied, truth_seen, ...) of the built grid against the true map.
+
+    unknown_is_free: the scenario's key of that name (the simulator's rays pass the true map's unknown cells)."""
+    t_occ, t_free, t_res, t_origin = load_map(truth_yaml)
+    walls = true_walls(t_occ, t_free, unknown_is_free)
     b_occ, b_free, b_res, b_origin = load_map(built_yaml)
-    occ = resample(b_occ, b_res, b_origin, t_occ.shape, t_res, t_origin)
-    free = resample(b_free, b_res, b_origin, t_occ.shape, t_res, t_origin)
+    occ = resample(b_occ, b_res, b_origin, walls.shape, t_res, t_origin)
+    free = resample(b_free, b_res, b_origin, walls.shape, t_res, t_origin)
     # Built cells outside the true map's raster cannot be right.
     outside = int(b_occ.sum()) - int(occ.sum()) if b_res == t_res else 0
-    near_truth = dilate(t_occ, tolerance)
+    near_truth = dilate(walls, tolerance)
     true_hits = int((occ & near_truth).sum())
     built = int(occ.sum()) + max(0, outside)
-    seen = t_occ & dilate(free, tolerance)
+    seen = walls & dilate(free, tolerance)
     found = int((seen & dilate(occ, tolerance)).sum())
     return {"precision": true_hits / built if built else float("nan"),
             "recall": found / int(seen.sum()) if seen.any() else float("nan"),

@@ -117,6 +117,19 @@ def before_and_after(truth, odometry_in_map, corrected):
     return before.position, after.position
 
 
+def at_keyframes(truth, keyframes, *estimates):
+    """Position errors (m) at the stamps of the loop-closed keyframe path, of it and of each other estimate
+    (interpolated there), over the keyframes where all of them and the truth have a position; None if none has."""
+    rows = []
+    for t, x, y, *_ in keyframes:
+        g = position_at(truth, t, max_gap=0.2)
+        others = [position_at(e, t) for e in estimates]
+        if g is None or any(o is None for o in others):
+            continue
+        rows.append([math.hypot(x - g[0], y - g[1])] + [math.hypot(o[0] - g[0], o[1] - g[1]) for o in others])
+    return np.array(rows).T if rows else None
+
+
 def height_errors(true_heights, estimated_heights):
     """A 3D pose tracker's height against the true ground height under the agent: (RMS, final, largest |error|)
     in m, or None. Matched to the nearest truth sample within 0.1 s."""

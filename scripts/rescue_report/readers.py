@@ -21,6 +21,7 @@ class Run:
     detections: dict = field(default_factory=dict)   # agent -> {uid} tags read
     starts: dict = field(default_factory=dict)       # agent -> (x, y, yaw) of <agent>/odom in the map
     corrected: dict = field(default_factory=dict)    # agent -> the station's last corrected path [(t, x, y, yaw)]
+    loop_closed: dict = field(default_factory=dict)  # robot -> the global grid's last loop-closed keyframe path [(t, x, y, yaw)]
     heights: dict = field(default_factory=dict)      # agent -> ([(t, true z)], [(t, estimated z)])
     tilts: dict = field(default_factory=dict)        # agent -> pitch of its tilted laser (rad, down positive)
     monitor_cmds: list = field(default_factory=list)  # (t, robot, type, uid): the monitoring agent's orders
@@ -64,7 +65,8 @@ def read_bag(path):
         # /link/...: the team link's copies of the agents' topics at the command post (the demo's one master).
         wanted = [t for t in topics if not t.startswith("/link/") and
                   t.endswith(("/ground_truth", "/odom", "/wheel_odom", "/rfid/detections", "/pose3d")) or
-                  (t.startswith("/station/") and t.endswith("/corrected_path")) or t in MISC_TOPICS]
+                  (t.startswith("/station/") and t.endswith(("/corrected_path", "/loop_closed_path"))) or
+                  t in MISC_TOPICS]
         for topic, m, _ in bag.read_messages(topics=wanted):
             if topic.endswith("/ground_truth"):
                 a = topic.split("/")[2]
@@ -78,9 +80,10 @@ def read_bag(path):
                 a = topic.split("/")[1] + (WHEEL_ONLY if topic.endswith("/wheel_odom") else "")
                 p, c = m.pose.pose.position, m.pose.covariance
                 run.odom.setdefault(a, []).append((m.header.stamp.to_sec(), p.x, p.y, yaw_of(m.pose.pose.orientation), c[0], c[7], c[35]))
-            elif topic.endswith("/corrected_path"):
-                run.corrected[topic.split("/")[2]] = [(p.header.stamp.to_sec(), p.pose.position.x, p.pose.position.y,
-                                                       yaw_of(p.pose.orientation)) for p in m.poses]
+            elif topic.endswith("/corrected_path") or topic.endswith("/loop_closed_path"):
+                poses = [(p.header.stamp.to_sec(), p.pose.position.x, p.pose.position.y, yaw_of(p.pose.orientation))
+                         for p in m.poses]
+                (run.corrected if topic.endswith("/corrected_path") else run.loop_closed)[topic.split("/")[2]] = poses
             elif topic == "/sim/tag_drops":
                 run.drops.append((m.header.stamp.to_sec(), m.agent, m.uid, m.pose.pose.position.x, m.pose.pose.position.y))
             elif topic == "/sim/radio":

@@ -311,7 +311,7 @@ def truth_map_yaml(ctx):
     return path if os.path.exists(path) else None
 
 
-def map_quality_table(L, maps, truth_yaml, summary):
+def map_quality_table(L, maps, truth_yaml, summary, unknown_is_free=False):
     """Precision and recall of the global grid's occupied cells against the true map (map_quality), with laser loop
     closure (global_grid) and without it (global_grid_without_loops, when the station wrote one)."""
     grids = [("with laser loop closure", "global_grid.yaml"), ("without (RFID-SLAM alone)", "global_grid_without_loops.yaml")]
@@ -322,14 +322,17 @@ def map_quality_table(L, maps, truth_yaml, summary):
     for name, grid in grids:
         for tol in (1, 2):
             try:
-                rows.append((name, map_quality.map_quality(grid, truth_yaml, tolerance=tol)))
+                q = map_quality.map_quality(grid, truth_yaml, tolerance=tol, unknown_is_free=unknown_is_free)
+                rows.append((name, q))
             except (OSError, ValueError, KeyError) as e:
                 L.append("Map quality not measured: %s.\n" % e)
                 return
     L.append("Map quality: the global grid against the true building map (`%s`), both in the map frame (aligned by "
-             "the agents' known start poses). Precision: built occupied cells with a true wall within the tolerance; "
+             "the agents' known start poses). True walls: the cells the simulated lasers can hit (solid cells beside open "
+             "ones; solid: occupied%s). Precision: built occupied cells with a true wall within the tolerance; "
              "recall: true wall cells bordering what the grid saw free that the grid marks occupied within it "
-             "(`bench/global_map_quality` reruns it on any run's output):\n" % os.path.basename(truth_yaml))
+             "(`bench/global_map_quality` reruns it on any run's output):\n" % (
+                 os.path.basename(truth_yaml), "" if unknown_is_free else ", and unknown as the simulator takes it"))
     L.append("| grid | tolerance | precision | recall | built occupied cells | true wall cells seen |")
     L.append("|---|---|---:|---:|---:|---:|")
     for name, r in rows:
@@ -345,7 +348,30 @@ def map_quality_table(L, maps, truth_yaml, summary):
     summary["map_quality"] = q
 
 
-def maps_section(L, out, facts, height, summary, truth_yaml=None):
+def loop_closure_table(L, loop_rows):
+    """Each robot's position error at the global grid's keyframes: its odometry, RFID-SLAM's corrected path, and the
+    placement after the laser loop closure (the last one, over the whole mission)."""
+    if not loop_rows:
+        return
+    L.append("Trajectory errors at the global grid's keyframes (position RMS against ground truth, m): each robot's "
+             "odometry, RFID-SLAM's corrected path, and the keyframes as the laser loop closure placed them "
+             "(`/station/<robot>/loop_closed_path`; its last run, over the whole mission; "
+             "`trajectories/<robot>_loop_closed.tum`):\n")
+    L.append("| robot | keyframes | odometry | RFID-SLAM | with laser loop closure | change against RFID-SLAM |")
+    L.append("|---|---:|---:|---:|---:|---:|")
+    for r in loop_rows:
+        L.append("| %s | %d | %.3f | %.3f | %.3f | %+.0f %% |" % (
+            r["agent"], r["keyframes"], r["odometry_rms_m"], r["rfid_slam_rms_m"], r["loop_closed_rms_m"],
+            100.0 * (r["loop_closed_rms_m"] - r["rfid_slam_rms_m"]) / max(r["rfid_slam_rms_m"], 1e-9)))
+    if len(loop_rows) > 1:
+        e = np.concatenate([r["errors"] for r in loop_rows], axis=1)
+        o, c, lc = rms(e[1]), rms(e[2]), rms(e[0])
+        L.append("| **robots jointly** | %d | %.3f | %.3f | %.3f | %+.0f %% |" % (
+            e.shape[1], o, c, lc, 100.0 * (lc - c) / max(c, 1e-9)))
+    L.append("")
+
+
+def maps_section(L, out, facts, height, summary, truth_yaml=None, unknown_is_free=False, loop_rows=()):
     L.append("## Maps\n")
     maps = os.path.join(out, "maps")
 
@@ -360,7 +386,8 @@ def maps_section(L, out, facts, height, summary, truth_yaml=None):
                      "`maps/global_grid_without_loops.*` without it)" if have("global_grid_without_loops.yaml") else ""))
         L.append("![global grid](maps/global_grid.png)\n")
         if truth_yaml and have("global_grid.yaml"):
-            map_quality_table(L, maps, truth_yaml, summary)
+            map_quality_table(L, maps, truth_yaml, summary, unknown_is_free)
+        loop_closure_table(L, loop_rows)
     else:
         L.append("The station's global grid wrote no image in this run.\n")
     if have("lurker1_elevation_height.png"):
@@ -468,7 +495,8 @@ def write_report(path, ctx):
                         ctx.get("t0", 0.0), summary)
     victims_section(L, ctx["out"], sc, ctx["run"], ctx.get("t0", 0.0), summary)
     command_post.section(L, ctx["out"], sc, ctx["run"], ctx.get("t0", 0.0), summary)
-    maps_section(L, ctx["out"], facts, ctx["height"], summary, truth_map_yaml(ctx))
+    maps_section(L, ctx["out"], facts, ctx["height"], summary, truth_map_yaml(ctx),
+                 bool(ctx["scenario"].get("unknown_is_free", False)), ctx.get("loop_rows", ()))
     geo = ctx["geo"]
     L.append("## Files\n")
     L.append("- `trajectories/*.csv`: ground truth and estimates per agent (t, x, y, yaw; estimates with variances)")

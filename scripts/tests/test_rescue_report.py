@@ -291,7 +291,8 @@ def write_map(path, occupied, free, resolution=0.05, origin=(0.0, 0.0)):
 
 
 def test_map_quality_counts_walls_within_the_tolerance(tmp_path):
-    # A true room: walls on rows 10 and 30 of columns 10..30 (21 cells each), free between them.
+    # A true room: walls on rows 10 and 30 of columns 10..30 (21 cells each), free between them; the grey around it
+    # open ground (unknown_is_free), so the true walls are the occupied cells alone.
     occ = np.zeros((40, 40), dtype=bool)
     occ[10, 10:31] = occ[30, 10:31] = True
     free = np.zeros_like(occ)
@@ -312,15 +313,68 @@ def test_map_quality_counts_walls_within_the_tolerance(tmp_path):
         so, sf = np.zeros((44, 44), dtype=bool), np.zeros((44, 44), dtype=bool)
         so[2:42, 2:42], sf[2:42, 2:42] = o, f
         return write_map(tmp_path / name, so, sf, origin=(-0.1, -0.1))
-    q = map_quality.map_quality(built("built", b_occ, b_free), truth, tolerance=1)
+    q = map_quality.map_quality(built("built", b_occ, b_free), truth, tolerance=1, unknown_is_free=True)
     assert q["built_occupied_cells"] == 47
     assert q["precision"] == pytest.approx(21 / 47)
     assert q["true_occupied_seen_cells"] == 21  # the lower wall only
     assert q["recall"] == pytest.approx(1.0)
-    q3 = map_quality.map_quality(built("built", b_occ, b_free), truth, tolerance=3)
+    q3 = map_quality.map_quality(built("built", b_occ, b_free), truth, tolerance=3, unknown_is_free=True)
     assert q3["precision"] == pytest.approx(42 / 47)
     # Half the lower wall missing: columns 10..19 built, so true columns 10..20 are found within one cell.
     b_occ[9, 20:31] = False
-    q = map_quality.map_quality(built("half", b_occ, b_free), truth, tolerance=1)
+    q = map_quality.map_quality(built("half", b_occ, b_free), truth, tolerance=1, unknown_is_free=True)
     assert q["recall"] == pytest.approx(11 / 21)
     assert q["precision"] == pytest.approx(10 / 36)
+
+
+def test_map_quality_takes_the_simulators_solid_unknown_cells_as_walls(tmp_path):
+    # A laser map's corridor: free rows 11..19 of columns 10..30, its lower wall (row 10) with a gap at columns
+    # 19..21, unknown (grey) everywhere else: the simulator's rays stop at the unknown cells, the gap's (row 10) and
+    # those beyond the corridor's ends and upper side alike.
+    occ = np.zeros((40, 40), dtype=bool)
+    occ[10, 10:31] = True
+    occ[10, 19:22] = False
+    free = np.zeros_like(occ)
+    free[11:20, 10:31] = True
+    truth = write_map(tmp_path / "truth", occ, free)
+    walls = map_quality.true_walls(*map_quality.load_map(truth)[:2])
+    assert walls[10, 19:22].all() and walls[20, 10:31].all() and walls[11:20, 9].all()
+    assert not walls[5, 5] and not walls[8, 20]  # solid, but no open cell beside it: no laser reaches it
+    # Built: the lower wall, gap included (the rays hit the unknown cells there), and the upper side.
+    b_occ = np.zeros_like(occ)
+    b_occ[10, 10:31] = True
+    b_occ[20, 10:31] = True
+    b_free = free.copy()
+    built = write_map(tmp_path / "built", b_occ, b_free)
+    q = map_quality.map_quality(built, truth, tolerance=1)
+    assert q["precision"] == pytest.approx(1.0)
+    # The true walls ring the corridor: rows 10 and 20 of columns 9..31 (23 each) and the ends, columns 9 and 31 of
+    # rows 11..19 (9 each); of the ends only rows 11 and 19 lie within a cell of a built wall.
+    assert q["true_occupied_seen_cells"] == 23 + 23 + 18
+    assert q["recall"] == pytest.approx((23 + 23 + 4) / 64)
+    # Were the map's unknown cells open ground, the true walls would be the 18 occupied cells of row 10 alone: the
+    # built gap's middle (column 20) and the upper side would be wrong.
+    q_open = map_quality.map_quality(built, truth, tolerance=1, unknown_is_free=True)
+    assert q_open["precision"] == pytest.approx(20 / 42)
+    assert q_open["true_occupied_seen_cells"] == 18 and q_open["recall"] == pytest.approx(1.0)
+
+
+def test_loop_closure_errors_are_taken_at_the_keyframes_and_tabled():
+    truth = [(0.1 * k, 0.1 * k, 0.0, 0.0) for k in range(101)]  # 1 m/s along x for 10 s
+    keyframes = [(1.0 * k, 0.1 * k * 10 + 0.1, 0.0, 0.0) for k in range(1, 10)]  # 0.1 m ahead everywhere
+    odometry = [(0.5 * k, 0.05 * k * 10, 0.4, 0.0) for k in range(21)]  # 0.4 m to the side
+    corrected = [(0.5 * k, 0.05 * k * 10, 0.0, 0.0) for k in range(9)]  # only to t = 4 s: right on the truth there
+    e = metrics.at_keyframes(truth, keyframes, odometry, corrected)
+    assert e.shape == (3, 4)  # t = 1..4 s: where the corrected path has a position
+    assert np.allclose(e[0], 0.1) and np.allclose(e[1], 0.4) and np.allclose(e[2], 0.0)
+    assert metrics.at_keyframes(truth, [(50.0, 0.0, 0.0, 0.0)], odometry) is None
+    rows = [{"agent": "zerg1", "type": "zerg", "keyframes": 4, "odometry_rms_m": 0.4, "rfid_slam_rms_m": 0.2,
+             "loop_closed_rms_m": 0.1, "errors": np.array([[0.1] * 4, [0.4] * 4, [0.2] * 4])},
+            {"agent": "zerg2", "type": "zerg", "keyframes": 2, "odometry_rms_m": 0.4, "rfid_slam_rms_m": 0.1,
+             "loop_closed_rms_m": 0.2, "errors": np.array([[0.2] * 2, [0.4] * 2, [0.1] * 2])}]
+    L = []
+    report.loop_closure_table(L, rows)
+    text = "\n".join(L)
+    assert "| zerg1 | 4 | 0.400 | 0.200 | 0.100 | -50 % |" in text and "| zerg2 | 2 | 0.400 | 0.100 | 0.200 | +100 % |" in text
+    c, lc = math.sqrt((4 * 0.04 + 2 * 0.01) / 6), math.sqrt((4 * 0.01 + 2 * 0.04) / 6)
+    assert "| **robots jointly** | 6 | 0.400 | %.3f | %.3f |" % (c, lc) in text

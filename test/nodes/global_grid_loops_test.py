@@ -7,8 +7,11 @@ RFID-SLAM's corrections between tags leave). Asserted:
 - the loop closure ran and kept loop edges (its diagnostics);
 - the grid it renders matches the true building better than the one without loop closure (saved beside it), in
   precision and recall (rescue_report.map_quality within one cell), and its precision reaches 0.6;
-- bad scans (all NaN, all inf, too few points) among the good ones stop nothing: the renders go on.
+- bad scans (all NaN, all inf, too few points) among the good ones stop nothing: the renders go on;
+- ~close_loops (the mission's end) runs one over every keyframe at once, the loop-closed keyframe path it publishes
+  lies nearer the truth than the corrected path, and the kept loop edges are saved beside the grid.
 """
+import bisect
 import math
 import os
 import sys
@@ -21,8 +24,9 @@ import rostest
 import tf2_ros
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, TransformStamped
-from nav_msgs.msg import OccupancyGrid, Path
+from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from sensor_msgs.msg import LaserScan
+from std_srvs.srv import Trigger
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "scripts"))
@@ -85,12 +89,15 @@ def drifting(truth, deg_per_m=0.4):
 
 
 def wobbling(truth):
-    """The truth with a smooth error along the path (m of travel s): a corrected path between its tags."""
+    """The truth with a smooth error along the path (m of travel s): a corrected path between its tags, which begins
+    at the known start pose as RFID-SLAM's does and strays from the truth about as far as the odometry's covariance
+    says (0.06 m/sqrt(m), up to 0.4 m)."""
     out, s = [], 0.0
     for i, p in enumerate(truth):
         if i:
             s += math.hypot(p[0] - truth[i - 1][0], p[1] - truth[i - 1][1])
-        out.append((p[0] + 0.4 * math.sin(s / 3.0), p[1] + 0.4 * math.cos(s / 4.0),
+        a = min(0.4, 0.06 * math.sqrt(s))
+        out.append((p[0] + a * math.sin(s / 3.0), p[1] + a * math.cos(s / 4.0),
                     p[2] + math.radians(3.0) * math.sin(s / 5.0)))
     return out
 
@@ -126,8 +133,11 @@ class GlobalGridLoops(unittest.TestCase):
         rospy.Subscriber("/diagnostics", DiagnosticArray, on_diag)
         grids = []
         rospy.Subscriber("/global_grid", OccupancyGrid, lambda m: grids.append(m.header.stamp))
+        loop_paths = []
+        rospy.Subscriber("/zerg1/loop_closed_path", Path, loop_paths.append)
         scan_pub = rospy.Publisher("/zerg1/scan", LaserScan, queue_size=50)
         path_pub = rospy.Publisher("/station/zerg1/corrected_path", Path, queue_size=2, latch=True)
+        odom_pub = rospy.Publisher("/zerg1/odom", Odometry, queue_size=50)
         tf = tf2_ros.TransformBroadcaster()
         rospy.sleep(1.0)
         truth = loop_path()
@@ -143,6 +153,18 @@ class GlobalGridLoops(unittest.TestCase):
             t.transform.translation.x, t.transform.translation.y = o[0], o[1]
             t.transform.rotation.z, t.transform.rotation.w = math.sin(o[2] / 2), math.cos(o[2] / 2)
             tf.sendTransform(t)
+            # The odometry with its covariance, accumulated per axis as the stack's trackers publish it (0.05 m/sqrt(m),
+            # 0.02 rad/sqrt(m)): the loop closure's path edges take their covariance from it, its priors their sigma.
+            od = Odometry()
+            od.header.stamp, od.header.frame_id, od.child_frame_id = stamp, "zerg1/odom", "zerg1/base_link"
+            od.pose.pose.position.x, od.pose.pose.position.y = o[0], o[1]
+            od.pose.pose.orientation = t.transform.rotation
+            travelled = 0.1 * i
+            cov = [0.0] * 36
+            cov[0] = cov[7] = 0.05 ** 2 * travelled
+            cov[35] = 0.02 ** 2 * travelled
+            od.pose.covariance = cov
+            odom_pub.publish(od)
             ps = PoseStamped()
             ps.header.stamp, ps.header.frame_id = stamp, "map"
             ps.pose.position.x, ps.pose.position.y = c[0], c[1]
@@ -184,6 +206,7 @@ class GlobalGridLoops(unittest.TestCase):
             time.sleep(0.5)
         self.assertGreaterEqual(len(grids), n + 2, "no render after the loop closure")
         kept = int(diag.get("loop edges kept", "0"))
+        self.assertGreater(int(diag.get("path edges from the odometry's covariance", "0")), 100, diag)
         self.assertGreaterEqual(kept, 5, diag)
         truth_map = write_truth(prefix + "_truth")
         looped = map_quality(prefix + ".yaml", truth_map, 1)
@@ -194,6 +217,33 @@ class GlobalGridLoops(unittest.TestCase):
         self.assertGreater(looped["precision"], plain["precision"] + 0.1, why)
         self.assertGreater(looped["recall"], plain["recall"], why)
         self.assertGreater(looped["precision"], 0.6, why)
+        # The mission's end: ~close_loops runs one over every keyframe now and renders with it; the loop-closed
+        # keyframe path is nearer the truth than the corrected path it started from, and the kept loop edges are saved.
+        rospy.wait_for_service("/global_grid/close_loops", 10.0)
+        before = len(loop_paths)
+        answer = rospy.ServiceProxy("/global_grid/close_loops", Trigger)()
+        self.assertTrue(answer.success, answer.message)
+        self.assertIn("kept", answer.message)
+        end = time.monotonic() + 10.0
+        while time.monotonic() < end and len(loop_paths) <= before:
+            time.sleep(0.2)
+        self.assertGreater(len(loop_paths), before, "no loop_closed_path after close_loops")
+        poses = loop_paths[-1].poses
+        self.assertGreater(len(poses), 100)
+        stamps = [p.header.stamp.to_sec() for p in path.poses]  # step k's stamp (truth[k], corrected[k])
+        looped_err, corrected_err = [], []
+        for ps in poses:
+            k = min(bisect.bisect_left(stamps, ps.header.stamp.to_sec() - 1e-6), len(stamps) - 1)
+            looped_err.append(math.hypot(ps.pose.position.x - truth[k][0], ps.pose.position.y - truth[k][1]))
+            corrected_err.append(math.hypot(corrected[k][0] - truth[k][0], corrected[k][1] - truth[k][1]))
+        looped_rms, corrected_rms = [math.sqrt(np.mean(np.square(e))) for e in (looped_err, corrected_err)]
+        rospy.loginfo("close_loops: %s; keyframe path RMS %.3f m, corrected path %.3f m", answer.message, looped_rms,
+                      corrected_rms)
+        self.assertLess(looped_rms, 0.7 * corrected_rms, answer.message)
+        with open(prefix + "_loop_edges.csv") as f:
+            rows = f.read().splitlines()
+        self.assertEqual(rows[0].split(",")[:4], ["from_robot", "from_stamp", "to_robot", "to_stamp"])
+        self.assertGreaterEqual(len(rows) - 1, 5)
 
 
 if __name__ == "__main__":

@@ -61,14 +61,20 @@ struct GlobalGridNodeOptions {
   std::string team_file;                    // rescue_common/team.h (pedestrians are skipped)
   // Laser loop closure (rescue_slam LaserLoopCloser) over the keyframes placed by the corrected paths.
   bool loop_closure = true;
-  double loop_closure_period = 60.0;    // s between loop-closure runs (in their own thread, at low priority)
-  double loop_sigma_d = 0.05;           // m/sqrt(m): odometry between keyframes (the path edges)
-  double loop_sigma_theta = 0.02;       // rad/sqrt(m)
-  double loop_prior_sigma_xy = 1.0;     // m: the corrected paths as priors, one every 5 m of travel
-  double loop_prior_sigma_theta = 0.1;  // rad
-  double loop_candidate_radius = 5.0;  // m between keyframe estimates for a loop candidate
-  double loop_search_xy = 2.0;         // m, half-width of the match's search window
-  double loop_min_score = 0.6;         // mean likelihood-field value for a loop edge
+  double loop_closure_period = 60.0;  // s between loop-closure runs (in their own thread, at low priority)
+  // The path edges' covariance: the growth of the robot's own odometry covariance (/<robot>/odom) between the two
+  // keyframes; without it (false, or no odometry message near a keyframe) this model:
+  bool loop_odometry_covariance = true;
+  double loop_sigma_d = 0.05;      // m/sqrt(m): odometry between keyframes (the path edges)
+  double loop_sigma_theta = 0.02;  // rad/sqrt(m)
+  // The corrected paths as priors, one every 5 m of travel: position sigma the robot's odometry's at the keyframe
+  // (loop_odometry_covariance) within [loop_prior_min_sigma_xy, loop_prior_sigma_xy]; without it, loop_prior_sigma_xy.
+  double loop_prior_sigma_xy = 1.0;       // m
+  double loop_prior_min_sigma_xy = 0.05;  // m
+  double loop_prior_sigma_theta = 0.1;    // rad
+  double loop_candidate_radius = 5.0;     // m between keyframe estimates for a loop candidate
+  double loop_search_xy = 2.0;            // m, half-width of the match's search window
+  double loop_min_score = 0.6;            // mean likelihood-field value for a loop edge
 };
 rescue_common::ParameterSet<GlobalGridNodeOptions> globalGridParameters();
 

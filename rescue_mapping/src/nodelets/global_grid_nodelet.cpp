@@ -5,12 +5,17 @@
 // puts those placed keyframes (every robot's) into rescue_slam's LaserLoopCloser every ~loop_closure_period: loops
 // verified by scan-to-submap matches bend the placement further (each keyframe keeps the correction it got, applied
 // to its corrected-path pose at later renders). Out: "global_grid" (nav_msgs/OccupancyGrid, map frame, latched;
-// loop-closed once a run has finished) and, under ~save_prefix, map_server PGM + YAML and a PNG, and the same without
-// the loop closure under <save_prefix>_without_loops.
+// loop-closed once a run has finished), "<robot>/loop_closed_path" (nav_msgs/Path, map frame, latched: the robot's
+// base pose at each keyframe as the loop closure placed it, once a run has finished; the corrected path's poses at
+// the keyframes before that) and, under ~save_prefix, map_server PGM + YAML and a PNG, and the same without the loop
+// closure under <save_prefix>_without_loops, and the kept loop edges in <save_prefix>_loop_edges.csv.
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <deque>
+#include <fstream>
+#include <iomanip>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -22,11 +27,13 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
+#include <std_srvs/Trigger.h>
 #include <tf2/utils.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -98,6 +105,18 @@ class GlobalGridNodelet : public nodelet::Nodelet {
                                                    std::lock_guard<std::mutex> l(mutex_);
                                                    robots_[r].path = p;
                                                  });
+      rb.loop_path_pub = nh.advertise<nav_msgs::Path>(r + "/loop_closed_path", 1, true);
+      if (o.loop_closure && o.loop_odometry_covariance)
+        rb.odom_sub =
+            nh.subscribe<nav_msgs::Odometry>("/" + r + "/odom", 20, [this, r](const nav_msgs::Odometry::ConstPtr& m) {
+              const auto& c = m->pose.covariance;
+              const Eigen::Vector3d v(c[0], c[7], c[35]);
+              if (!v.allFinite() || v.minCoeff() < 0.0) return;  // a broken covariance: the model takes over there
+              std::lock_guard<std::mutex> l(mutex_);
+              auto& h = robots_[r].odom_variance;
+              const double t = m->header.stamp.toSec();
+              if (h.empty() || t > h.back().first) h.emplace_back(t, v);
+            });
     }
     grid_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("global_grid", 1, true);
     diagnostics_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
@@ -108,6 +127,7 @@ class GlobalGridNodelet : public nodelet::Nodelet {
         nh.createWallTimer(ros::WallDuration(render_period_), [this](const ros::WallTimerEvent&) { render(); });
     diag_timer_ =
         nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    close_loops_srv_ = pnh.advertiseService("close_loops", &GlobalGridNodelet::closeLoops, this);
     if (o.loop_closure) loop_thread_ = std::thread([this]() { loopClosureThread(); });
   }
 
@@ -121,8 +141,11 @@ class GlobalGridNodelet : public nodelet::Nodelet {
   struct Robot {
     std::deque<sensor_msgs::LaserScan::ConstPtr> queue;
     std::vector<Keyframe> keyframes;
+    std::vector<std::pair<double, Eigen::Vector3d>> odom_history;   // (stamp, odom base pose) of every scan taken
+    std::vector<std::pair<double, Eigen::Vector3d>> odom_variance;  // (stamp, variance of x, y, yaw) of /<robot>/odom
     nav_msgs::Path::ConstPtr path;
-    ros::Subscriber scan_sub, path_sub;
+    ros::Subscriber scan_sub, path_sub, odom_sub;
+    ros::Publisher loop_path_pub;
   };
 
   void drain() {
@@ -151,6 +174,8 @@ class GlobalGridNodelet : public nodelet::Nodelet {
           ++bad_;
           continue;
         }
+        auto& history = kv.second.odom_history;
+        if (history.empty() || k.t > history.back().first) history.emplace_back(k.t, k.odom_base);
         auto& kf = kv.second.keyframes;
         if (!kf.empty()) {
           const Eigen::Vector3d d = composePose(inversePose(kf.back().odom_base), k.odom_base);
@@ -165,7 +190,7 @@ class GlobalGridNodelet : public nodelet::Nodelet {
     }
   }
 
-  // Corrected base pose at t from a path (nearest pose within 0.5 s).
+  // Corrected base pose at t from a path alone (its nearest pose within 0.5 s): the fallback of placeAt.
   static bool poseAt(const nav_msgs::Path& p, double t, Eigen::Vector3d* out) {
     if (p.poses.empty()) return false;
     auto it = std::lower_bound(p.poses.begin(), p.poses.end(), t, [](const geometry_msgs::PoseStamped& s, double v) {
@@ -175,10 +200,82 @@ class GlobalGridNodelet : public nodelet::Nodelet {
     if (it != p.poses.begin() && std::abs((it - 1)->header.stamp.toSec() - t) < std::abs(it->header.stamp.toSec() - t))
       --it;
     if (std::abs(it->header.stamp.toSec() - t) > 0.5) return false;
+    *out = pathPose(*it);
+    return out->allFinite();
+  }
+
+  static Eigen::Vector3d pathPose(const geometry_msgs::PoseStamped& s) {
     geometry_msgs::Transform tr;
-    tr.translation.x = it->pose.position.x, tr.translation.y = it->pose.position.y;
-    tr.rotation = it->pose.orientation;
-    *out = pose2d(tr);
+    tr.translation.x = s.pose.position.x, tr.translation.y = s.pose.position.y;
+    tr.rotation = s.pose.orientation;
+    return pose2d(tr);
+  }
+
+  // The robot's odometry base pose at t, interpolated between the scans around it (at most 0.5 s apart).
+  static bool odomAt(const Robot& rb, double t, Eigen::Vector3d* out) {
+    const auto& h = rb.odom_history;
+    auto it = std::lower_bound(h.begin(), h.end(), t,
+                               [](const std::pair<double, Eigen::Vector3d>& s, double v) { return s.first < v; });
+    if (it == h.end() || it == h.begin()) {
+      if (it != h.end() && it->first == t) return *out = it->second, true;
+      return false;
+    }
+    const auto& a = *(it - 1);
+    const auto& b = *it;
+    if (b.first - a.first > 0.5) return false;
+    const double w = (t - a.first) / (b.first - a.first);
+    *out = composePose(a.second, w * rescue_common::relativePose(a.second, b.second));
+    return true;
+  }
+
+  // The variance of the robot's odometry at t: its message nearest to t, within 0.5 s.
+  static bool varianceAt(const Robot& rb, double t, Eigen::Vector3d* out) {
+    const auto& h = rb.odom_variance;
+    auto it = std::lower_bound(h.begin(), h.end(), t,
+                               [](const std::pair<double, Eigen::Vector3d>& s, double v) { return s.first < v; });
+    if (it == h.end() || (it != h.begin() && t - (it - 1)->first < it->first - t)) {
+      if (it == h.begin()) return false;
+      --it;
+    }
+    if (std::abs(it->first - t) > 0.5) return false;
+    *out = it->second;
+    return true;
+  }
+
+  // The corrected base pose at a keyframe (stamp t, odometry base pose odom_base). The corrected path is sparse (the
+  // odometry the station receives, ~2 Hz) and the nearest of its poses can lie a quarter second away: on a robot
+  // turning on the spot several degrees, which at 4 m draws a wall 0.2-0.3 m off. The path's correction of the
+  // odometry (path pose x odometry pose^-1 at each of its stamps) changes slowly, so it is interpolated between the
+  // path's poses around t (or taken from the nearest within 1 s at the path's ends) and applied to the keyframe's own
+  // odometry pose. Without odometry at the path's stamps, the nearest path pose (poseAt).
+  static bool placeAt(const Robot& rb, double t, const Eigen::Vector3d& odom_base, Eigen::Vector3d* out) {
+    const auto& poses = rb.path->poses;
+    if (poses.empty()) return false;
+    auto it = std::lower_bound(poses.begin(), poses.end(), t, [](const geometry_msgs::PoseStamped& s, double v) {
+      return s.header.stamp.toSec() < v;
+    });
+    auto correctionAt = [&rb](const geometry_msgs::PoseStamped& s, Eigen::Vector3d* c) {
+      Eigen::Vector3d o;
+      if (!odomAt(rb, s.header.stamp.toSec(), &o)) return false;
+      *c = composePose(pathPose(s), inversePose(o));
+      return c->allFinite();
+    };
+    Eigen::Vector3d c0, c1, c;
+    const bool before = it != poses.begin() && correctionAt(*(it - 1), &c0);
+    const bool after = it != poses.end() && correctionAt(*it, &c1);
+    if (before && after && it->header.stamp.toSec() - (it - 1)->header.stamp.toSec() < 5.0) {
+      const double t0 = (it - 1)->header.stamp.toSec(), t1 = it->header.stamp.toSec();
+      const double w = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
+      c = c0 + w * (c1 - c0);
+      c.z() = c0.z() + w * std::remainder(c1.z() - c0.z(), 2.0 * M_PI);
+    } else if (before && t - (it - 1)->header.stamp.toSec() <= 1.0) {
+      c = c0;
+    } else if (after && it->header.stamp.toSec() - t <= 1.0) {
+      c = c1;
+    } else {
+      return poseAt(*rb.path, t, out);
+    }
+    *out = composePose(c, odom_base);
     return out->allFinite();
   }
 
@@ -196,7 +293,7 @@ class GlobalGridNodelet : public nodelet::Nodelet {
       for (size_t i = 0; i < kv.second.keyframes.size(); ++i) {
         const Keyframe& k = kv.second.keyframes[i];
         Eigen::Vector3d corrected;
-        if (!poseAt(*kv.second.path, k.t, &corrected)) continue;
+        if (!placeAt(kv.second, k.t, k.odom_base, &corrected)) continue;
         placed.push_back(
             {composePose(corrected, composePose(inversePose(k.odom_base), k.odom_laser)), &k, &kv.first, i});
       }
@@ -228,12 +325,34 @@ class GlobalGridNodelet : public nodelet::Nodelet {
     const OccupancyGrid grid = looped ? renderGrid(placed) : *plain;  // not looped: no corrections, plain is due
     render_s_ = (ros::WallTime::now() - t0).toSec();
     rendered_ = placed.size();
+    const std::map<std::string, nav_msgs::Path> paths = keyframePaths(placed);
     l.unlock();
     publish(grid);
+    for (const auto& kv : paths) robots_.at(kv.first).loop_path_pub.publish(kv.second);
     if (!save_prefix_.empty()) {
       save(grid, save_prefix_);
       if (loop_options_.loop_closure && plain) save(*plain, save_prefix_ + "_without_loops");
     }
+  }
+
+  // Per robot, its base pose at each placed keyframe (laser pose x (base-to-laser mount)^-1), in stamp order.
+  std::map<std::string, nav_msgs::Path> keyframePaths(const std::vector<Placed>& placed) const {
+    std::map<std::string, nav_msgs::Path> paths;
+    for (const Placed& p : placed) {
+      const Eigen::Vector3d base =
+          composePose(p.laser, inversePose(composePose(inversePose(p.k->odom_base), p.k->odom_laser)));
+      nav_msgs::Path& path = paths[*p.robot];
+      path.header.frame_id = map_frame_;
+      geometry_msgs::PoseStamped ps;
+      ps.header.frame_id = map_frame_;
+      ps.header.stamp.fromSec(p.k->t);
+      ps.pose.position.x = base.x(), ps.pose.position.y = base.y();
+      ps.pose.orientation.z = std::sin(0.5 * base.z()), ps.pose.orientation.w = std::cos(0.5 * base.z());
+      path.poses.push_back(ps);
+    }
+    const ros::Time now = ros::Time::now();
+    for (auto& kv : paths) kv.second.header.stamp = now;
+    return paths;
   }
 
   void save(const OccupancyGrid& grid, const std::string& prefix) {
@@ -278,8 +397,7 @@ class GlobalGridNodelet : public nodelet::Nodelet {
     grid_pub_.publish(g);
   }
 
-  // Every loop_closure_period: the keyframes as placed now, through a fresh LaserLoopCloser (laser poses as its
-  // "base", so robots with different laser mounts share it), and per keyframe the correction it made.
+  // Every loop_closure_period, a loop-closure run at low priority.
   void loopClosureThread() {
     // Below the mission's own work: on a loaded station the grid's loop closure waits, the trackers do not.
     if (setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 15) != 0)
@@ -291,75 +409,148 @@ class GlobalGridNodelet : public nodelet::Nodelet {
                             [this]() { return stop_.load(); });
         if (stop_) return;
       }
-      struct Input {
-        std::string robot;
-        size_t index;
-        double t;
-        Eigen::Vector3d laser, odom_laser;  // placed by the corrected path; in the robot's odom frame
-        rescue_slam::LaserScan2D scan;
-      };
-      std::vector<Input> inputs;
-      std::map<std::string, size_t> counts;
-      {
-        std::lock_guard<std::mutex> l(mutex_);
-        for (const Placed& p : placeKeyframes()) {
-          rescue_slam::LaserScan2D s;
-          s.angle_min = p.k->angle_min, s.angle_increment = p.k->angle_increment;
-          s.range_min = p.k->range_min, s.range_max = p.k->range_max;
-          s.ranges = p.k->ranges;
-          inputs.push_back({*p.robot, p.index, p.k->t, p.laser, p.k->odom_laser, std::move(s)});
-        }
-        for (const auto& kv : robots_) counts[kv.first] = kv.second.keyframes.size();
+      runLoopClosure();
+    }
+  }
+
+  // ~close_loops: a loop-closure run over every keyframe so far, now, then a render (and save) with its result; for
+  // the end of a mission, when the periodic run's result may be a period old.
+  bool closeLoops(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    if (!loop_options_.loop_closure) {
+      res.success = false;
+      res.message = "loop closure is off (~loop_closure)";
+      return true;
+    }
+    const size_t n = runLoopClosure();
+    render();
+    std::lock_guard<std::mutex> l(mutex_);
+    res.success = n > 0;
+    char text[256];
+    std::snprintf(text, sizeof(text),
+                  "%zu scans, %d keyframes; %d loop matches tried, %d accepted, %d removed as inconsistent, %d by the "
+                  "final pass, %zu kept; %.1f s",
+                  n, loop_stats_.keyframes, loop_stats_.attempts, loop_stats_.accepted,
+                  loop_stats_.rejected_consistency, loop_stats_.rejected_final, loop_kept_, loop_s_);
+    res.message = n > 0 ? text : "no keyframe placed yet (scans or corrected paths missing)";
+    return true;
+  }
+
+  // The keyframes as placed now, through a fresh LaserLoopCloser (laser poses as its "base", so robots with different
+  // laser mounts share it), and per keyframe the correction it made. Returns the keyframes it took.
+  size_t runLoopClosure() {
+    std::lock_guard<std::mutex> run_lock(loop_run_mutex_);  // the thread's run and the service's, one at a time
+    struct Input {
+      std::string robot;
+      size_t index;
+      double t;
+      Eigen::Vector3d laser, odom_laser;  // placed by the corrected path; in the robot's odom frame
+      rescue_slam::LaserScan2D scan;
+      bool has_variance;
+      Eigen::Vector3d variance;  // of the robot's odometry (x, y, yaw) at the keyframe, if has_variance
+    };
+    std::vector<Input> inputs;
+    std::map<std::string, size_t> counts;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      for (const Placed& p : placeKeyframes()) {
+        rescue_slam::LaserScan2D s;
+        s.angle_min = p.k->angle_min, s.angle_increment = p.k->angle_increment;
+        s.range_min = p.k->range_min, s.range_max = p.k->range_max;
+        s.ranges = p.k->ranges;
+        Eigen::Vector3d variance = Eigen::Vector3d::Zero();
+        const bool has_variance = varianceAt(robots_.at(*p.robot), p.k->t, &variance);
+        inputs.push_back({*p.robot, p.index, p.k->t, p.laser, p.k->odom_laser, std::move(s), has_variance, variance});
       }
-      if (inputs.empty()) continue;
-      const auto t0 = ros::WallTime::now();
-      rescue_slam::LaserLoopClosureOptions lo;
-      lo.max_usable_range = max_range_;
-      lo.candidate_radius = loop_options_.loop_candidate_radius;
-      lo.search_xy = loop_options_.loop_search_xy;
-      lo.min_score = loop_options_.loop_min_score;
-      rescue_slam::LaserLoopCloser closer(lo);
-      std::map<std::string, Eigen::Vector3d> last;
-      rescue_slam::LaserPosePrior prior;
-      prior.covariance = Eigen::Vector3d(loop_options_.loop_prior_sigma_xy * loop_options_.loop_prior_sigma_xy,
-                                         loop_options_.loop_prior_sigma_xy * loop_options_.loop_prior_sigma_xy,
-                                         loop_options_.loop_prior_sigma_theta * loop_options_.loop_prior_sigma_theta)
-                             .asDiagonal();
-      for (const Input& in : inputs) {  // per robot in stamp order (placeKeyframes keeps each robot's order)
-        // Path edges from the robot's own odometry (exact at each scan's stamp; the corrected path is sampled
-        // sparsely), the corrected path as the priors that place them.
-        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-        const auto it = last.find(in.robot);
-        if (it != last.end()) {
-          const Eigen::Vector3d inc = rescue_common::relativePose(it->second, in.odom_laser);
+      for (const auto& kv : robots_) counts[kv.first] = kv.second.keyframes.size();
+    }
+    if (inputs.empty()) return 0;
+    const auto t0 = ros::WallTime::now();
+    rescue_slam::LaserLoopClosureOptions lo;
+    lo.max_usable_range = max_range_;
+    lo.candidate_radius = loop_options_.loop_candidate_radius;
+    lo.search_xy = loop_options_.loop_search_xy;
+    lo.min_score = loop_options_.loop_min_score;
+    rescue_slam::LaserLoopCloser closer(lo);
+    std::map<std::string, const Input*> last;
+    unsigned long from_covariance = 0, from_model = 0;
+    const double sxy = loop_options_.loop_prior_sigma_xy, sth = loop_options_.loop_prior_sigma_theta;
+    const Eigen::Matrix3d path_prior = Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
+    rescue_slam::LaserPosePrior prior;
+    for (const Input& in : inputs) {  // per robot in stamp order (placeKeyframes keeps each robot's order)
+      // Path edges from the robot's own odometry (exact at each scan's stamp; the corrected path is sampled
+      // sparsely), the corrected path as the priors that place them.
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      const auto it = last.find(in.robot);
+      if (it != last.end()) {
+        const Input& prev = *it->second;
+        if (prev.has_variance && in.has_variance) {
+          // What the odometry's own uncertainty grew by (rotation-free in position: the mean of x and y). An absolute
+          // heading (a Zerg's IMU-aided scan matcher) does not grow: the LaserLoopCloser's floors hold it then.
+          const Eigen::Vector3d dv = (in.variance - prev.variance).cwiseMax(0.0);
+          cov(0, 0) = cov(1, 1) = 0.5 * (dv.x() + dv.y());
+          cov(2, 2) = dv.z();
+          ++from_covariance;
+        } else {
+          const Eigen::Vector3d inc = rescue_common::relativePose(prev.odom_laser, in.odom_laser);
           const double d = inc.head<2>().norm();
           cov(0, 0) = cov(1, 1) = loop_options_.loop_sigma_d * loop_options_.loop_sigma_d * d;
           cov(2, 2) = loop_options_.loop_sigma_theta * loop_options_.loop_sigma_theta * d + 0.0025 * inc.z() * inc.z();
+          ++from_model;
         }
-        last[in.robot] = in.odom_laser;
-        prior.pose = in.laser;
-        closer.addScan(in.robot, in.t, in.odom_laser, cov, in.scan, &prior);
       }
-      // Each run is a batch over every keyframe so far: its graph is complete now, so the final consistency pass
-      // (loop edges that still disagree with the converged graph are removed, worst first) applies to each run.
-      closer.finish();
-      std::map<std::string, std::vector<Eigen::Vector3d>> corrections;
-      for (const auto& c : counts) corrections[c.first].assign(c.second, Eigen::Vector3d::Zero());
-      for (const Input& in : inputs) {
-        const Eigen::Vector3d looped = closer.correct(in.robot, in.t, in.odom_laser);
-        corrections[in.robot][in.index] = composePose(looped, inversePose(in.laser));
+      last[in.robot] = &in;
+      prior.pose = in.laser;
+      prior.covariance = path_prior;
+      if (in.has_variance) {
+        // RFID-SLAM's path is about as sure as the odometry it corrects (nav_msgs/Path carries no covariance): a
+        // Zerg's corrected path (~0.1 m off) held at 1 m let the corridor's along-track slide of both Zergs' scan
+        // matchers through, a Lurker's (~0.8 m off) needs its loops to hold it.
+        const double sxy = std::min(
+            loop_options_.loop_prior_sigma_xy,
+            std::max(loop_options_.loop_prior_min_sigma_xy, std::sqrt(0.5 * (in.variance.x() + in.variance.y()))));
+        prior.covariance(0, 0) = prior.covariance(1, 1) = sxy * sxy;
       }
-      // Keyframes without a corrected-path pose keep the correction of the one before them.
-      for (auto& c : corrections)
-        for (size_t i = 1; i < c.second.size(); ++i)
-          if (c.second[i].isZero(0.0) && !c.second[i - 1].isZero(0.0)) c.second[i] = c.second[i - 1];
-      std::lock_guard<std::mutex> l(mutex_);
-      loop_corrections_ = std::move(corrections);
-      loop_stats_ = closer.stats();
-      loop_kept_ = closer.loopEdges().size();
-      loop_s_ = (ros::WallTime::now() - t0).toSec();
-      ++loop_runs_;
+      closer.addScan(in.robot, in.t, in.odom_laser, cov, in.scan, &prior);
     }
+    // Each run is a batch over every keyframe so far: its graph is complete now, so the final consistency pass
+    // (loop edges that still disagree with the converged graph are removed, worst first) applies to each run.
+    closer.finish();
+    std::map<std::string, std::vector<Eigen::Vector3d>> corrections;
+    for (const auto& c : counts) corrections[c.first].assign(c.second, Eigen::Vector3d::Zero());
+    for (const Input& in : inputs) {
+      const Eigen::Vector3d looped = closer.correct(in.robot, in.t, in.odom_laser);
+      corrections[in.robot][in.index] = composePose(looped, inversePose(in.laser));
+    }
+    // Keyframes without a corrected-path pose keep the correction of the one before them.
+    for (auto& c : corrections)
+      for (size_t i = 1; i < c.second.size(); ++i)
+        if (c.second[i].isZero(0.0) && !c.second[i - 1].isZero(0.0)) c.second[i] = c.second[i - 1];
+    if (!save_prefix_.empty()) saveLoopEdges(closer, save_prefix_ + "_loop_edges.csv");
+    std::lock_guard<std::mutex> l(mutex_);
+    loop_corrections_ = std::move(corrections);
+    loop_stats_ = closer.stats();
+    loop_kept_ = closer.loopEdges().size();
+    loop_edges_from_covariance_ = from_covariance, loop_edges_from_model_ = from_model;
+    loop_s_ = (ros::WallTime::now() - t0).toSec();
+    ++loop_runs_;
+    return inputs.size();
+  }
+
+  // The loop edges a run kept, one line each: the two keyframes (robot, stamp), the match (the newer keyframe's laser
+  // pose in the older one's, m and rad), its score and fit.
+  void saveLoopEdges(const rescue_slam::LaserLoopCloser& closer, const std::string& path) {
+    std::ofstream f(path + ".tmp");
+    f << "from_robot,from_stamp,to_robot,to_stamp,x,y,yaw,score,sigma_xy,ambiguity\n";
+    f << std::fixed << std::setprecision(6);
+    for (const rescue_slam::LaserLoopEdge& e : closer.loopEdges()) {
+      const rescue_slam::LaserKeyframe &a = closer.keyframes()[e.from], &b = closer.keyframes()[e.to];
+      f << a.agent << ',' << a.stamp << ',' << b.agent << ',' << b.stamp << ',' << e.measurement.x() << ','
+        << e.measurement.y() << ',' << e.measurement.z() << ',' << e.score << ',' << e.sigma_xy << ',' << e.ambiguity
+        << '\n';
+    }
+    f.close();
+    if (!f || std::rename((path + ".tmp").c_str(), path.c_str()) != 0)
+      NODELET_ERROR_THROTTLE(30.0, "global_grid: could not write %s", path.c_str());
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
@@ -386,6 +577,8 @@ class GlobalGridNodelet : public nodelet::Nodelet {
       s.add("loop edges removed as inconsistent", loop_stats_.rejected_consistency);
       s.add("loop edges removed by the final pass", loop_stats_.rejected_final);
       s.add("loop edges kept", loop_kept_);
+      s.add("path edges from the odometry's covariance", loop_edges_from_covariance_);
+      s.add("path edges from the model (no covariance)", loop_edges_from_model_);
       s.add("last loop closure (s)", loop_s_);
     }
   }
@@ -411,12 +604,14 @@ class GlobalGridNodelet : public nodelet::Nodelet {
   std::map<std::string, std::vector<Eigen::Vector3d>> loop_corrections_;  // per robot, per keyframe index
   rescue_slam::LaserLoopClosureStats loop_stats_;
   size_t loop_kept_ = 0;
+  unsigned long loop_edges_from_covariance_ = 0, loop_edges_from_model_ = 0;  // of the last run
   unsigned long loop_runs_ = 0, plain_saved_run_ = ~0ul;
   double loop_s_ = 0.0;
   std::thread loop_thread_;
   std::atomic<bool> stop_{false};
-  std::mutex loop_wait_mutex_;
+  std::mutex loop_wait_mutex_, loop_run_mutex_;
   std::condition_variable loop_wait_;
+  ros::ServiceServer close_loops_srv_;
 };
 
 }  // namespace rescue_mapping
