@@ -72,10 +72,13 @@ def true_walls(occupied, free, unknown_is_free=False):
     return solid & dilate(open_cells, 1)
 
 
-def map_quality(built_yaml, truth_yaml, tolerance=1, unknown_is_free=False):
+def map_quality(built_yaml, truth_yaml, tolerance=1, unknown_is_free=False, hits=None):
     """dict(precision, recall, built_occupied, truth_seen, ...) of the built grid against the true map.
 
-    unknown_is_free: the scenario's key of that name (the simulator's rays pass the true map's unknown cells)."""
+    unknown_is_free: the scenario's key of that name (the simulator's rays pass the true map's unknown cells).
+    hits: the map-frame points (n x 2, m) where the robots' scans ended, placed at their true poses: then also
+    recall_of_hit_walls, of the true walls a ray really ended on (within one cell), the share the grid has within
+    `tolerance` (a wall the rays only passed beside is not counted)."""
     t_occ, t_free, t_res, t_origin = load_map(truth_yaml)
     walls = true_walls(t_occ, t_free, unknown_is_free)
     b_occ, b_free, b_res, b_origin = load_map(built_yaml)
@@ -88,7 +91,19 @@ def map_quality(built_yaml, truth_yaml, tolerance=1, unknown_is_free=False):
     built = int(occ.sum()) + max(0, outside)
     seen = walls & dilate(free, tolerance)
     found = int((seen & dilate(occ, tolerance)).sum())
-    return {"precision": true_hits / built if built else float("nan"),
-            "recall": found / int(seen.sum()) if seen.any() else float("nan"),
-            "built_occupied_cells": built, "true_occupied_seen_cells": int(seen.sum()),
-            "tolerance_cells": tolerance, "resolution_m": t_res}
+    out = {"precision": true_hits / built if built else float("nan"),
+           "recall": found / int(seen.sum()) if seen.any() else float("nan"),
+           "built_occupied_cells": built, "true_occupied_seen_cells": int(seen.sum()),
+           "tolerance_cells": tolerance, "resolution_m": t_res}
+    if hits is not None:
+        hit = np.zeros_like(walls)
+        h = np.asarray(hits, dtype=float).reshape(-1, 2)
+        ix = np.floor((h[:, 0] - t_origin[0]) / t_res).astype(int)
+        iy = np.floor((h[:, 1] - t_origin[1]) / t_res).astype(int)
+        ok = (ix >= 0) & (ix < walls.shape[1]) & (iy >= 0) & (iy < walls.shape[0])
+        hit[iy[ok], ix[ok]] = True
+        hit_walls = walls & dilate(hit, 1)
+        out["true_walls_hit_cells"] = int(hit_walls.sum())
+        out["recall_of_hit_walls"] = (int((hit_walls & dilate(occ, tolerance)).sum()) / int(hit_walls.sum())
+                                      if hit_walls.any() else float("nan"))
+    return out

@@ -130,6 +130,29 @@ def at_keyframes(truth, keyframes, *estimates):
     return np.array(rows).T if rows else None
 
 
+def laser_hits(truth, scans, mount=(0.0, 0.0, 0.0)):
+    """The map-frame points where a robot's scans ended (returns short of range_max), each scan placed at the robot's
+    true pose (the truth sample nearest its stamp) and laser mount: which walls its laser really hit."""
+    if not truth or not scans:
+        return np.zeros((0, 2))
+    tt = np.array([p[0] for p in truth])
+    out = []
+    for t, angle_min, increment, range_max, ranges in scans:
+        k = int(np.clip(np.searchsorted(tt, t), 0, len(tt) - 1))
+        if k > 0 and abs(tt[k - 1] - t) < abs(tt[k] - t):
+            k -= 1
+        if abs(tt[k] - t) > 0.1:
+            continue
+        _, x, y, yaw = truth[k][:4]
+        c, s = math.cos(yaw), math.sin(yaw)
+        lx, ly, lyaw = x + c * mount[0] - s * mount[1], y + s * mount[0] + c * mount[1], yaw + mount[2]
+        r = np.asarray(ranges, dtype=float)
+        a = lyaw + angle_min + increment * np.arange(len(r))
+        ok = np.isfinite(r) & (r > 0.02) & (r < range_max)
+        out.append(np.c_[lx + r[ok] * np.cos(a[ok]), ly + r[ok] * np.sin(a[ok])])
+    return np.concatenate(out) if out else np.zeros((0, 2))
+
+
 def height_errors(true_heights, estimated_heights):
     """A 3D pose tracker's height against the true ground height under the agent: (RMS, final, largest |error|)
     in m, or None. Matched to the nearest truth sample within 0.1 s."""

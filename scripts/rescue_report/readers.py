@@ -3,6 +3,7 @@ scripts/demo.sh while the run was up) and the drivers' last diagnostics."""
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
 import yaml
 
 
@@ -24,6 +25,8 @@ class Run:
     loop_closed: dict = field(default_factory=dict)  # robot -> the global grid's last loop-closed keyframe path [(t, x, y, yaw)]
     heights: dict = field(default_factory=dict)      # agent -> ([(t, true z)], [(t, estimated z)])
     tilts: dict = field(default_factory=dict)        # agent -> pitch of its tilted laser (rad, down positive)
+    scans: dict = field(default_factory=dict)        # robot -> every SCAN_EVERY-th planar scan: (t, angle_min, increment, range_max, ranges)
+    laser_mounts: dict = field(default_factory=dict)  # robot -> (x, y, yaw) of <robot>/laser in its base frame
     monitor_cmds: list = field(default_factory=list)  # (t, robot, type, uid): the monitoring agent's orders
     monitor_conflicts: int = 0                        # conflicts left in the plans it issued (its last count)
     victims: list = field(default_factory=list)       # the victim registry's last list (dicts, see read_victims)
@@ -33,13 +36,13 @@ class Run:
 WHEEL_ONLY = " (wheel odometry alone)"  # suffix of the Zergs' baseline estimate (<agent>/wheel_odom)
 
 
+SCAN_EVERY = 5  # planar scans kept for the map-quality measure (which true walls the lasers hit)
 MISC_TOPICS = ("/sim/tag_drops", "/sim/radio", "/tf_static", "/station/monitor_cmd", "/station/monitor/plan",
                "/station/victims", "/station/map_annotations")
 
 
 def image_array(img):
     """A sensor_msgs/Image (bgr8, rgb8 or mono8) as a numpy array (BGR or grey); None if empty or another encoding."""
-    import numpy as np
     if not img.data or img.encoding not in ("bgr8", "rgb8", "mono8", "8UC1"):
         return None
     ch = 1 if img.encoding in ("mono8", "8UC1") else 3
@@ -66,7 +69,8 @@ def read_bag(path):
         wanted = [t for t in topics if not t.startswith("/link/") and
                   t.endswith(("/ground_truth", "/odom", "/wheel_odom", "/rfid/detections", "/pose3d")) or
                   (t.startswith("/station/") and t.endswith(("/corrected_path", "/loop_closed_path"))) or
-                  t in MISC_TOPICS]
+                  t in MISC_TOPICS or (t.endswith("/scan") and t.count("/") == 2 and not t.startswith("/link/"))]
+        scan_count = {}
         for topic, m, _ in bag.read_messages(topics=wanted):
             if topic.endswith("/ground_truth"):
                 a = topic.split("/")[2]
@@ -84,6 +88,12 @@ def read_bag(path):
                 poses = [(p.header.stamp.to_sec(), p.pose.position.x, p.pose.position.y, yaw_of(p.pose.orientation))
                          for p in m.poses]
                 (run.corrected if topic.endswith("/corrected_path") else run.loop_closed)[topic.split("/")[2]] = poses
+            elif topic.endswith("/scan"):
+                r = topic.split("/")[1]
+                scan_count[r] = scan_count.get(r, 0) + 1
+                if scan_count[r] % SCAN_EVERY == 1:
+                    run.scans.setdefault(r, []).append((m.header.stamp.to_sec(), m.angle_min, m.angle_increment,
+                                                        m.range_max, np.asarray(m.ranges, dtype=np.float32)))
             elif topic == "/sim/tag_drops":
                 run.drops.append((m.header.stamp.to_sec(), m.agent, m.uid, m.pose.pose.position.x, m.pose.pose.position.y))
             elif topic == "/sim/radio":
@@ -102,6 +112,9 @@ def read_bag(path):
                 run.detections.setdefault(m.agent, set()).add(m.uid)
             elif topic == "/tf_static":
                 for t in m.transforms:
+                    if t.child_frame_id.endswith("/laser"):
+                        run.laser_mounts[t.child_frame_id.split("/")[0]] = (
+                            t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation))
                     if t.child_frame_id.endswith("/laser_tilt"):
                         q = t.transform.rotation
                         run.tilts[t.child_frame_id.split("/")[0]] = math.asin(max(-1.0, min(1.0, 2.0 * (q.w * q.y - q.z * q.x))))

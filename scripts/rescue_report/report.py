@@ -7,7 +7,7 @@ import os
 
 import numpy as np
 
-from . import command_post, link_delivery, map_quality, metrics
+from . import command_post, link_delivery, map_quality, metrics, readers
 from .metrics import rms
 
 ESTIMATORS = {"zerg": "slip-sensitive wheel odometry + IMU yaw, scan matching (Hokuyo, 4 m)",
@@ -302,6 +302,13 @@ def annotations_section(L, run, robots, t0, summary, grace=5.0):
     summary["annotations"] = rows
 
 
+def laser_hits(run):
+    """Where the robots' kept scans ended, at their true poses (metrics.laser_hits), or None without scans."""
+    pts = [metrics.laser_hits(run.truth[r], scans, run.laser_mounts.get(r, (0.0, 0.0, 0.0)))
+           for r, scans in getattr(run, "scans", {}).items() if run.truth.get(r)]
+    return np.concatenate(pts) if pts else None
+
+
 def truth_map_yaml(ctx):
     """The scenario's true building map (its YAML path), or None."""
     m = ctx["scenario"].get("map")
@@ -311,7 +318,7 @@ def truth_map_yaml(ctx):
     return path if os.path.exists(path) else None
 
 
-def map_quality_table(L, maps, truth_yaml, summary, unknown_is_free=False):
+def map_quality_table(L, maps, truth_yaml, summary, unknown_is_free=False, hits=None):
     """Precision and recall of the global grid's occupied cells against the true map (map_quality), with laser loop
     closure (global_grid) and without it (global_grid_without_loops, when the station wrote one)."""
     grids = [("with laser loop closure", "global_grid.yaml"), ("without (RFID-SLAM alone)", "global_grid_without_loops.yaml")]
@@ -322,7 +329,7 @@ def map_quality_table(L, maps, truth_yaml, summary, unknown_is_free=False):
     for name, grid in grids:
         for tol in (1, 2):
             try:
-                q = map_quality.map_quality(grid, truth_yaml, tolerance=tol, unknown_is_free=unknown_is_free)
+                q = map_quality.map_quality(grid, truth_yaml, tolerance=tol, unknown_is_free=unknown_is_free, hits=hits)
                 rows.append((name, q))
             except (OSError, ValueError, KeyError) as e:
                 L.append("Map quality not measured: %s.\n" % e)
@@ -331,20 +338,31 @@ def map_quality_table(L, maps, truth_yaml, summary, unknown_is_free=False):
              "the agents' known start poses). True walls: the cells the simulated lasers can hit (solid cells beside open "
              "ones; solid: occupied%s). Precision: built occupied cells with a true wall within the tolerance; "
              "recall: true wall cells bordering what the grid saw free that the grid marks occupied within it "
-             "(`bench/global_map_quality` reruns it on any run's output):\n" % (
-                 os.path.basename(truth_yaml), "" if unknown_is_free else ", and unknown as the simulator takes it"))
-    L.append("| grid | tolerance | precision | recall | built occupied cells | true wall cells seen |")
-    L.append("|---|---|---:|---:|---:|---:|")
+             "(`bench/global_map_quality` reruns it on any run's output)%s:\n" % (
+                 os.path.basename(truth_yaml), "" if unknown_is_free else ", and unknown as the simulator takes it",
+                 "; recall of hit walls: of the true wall cells where the robots' scans (every %dth, placed at the "
+                 "true poses) really ended, the share the grid marks occupied within the tolerance (a wall a ray "
+                 "only passed beside, through a doorway, is not counted)" % readers.SCAN_EVERY if hits is not None
+                 else ""))
+    with_hits = hits is not None and all("recall_of_hit_walls" in r for _, r in rows)
+    L.append("| grid | tolerance | precision | recall | %sbuilt occupied cells | true wall cells seen |%s" % (
+        "recall of hit walls | " if with_hits else "", " true wall cells hit |" if with_hits else ""))
+    L.append("|---|---|---:|---:|---:|---:|%s" % ("---:|---:|" if with_hits else ""))
     for name, r in rows:
-        L.append("| %s | %d cell%s (%.2f m) | %.3f | %.3f | %d | %d |" % (
+        L.append("| %s | %d cell%s (%.2f m) | %.3f | %.3f | %s%d | %d |%s" % (
             name, r["tolerance_cells"], "" if r["tolerance_cells"] == 1 else "s",
-            r["tolerance_cells"] * r["resolution_m"], r["precision"], r["recall"], r["built_occupied_cells"],
-            r["true_occupied_seen_cells"]))
+            r["tolerance_cells"] * r["resolution_m"], r["precision"], r["recall"],
+            "%.3f | " % r["recall_of_hit_walls"] if with_hits else "", r["built_occupied_cells"],
+            r["true_occupied_seen_cells"], " %d |" % r["true_walls_hit_cells"] if with_hits else ""))
     L.append("")
     q = {"precision": rows[0][1]["precision"], "recall": rows[0][1]["recall"],
          "precision_2_cells": rows[1][1]["precision"], "recall_2_cells": rows[1][1]["recall"]}
     if len(rows) == 4:
         q.update({"precision_without_loops": rows[2][1]["precision"], "recall_without_loops": rows[2][1]["recall"]})
+    if with_hits:
+        q["recall_of_hit_walls"] = rows[0][1]["recall_of_hit_walls"]
+        if len(rows) == 4:
+            q["recall_of_hit_walls_without_loops"] = rows[2][1]["recall_of_hit_walls"]
     summary["map_quality"] = q
 
 
@@ -371,7 +389,7 @@ def loop_closure_table(L, loop_rows):
     L.append("")
 
 
-def maps_section(L, out, facts, height, summary, truth_yaml=None, unknown_is_free=False, loop_rows=()):
+def maps_section(L, out, facts, height, summary, truth_yaml=None, unknown_is_free=False, loop_rows=(), hits=None):
     L.append("## Maps\n")
     maps = os.path.join(out, "maps")
 
@@ -386,7 +404,7 @@ def maps_section(L, out, facts, height, summary, truth_yaml=None, unknown_is_fre
                      "`maps/global_grid_without_loops.*` without it)" if have("global_grid_without_loops.yaml") else ""))
         L.append("![global grid](maps/global_grid.png)\n")
         if truth_yaml and have("global_grid.yaml"):
-            map_quality_table(L, maps, truth_yaml, summary, unknown_is_free)
+            map_quality_table(L, maps, truth_yaml, summary, unknown_is_free, hits)
         loop_closure_table(L, loop_rows)
     else:
         L.append("The station's global grid wrote no image in this run.\n")
@@ -496,7 +514,7 @@ def write_report(path, ctx):
     victims_section(L, ctx["out"], sc, ctx["run"], ctx.get("t0", 0.0), summary)
     command_post.section(L, ctx["out"], sc, ctx["run"], ctx.get("t0", 0.0), summary)
     maps_section(L, ctx["out"], facts, ctx["height"], summary, truth_map_yaml(ctx),
-                 bool(ctx["scenario"].get("unknown_is_free", False)), ctx.get("loop_rows", ()))
+                 bool(ctx["scenario"].get("unknown_is_free", False)), ctx.get("loop_rows", ()), laser_hits(ctx["run"]))
     geo = ctx["geo"]
     L.append("## Files\n")
     L.append("- `trajectories/*.csv`: ground truth and estimates per agent (t, x, y, yaw; estimates with variances)")

@@ -378,3 +378,32 @@ def test_loop_closure_errors_are_taken_at_the_keyframes_and_tabled():
     assert "| zerg1 | 4 | 0.400 | 0.200 | 0.100 | -50 % |" in text and "| zerg2 | 2 | 0.400 | 0.100 | 0.200 | +100 % |" in text
     c, lc = math.sqrt((4 * 0.04 + 2 * 0.01) / 6), math.sqrt((4 * 0.01 + 2 * 0.04) / 6)
     assert "| **robots jointly** | 6 | 0.400 | %.3f | %.3f |" % (c, lc) in text
+
+
+def test_recall_of_hit_walls_counts_only_walls_a_ray_ended_on(tmp_path):
+    # The corridor of the test above (lower wall on row 10, its gap's unknown cells solid); rays ended on row 10,
+    # columns 12..14 only (cell centres at x = 0.05 * (col + 0.5), y = 0.525).
+    occ = np.zeros((40, 40), dtype=bool)
+    occ[10, 10:31] = True
+    free = np.zeros_like(occ)
+    free[11:20, 10:31] = True
+    truth = write_map(tmp_path / "truth", occ, free)
+    hits = [(0.05 * (c + 0.5), 0.525) for c in (12, 13, 14)]
+    b_occ = np.zeros_like(occ)
+    b_occ[10, 10:31] = True
+    q = map_quality.map_quality(write_map(tmp_path / "built", b_occ, free), truth, tolerance=1, hits=hits)
+    assert q["true_walls_hit_cells"] == 5  # columns 11..15: within a cell of a hit
+    assert q["recall_of_hit_walls"] == pytest.approx(1.0)
+    b_occ[10, 10:14] = False  # built from column 14: true columns 13..15 found within one cell
+    q = map_quality.map_quality(write_map(tmp_path / "built2", b_occ, free), truth, tolerance=1, hits=hits)
+    assert q["recall_of_hit_walls"] == pytest.approx(3 / 5)
+    assert "recall_of_hit_walls" not in map_quality.map_quality(write_map(tmp_path / "built3", b_occ, free), truth)
+
+
+def test_laser_hits_are_placed_at_the_true_pose_and_mount():
+    truth = [(0.0, 1.0, 2.0, math.pi / 2), (1.0, 5.0, 5.0, 0.0)]
+    scans = [(0.02, 0.0, 0.1, 5.0, np.array([1.0, np.inf, 5.0, np.nan], dtype=np.float32)),  # one return
+             (0.5, 0.0, 0.1, 5.0, np.array([1.0], dtype=np.float32))]  # no truth within 0.1 s: skipped
+    pts = metrics.laser_hits(truth, scans, mount=(0.1, 0.0, 0.0))
+    assert pts.shape == (1, 2)
+    assert pts[0] == pytest.approx((1.0, 3.1))  # laser at (1, 2.1) facing +y, 1 m ahead
