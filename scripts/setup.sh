@@ -11,7 +11,7 @@ PACKAGES=(
   libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev
   libpcl-conversions-dev liboctomap-dev libsuitesparse-dev libeigen3-dev
   libcv-bridge-dev libopencv-dev opencv-data libglpk-dev libsqlite3-dev
-  libimage-transport-dev libdiagnostic-updater-dev libcamera-calibration-parsers-dev
+  libimage-transport-dev libdiagnostic-updater-dev libcamera-calibration-parsers-dev libstd-srvs-dev
   libboost-dev python3-opencv
   libactionlib-dev python3-actionlib
   python3-geographiclib libyaml-cpp-dev

@@ -211,11 +211,18 @@ class GlobalGridNodelet : public nodelet::Nodelet {
     return pose2d(tr);
   }
 
+  using StampedVector = std::vector<std::pair<double, Eigen::Vector3d>>;  // in stamp order
+
+  // The first sample at or after t.
+  static StampedVector::const_iterator atOrAfter(const StampedVector& h, double t) {
+    return std::lower_bound(h.begin(), h.end(), t,
+                            [](const std::pair<double, Eigen::Vector3d>& s, double v) { return s.first < v; });
+  }
+
   // The robot's odometry base pose at t, interpolated between the scans around it (at most 0.5 s apart).
   static bool odomAt(const Robot& rb, double t, Eigen::Vector3d* out) {
-    const auto& h = rb.odom_history;
-    auto it = std::lower_bound(h.begin(), h.end(), t,
-                               [](const std::pair<double, Eigen::Vector3d>& s, double v) { return s.first < v; });
+    const StampedVector& h = rb.odom_history;
+    const auto it = atOrAfter(h, t);
     if (it == h.end() || it == h.begin()) {
       if (it != h.end() && it->first == t) return *out = it->second, true;
       return false;
@@ -230,9 +237,8 @@ class GlobalGridNodelet : public nodelet::Nodelet {
 
   // The variance of the robot's odometry at t: its message nearest to t, within 0.5 s.
   static bool varianceAt(const Robot& rb, double t, Eigen::Vector3d* out) {
-    const auto& h = rb.odom_variance;
-    auto it = std::lower_bound(h.begin(), h.end(), t,
-                               [](const std::pair<double, Eigen::Vector3d>& s, double v) { return s.first < v; });
+    const StampedVector& h = rb.odom_variance;
+    auto it = atOrAfter(h, t);
     if (it == h.end() || (it != h.begin() && t - (it - 1)->first < it->first - t)) {
       if (it == h.begin()) return false;
       --it;
@@ -505,10 +511,10 @@ class GlobalGridNodelet : public nodelet::Nodelet {
         // RFID-SLAM's path is about as sure as the odometry it corrects (nav_msgs/Path carries no covariance): a
         // Zerg's corrected path (~0.1 m off) held at 1 m let the corridor's along-track slide of both Zergs' scan
         // matchers through, a Lurker's (~0.8 m off) needs its loops to hold it.
-        const double sxy = std::min(
+        const double sigma = std::min(
             loop_options_.loop_prior_sigma_xy,
             std::max(loop_options_.loop_prior_min_sigma_xy, std::sqrt(0.5 * (in.variance.x() + in.variance.y()))));
-        prior.covariance(0, 0) = prior.covariance(1, 1) = sxy * sxy;
+        prior.covariance(0, 0) = prior.covariance(1, 1) = sigma * sigma;
       }
       closer.addScan(in.robot, in.t, in.odom_laser, cov, in.scan, &prior);
     }
