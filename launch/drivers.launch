@@ -48,6 +48,7 @@
       <param name="port" value="$(eval link + 'mcu' if emulate else mcu_port)"/>
       <param name="device_clock_is_ros_time" value="$(arg emulate)"/>
       <param name="robot" value="$(arg robot)"/>
+      <param if="$(arg lurker)" name="laser_tilt_joint" value="laser_tilt_joint"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="rfid_reader" args="load rescue_drivers/RfidReader $(arg manager)" output="screen">
       <rosparam command="load" file="$(find rescue_drivers)/config/rfid_reader.yaml"/>

@@ -18,5 +18,7 @@
   <exec_depend>rescue_gui</exec_depend>
   <exec_depend>rescue_command</exec_depend>
   <exec_depend>rescue_link</exec_depend>
+  <exec_depend>rescue_description</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
   <test_depend>roslaunch</test_depend>
 </package>

@@ -19,6 +19,23 @@
   <!-- A team list (e.g. the rescue_sim scenario) giving this agent's start in the map, for DRFID's local correction;
        empty: the agent starts at the map's origin. -->
   <arg name="agents_file" default=""/>
+  <!-- The robot's description (rescue_description): base_link -> every sensor from its URDF through
+       robot_state_publisher, a calibration file's measured mounts in place of the nominal ones (the simulator
+       places its sensors from the same <agent>/robot_description). -->
+  <arg name="calibration" default=""/>
+  <arg name="description" default="true"/>  <!-- false when something else publishes the robot's internal tf -->
+  <include if="$(arg description)" file="$(find rescue_description)/launch/description.launch">
+    <arg name="agent" value="$(arg agent)"/>
+    <arg name="robot" value="responder"/>
+    <arg name="calibration" value="$(arg calibration)"/>
+  </include>
+  <!-- The bring-up check (rescue_launch bringup_check): every frame, topic, service and joint this agent's nodes
+       need; logs what is missing, stale or too slow, and keeps reporting on /diagnostics. -->
+  <arg name="check" default="true"/>
+  <node if="$(arg check)" ns="$(arg agent)" pkg="rescue_launch" type="bringup_check" name="bringup_check" output="screen">
+    <param name="agent" value="$(arg agent)"/>
+    <param name="role" value="responder"/>
+  </node>
   <group ns="$(arg agent)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="pdr" args="load rescue_slam/Pdr $(arg manager)" output="screen">

@@ -44,6 +44,23 @@
        detector's reports on victim/detections for the station's registry. -->
   <arg name="victims" default="true"/>
   <arg name="victim_model" default="$(find rescue_victim)/config/victim_model.yaml"/>
+  <!-- The robot's description (rescue_description): base_link -> every sensor from its URDF through
+       robot_state_publisher, a calibration file's measured mounts in place of the nominal ones (the simulator
+       places its sensors from the same <agent>/robot_description). -->
+  <arg name="calibration" default=""/>
+  <arg name="description" default="true"/>  <!-- false when something else publishes the robot's internal tf -->
+  <include if="$(arg description)" file="$(find rescue_description)/launch/description.launch">
+    <arg name="agent" value="$(arg agent)"/>
+    <arg name="robot" value="zerg"/>
+    <arg name="calibration" value="$(arg calibration)"/>
+  </include>
+  <!-- The bring-up check (rescue_launch bringup_check): every frame, topic, service and joint this agent's nodes
+       need; logs what is missing, stale or too slow, and keeps reporting on /diagnostics. -->
+  <arg name="check" default="true"/>
+  <node if="$(arg check)" ns="$(arg agent)" pkg="rescue_launch" type="bringup_check" name="bringup_check" output="screen">
+    <param name="agent" value="$(arg agent)"/>
+    <param name="role" value="zerg"/>
+  </node>
   <group ns="$(arg agent)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
     <node if="$(arg victims)" pkg="nodelet" type="nodelet" name="evidence_extractor" args="load rescue_victim/EvidenceExtractor $(arg manager)" output="screen">

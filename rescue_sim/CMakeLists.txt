@@ -5,7 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rosbag rescue_msgs rescue_common sensor_msgs nav_msgs geometry_msgs tf2_geometry_msgs
-  visualization_msgs rosgraph_msgs tf2 tf2_ros tf2_msgs std_srvs diagnostic_updater)
+  visualization_msgs rosgraph_msgs tf2 tf2_ros tf2_msgs std_srvs diagnostic_updater roslib)
+find_package(urdfdom REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 
@@ -15,9 +16,12 @@ catkin_package(
   CATKIN_DEPENDS rescue_msgs sensor_msgs nav_msgs geometry_msgs visualization_msgs)
 
 # ROS-free core: the world, agents, sensors. OpenCV reads map images and gives the distance transform; yaml-cpp reads scenarios.
-add_library(rescue_sim_core src/map.cpp src/scenario.cpp src/wheel_ground.cpp src/planner.cpp src/simulator.cpp src/render.cpp src/node_options.cpp)
+# urdfdom reads the robots' sensor mounts from their URDFs (rescue_description).
+add_library(rescue_sim_core src/map.cpp src/scenario.cpp src/wheel_ground.cpp src/planner.cpp src/simulator.cpp src/render.cpp src/node_options.cpp
+  src/robot_description.cpp)
 target_include_directories(rescue_sim_core PUBLIC include)
-target_link_libraries(rescue_sim_core PUBLIC ${OpenCV_LIBS} yaml-cpp rescue_common_core)
+target_include_directories(rescue_sim_core PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(rescue_sim_core PUBLIC ${OpenCV_LIBS} yaml-cpp rescue_common_core PRIVATE ${urdfdom_LIBRARIES})
 target_compile_definitions(rescue_sim_core PRIVATE RESCUE_SIM_TEXTURE_DIR="${PROJECT_SOURCE_DIR}/textures")
 
 # ROS bridge: core outputs -> messages, shared by the nodelet and the bag recorder.
@@ -60,9 +64,10 @@ install(DIRECTORY config scenarios maps launch rviz textures DESTINATION ${CATKI
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   catkin_add_gtest(test_sim_core test/gtest_main.cpp test/test_map.cpp test/test_simulator.cpp test/test_wheel_ground.cpp test/test_scenarios.cpp
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/test)
+    test/test_robot_description.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/test)
   target_link_libraries(test_sim_core rescue_sim_core)
-  target_compile_definitions(test_sim_core PRIVATE RESCUE_SIM_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(test_sim_core PRIVATE RESCUE_SIM_DIR="${PROJECT_SOURCE_DIR}"
+    RESCUE_DESCRIPTION_DIR="${PROJECT_SOURCE_DIR}/../rescue_description")
   # Same seed -> byte-identical bag: record a short scenario twice and compare the files.
   catkin_run_tests_target("pytest" determinism "pytest-determinism.xml"
     COMMAND "env RECORD_SCENARIO=$<TARGET_FILE:record_scenario> SIM_DIR=${PROJECT_SOURCE_DIR} ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-determinism.xml ${PROJECT_SOURCE_DIR}/test/test_determinism.py"

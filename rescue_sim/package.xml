@@ -26,6 +26,9 @@
   <depend>std_srvs</depend>
   <depend>diagnostic_updater</depend>
   <depend>yaml-cpp</depend>
+  <depend>liburdfdom-dev</depend>
+  <depend>roslib</depend>
+  <exec_depend>rescue_description</exec_depend>
   <depend>libopencv-dev</depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>

@@ -33,6 +33,7 @@
   <test_depend>rescue_launch</test_depend>
   <test_depend>python3-numpy</test_depend>
   <test_depend>rescue_sim</test_depend>
+  <test_depend>rescue_description</test_depend>
   <test_depend>python3-pytest</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

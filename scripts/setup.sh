@@ -13,6 +13,7 @@ PACKAGES=(
   libcv-bridge-dev libopencv-dev opencv-data libglpk-dev libsqlite3-dev
   libimage-transport-dev libdiagnostic-updater-dev libcamera-calibration-parsers-dev libstd-srvs-dev
   libboost-dev python3-opencv
+  liburdfdom-dev liburdfdom-tools ros-robot-state-publisher
   libactionlib-dev python3-actionlib
   python3-geographiclib libyaml-cpp-dev
   libgtest-dev python3-rostest python3-rosbag python3-nav-msgs python3-visualization-msgs python3-diagnostic-msgs

@@ -23,6 +23,7 @@
   <test_depend>rescue_slam</test_depend>
   <test_depend>rescue_sim</test_depend>
   <test_depend>rescue_launch</test_depend>
+  <test_depend>rescue_description</test_depend>
   <test_depend>nav_msgs</test_depend>
   <test_depend>rescue_mapping</test_depend>
   <test_depend>rescue_explore</test_depend>

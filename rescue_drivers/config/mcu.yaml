@@ -14,5 +14,10 @@ device_clock_is_ros_time: false  # true when the device counts ROS time itself (
                                  # rescue_sim): stamps from its clock, no offset estimated
 battery_low: 22.0        # V: diagnostics warn below (2 x 12 V lead batteries)
 frame_id: base_link      # prefixed with the agent's namespace
+# sensor_msgs/JointState on joint_states (robot_state_publisher): the URDF's joint names (rescue_description);
+# "" = the robot has no such joint. Flippers only when the MCU reports them (the Lurker).
+front_flipper_joint: front_flipper_joint
+rear_flipper_joint: rear_flipper_joint
+laser_tilt_joint: ""     # the Lurker's tilting laser: laser_tilt_joint (drivers.launch sets it for robot:=lurker)
 reconnect_min: 0.5       # s, first back-off
 reconnect_max: 8.0       # s

@@ -76,6 +76,9 @@ rescue_common::ParameterSet<McuNodeOptions> mcuParameters() {
   p.add("device_clock_is_ros_time", &O::mcu, &M::device_clock_is_ros_time);
   p.add("battery_low", &O::battery_low).min(0.0).unit("V");
   p.add("frame_id", &O::frame_id);
+  p.add("front_flipper_joint", &O::front_flipper_joint);
+  p.add("rear_flipper_joint", &O::rear_flipper_joint);
+  p.add("laser_tilt_joint", &O::laser_tilt_joint);
   return p;
 }
 

@@ -233,11 +233,17 @@ static std::vector<Sprite> sprites(const Scenario& s, double t) {
 
 // Shared projection: for each column the wall distance; sprites drawn back to front where nearer than the wall.
 template <typename WallFn, typename SpriteFn>
-static void renderColumns(const Simulator& sim, size_t agent, int width, int height, WallFn wall, SpriteFn sprite) {
+static void renderColumns(const Simulator& sim, size_t agent, const Mount& mount, int width, int height, WallFn wall,
+                          SpriteFn sprite) {
   const CameraOptions& c = sim.scenario().camera;
-  const Pose3D& p = sim.agentTruth(agent).pose;
+  const Pose3D& body = sim.agentTruth(agent).pose;
+  // 2.5D: the camera at its mount (x, y, height above the floor, heading; level, as applyDescription ensures).
+  Pose3D p = body;
+  p.yaw = body.yaw + mount.yaw;
+  const double ch = mount.z;
   const double cx = 0.5 * width, cy = 0.5 * height, f = cx / std::tan(0.5 * c.fov);
-  const double cam_x = p.x + 0.15 * std::cos(p.yaw), cam_y = p.y + 0.15 * std::sin(p.yaw);
+  const double cam_x = body.x + mount.x * std::cos(body.yaw) - mount.y * std::sin(body.yaw),
+               cam_y = body.y + mount.x * std::sin(body.yaw) + mount.y * std::cos(body.yaw);
   std::vector<double> depth(width);
   for (int u = 0; u < width; ++u) {
     const double a = std::atan((cx - (u + 0.5)) / f);
@@ -245,8 +251,8 @@ static void renderColumns(const Simulator& sim, size_t agent, int width, int hei
     const double perp = std::max(0.05, r * std::cos(a));
     depth[u] = perp;
     const double hx = cam_x + r * std::cos(p.yaw + a), hy = cam_y + r * std::sin(p.yaw + a);
-    const int top = static_cast<int>(cy - f * (c.wall_height - c.height) / perp);
-    const int bottom = static_cast<int>(cy + f * c.height / perp);
+    const int top = static_cast<int>(cy - f * (c.wall_height - ch) / perp);
+    const int bottom = static_cast<int>(cy + f * ch / perp);
     for (int v = 0; v < height; ++v)
       wall(u, v, v >= top && v <= bottom && r < c.max_range, v < top, hx, hy, perp, top, bottom);
   }
@@ -259,7 +265,7 @@ static void renderColumns(const Simulator& sim, size_t agent, int width, int hei
     const double fwd = dx * std::cos(p.yaw) + dy * std::sin(p.yaw), left = -dx * std::sin(p.yaw) + dy * std::cos(p.yaw);
     if (fwd < 0.2 || fwd > c.max_range) continue;
     const double scale = f / fwd;  // px per m in the sprite's plane
-    const double uc = cx - scale * left, vc = cy - scale * (s.z_center - c.height);
+    const double uc = cx - scale * left, vc = cy - scale * (s.z_center - ch);
     const double ca = std::cos(s.angle), sa = std::sin(s.angle);
     const double half_w = 0.5 * (std::abs(ca) * s.w + std::abs(sa) * s.h),
                  half_h = 0.5 * (std::abs(sa) * s.w + std::abs(ca) * s.h);
@@ -320,7 +326,7 @@ ImageOut Simulator::renderColor(size_t agent, std::vector<uint8_t>* labels) cons
   if (labels) labels->assign(static_cast<size_t>(img.width) * img.height, LABEL_BACKGROUND);
   auto px = [&](int u, int v) { return &img.data[(static_cast<size_t>(v) * img.width + u) * 3]; };
   renderColumns(
-      *this, agent, img.width, img.height,
+      *this, agent, agentSpec(agent).camera_color, img.width, img.height,
       [&](int u, int v, bool is_wall, bool above, double hx, double hy, double perp, int top, int bottom) {
         uint8_t* q = px(u, v);
         if (is_wall) {
@@ -357,7 +363,7 @@ ImageOut Simulator::renderThermal(size_t agent, std::vector<uint8_t>* labels) co
                             scenario_.camera.thermal_height, 1);
   if (labels) labels->assign(static_cast<size_t>(img.width) * img.height, LABEL_BACKGROUND);
   renderColumns(
-      *this, agent, img.width, img.height,
+      *this, agent, agentSpec(agent).camera_thermal, img.width, img.height,
       [&](int u, int v, bool is_wall, bool above, double, double, double, int, int) {
         img.data[static_cast<size_t>(v) * img.width + u] = thermalValue(is_wall ? 20.0 : above ? 19.0 : 18.0);
       },
@@ -441,7 +447,7 @@ ImageOut Simulator::renderSide(size_t agent) const {
   const CameraOptions& c = scenario_.camera;
   ImageOut img = blankImage(agentSpec(agent).name, "camera_side", time(), c.side_width, c.side_height, 1);
   const Pose3D& p = agentTruth(agent).pose;
-  const double pc = c.side_pitch;
+  const Mount& m = agentSpec(agent).camera_side;
   const double cx = 0.5 * img.width, cy = 0.5 * img.height, f = cx / std::tan(0.5 * c.side_fov);
   // Body attitude R = Rz(yaw) Ry(pitch) Rx(roll) (pitch > 0 nose down, roll > 0 left side up), so climbing and
   // flipper motion rotate the image as on the real robot. The floor is the plane through the robot's ground point:
@@ -454,12 +460,19 @@ ImageOut Simulator::renderSide(size_t agent) const {
   auto toMap = [&](double bx, double by, double bz, double* out) {
     for (int i = 0; i < 3; ++i) out[i] = R[i][0] * bx + R[i][1] * by + R[i][2] * bz;
   };
-  // Camera axes in the body frame: optical axis to the left (+y) and down, image right = forward, image down.
+  // Camera axes in the body frame from its mount M = Rz(yaw) Ry(pitch) Rx(roll) (body convention, x along the
+  // optical axis): optical axis M x, image right M (-y), image down M (-z). The nominal mount looks left (+y) and
+  // down, image right = forward.
+  const double myc = std::cos(m.yaw), mys = std::sin(m.yaw), mpc = std::cos(m.pitch), mps = std::sin(m.pitch),
+               mrc = std::cos(m.roll), mrs = std::sin(m.roll);
+  const double M[3][3] = {{myc * mpc, myc * mps * mrs - mys * mrc, myc * mps * mrc + mys * mrs},
+                          {mys * mpc, mys * mps * mrs + myc * mrc, mys * mps * mrc - myc * mrs},
+                          {-mps, mpc * mrs, mpc * mrc}};
   double fwd[3], right[3], down[3], mount[3];
-  toMap(0.0, std::cos(pc), -std::sin(pc), fwd);
-  toMap(1.0, 0.0, 0.0, right);
-  toMap(0.0, -std::sin(pc), -std::cos(pc), down);
-  toMap(0.0, 0.0, c.side_mount_height, mount);
+  toMap(M[0][0], M[1][0], M[2][0], fwd);
+  toMap(-M[0][1], -M[1][1], -M[2][1], right);
+  toMap(-M[0][2], -M[1][2], -M[2][2], down);
+  toMap(m.x, m.y, m.z, mount);
   const double h = std::max(0.05, mount[2]);  // camera height above the floor plane
   const double camx = p.x + mount[0], camy = p.y + mount[1];
   // Wall distances per azimuth bin, cached: the ray casts dominate otherwise.

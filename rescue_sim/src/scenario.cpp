@@ -168,9 +168,14 @@ void surface(const YAML::Node& n, const Reader& r, const std::string& where, Sur
 }
 
 LaserSpec laser(const YAML::Node& n, LaserSpec l, const Reader& r, const std::string& w) {
+  for (const char* moved : {"x", "y", "z", "pitch"})
+    if (n[moved])
+      r.fail(n[moved], w + "." + moved,
+             "a laser's mount comes from the robot's URDF (rescue_description; a calibration file for a real robot's "
+             "measured mounts); the scenario sets only a tilting laser's servo angle, tilt:");
   r.keys(n, w,
-         {"model", "name", "range_max", "range_min", "fov", "beams", "rate", "range_sigma", "dropout_probability", "x",
-          "y", "z", "pitch"});
+         {"model", "name", "range_max", "range_min", "fov", "beams", "rate", "range_sigma", "dropout_probability",
+          "tilt"});
   r.get(n, "name", &l.name, w);
   r.number(n, "range_min", &l.range_min, w, 0.0);
   r.number(n, "range_max", &l.range_max, w, l.range_min, kInf, true);
@@ -179,10 +184,10 @@ LaserSpec laser(const YAML::Node& n, LaserSpec l, const Reader& r, const std::st
   r.number(n, "rate", &l.rate, w, 0.0, kInf, true);
   r.number(n, "range_sigma", &l.range_sigma, w, 0.0);
   r.number(n, "dropout_probability", &l.dropout_probability, w, 0.0, 1.0);
-  r.number(n, "x", &l.x, w);
-  r.number(n, "y", &l.y, w);
-  r.number(n, "z", &l.z, w);
-  r.number(n, "pitch", &l.pitch, w, -M_PI / 2, M_PI / 2);
+  if (n["tilt"]) {
+    r.number(n, "tilt", &l.tilt, w, -M_PI / 2, M_PI / 2);
+    l.pitch = l.tilt;  // on a level mount; applyDescription adds the URDF mount's pitch
+  }
   if (!(l.range_max > l.range_min)) r.fail(n, w, "range_max must be > range_min");
   return l;
 }
@@ -328,7 +333,7 @@ std::vector<LaserSpec> defaultLasers(AgentSpec::Type type) {
     t.name = "scan_tilt";
     t.z = 0.45;
     t.x = 0.2;
-    t.pitch = 35.0 * M_PI / 180.0;
+    t.tilt = t.pitch = 35.0 * M_PI / 180.0;
     v.push_back(t);
   }
   return v;
@@ -504,17 +509,21 @@ Scenario loadScenario(const std::string& yaml_path) {
     r.number(n, "clock", &s.rates.clock, "rates", 0.0, 10000.0);
   }
   if (const YAML::Node n = y["camera"]) {
+    for (const char* moved : {"height", "side_mount_height", "side_pitch"})
+      if (n[moved])
+        r.fail(n[moved], std::string("camera.") + moved,
+               "the cameras' mounts come from the robot's URDF (rescue_description: camera_color, camera_thermal, "
+               "camera_side)");
     r.keys(n, "camera",
-           {"enabled", "color_width", "color_height", "thermal_width", "thermal_height", "fov", "height", "wall_height",
-            "max_range", "side_enabled", "side_width", "side_height", "side_fov", "side_mount_height", "side_pitch",
-            "texture_dir", "color_noise", "thermal_noise", "blur"});
+           {"enabled", "color_width", "color_height", "thermal_width", "thermal_height", "fov", "wall_height",
+            "max_range", "side_enabled", "side_width", "side_height", "side_fov", "texture_dir", "color_noise",
+            "thermal_noise", "blur"});
     r.get(n, "enabled", &s.camera.enabled, "camera");
     r.integer(n, "color_width", &s.camera.color_width, "camera", 1, 10000);
     r.integer(n, "color_height", &s.camera.color_height, "camera", 1, 10000);
     r.integer(n, "thermal_width", &s.camera.thermal_width, "camera", 1, 10000);
     r.integer(n, "thermal_height", &s.camera.thermal_height, "camera", 1, 10000);
     r.number(n, "fov", &s.camera.fov, "camera", 0.0, M_PI, true);
-    r.number(n, "height", &s.camera.height, "camera", 0.0, 10.0);
     r.number(n, "wall_height", &s.camera.wall_height, "camera", 0.0, 100.0, true);
     r.number(n, "max_range", &s.camera.max_range, "camera", 0.0, kInf, true);
     r.get(n, "side_enabled", &s.camera.side_enabled, "camera");
@@ -525,8 +534,6 @@ Scenario loadScenario(const std::string& yaml_path) {
     r.integer(n, "side_width", &s.camera.side_width, "camera", 1, 10000);
     r.integer(n, "side_height", &s.camera.side_height, "camera", 1, 10000);
     r.number(n, "side_fov", &s.camera.side_fov, "camera", 0.0, M_PI, true);
-    r.number(n, "side_mount_height", &s.camera.side_mount_height, "camera", 0.0, 10.0);
-    r.number(n, "side_pitch", &s.camera.side_pitch, "camera", -M_PI / 2, M_PI / 2);
   }
   k = 0;
   std::set<std::string> uids;

@@ -430,8 +430,11 @@ Simulator::DeployResult Simulator::deployTag(size_t i, SimSink* sink) {
   }
   Tag t;
   t.uid = tagUid(i, ++a.tags_dropped);
-  t.x = a.truth.pose.x;
-  t.y = a.truth.pose.y;
+  // The tag falls from the releaser (its URDF mount) straight down.
+  const Pose3D& p = a.truth.pose;
+  const Mount& rel = a.spec.tag_releaser;
+  t.x = p.x + rel.x * std::cos(p.yaw) - rel.y * std::sin(p.yaw);
+  t.y = p.y + rel.x * std::sin(p.yaw) + rel.y * std::cos(p.yaw);
   t.dropped_by = a.spec.name;
   t.memory.assign(scenario_.tag_memory_bytes, 0);
   tags_.push_back(t);
@@ -447,11 +450,14 @@ Simulator::DeployResult Simulator::deployTag(size_t i, SimSink* sink) {
 bool Simulator::tagInReach(size_t i, const Tag& tag) const {
   const AgentState& a = *agents_.at(i);
   const Pose3D& p = a.truth.pose;
-  const double dx = tag.x - p.x, dy = tag.y - p.y;
+  const Mount& ant = a.spec.rfid_antenna;
+  const double ax = p.x + ant.x * std::cos(p.yaw) - ant.y * std::sin(p.yaw),
+               ay = p.y + ant.x * std::sin(p.yaw) + ant.y * std::cos(p.yaw);
+  const double dx = tag.x - ax, dy = tag.y - ay;
   if (a.spec.type == AgentSpec::PEDESTRIAN) return dx * dx + dy * dy <= 0.30 * 0.30;
-  // Robot antenna: a 20 x 15 cm rectangle under the robot's centre.
-  const double fx = dx * std::cos(p.yaw) + dy * std::sin(p.yaw);
-  const double fy = -dx * std::sin(p.yaw) + dy * std::cos(p.yaw);
+  // Robot antenna: a 20 x 15 cm rectangle under its mount (the URDF's rfid_antenna; nominally the robot's centre).
+  const double fx = dx * std::cos(p.yaw + ant.yaw) + dy * std::sin(p.yaw + ant.yaw);
+  const double fy = -dx * std::sin(p.yaw + ant.yaw) + dy * std::cos(p.yaw + ant.yaw);
   return std::abs(fx) <= 0.10 && std::abs(fy) <= 0.075;
 }
 
@@ -510,10 +516,13 @@ Pose3D Simulator::sensorPose(const AgentState& a, double x, double y, double z) 
   return s;
 }
 
-double Simulator::castBeam3D(const Pose3D& s, double beam, double pitch_down, double max_range) const {
-  // Beam direction in the sensor frame, pitched down about its y axis, then into the map frame.
-  const double local[3] = {std::cos(beam) * std::cos(pitch_down), std::sin(beam),
-                           -std::cos(beam) * std::sin(pitch_down)};
+double Simulator::castBeam3D(const Pose3D& s, double beam, double pitch_down, double yaw, double max_range) const {
+  // Beam direction in the sensor frame, pitched down about its y axis, turned by the mount's yaw, then into the map
+  // frame (mount R = Rz(yaw) Ry(pitch)).
+  const double pitched[3] = {std::cos(beam) * std::cos(pitch_down), std::sin(beam),
+                             -std::cos(beam) * std::sin(pitch_down)};
+  const double local[3] = {std::cos(yaw) * pitched[0] - std::sin(yaw) * pitched[1],
+                           std::sin(yaw) * pitched[0] + std::cos(yaw) * pitched[1], pitched[2]};
   double d[3];
   rotate(s, local, d);
   const double step = 0.5 * map_.resolution();
@@ -560,8 +569,8 @@ void Simulator::emitLaser(AgentState& a, const LaserSpec& spec, SimSink& sink) {
   const bool planar = spec.pitch == 0.0;
   for (int k = 0; k < spec.beams; ++k) {
     const double beam = -0.5 * spec.fov + k * inc;
-    const double r =
-        planar ? planarRange(s.x, s.y, s.yaw + beam, spec.range_max) : castBeam3D(s, beam, spec.pitch, spec.range_max);
+    const double r = planar ? planarRange(s.x, s.y, s.yaw + spec.yaw + beam, spec.range_max)
+                            : castBeam3D(s, beam, spec.pitch, spec.yaw, spec.range_max);
     const double noise = spec.range_sigma * gauss(a.rng_laser);
     const bool dropout = uniform(a.rng_laser) < spec.dropout_probability;
     // REP 117: a beam that failed (glass, a black surface) is NaN, one with nothing within range +inf. A failed beam

@@ -105,6 +105,11 @@ TEST(ShippedScenarios, MalformedScenariosFailWithAReason) {
   expectFailure("map: m.yaml\nrates: {step: 0}\nagents: [{name: a}]\n", "rates.step: must be > 0");
   expectFailure("map: m.yaml\nagents:\n  - name: a\n    lasers: [{beams: 1}]\n",
                 "agents[0].lasers[0].beams: must be in [2");
+  // Mounts are the robot description's (rescue_description), not the scenario's.
+  expectFailure("map: m.yaml\nagents:\n  - name: a\n    lasers: [{x: 0.2}]\n",
+                "agents[0].lasers[0].x: a laser's mount comes from the robot's URDF");
+  expectFailure("map: m.yaml\ncamera: {height: 0.4}\nagents: [{name: a}]\n",
+                "camera.height: the cameras' mounts come from the robot's URDF");
   expectFailure("map: m.yaml\nradio: {max_range: .inf}\nagents: [{name: a}]\n",
                 "radio.max_range: must be a finite number");
   // An exploring robot has neither a route nor distance drops; responders do not explore.

@@ -135,9 +135,9 @@ TEST(Laser, TiltedBeamHitsFlatGroundAtItsGeometricRange) {
   sensor.y = 2.5;
   sensor.z = 0.45;
   const double pitch = 35.0 * M_PI / 180.0;
-  EXPECT_NEAR(sim.castBeam3D(sensor, 0.0, pitch, 4.0), 0.45 / std::sin(pitch), 1e-3);
+  EXPECT_NEAR(sim.castBeam3D(sensor, 0.0, pitch, 0.0, 4.0), 0.45 / std::sin(pitch), 1e-3);
   // A beam 60 deg to the side travels further before reaching the ground: z / (cos(60) sin(35)).
-  EXPECT_NEAR(sim.castBeam3D(sensor, M_PI / 3, pitch, 4.0), 0.45 / (0.5 * std::sin(pitch)), 1e-3);
+  EXPECT_NEAR(sim.castBeam3D(sensor, M_PI / 3, pitch, 0.0, 4.0), 0.45 / (0.5 * std::sin(pitch)), 1e-3);
 }
 
 TEST(Laser, TiltedBeamSeesARamp) {
@@ -158,7 +158,7 @@ TEST(Laser, TiltedBeamSeesARamp) {
   const double pitch = 35.0 * M_PI / 180.0, t = std::tan(pitch);
   // Ground hit x solves 0.45 - (x - 2) t = 0.2 (x - 2.5): x = (0.45 + 2 t + 0.5) / (t + 0.2).
   const double x = (0.45 + 2.0 * t + 0.5) / (t + 0.2);
-  EXPECT_NEAR(sim.castBeam3D(sensor, 0.0, pitch, 4.0), (x - 2.0) / std::cos(pitch), 2e-3);
+  EXPECT_NEAR(sim.castBeam3D(sensor, 0.0, pitch, 0.0, 4.0), (x - 2.0) / std::cos(pitch), 2e-3);
 }
 
 TEST(Slip, WheelsSlipWhereTheFloorIsLoose) {

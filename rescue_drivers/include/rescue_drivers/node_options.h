@@ -45,6 +45,11 @@ struct McuNodeOptions {
   mcu::HostOptions mcu;
   double battery_low = 22.0;           // V: diagnostics warn below (2 x 12 V lead batteries)
   std::string frame_id = "base_link";  // prefixed with the agent's namespace
+  // sensor_msgs/JointState on joint_states for robot_state_publisher: the URDF's joint names (rescue_description);
+  // empty: the robot has no such joint. The flippers are published only when the MCU reports them.
+  std::string front_flipper_joint = "front_flipper_joint";
+  std::string rear_flipper_joint = "rear_flipper_joint";
+  std::string laser_tilt_joint = "";  // the Lurker's launch sets laser_tilt_joint
 };
 rescue_common::ParameterSet<McuNodeOptions> mcuParameters();
 

@@ -5,12 +5,15 @@
 // "laser_tilt" (std_msgs/Float64, rad), and a tag release on the "deploy_tag" service (rescue_msgs/DeployTag; the
 // UID of the dropped tag is the RFID reader's to read). The MCU's watchdog stops every motor when the commands stop
 // arriving; the driver reports a trip (log, diagnostics, McuState.watchdog_tripped) once the robot was being driven,
-// and re-arms the motors from rest once commands flow again. A silent or vanished MCU is reopened with back-off.
+// and re-arms the motors from rest once commands flow again. The flippers' and the laser tilt's angles also go out as
+// sensor_msgs/JointState on "joint_states" (the URDF's joint names) for robot_state_publisher. A silent or vanished MCU
+// is reopened with back-off.
 #include <cmath>
 #include <limits>
 #include <memory>
 
 #include <geometry_msgs/Twist.h>
+#include <sensor_msgs/JointState.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <std_msgs/Float64.h>
 
@@ -44,6 +47,7 @@ class McuNodelet : public SerialDriverNodelet {
         [this](mcu::Event e) { onEvent(e); }));
     if (!session_->lurker()) enc_pub_ = nh.advertise<rescue_msgs::WheelEncoders>("wheel_encoders", 100);
     state_pub_ = nh.advertise<rescue_msgs::McuState>("mcu_state", 20);
+    joints_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 20);
     cmd_sub_ = nh.subscribe("cmd_vel", 10, &McuNodelet::onCmdVel, this);
     if (session_->lurker()) lurker_sub_ = nh.subscribe("lurker_cmd", 10, &McuNodelet::onLurker, this);
     tilt_sub_ = nh.subscribe("laser_tilt", 10, &McuNodelet::onTilt, this);
@@ -114,6 +118,18 @@ class McuNodelet : public SerialDriverNodelet {
     st->watchdog_tripped = s.flags & mcu::WATCHDOG_TRIPPED;
     st->frames_dropped = static_cast<uint32_t>(hs.parser.bad_crc + hs.parser.bad_length + hs.undecodable);
     state_pub_.publish(st);
+    // The movable joints for robot_state_publisher (base_link -> flippers, laser_tilt).
+    sensor_msgs::JointStatePtr js(new sensor_msgs::JointState);
+    js->header.stamp = stamp;
+    auto joint = [&](const std::string& name, float angle) {
+      if (name.empty() || !std::isfinite(angle)) return;
+      js->name.push_back(name);
+      js->position.push_back(angle);
+    };
+    joint(o_.front_flipper_joint, st->front_flipper_angle);
+    joint(o_.rear_flipper_joint, st->rear_flipper_angle);
+    joint(o_.laser_tilt_joint, st->laser_tilt_angle);
+    if (!js->name.empty()) joints_pub_.publish(js);
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st, const SerialDeviceStatus& dev) {
@@ -152,7 +168,7 @@ class McuNodelet : public SerialDriverNodelet {
   McuNodeOptions o_;
   std::string frame_;
   std::unique_ptr<mcu::HostSession> session_;
-  ros::Publisher enc_pub_, state_pub_;
+  ros::Publisher enc_pub_, state_pub_, joints_pub_;
   ros::Subscriber cmd_sub_, lurker_sub_, tilt_sub_;
   ros::ServiceServer release_srv_;
 };

@@ -118,7 +118,8 @@ class McuEmulator {
     };
     s.front_flipper_mrad = mrad(front_);
     s.rear_flipper_mrad = mrad(rear_);
-    s.servo_mrad = static_cast<int16_t>(std::lround(device_.servoRad() * 1000.0));
+    const double servo = feed_ && std::isfinite(fed_tilt_) ? fed_tilt_ : device_.servoRad();
+    s.servo_mrad = static_cast<int16_t>(std::lround(servo * 1000.0));
     s.tags_remaining = tags_;
     s.flags = (device_.motorsEnabled() ? mcu::MOTORS_ENABLED : 0) | (device_.tripped() ? mcu::WATCHDOG_TRIPPED : 0);
     send(mcu::encodeSensors(s), true);
@@ -154,6 +155,7 @@ class McuEmulator {
     tags_ = m->tags_remaining;
     if (!lurker_) return;
     front_ = m->front_flipper_angle, rear_ = m->rear_flipper_angle;
+    fed_tilt_ = m->laser_tilt_angle;  // the simulated servo's angle (the simulator does not move it on commands)
     checkWatchdog();
     if (pty_->plugged())
       sensorFrame(static_cast<uint32_t>(static_cast<uint64_t>(m->header.stamp.toSec() * 1e6) & 0xFFFFFFFFu));
@@ -253,6 +255,7 @@ class McuEmulator {
   bool feed_ = false, lurker_ = false, was_moving_ = false, relays_active_ = false;
   double track_width_ = 0.36, battery_ = 24.0, last_t_ = 0.0;
   double front_ = std::nan(""), rear_ = std::nan("");
+  double fed_tilt_ = std::nan("");  // rad, the fed McuState's laser tilt
   std::array<double, 4> wheel_m_{};
   std::array<int32_t, 4> fed_ticks_{};
   uint8_t tags_ = 30;

@@ -17,10 +17,12 @@
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/Imu.h>
+#include <sensor_msgs/JointState.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include "rescue_sim/robot_description.h"
 #include "rescue_sim/simulator.h"
 
 namespace rescue_sim {
@@ -30,7 +32,7 @@ sensor_msgs::LaserScan toMsg(const LaserScanOut& o);
 sensor_msgs::Imu toMsg(const ImuOut& o);
 rescue_msgs::WheelEncoders toMsg(const WheelOut& o);
 rescue_msgs::McuState mcuState(const std::string& agent, double stamp, int tags_left, double front_flipper,
-                               double rear_flipper);
+                               double rear_flipper, double laser_tilt);
 rescue_msgs::RfidDetection toMsg(const RfidOut& o);
 rescue_msgs::RfidDetection toMsg(const TagDropOut& o);
 sensor_msgs::Image toMsg(const ImageOut& o);
@@ -42,8 +44,15 @@ geometry_msgs::TransformStamped truthTransform(const TruthOut& o);
 // <agent>/odom -> <agent>/base_link from ground truth (start pose removed), for agents without a pose tracker yet.
 geometry_msgs::TransformStamped truthOdomTransform(const TruthOut& o, const AgentSpec& spec);
 nav_msgs::OccupancyGrid toMsg(const OccupancyMap& map, double stamp);
-// Static mounts of every agent's sensors (base_link -> laser, imu, cameras, antenna).
+// Static mounts of every agent's sensors (base_link -> laser, imu, cameras, antenna, releaser) as the simulator has
+// them (from the agents' URDFs): for bags recorded without a master (record_scenario), where no
+// robot_state_publisher runs. A live simulation leaves these transforms to robot_state_publisher.
 std::vector<geometry_msgs::TransformStamped> sensorMounts(const Simulator& sim);
+// Places every agent's sensors as its URDF says (applyDescription): the robot_description parameter of the agent's
+// namespace (/<agent>/robot_description, what its robot_state_publisher broadcasts, calibration included) when
+// use_parameters and it is set, else rescue_description's urdf/<zerg|lurker|responder>.urdf. Returns, per agent,
+// where its description came from; throws std::runtime_error (naming the agent and the link) on a bad one.
+std::vector<std::string> applyDescriptions(Scenario* scenario, bool use_parameters);
 // Map -> <agent>/odom at each agent's start pose: the known-start assumption until RFID-SLAM corrects it.
 std::vector<geometry_msgs::TransformStamped> startTransforms(const Simulator& sim);
 // Tags, victims, fake evidence, zones and the height field as rviz markers in frame map.
@@ -51,6 +60,7 @@ visualization_msgs::MarkerArray worldMarkers(const Simulator& sim);
 
 // Adapts the core's outputs to a Writer with `template <class M> void write(const std::string& topic, const M&,
 // const ros::Time&)`. Topic names (per agent namespace): scan, scan_tilt, imu/data, wheel_encoders, mcu_state,
+// joint_states (Lurker),
 // rfid/detections, camera_color/image_raw, camera_thermal/image_raw, camera_side/image_raw (Lurker); ground truth:
 // /sim/<agent>/ground_truth and tf map -> sim/<agent>; /sim/tag_drops, /sim/radio, /clock.
 template <typename Writer>
@@ -82,7 +92,21 @@ class BridgeSink : public SimSink {
     w_.write(deviceTopic(o.agent, "wheel_encoders"), toMsg(o), toRosTime(o.stamp));
     mcu(o.agent, o.stamp, 0.0, 0.0);
   }
-  void lurker(const LurkerStateOut& o) override { mcu(o.agent, o.stamp, o.front_flipper, o.rear_flipper); }
+  void lurker(const LurkerStateOut& o) override {
+    mcu(o.agent, o.stamp, o.front_flipper, o.rear_flipper);
+    // The movable joints, as the MCU driver publishes them for robot_state_publisher (rescue_description's names).
+    sensor_msgs::JointState js;
+    js.header.stamp = toRosTime(o.stamp);
+    js.name = {"front_flipper_joint", "rear_flipper_joint"};
+    js.position = {o.front_flipper, o.rear_flipper};
+    const int i = sim_.agentIndex(o.agent);
+    for (const LaserSpec& l : sim_.agentSpec(i).lasers)
+      if (laserFrame(l) == "laser_tilt") {
+        js.name.push_back("laser_tilt_joint");
+        js.position.push_back(l.tilt);
+      }
+    w_.write(deviceTopic(o.agent, "joint_states"), js, toRosTime(o.stamp));
+  }
   void rfid(const RfidOut& o) override {
     w_.write(deviceTopic(o.agent, "rfid/detections"), toMsg(o), toRosTime(o.stamp));
   }
@@ -111,8 +135,12 @@ class BridgeSink : public SimSink {
  private:
   void mcu(const std::string& agent, double stamp, double front, double rear) {
     const int i = sim_.agentIndex(agent);
-    w_.write(deviceTopic(agent, "mcu_state"), mcuState(agent, stamp, i >= 0 ? sim_.tagsRemaining(i) : 0, front, rear),
-             toRosTime(stamp));
+    double tilt = 0.0;  // the tilting laser's servo angle (McuState.laser_tilt_angle)
+    if (i >= 0)
+      for (const LaserSpec& l : sim_.agentSpec(i).lasers)
+        if (laserFrame(l) == "laser_tilt") tilt = l.tilt;
+    w_.write(deviceTopic(agent, "mcu_state"),
+             mcuState(agent, stamp, i >= 0 ? sim_.tagsRemaining(i) : 0, front, rear, tilt), toRosTime(stamp));
   }
   Writer& w_;
   const Simulator& sim_;

@@ -72,6 +72,13 @@ constexpr double kVictimScanRadius = 0.3;
 double fakeScanRadius(FakeSpec::Type type);
 double defaultFakeTemperature(FakeSpec::Type type);
 
+// A sensor's pose in base_link (m, rad; R = Rz(yaw) Ry(pitch) Rx(roll), as URDF's rpy). The defaults below are
+// rescue_description's nominal mounts; the simulator node replaces them with the agent's URDF (applyDescription).
+struct Mount {
+  double x = 0, y = 0, z = 0;
+  double roll = 0, pitch = 0, yaw = 0;
+};
+
 struct LaserSpec {
   std::string name = "scan";           // topic and frame suffix
   double range_max = 4.0;              // m (Hokuyo URG-04LX)
@@ -81,8 +88,11 @@ struct LaserSpec {
   double rate = 10.0;                  // Hz
   double range_sigma = 0.01;           // m, Gaussian range noise
   double dropout_probability = 0.002;  // chance that a beam returns nothing (glass, black surfaces)
-  double x = 0.1, y = 0.0, z = 0.3;    // m, mount in base_link
-  double pitch = 0.0;                  // rad, positive = tilted down (35 deg for the elevation laser)
+  double x = 0.1, y = 0.0, z = 0.3;    // m, mount in base_link (from the robot's URDF)
+  double pitch = 0.0;                  // rad, positive = tilted down: the URDF mount's pitch plus the tilt
+  double yaw = 0.0;                    // rad, the URDF mount's heading (0: looking ahead)
+  double tilt = 0.0;                   // rad, the tilt servo's angle (the URDF's <frame>_joint; 35 deg for the
+                                       // elevation laser), scenario key "tilt"
 };
 
 struct AgentSpec {
@@ -96,6 +106,13 @@ struct AgentSpec {
   double turn_rate = 0.8;                        // rad/s maximal turn rate
   double max_acceleration = 1.0;                 // m/s^2 (robots 1.0, walkers 1.5 unless set)
   std::vector<LaserSpec> lasers;
+  // Sensor mounts (rescue_description's nominal ones until applyDescription sets the agent's URDF).
+  Mount imu{0.0, 0.0, 0.15};
+  Mount rfid_antenna{0.0, 0.0, 0.02};
+  Mount tag_releaser{0.0, 0.0, 0.12};
+  Mount camera_color{0.15, 0.0, 0.5};
+  Mount camera_thermal{0.15, 0.0, 0.5};
+  Mount camera_side{0.0, 0.15, 0.3, 0.0, 0.6, 0.5 * M_PI};  // the Lurker's: looking left, pitched down
   // RFID
   int tags_in_releaser = 0;        // tags the agent can drop
   double tag_drop_distance = 0.0;  // m between automatic drops along the route; 0 = only on request
@@ -153,16 +170,13 @@ struct CameraOptions {
   int color_width = 320, color_height = 240;
   int thermal_width = 160, thermal_height = 120;
   double fov = 1.047;        // rad, horizontal (60 deg)
-  double height = 0.5;       // m above ground
   double wall_height = 2.2;  // m
   double max_range = 8.0;    // m
   // Side camera of the Lurker for visual odometry (thesis 3.4): looks to the left, pitched down onto the rubble-
   // textured floor and walls beside the robot, so translation shows up as horizontal flow. Mono8.
   bool side_enabled = true;
   int side_width = 320, side_height = 240;
-  double side_fov = 1.047;          // rad, horizontal
-  double side_mount_height = 0.30;  // m above ground
-  double side_pitch = 0.6;          // rad below the horizon
+  double side_fov = 1.047;  // rad, horizontal (its mount is the URDF's camera_side)
   // Victims and fakes are textured from photographs in texture_dir (faces/*.png, coffee.png); empty: the package's
   // textures/ directory. Sensor noise (grey levels, standard deviation) and blur (px, Gaussian sigma; 0 = none).
   std::string texture_dir;

@@ -201,7 +201,7 @@ class Simulator {
   // kVictimScanRadius / fakeScanRadius; not in the map, so they block neither motion nor radio).
   double planarRange(double x, double y, double theta, double max_range) const;
   // One 3D laser beam (for tests and the tilted laser): range from the sensor pose along the beam, max if no hit.
-  double castBeam3D(const Pose3D& sensor, double beam_angle, double pitch_down, double max_range) const;
+  double castBeam3D(const Pose3D& sensor, double beam_angle, double pitch_down, double yaw, double max_range) const;
 
  private:
   std::vector<std::array<double, 3>> scan_discs_;  // x, y, radius (m) of what planarRange sees besides walls

@@ -98,6 +98,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
       Scenario sc = loadScenario(o.scenario);
       if (o.seed >= 0) sc.seed = static_cast<uint64_t>(o.seed);
       if (o.duration > 0) sc.duration = o.duration;
+      for (const std::string& from : applyDescriptions(&sc, true))
+        NODELET_INFO("rescue_sim: sensor mounts of %s", from.c_str());
       map_.reset(new OccupancyMap(OccupancyMap::loadYaml(sc.map_yaml)));
       sim_.reset(new Simulator(sc, *map_));
     } catch (const std::exception& e) {
@@ -127,10 +129,9 @@ class SimulatorNodelet : public nodelet::Nodelet {
     sink_->setDeviceAgents(device_agents);
     advertiseAll(nh);
 
-    std::vector<geometry_msgs::TransformStamped> statics = sensorMounts(*sim_);
-    if (o.publish_start_transforms)
-      for (const auto& t : startTransforms(*sim_)) statics.push_back(t);
-    static_tf_.sendTransform(statics);
+    // The robots' internal transforms (base_link -> sensors) are their robot_state_publishers' (rescue_description),
+    // as on a real robot; the simulator only places the agents.
+    if (o.publish_start_transforms) static_tf_.sendTransform(startTransforms(*sim_));
     map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("/sim/map", 1, true);
     map_pub_.publish(toMsg(*map_, sim_->time()));
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/sim/markers", 1, true);
@@ -230,6 +231,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
         w.advertise<rescue_msgs::WheelEncoders>(sink_->deviceTopic(a.name, "wheel_encoders"));
       if (a.type != AgentSpec::PEDESTRIAN) {
         w.advertise<rescue_msgs::McuState>(sink_->deviceTopic(a.name, "mcu_state"));
+        if (a.type == AgentSpec::LURKER)
+          w.advertise<sensor_msgs::JointState>(sink_->deviceTopic(a.name, "joint_states"));
         if (options_.publish_images && sim_->scenario().camera.enabled) {
           w.advertise<sensor_msgs::Image>(p + "camera_color/image_raw");
           w.advertise<sensor_msgs::Image>(p + "camera_thermal/image_raw");

@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
     rescue_sim::Scenario sc = rescue_sim::loadScenario(scenario_path);
     if (duration > 0) sc.duration = duration;
     if (seed >= 0) sc.seed = static_cast<uint64_t>(seed);
+    rescue_sim::applyDescriptions(&sc, false);  // no master: rescue_description's nominal URDFs
     const rescue_sim::OccupancyMap map = rescue_sim::OccupancyMap::loadYaml(sc.map_yaml);
     rescue_sim::Simulator sim(sc, map);
     rosbag::Bag bag(output, rosbag::bagmode::Write);

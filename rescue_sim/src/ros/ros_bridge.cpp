@@ -1,6 +1,13 @@
 #include "rescue_sim/ros_bridge.h"
 
+#include "rescue_sim/robot_description.h"
+
 #include <cmath>
+#include <fstream>
+#include <ros/package.h>
+#include <ros/param.h>
+#include <sstream>
+#include <stdexcept>
 
 #include <tf2/LinearMath/Quaternion.h>
 
@@ -16,18 +23,6 @@ geometry_msgs::Quaternion quat(double roll, double pitch, double yaw) {
   m.z = q.z();
   m.w = q.w();
   return m;
-}
-
-geometry_msgs::TransformStamped mount(const std::string& parent, const std::string& child, double x, double y, double z,
-                                      double pitch, double yaw = 0.0) {
-  geometry_msgs::TransformStamped t;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.transform.translation.x = x;
-  t.transform.translation.y = y;
-  t.transform.translation.z = z;
-  t.transform.rotation = quat(0.0, pitch, yaw);
-  return t;
 }
 
 visualization_msgs::Marker marker(const std::string& ns, int id, int type, double x, double y, double z, double sx,
@@ -109,14 +104,15 @@ rescue_msgs::WheelEncoders toMsg(const WheelOut& o) {
   return m;
 }
 
-rescue_msgs::McuState mcuState(const std::string& agent, double stamp, int tags_left, double front, double rear) {
+rescue_msgs::McuState mcuState(const std::string& agent, double stamp, int tags_left, double front, double rear,
+                               double laser_tilt) {
   rescue_msgs::McuState m;
   m.header.stamp = toRosTime(stamp);
   m.header.frame_id = agent + "/base_link";
   m.battery_voltage = 24.0f;
   m.front_flipper_angle = static_cast<float>(front);
   m.rear_flipper_angle = static_cast<float>(rear);
-  m.laser_tilt_angle = 0.0f;
+  m.laser_tilt_angle = static_cast<float>(laser_tilt);
   m.tags_remaining = static_cast<uint8_t>(std::max(0, std::min(255, tags_left)));
   m.motors_enabled = true;
   m.watchdog_tripped = false;
@@ -257,25 +253,61 @@ nav_msgs::OccupancyGrid toMsg(const OccupancyMap& map, double stamp) {
 
 std::vector<geometry_msgs::TransformStamped> sensorMounts(const Simulator& sim) {
   std::vector<geometry_msgs::TransformStamped> v;
+  auto add = [&](const AgentSpec& a, const std::string& frame, const Mount& m) {
+    geometry_msgs::TransformStamped t;
+    t.header.frame_id = a.name + "/base_link";
+    t.child_frame_id = a.name + "/" + frame;
+    t.transform.translation.x = m.x;
+    t.transform.translation.y = m.y;
+    t.transform.translation.z = m.z;
+    t.transform.rotation = quat(m.roll, m.pitch, m.yaw);
+    v.push_back(t);
+  };
   for (size_t i = 0; i < sim.agentCount(); ++i) {
     const AgentSpec& a = sim.agentSpec(i);
-    const std::string base = a.name + "/base_link";
-    v.push_back(mount(base, a.name + "/imu", 0.0, 0.0, a.type == AgentSpec::PEDESTRIAN ? 1.1 : 0.15, 0.0));
-    v.push_back(mount(base, a.name + "/rfid_antenna", 0.0, 0.0, 0.02, 0.0));
+    add(a, "imu", a.imu);
+    add(a, "rfid_antenna", a.rfid_antenna);
+    add(a, "tag_releaser", a.tag_releaser);
     for (const LaserSpec& l : a.lasers) {
-      const std::string frame = l.name == "scan" ? "laser" : l.name == "scan_tilt" ? "laser_tilt" : l.name;
-      v.push_back(mount(base, a.name + "/" + frame, l.x, l.y, l.z, l.pitch));
+      Mount m;
+      m.x = l.x, m.y = l.y, m.z = l.z, m.pitch = l.pitch, m.yaw = l.yaw;
+      add(a, laserFrame(l), m);
     }
     if (a.type != AgentSpec::PEDESTRIAN) {
-      v.push_back(mount(base, a.name + "/camera_color", 0.15, 0.0, sim.scenario().camera.height, 0.0));
-      v.push_back(mount(base, a.name + "/camera_thermal", 0.15, 0.0, sim.scenario().camera.height, 0.0));
+      add(a, "camera_color", a.camera_color);
+      add(a, "camera_thermal", a.camera_thermal);
     }
-    if (a.type == AgentSpec::LURKER)
-      v.push_back(mount(base, a.name + "/camera_side", 0.0, 0.15, sim.scenario().camera.side_mount_height,
-                        sim.scenario().camera.side_pitch, 0.5 * M_PI));
+    if (a.type == AgentSpec::LURKER) add(a, "camera_side", a.camera_side);
   }
   for (auto& t : v) t.header.stamp = toRosTime(sim.scenario().start_time);
   return v;
+}
+
+std::vector<std::string> applyDescriptions(Scenario* scenario, bool use_parameters) {
+  std::vector<std::string> sources;
+  for (AgentSpec& a : scenario->agents) {
+    std::string xml, source;
+    const std::string param = "/" + a.name + "/robot_description";
+    if (use_parameters && ros::param::get(param, xml)) {
+      source = "parameter " + param;
+    } else {
+      const std::string dir = ros::package::getPath("rescue_description");
+      if (dir.empty()) throw std::runtime_error("rescue_description is not on ROS_PACKAGE_PATH: no robot descriptions");
+      source = dir + "/urdf/" +
+               (a.type == AgentSpec::LURKER       ? "lurker"
+                : a.type == AgentSpec::PEDESTRIAN ? "responder"
+                                                  : "zerg") +
+               ".urdf";
+      std::ifstream in(source);
+      if (!in) throw std::runtime_error(a.name + "'s robot description " + source + " cannot be read");
+      std::stringstream ss;
+      ss << in.rdbuf();
+      xml = ss.str();
+    }
+    applyDescription(xml, source, &a);
+    sources.push_back(a.name + ": " + source);
+  }
+  return sources;
 }
 
 std::vector<geometry_msgs::TransformStamped> startTransforms(const Simulator& sim) {

@@ -104,8 +104,10 @@ int main(int argc, char** argv) {
       a.x = uni(0.6, 6.4), a.y = uni(0.6, 4.4), a.theta = uni(-M_PI, M_PI);
     a.lasers.clear();
     sc.agents.push_back(a);
-    // The camera (0.15 m ahead of the robot) looks along +x; objects go into its field of view, 0.5 m apart.
-    const double cam_x = a.x + 0.15 * std::cos(a.theta), cam_y = a.y + 0.15 * std::sin(a.theta);
+    // The camera (the Zerg's nominal mount, 0.15 m ahead) looks along +x; objects go into its field of view, 0.5 m
+    // apart.
+    const Mount& mount = a.camera_color;
+    const double cam_x = a.x + mount.x * std::cos(a.theta), cam_y = a.y + mount.x * std::sin(a.theta);
     std::vector<Object> objects;
     std::ofstream obj_csv;
     auto place = [&](double dmin, double dmax, double radius, double* x, double* y) {
@@ -192,7 +194,8 @@ int main(int argc, char** argv) {
       const double ang = std::atan((0.5 * c.color_width - (u + 0.5)) / f);  // left positive
       const double r = sim.planarRange(cam_x, cam_y, p.yaw + ang, c.max_range);
       char line[96];
-      std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f\n", -r * std::sin(ang), c.height - 0.3, r * std::cos(ang));
+      std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f\n", -r * std::sin(ang), mount.z - LaserSpec().z,
+                    r * std::cos(ang));
       scan << line;
     }
     std::ofstream cam(sd + "/camera.yaml");

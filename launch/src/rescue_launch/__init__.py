@@ -1,0 +1,1 @@
+"""rescue_launch's Python side: the bring-up check (bringup)."""
