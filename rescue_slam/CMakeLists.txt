@@ -31,7 +31,8 @@ add_library(rescue_slam_core
   src/slip_classifier.cpp
   src/rfid_slam_graph.cpp
   src/drfid.cpp
-  src/drfid_agent.cpp)
+  src/drfid_agent.cpp
+  src/odometry_increments.cpp)
 target_include_directories(rescue_slam_core PUBLIC include ${CHOLMOD_INCLUDE_DIR})
 find_package(yaml-cpp REQUIRED)
 # rescue_common_core only (ROS-free): SE(2) helpers, the team file, parameter sets.
@@ -55,6 +56,8 @@ target_link_libraries(rescue_slam_node_options PUBLIC rescue_slam_core rescue_sl
 # Nodelets: thin glue between messages, parameters and the core.
 add_library(rescue_slam_nodelets
   src/nodelets/dead_reckoning_nodelet.cpp
+  src/nodelets/odometry_increments_nodelet.cpp
+  src/nodelets/sensor_relay_nodelet.cpp
   src/nodelets/wheel_odometry_nodelet.cpp
   src/nodelets/pdr_nodelet.cpp
   src/nodelets/scan_matcher_nodelet.cpp
@@ -95,6 +98,8 @@ install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_dead_reckoning test/test_dead_reckoning.cpp)
   target_link_libraries(test_dead_reckoning rescue_slam_core)
+  catkin_add_gtest(test_odometry_increments test/test_odometry_increments.cpp test/gtest_main.cpp)
+  target_link_libraries(test_odometry_increments rescue_slam_core)
   catkin_add_gtest(test_pose_graph test/test_pose_graph.cpp)
   target_link_libraries(test_pose_graph rescue_slam_core)
   add_dependencies(test_pose_graph optimize_g2o)

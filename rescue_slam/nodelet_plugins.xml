@@ -3,6 +3,14 @@
     <description>Kalman dead reckoning (thesis eqs 3.3-3.7): integrates rescue_msgs/Displacement2D on "displacement"
       into nav_msgs/Odometry on "odom" with covariance, and broadcasts odom -> base_link.</description>
   </class>
+  <class name="rescue_slam/OdometryIncrements" type="rescue_slam::OdometryIncrementsNodelet" base_class_type="nodelet::Nodelet">
+    <description>A generic robot's odometry (nav_msgs/Odometry on "odom_in") as rescue_msgs/Displacement2D increments
+      on "displacement", for the scan matcher, dead reckoning and the RFID edge estimator.</description>
+  </class>
+  <class name="rescue_slam/SensorRelay" type="rescue_slam::SensorRelayNodelet" base_class_type="nodelet::Nodelet">
+    <description>A generic robot's laser ("scan_in"), IMU ("imu_in") and tag reads ("rfid_in") on the stack's topics
+      with their frames under the agent's prefix, leaving the robot's own tf tree alone.</description>
+  </class>
   <class name="rescue_slam/WheelOdometry" type="rescue_slam::WheelOdometryNodelet" base_class_type="nodelet::Nodelet">
     <description>Zerg wheel odometry: mean travel of the four wheels (rescue_msgs/WheelEncoders on "wheel_encoders")
       and the IMU yaw increment ("imu/data") into rescue_msgs/Displacement2D on "displacement".</description>

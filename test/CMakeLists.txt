@@ -66,6 +66,7 @@ if(CATKIN_ENABLE_TESTING)
   add_custom_target(rescue_test_zerg_bag DEPENDS ${ZERG_BAG})
   add_rostest(tests/zerg_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
   add_rostest(tests/scan_matcher_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
+  add_rostest(tests/replay_launch.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
   add_rostest(tests/station_restart.test DEPENDENCIES rescue_slam_nodelets)
   add_rostest(tests/station_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
   add_rostest(tests/pedestrian_replay.test ARGS bag:=${ZERG_BAG} DEPENDENCIES rescue_test_zerg_bag rescue_slam_nodelets)
@@ -78,6 +79,19 @@ if(CATKIN_ENABLE_TESTING)
     COMMENT "Recording the Lurker run for the visual odometry replay test")
   add_custom_target(rescue_test_lurker_bag DEPENDS ${LURKER_BAG})
   add_rostest(tests/visual_odometry_replay.test ARGS bag:=${LURKER_BAG} DEPENDENCIES rescue_test_lurker_bag rescue_slam_nodelets)
+
+  # A generic ROS robot (generic_robot.launch) on standard topics: the first 75 s of the real MIT CSAIL log
+  # (data/generic_robot/ORIGIN.md) converted by rescue_launch's carmen_to_bag, with scripted tag reads.
+  get_filename_component(TEST_DIR_REAL_ "${PROJECT_SOURCE_DIR}" REALPATH)
+  get_filename_component(REPO_ROOT_ "${TEST_DIR_REAL_}" DIRECTORY)
+  set(GENERIC_DATA ${PROJECT_SOURCE_DIR}/data/generic_robot)
+  set(GENERIC_BAG ${PROJECT_BINARY_DIR}/generic_csail.bag)
+  add_custom_command(OUTPUT ${GENERIC_BAG}
+    COMMAND ${PYTHON_EXECUTABLE} ${REPO_ROOT_}/launch/scripts/carmen_to_bag --log ${GENERIC_DATA}/mit-csail-0-75s.clf.gz --tags ${GENERIC_DATA}/tags.yaml --out ${GENERIC_BAG}
+    DEPENDS ${REPO_ROOT_}/launch/scripts/carmen_to_bag ${REPO_ROOT_}/launch/src/rescue_launch/carmen.py ${GENERIC_DATA}/mit-csail-0-75s.clf.gz ${GENERIC_DATA}/tags.yaml
+    COMMENT "Converting the MIT CSAIL excerpt into a generic robot's bag")
+  add_custom_target(rescue_test_generic_bag DEPENDS ${GENERIC_BAG})
+  add_rostest(tests/generic_robot.test ARGS bag:=${GENERIC_BAG} DEPENDENCIES rescue_test_generic_bag rescue_slam_nodelets)
 
   # The mapping nodelets: a Lurker run over a ramp, without images, with truth odometry and tf.
   set(RAMP_BAG ${PROJECT_BINARY_DIR}/lurker_ramp.bag)

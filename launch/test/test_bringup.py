@@ -102,7 +102,7 @@ def test_bad_requirement_files_say_what_is_wrong(tmp_path):
 
 def test_the_shipped_tables_parse():
     files = glob.glob(os.path.join(CONFIG, "*.yaml"))
-    assert len(files) == 3
+    assert len(files) == 4  # zerg, lurker, responder, generic
     for path in files:
         req = bringup.load_requirements(path)
         assert req["sensors"] and req["topics"]

@@ -56,7 +56,8 @@ def sim_uses(config):
     return bad
 
 
-REQUIRED_ARGS = {"team_link.launch": ("agent:=zerg1",), "wearable_feed.launch": ("token:=test-token",)}
+REQUIRED_ARGS = {"team_link.launch": ("agent:=zerg1",), "wearable_feed.launch": ("token:=test-token",),
+                 "generic_robot.launch": ("odom_topic:=/odom",), "replay.launch": ("bag:=/tmp/run.bag",)}
 CASES = [(f, REQUIRED_ARGS.get(os.path.basename(f), ())) for f in stack_launch_files()]
 CASES += [(f, ("radio_link:=false",)) for f in stack_launch_files() if os.path.basename(f) == "demo.launch"]
 

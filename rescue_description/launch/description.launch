@@ -5,7 +5,7 @@
      roslaunch rescue_description description.launch agent:=zerg1 robot:=zerg calibration:=$HOME/zerg1_mounts.yaml -->
 <launch>
   <arg name="agent"/>
-  <arg name="robot"/>  <!-- zerg, lurker or responder: rescue_description/urdf/<robot>.urdf -->
+  <arg name="robot" default=""/>  <!-- zerg, lurker or responder: rescue_description/urdf/<robot>.urdf (or urdf:=) -->
   <arg name="urdf" default=""/>  <!-- a URDF of your own instead (generic robots), root link base_link -->
   <arg name="calibration" default=""/>  <!-- measured mounts (config/calibration_example.yaml); empty: nominal -->
   <arg name="publish_frequency" default="20.0"/>  <!-- Hz, the movable joints' transforms -->

@@ -22,6 +22,29 @@ rescue_common::ParameterSet<DeadReckoningNodeOptions> deadReckoningParameters() 
   return p;
 }
 
+rescue_common::ParameterSet<OdometryIncrementsNodeOptions> odometryIncrementsParameters() {
+  using O = OdometryIncrementsNodeOptions;
+  using I = OdometryIncrementOptions;
+  rescue_common::ParameterSet<O> p("odometry_increments");
+  p.add("max_step", &O::increments, &I::max_step).positive().unit("m");
+  p.add("max_turn", &O::increments, &I::max_turn).positive().unit("rad");
+  p.add("max_gap", &O::increments, &I::max_gap).positive().unit("s");
+  p.add("base_frame", &O::base_frame);
+  p.add("odometry_timeout", &O::odometry_timeout).positive().unit("s");
+  return p;
+}
+
+rescue_common::ParameterSet<SensorRelayNodeOptions> sensorRelayParameters() {
+  using O = SensorRelayNodeOptions;
+  rescue_common::ParameterSet<O> p("sensor_relay");
+  p.add("imu", &O::imu);
+  p.add("rfid", &O::rfid);
+  p.add("default_frame_scan", &O::default_frame_scan);
+  p.add("default_frame_imu", &O::default_frame_imu);
+  p.add("default_frame_rfid", &O::default_frame_rfid);
+  return p;
+}
+
 namespace {
 // The heading filter's keys, the same in every nodelet that has one.
 template <class O>

@@ -16,6 +16,8 @@ void expectFileEqualsDefaults(const std::string& file, const rescue_common::Para
 
 TEST(NodeOptions, ShippedConfigsEqualTheDefaults) {
   expectFileEqualsDefaults("dead_reckoning.yaml", rescue_slam::deadReckoningParameters());
+  expectFileEqualsDefaults("odometry_increments.yaml", rescue_slam::odometryIncrementsParameters());
+  expectFileEqualsDefaults("sensor_relay.yaml", rescue_slam::sensorRelayParameters());
   expectFileEqualsDefaults("wheel_odometry.yaml", rescue_slam::wheelOdometryParameters());
   expectFileEqualsDefaults("pdr.yaml", rescue_slam::pdrParameters());
   expectFileEqualsDefaults("scan_matcher.yaml", rescue_slam::scanMatcherParameters());

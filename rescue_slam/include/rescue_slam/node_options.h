@@ -9,6 +9,7 @@
 
 #include "rescue_common/parameters.h"
 #include "rescue_slam/dead_reckoning.h"
+#include "rescue_slam/odometry_increments.h"
 #include "rescue_slam/heading_filter.h"
 #include "rescue_slam/pedestrian_dead_reckoning.h"
 #include "rescue_slam/rfid_slam.h"
@@ -27,6 +28,24 @@ struct DeadReckoningNodeOptions {
   bool publish_tf = true;                // broadcast odom -> base_link
 };
 rescue_common::ParameterSet<DeadReckoningNodeOptions> deadReckoningParameters();
+
+// A generic robot's odometry (nav_msgs/Odometry) into increments (OdometryIncrements nodelet).
+struct OdometryIncrementsNodeOptions {
+  OdometryIncrementOptions increments;
+  std::string base_frame = "base_link";  // frame_id of the increments; prefixed with the agent's tf_prefix
+  double odometry_timeout = 5.0;         // s (ROS time) without odometry before diagnostics report an error
+};
+rescue_common::ParameterSet<OdometryIncrementsNodeOptions> odometryIncrementsParameters();
+
+// A generic robot's sensors into the agent's frames (SensorRelay nodelet).
+struct SensorRelayNodeOptions {
+  bool imu = false;                                 // relay imu_in -> imu/data
+  bool rfid = false;                                // relay rfid_in -> rfid/detections
+  std::string default_frame_scan = "laser";         // for a scan without frame_id
+  std::string default_frame_imu = "imu";            // for an IMU sample without frame_id
+  std::string default_frame_rfid = "rfid_antenna";  // for a tag read without frame_id
+};
+rescue_common::ParameterSet<SensorRelayNodeOptions> sensorRelayParameters();
 
 struct WheelOdometryNodeOptions {
   WheelOdometryOptions odometry;
