@@ -14,7 +14,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(r zerg lurker responder)
     roslaunch_add_file_check(replay.launch bag:=/tmp/run.bag robot:=${r})
   endforeach()
-  roslaunch_add_file_check(generic_robot.launch odom_topic:=/odom urdf:=/tmp/robot.urdf bag:=/tmp/run.bag)
+  roslaunch_add_file_check(generic_robot.launch odom_topic:=/odom urdf:=${CMAKE_CURRENT_SOURCE_DIR}/../rescue_description/urdf/zerg.urdf bag:=/tmp/run.bag)
   # No robot or command-post node of any launch file reads the simulator's /sim/* topics.
   catkin_run_tests_target("pytest" no_sim_topics "pytest-no_sim_topics.xml"
     COMMAND "${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-no_sim_topics.xml ${PROJECT_SOURCE_DIR}/test/test_no_sim_topics.py")

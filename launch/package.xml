@@ -20,5 +20,6 @@
   <exec_depend>rescue_link</exec_depend>
   <exec_depend>rescue_description</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
   <test_depend>roslaunch</test_depend>
 </package>

@@ -64,6 +64,16 @@ class Checker:
             if t not in self.subs:
                 self.subs[t] = rospy.Subscriber(self.name(t), rospy.AnyMsg, lambda m, t=t: self.on_message(t, m), queue_size=50)
 
+    def unsubscribe(self):
+        """Between checks: no subscription, so that a standing check costs its agent nothing."""
+        for sub in self.subs.values():
+            sub.unregister()
+        self.subs = {}
+        with self.lock:
+            for v in self.arrivals.values():
+                v[:] = []
+            self.joint_names = set()
+
     def observe(self):
         obs = bringup.Observations()
         master = rosgraph.Master(rospy.get_name())

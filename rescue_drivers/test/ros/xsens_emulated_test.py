@@ -42,8 +42,13 @@ class XsensEmulated(unittest.TestCase):
                     if "xsens" in s.name:
                         diag.update({kv.key: kv.value for kv in s.values})
 
-        rospy.Subscriber("/driver/imu", Imu, on_imu, queue_size=500)
-        rospy.Subscriber("/driver/mag", MagneticField, on_mag, queue_size=500)
+        imu_sub = rospy.Subscriber("/driver/imu", Imu, on_imu, queue_size=500)
+        mag_sub = rospy.Subscriber("/driver/mag", MagneticField, on_mag, queue_size=500)
+        # Both connected before the first sample: otherwise the first samples' Imu can arrive while their
+        # MagneticField is published before its subscription connects (seen once in CI: 607 Imu, 606 MagneticField).
+        deadline = time.time() + 10.0
+        while time.time() < deadline and (imu_sub.get_num_connections() < 1 or mag_sub.get_num_connections() < 1):
+            time.sleep(0.05)
         rospy.Subscriber("/diagnostics", DiagnosticArray, on_diag, queue_size=20)
         feed = rospy.Publisher("/emu/imu_in", Imu, queue_size=50)
         fault = rospy.Publisher("/emulator/fault", String, queue_size=10)
