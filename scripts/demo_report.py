@@ -32,6 +32,7 @@ def main():
         return 1
     params = readers.Parameters.load(a.params or os.path.join(a.out, "params.yaml"))
     drivers, emulated = readers.driver_status(a.bag)
+    bringup = readers.bringup_status(a.bag)
     # Without the simulator's static start transforms (the station publishes map -> <agent>/odom), the known entry
     # poses come from the scenario.
     for name, start in readers.scenario_starts(sc).items():
@@ -125,7 +126,8 @@ def main():
     link = link_delivery.read(a.bag)
     report.write_report(os.path.join(a.out, "report.md"), {
         "scenario": sc, "scenario_path": a.scenario, "agents": agents, "run": run, "summary": summary, "rows": rows,
-        "rfid_rows": rfid_rows, "loop_rows": loop_rows, "drivers": drivers, "emulated": emulated, "facts": facts, "height": height,
+        "rfid_rows": rfid_rows, "loop_rows": loop_rows, "drivers": drivers, "emulated": emulated, "bringup": bringup,
+        "facts": facts, "height": height,
         "geo": geo, "out": a.out, "exploration": exploration, "t0": t0, "link": link})
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)

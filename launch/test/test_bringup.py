@@ -69,6 +69,15 @@ def test_every_fault_is_named():
     assert "MISSING" in text and "SLOW" in text and "zerg1" in text
 
 
+def test_a_standing_responder_is_not_stale():
+    req = bringup.load_requirements(os.path.join(CONFIG, "responder.yaml"))
+    obs = healthy(req)
+    obs.frames["__odometry__"] = 100.0 - 120.0  # its last step two minutes ago
+    assert status(bringup.evaluate(req, obs, 100.0, 5.0), "odom -> base_link") == bringup.OK
+    del obs.frames["__odometry__"]
+    assert status(bringup.evaluate(req, obs, 100.0, 5.0), "odom -> base_link") == bringup.MISSING
+
+
 def test_joints_from_the_urdf_and_unknown_joint_states():
     req = bringup.load_requirements(os.path.join(CONFIG, "lurker.yaml"))
     with open(LURKER_URDF) as fh:

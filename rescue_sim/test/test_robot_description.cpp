@@ -48,6 +48,25 @@ AgentSpec described(const std::string& robot, AgentSpec::Type type, const std::s
   return a;
 }
 
+// The first noise-free scan of a Zerg described by `xml`, standing at (2, 2.5) facing +x in an 8 x 5 m room.
+LaserScanOut firstScan(const std::string& xml) {
+  Scenario s;
+  s.name = "t";
+  s.duration = 0.1;
+  s.camera.enabled = false;
+  AgentSpec a = described("zerg", AgentSpec::ZERG, xml);
+  a.x = 2.0, a.y = 2.5, a.theta = 0.0;
+  a.lasers[0].range_max = 30.0;
+  a.lasers[0].dropout_probability = 0.0;
+  a.lasers[0].range_sigma = 0.0;
+  s.agents.push_back(a);
+  Simulator sim(s, rescue_sim_test::room(8.0, 5.0));
+  Scans out;
+  while (!sim.finished()) sim.step(out);
+  EXPECT_FALSE(out.scans.empty());
+  return out.scans.empty() ? LaserScanOut() : out.scans.front();
+}
+
 }  // namespace
 
 TEST(RobotDescription, MountsAreTheUrdfJointOrigins) {
@@ -102,23 +121,10 @@ TEST(RobotDescription, TheSimulatedScanMovesWithTheUrdfLaser) {
   for (const double lx : {0.1, 0.6}) {
     const std::string xml =
         lx == 0.1 ? readUrdf("zerg") : withOrigin(readUrdf("zerg"), "laser_joint", "<origin xyz=\"0.6 0.2 0.3\"/>");
-    Scenario s;
-    s.name = "t";
-    s.duration = 0.1;
-    s.camera.enabled = false;
-    AgentSpec a = described("zerg", AgentSpec::ZERG, xml);
-    a.x = 2.0, a.y = 2.5, a.theta = 0.0;
-    a.lasers[0].range_max = 30.0;
-    a.lasers[0].dropout_probability = 0.0;
-    a.lasers[0].range_sigma = 0.0;
-    s.agents.push_back(a);
-    Simulator sim(s, rescue_sim_test::room(8.0, 5.0));
-    Scans out;
-    while (!sim.finished()) sim.step(out);
-    ASSERT_FALSE(out.scans.empty());
-    EXPECT_NEAR(out.scans.front().ranges[341], 7.95 - (2.0 + lx), 0.03) << lx;
+    const LaserScanOut sc = firstScan(xml);
+    ASSERT_EQ(sc.ranges.size(), 683u);
+    EXPECT_NEAR(sc.ranges[341], 7.95 - (2.0 + lx), 0.03) << lx;
     // The beam 90 deg to the left meets the wall at y = 4.95 from the laser's y.
-    const LaserScanOut& sc = out.scans.front();
     const int left =
         static_cast<int>(std::lround((0.5 * M_PI + 0.5 * sc.spec->fov) / (sc.spec->fov / (sc.spec->beams - 1))));
     EXPECT_NEAR(sc.ranges[left], 4.95 - (2.5 + (lx == 0.1 ? 0.0 : 0.2)), 0.03) << lx;
@@ -127,23 +133,10 @@ TEST(RobotDescription, TheSimulatedScanMovesWithTheUrdfLaser) {
 
 TEST(RobotDescription, ATurnedLaserTurnsTheScan) {
   // Turned 90 deg left in the URDF, the laser's middle beam looks at the wall at y = 4.95.
-  const std::string xml =
-      withOrigin(readUrdf("zerg"), "laser_joint", "<origin xyz=\"0 0 0.3\" rpy=\"0 0 1.5707963267948966\"/>");
-  Scenario s;
-  s.name = "t";
-  s.duration = 0.1;
-  s.camera.enabled = false;
-  AgentSpec a = described("zerg", AgentSpec::ZERG, xml);
-  a.x = 2.0, a.y = 2.5, a.theta = 0.0;
-  a.lasers[0].range_max = 30.0;
-  a.lasers[0].dropout_probability = 0.0;
-  a.lasers[0].range_sigma = 0.0;
-  s.agents.push_back(a);
-  Simulator sim(s, rescue_sim_test::room(8.0, 5.0));
-  Scans out;
-  while (!sim.finished()) sim.step(out);
-  ASSERT_FALSE(out.scans.empty());
-  EXPECT_NEAR(out.scans.front().ranges[341], 4.95 - 2.5, 0.03);
+  const LaserScanOut sc = firstScan(
+      withOrigin(readUrdf("zerg"), "laser_joint", "<origin xyz=\"0 0 0.3\" rpy=\"0 0 1.5707963267948966\"/>"));
+  ASSERT_EQ(sc.ranges.size(), 683u);
+  EXPECT_NEAR(sc.ranges[341], 4.95 - 2.5, 0.03);
 }
 
 TEST(RobotDescription, TheSideCameraSeesFromItsMount) {

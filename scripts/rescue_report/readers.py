@@ -147,6 +147,23 @@ def driver_status(path):
     return last, emulated
 
 
+def bringup_status(path):
+    """Each agent's bring-up checks (rescue_launch bringup_check: DiagnosticStatus "<agent>: bring-up check" on
+    /diagnostics), in order: {agent: [(stamp, level, message, {item: status} of what was not ok), ...]}."""
+    import rosbag
+    out = {}
+    with rosbag.Bag(path) as bag:
+        if "/diagnostics" not in bag.get_type_and_topic_info().topics:
+            return out
+        for _, m, _ in bag.read_messages(topics=["/diagnostics"]):
+            for st in m.status:
+                if st.name.endswith(": bring-up check"):
+                    not_ok = {kv.key: kv.value for kv in st.values if not kv.value.startswith("ok")}
+                    out.setdefault(st.name[:-len(": bring-up check")], []).append(
+                        (m.header.stamp.to_sec(), st.level, st.message, not_ok))
+    return out
+
+
 def read_scenario(path):
     with open(path) as f:
         return yaml.safe_load(f)

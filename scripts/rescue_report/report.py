@@ -137,6 +137,44 @@ def drivers_section(L, drivers, emulated, facts, summary):
                  _fmt(facts.hokuyo_scan_timeout, "s"), clock))
 
 
+LEVELS = {0: "ok", 1: "warning", 2: "error", 3: "stale"}
+
+
+def bringup_section(L, bringup, t0, t_end, summary):
+    """The agents' robot descriptions and bring-up checks (issue 21): per agent, when all it needs was first there
+    and what its last check during the mission (stamped before t_end, when the simulator stops) found."""
+    if not bringup:
+        return
+    L.append("## Robot descriptions and bring-up\n")
+    L.append("Every agent's sensor frames (`<agent>/base_link -> laser, imu, cameras, rfid_antenna, ...`) came from its "
+             "URDF (`rescue_description`) through its `robot_state_publisher`, the Lurker's laser tilt and flippers from "
+             "its `joint_states`; the simulator placed the sensors it simulated from the same URDFs and broadcast none "
+             "of these transforms. Each robot launch file ran the bring-up check (`rescue_launch/bringup_check`: every "
+             "frame, topic, service and joint the agent's nodes need, `launch/config/bringup/<role>.yaml`), whose "
+             "reports on `/diagnostics` say:\n")
+    L.append("| agent | checks during the mission | all present from (s) | checks not all present after that | "
+             "last check | not ok at the last check |")
+    L.append("|---|---:|---:|---:|---|---|")
+    for agent in sorted(bringup):
+        during = [c for c in bringup[agent] if c[0] < t_end - 1.0]
+        if not during:
+            continue
+        first = next((c[0] for c in during if c[1] == 0), None)
+        relapses = sum(1 for c in during if first is not None and c[0] > first and c[1] >= 2)
+        stamp, level, message, not_ok = during[-1]
+        missing = ", ".join("%s (%s)" % (k, v.split(" ")[0]) for k, v in sorted(not_ok.items())) or "—"
+        L.append("| %s | %d | %s | %d | %s: %s | %s |" % (
+            agent, len(during), "%.1f" % (first - t0) if first is not None else "never", relapses,
+            LEVELS.get(level, "?"), message, missing))
+        summary.setdefault("bringup", {})[agent] = {
+            "checks": len(during), "first_ok_s": None if first is None else round(first - t0, 1),
+            "relapses": relapses, "last_level": level}
+    L.append("\nA check whose window fell before the agent's nodes were up reports them missing; what counts is when "
+             "each agent first had all it needs, and that it did not lose it later (relapses: later checks with an "
+             "error). Optional topics (front cameras) only warn. Checks after the scenario ended are left out: the "
+             "simulator's topics stop with it.\n")
+
+
 def rfid_section(L, rfid_rows, facts):
     L.append("## RFID-SLAM: trajectories corrected at the station\n")
     if not rfid_rows:
@@ -505,6 +543,7 @@ def write_report(path, ctx):
     agents_table(L, ctx["agents"], ctx["run"], summary)
     tracking_table(L, ctx["rows"])
     drivers_section(L, ctx["drivers"], ctx["emulated"], facts, summary)
+    bringup_section(L, ctx.get("bringup"), ctx.get("t0", 0.0), ctx.get("t0", 0.0) + summary["sim_seconds"], summary)
     rfid_section(L, ctx["rfid_rows"], facts)
     if ctx.get("link") is not None:
         link_delivery.section(L, ctx["link"], summary, summary["radio_connected_fraction"])

@@ -407,3 +407,39 @@ def test_laser_hits_are_placed_at_the_true_pose_and_mount():
     pts = metrics.laser_hits(truth, scans, mount=(0.1, 0.0, 0.0))
     assert pts.shape == (1, 2)
     assert pts[0] == pytest.approx((1.0, 3.1))  # laser at (1, 2.1) facing +y, 1 m ahead
+
+
+def test_bringup_checks_are_read_from_the_diagnostics_and_tabled(tmp_path):
+    # zerg1's first check found its scan missing, the next all present; lurker1 never got its tilt joint.
+    import rosbag
+    import rospy
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+    def status(agent, level, message, values, t):
+        a = DiagnosticArray()
+        a.header.stamp = rospy.Time.from_sec(t)
+        a.status = [DiagnosticStatus(level=level, name="%s: bring-up check" % agent, message=message, hardware_id=agent,
+                                     values=[KeyValue(key=k, value=v) for k, v in values]),
+                    DiagnosticStatus(level=2, name="/zerg1/mcu: mcu", message="not a bring-up check")]
+        return a
+
+    path = str(tmp_path / "d.bag")
+    with rosbag.Bag(path, "w") as bag:
+        for m in (status("zerg1", 2, "1 of 3 missing, stale or slow", [("topic scan", "missing no publisher"), ("topic odom", "ok 10 Hz")], 105.0),
+                  status("zerg1", 0, "all 3 present", [("topic scan", "ok 10 Hz"), ("topic odom", "ok 10 Hz")], 115.0),
+                  status("lurker1", 2, "1 of 3 missing, stale or slow", [("joint laser_tilt_joint", "missing not on joint_states")], 106.0)):
+            bag.write("/diagnostics", m, m.header.stamp)
+    b = readers.bringup_status(path)
+    assert set(b) == {"zerg1", "lurker1"}
+    assert [c[1] for c in b["zerg1"]] == [2, 0] and b["zerg1"][1][3] == {}
+    assert b["lurker1"][0][3] == {"joint laser_tilt_joint": "missing not on joint_states"}
+    lines, summary = [], {}
+    report.bringup_section(lines, b, 100.0, 200.0, summary)
+    text = "\n".join(lines)
+    assert "| zerg1 | 2 | 15.0 | 0 | ok: all 3 present | — |" in text
+    assert "| lurker1 | 1 | never | 0 | error: 1 of 3 missing, stale or slow | joint laser_tilt_joint (missing) |" in text
+    assert summary["bringup"]["zerg1"] == {"checks": 2, "first_ok_s": 15.0, "relapses": 0, "last_level": 0}
+    # Checks after the mission's end (the simulator gone) are left out.
+    lines, summary = [], {}
+    report.bringup_section(lines, b, 100.0, 110.0, summary)
+    assert "| zerg1 | 1 | never | 0 | error: 1 of 3 missing" in "\n".join(lines)

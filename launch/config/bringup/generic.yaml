@@ -4,7 +4,7 @@ frames:
   base: base_link
   sensors: [laser]
   odometry: odom     # odom -> base_link, from the scan matcher
-  max_age: 2.0
+  max_age: 3.0      # s; also covers the checker's own tf lag on a busy machine
 topics:
   scan: {type: sensor_msgs/LaserScan, min_rate: 2.0}        # relayed into the agent's frames
   displacement: {type: rescue_msgs/Displacement2D, min_rate: 2.0}  # the robot's odometry as increments

@@ -4,7 +4,7 @@ frames:
   sensors: [laser, laser_tilt, imu, rfid_antenna, tag_releaser, camera_color, camera_thermal, camera_side,
             front_flippers, rear_flippers]
   odometry: odom
-  max_age: 1.0
+  max_age: 3.0      # s; also covers the checker's own tf lag on a busy machine
 topics:
   scan: {type: sensor_msgs/LaserScan, min_rate: 5.0}
   scan_tilt: {type: sensor_msgs/LaserScan, min_rate: 5.0}

@@ -3,7 +3,7 @@ frames:
   base: base_link
   sensors: [imu, rfid_antenna]
   odometry: odom     # odom -> base_link, from pedestrian dead reckoning
-  max_age: 30.0      # s: PDR moves the frame once per step; a responder may stand still for a while
+  max_age: 0.0       # never stale: PDR moves the frame once per step, and a responder may stand for minutes
 topics:
   imu/data: {type: sensor_msgs/Imu, min_rate: 50.0}
   rfid/detections: {type: rescue_msgs/RfidDetection, min_rate: 0.0}

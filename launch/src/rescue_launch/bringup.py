@@ -1,7 +1,7 @@
 """Bring-up check of one agent: which frames, topics, services and joints its nodes need, and which are missing,
 stale, too slow, of the wrong type or unknown. ROS-free: the bringup_check node feeds it what it observed.
 
-A requirements table (config/bringup/<role>.yaml) names, relative to the agent's namespace, the sensor frames under
+A requirements table (config/bringup/<role>.yaml) names (max_age 0: a moving frame is never stale), relative to the agent's namespace, the sensor frames under
 base_link, the odometry frame, topics with their type and least rate, and services. The robot's URDF adds its
 movable joints, which joint_states must carry; a joint_states entry the URDF lacks is reported too.
 """
@@ -76,7 +76,7 @@ def evaluate(req, obs, now, window, urdf_joints=None):
         stamp = obs.frames.get(f)
         if stamp is None:
             out.append(Finding("frame", "%s -> %s" % (req["base"], f), MISSING, "no transform (robot_state_publisher?)"))
-        elif stamp > 0 and now - stamp > req["max_age"]:
+        elif stamp > 0 and req["max_age"] > 0 and now - stamp > req["max_age"]:
             out.append(Finding("frame", "%s -> %s" % (req["base"], f), STALE, "last %.1f s ago (joint_states?)" % (now - stamp)))
         else:
             out.append(Finding("frame", "%s -> %s" % (req["base"], f), OK, "static" if stamp == 0 else "moving"))
@@ -85,7 +85,7 @@ def evaluate(req, obs, now, window, urdf_joints=None):
         name = "%s -> %s" % (req["odometry"], req["base"])
         if stamp is None:
             out.append(Finding("frame", name, MISSING, "no pose tracker publishes it"))
-        elif stamp > 0 and now - stamp > req["max_age"]:
+        elif stamp > 0 and req["max_age"] > 0 and now - stamp > req["max_age"]:
             out.append(Finding("frame", name, STALE, "last %.1f s ago" % (now - stamp)))
         else:
             out.append(Finding("frame", name, OK, ""))

@@ -56,9 +56,14 @@ class ThermalEyeReplay(unittest.TestCase):
                     if "thermaleye" in s.name:
                         diag.update({kv.key: kv.value for kv in s.values})
 
-        rospy.Subscriber("/camera_thermal/image_raw", Image, on_image, queue_size=200)
-        rospy.Subscriber("/camera_thermal/camera_info", CameraInfo, on_info, queue_size=200)
+        image_sub = rospy.Subscriber("/camera_thermal/image_raw", Image, on_image, queue_size=200)
+        info_sub = rospy.Subscriber("/camera_thermal/camera_info", CameraInfo, on_info, queue_size=200)
         rospy.Subscriber("/diagnostics", DiagnosticArray, on_diag, queue_size=20)
+        # Both connected before the first frame: otherwise a first camera_info can come in while its image went out
+        # before the image subscription connected (seen once in a CI rehearsal: "a camera_info without its image").
+        deadline = time.time() + 10.0
+        while time.time() < deadline and (image_sub.get_num_connections() < 1 or info_sub.get_num_connections() < 1):
+            time.sleep(0.05)
         write_recording()
         deadline = time.time() + 20
         while time.time() < deadline and len(images) < 60:
