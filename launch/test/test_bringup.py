@@ -73,7 +73,10 @@ def test_a_standing_responder_is_not_stale():
     req = bringup.load_requirements(os.path.join(CONFIG, "responder.yaml"))
     obs = healthy(req)
     obs.frames["__odometry__"] = 100.0 - 120.0  # its last step two minutes ago
-    assert status(bringup.evaluate(req, obs, 100.0, 5.0), "odom -> base_link") == bringup.OK
+    obs.arrivals["imu/data"] = [99.9 - 0.01 * k for k in range(400)]  # 100 Hz, the last 0.1 s ago
+    f = bringup.evaluate(req, obs, 100.0, 5.0)
+    assert status(f, "odom -> base_link") == bringup.OK
+    assert status(f, "imu/data") == bringup.OK  # max_age 0 is about the frame; a topic has its own margin
     del obs.frames["__odometry__"]
     assert status(bringup.evaluate(req, obs, 100.0, 5.0), "odom -> base_link") == bringup.MISSING
 

@@ -106,7 +106,7 @@ def evaluate(req, obs, now, window, urdf_joints=None):
             out.append(Finding(kind, topic, STALE, "a publisher, but nothing in %.0f s" % window))
         elif r < t["min_rate"]:
             out.append(Finding(kind, topic, SLOW, "%.1f Hz, needs %.1f" % (r, t["min_rate"])))
-        elif now - max(times) > max(req["max_age"], 3.0 / t["min_rate"]):
+        elif now - max(times) > max(req["max_age"], 3.0 / t["min_rate"], 1.0):  # s: three periods, at least 1 s
             out.append(Finding(kind, topic, STALE, "last %.1f s ago" % (now - max(times))))
         else:
             out.append(Finding(kind, topic, OK, "%.1f Hz" % r))
