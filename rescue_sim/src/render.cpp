@@ -452,22 +452,18 @@ ImageOut Simulator::renderSide(size_t agent) const {
   // Body attitude R = Rz(yaw) Ry(pitch) Rx(roll) (pitch > 0 nose down, roll > 0 left side up), so climbing and
   // flipper motion rotate the image as on the real robot. The floor is the plane through the robot's ground point:
   // exact on level ground and on a uniform ramp (where only the transitions rotate the view).
-  const double cyw = std::cos(p.yaw), syw = std::sin(p.yaw), cp = std::cos(p.pitch), sp = std::sin(p.pitch),
-               cr = std::cos(p.roll), sr = std::sin(p.roll);
-  const double R[3][3] = {{cyw * cp, cyw * sp * sr - syw * cr, cyw * sp * cr + syw * sr},
-                          {syw * cp, syw * sp * sr + cyw * cr, syw * sp * cr - cyw * sr},
-                          {-sp, cp * sr, cp * cr}};
+  double R[3][3];
+  rotationMatrix(p, R);
   auto toMap = [&](double bx, double by, double bz, double* out) {
     for (int i = 0; i < 3; ++i) out[i] = R[i][0] * bx + R[i][1] * by + R[i][2] * bz;
   };
   // Camera axes in the body frame from its mount M = Rz(yaw) Ry(pitch) Rx(roll) (body convention, x along the
   // optical axis): optical axis M x, image right M (-y), image down M (-z). The nominal mount looks left (+y) and
   // down, image right = forward.
-  const double myc = std::cos(m.yaw), mys = std::sin(m.yaw), mpc = std::cos(m.pitch), mps = std::sin(m.pitch),
-               mrc = std::cos(m.roll), mrs = std::sin(m.roll);
-  const double M[3][3] = {{myc * mpc, myc * mps * mrs - mys * mrc, myc * mps * mrc + mys * mrs},
-                          {mys * mpc, mys * mps * mrs + myc * mrc, mys * mps * mrc - myc * mrs},
-                          {-mps, mpc * mrs, mpc * mrc}};
+  Pose3D mount_attitude;
+  mount_attitude.yaw = m.yaw, mount_attitude.pitch = m.pitch, mount_attitude.roll = m.roll;
+  double M[3][3];
+  rotationMatrix(mount_attitude, M);
   double fwd[3], right[3], down[3], mount[3];
   toMap(M[0][0], M[1][0], M[2][0], fwd);
   toMap(-M[0][1], -M[1][1], -M[2][1], right);

@@ -54,6 +54,12 @@ std::string laserFrame(const LaserSpec& laser) {
   return laser.name == "scan" ? "laser" : laser.name == "scan_tilt" ? "laser_tilt" : laser.name;
 }
 
+const LaserSpec* tiltingLaser(const AgentSpec& agent) {
+  for (const LaserSpec& l : agent.lasers)
+    if (laserFrame(l) == "laser_tilt") return &l;
+  return nullptr;
+}
+
 void applyDescription(const std::string& urdf_xml, const std::string& source, AgentSpec* agent) {
   std::map<std::string, Mount> mounts;
   try {

@@ -8,6 +8,18 @@
 #include <stdexcept>
 
 namespace rescue_sim {
+
+// Rotation body -> map, R = Rz(yaw) Ry(pitch) Rx(roll) (REP 103 signs).
+void rotationMatrix(const Pose3D& p, double r[3][3]) {
+  const double cy = std::cos(p.yaw), sy = std::sin(p.yaw), cp = std::cos(p.pitch), sp = std::sin(p.pitch),
+               cr = std::cos(p.roll), sr = std::sin(p.roll);
+  const double m[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
+                          {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
+                          {-sp, cp * sr, cp * cr}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r[i][j] = m[i][j];
+}
+
 namespace {
 
 constexpr double kGravity = 9.80665;
@@ -34,16 +46,6 @@ double gauss(std::mt19937_64& rng) {
 }
 double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); }
 
-// Rotation body -> map, R = Rz(yaw) Ry(pitch) Rx(roll) (REP 103 signs).
-void rotationMatrix(const Pose3D& p, double r[3][3]) {
-  const double cy = std::cos(p.yaw), sy = std::sin(p.yaw), cp = std::cos(p.pitch), sp = std::sin(p.pitch),
-               cr = std::cos(p.roll), sr = std::sin(p.roll);
-  const double m[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
-                          {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
-                          {-sp, cp * sr, cp * cr}};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r[i][j] = m[i][j];
-}
 void rotate(const Pose3D& p, const double in[3], double out[3]) {
   double r[3][3];
   rotationMatrix(p, r);

@@ -16,6 +16,9 @@ std::map<std::string, Mount> mountsFromUrdf(const std::string& urdf_xml);
 // The frame (URDF link) a simulated laser publishes in: "scan" -> laser, "scan_tilt" -> laser_tilt, else its name.
 std::string laserFrame(const LaserSpec& laser);
 
+// The agent's tilting laser (frame laser_tilt: the Lurker's elevation laser), or nullptr.
+const LaserSpec* tiltingLaser(const AgentSpec& agent);
+
 // Places an agent's sensors as its URDF says: every laser, the IMU, the RFID antenna, the tag releaser and, on the
 // robots, the colour, thermal and (Lurker) side cameras. A laser's pitch becomes the mount's pitch plus the
 // scenario's tilt (its servo angle). Throws std::runtime_error naming the first link the agent needs that the URDF

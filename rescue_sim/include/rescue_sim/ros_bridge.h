@@ -99,12 +99,10 @@ class BridgeSink : public SimSink {
     js.header.stamp = toRosTime(o.stamp);
     js.name = {"front_flipper_joint", "rear_flipper_joint"};
     js.position = {o.front_flipper, o.rear_flipper};
-    const int i = sim_.agentIndex(o.agent);
-    for (const LaserSpec& l : sim_.agentSpec(i).lasers)
-      if (laserFrame(l) == "laser_tilt") {
-        js.name.push_back("laser_tilt_joint");
-        js.position.push_back(l.tilt);
-      }
+    if (const LaserSpec* tilt = tiltingLaser(sim_.agentSpec(sim_.agentIndex(o.agent)))) {
+      js.name.push_back("laser_tilt_joint");
+      js.position.push_back(tilt->tilt);
+    }
     w_.write(deviceTopic(o.agent, "joint_states"), js, toRosTime(o.stamp));
   }
   void rfid(const RfidOut& o) override {
@@ -135,10 +133,8 @@ class BridgeSink : public SimSink {
  private:
   void mcu(const std::string& agent, double stamp, double front, double rear) {
     const int i = sim_.agentIndex(agent);
-    double tilt = 0.0;  // the tilting laser's servo angle (McuState.laser_tilt_angle)
-    if (i >= 0)
-      for (const LaserSpec& l : sim_.agentSpec(i).lasers)
-        if (laserFrame(l) == "laser_tilt") tilt = l.tilt;
+    const LaserSpec* tilting = i >= 0 ? tiltingLaser(sim_.agentSpec(i)) : nullptr;
+    const double tilt = tilting ? tilting->tilt : 0.0;  // the servo angle (McuState.laser_tilt_angle)
     w_.write(deviceTopic(agent, "mcu_state"),
              mcuState(agent, stamp, i >= 0 ? sim_.tagsRemaining(i) : 0, front, rear, tilt), toRosTime(stamp));
   }

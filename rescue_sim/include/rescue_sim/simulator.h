@@ -20,6 +20,9 @@ struct Pose3D {
   double yaw = 0, pitch = 0, roll = 0;  // rad (REP 103: pitch > 0 is nose down, roll > 0 is left side up)
 };
 
+// Rotation body -> map of an attitude (or a mount's rpy), R = Rz(yaw) Ry(pitch) Rx(roll) (REP 103 signs).
+void rotationMatrix(const Pose3D& p, double r[3][3]);
+
 struct AgentTruth {
   Pose3D pose;
   double v = 0.0;         // m/s, forward speed

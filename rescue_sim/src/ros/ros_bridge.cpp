@@ -60,8 +60,7 @@ ros::Time toRosTime(double stamp) {
 sensor_msgs::LaserScan toMsg(const LaserScanOut& o) {
   sensor_msgs::LaserScan m;
   m.header.stamp = toRosTime(o.stamp);
-  m.header.frame_id = o.agent + "/" + (o.spec->pitch != 0.0 ? "laser_tilt" : "laser");
-  if (o.spec->name != "scan" && o.spec->name != "scan_tilt") m.header.frame_id = o.agent + "/" + o.spec->name;
+  m.header.frame_id = o.agent + "/" + laserFrame(*o.spec);  // the URDF link it was simulated at
   m.angle_min = static_cast<float>(-0.5 * o.spec->fov);
   m.angle_max = static_cast<float>(0.5 * o.spec->fov);
   m.angle_increment = static_cast<float>(o.spec->fov / (o.spec->beams - 1));
